@@ -1,0 +1,13 @@
+name: paper_rv2f_cylinder
+description: >-
+  Section 4: the RV-2F-D end-effector from (150,-50,170) to (350,150,370) mm in the robot base frame,
+  around one vertical cylinder with base centre (250,50,0), r = 20, h = 290. The paper gives no energy
+  parameters for this scene; length_scale 20 (mm per model unit) maps the cylinder to radius 1, the size of
+  the Section 3.4 cylinder that T = 0.2 was calibrated beside.
+units: mm
+bounds: {low: [50, -150, 0], high: [450, 250, 450]}
+start: [150, -50, 170]
+goal: [350, 150, 370]
+energy: {length_scale: 20}
+obstacles:
+  - {type: cylinder, base: [250, 50, 0], radius: 20, height: 290}

@@ -1,0 +1,383 @@
+"""The paper's neural-network obstacle energy (eqs. 1-6) and path energy (eq. 7).
+
+Layer by layer, for a point ``p`` (all in model units ``p / length_scale``):
+
+* first hidden layer, one neuron per face of a convex obstacle (eq. 3):
+  ``u_jk = sigmoid((w_jk . p + sigma_ujk) / T)``; for a sphere (eq. 4)
+  ``u_j = r**e - |p - c|**2`` with ``e = 2`` by default (see
+  :class:`EnergyParams`); for a cylinder, a radial neuron
+  ``sigmoid((r - rho) / T)`` and two cap neurons;
+* second hidden layer (eq. 5): ``o_j = sigmoid((sum_k u_jk - sigma_oj) / T)``
+  with ``sigma_oj = k - 0.5`` (``0.5`` for the sphere);
+* output (eq. 6): ``q = sum_j o_j``.
+
+The total energy of a path is ``E = L + w_c * C`` with ``L`` of eq. (7) and
+``C = sum_i q_i`` over its nodes; ``T = 0.2``, ``w_c = 0.25`` and 100 nodes
+reproduce the paper's straight-line 13.180 (REFERENCE.md).
+"""
+
+import math
+from dataclasses import dataclass, fields, replace
+from typing import NamedTuple
+
+import numba
+import numpy as np
+
+from .shapes import check_points
+
+__all__ = [
+    "EnergyParams",
+    "PackedObstacles",
+    "PathEnergy",
+    "sigmoid",
+    "pack_obstacles",
+    "face_neurons",
+    "sphere_neurons",
+    "cylinder_neurons",
+    "obstacle_output",
+    "ObstacleEnergy",
+    "path_energy",
+    "point_collision_energy",
+]
+
+
+@dataclass(frozen=True)
+class EnergyParams:
+    """Parameters of the energy model; the defaults are the paper's calibration.
+
+    Attributes
+    ----------
+    temperature : float
+        ``T`` of eqs. (3) and (5), in model units.
+    collision_weight : float
+        ``w_c`` in ``E = L + w_c * C``.
+    nodes : int
+        Path nodes ``s + 1`` of the initial straight line.
+    sphere_exponent : {2, 3}
+        Exponent of ``r`` in eq. (4).  The paper prints ``r**3``; ``2`` makes
+        ``u = 0`` the true sphere surface, so it is the default.
+    length_scale : float
+        Scene length units per model unit: the model sees ``p / length_scale``.
+        ``1`` for the paper's scenes; an ``mm`` scene of the same geometry
+        scaled by 1000 gives the same energies with ``length_scale = 1000``.
+    """
+
+    temperature: float = 0.2
+    collision_weight: float = 0.25
+    nodes: int = 100
+    sphere_exponent: int = 2
+    length_scale: float = 1.0
+
+    def __post_init__(self):
+        checks = {
+            "temperature": self.temperature > 0,
+            "collision_weight": self.collision_weight >= 0,
+            "nodes": isinstance(self.nodes, (int, np.integer)) and self.nodes >= 3,
+            "sphere_exponent": self.sphere_exponent in (2, 3),
+            "length_scale": self.length_scale > 0,
+        }
+        for name, ok in checks.items():
+            value = getattr(self, name)
+            if not ok or (isinstance(value, float) and not math.isfinite(value)):
+                raise ValueError(f"invalid energy parameter {name} = {value!r}")
+
+    @classmethod
+    def for_scene(cls, scene, **overrides):
+        """Defaults, then the scene's ``energy`` section, then ``overrides``.
+
+        ``overrides`` whose value is ``None`` are ignored, so CLI options that
+        were not given can be passed straight through.
+        """
+        known = {f.name for f in fields(cls)}
+        values = {k: v for k, v in scene.energy_overrides.items() if k in known}
+        values.update({k: v for k, v in overrides.items() if v is not None})
+        return replace(cls(), **values)
+
+
+class PackedObstacles(NamedTuple):
+    """Obstacle parameters as flat arrays, in model units, for compiled kernels.
+
+    Attributes
+    ----------
+    planes : (P, 4) float
+        Rows ``[w_x, w_y, w_z, sigma]`` of every convex obstacle, one obstacle
+        after another.
+    plane_offsets : (J + 1,) int64
+        Obstacle ``j`` owns ``planes[plane_offsets[j]:plane_offsets[j + 1]]``.
+    spheres : (S, 4) float
+        Rows ``[c_x, c_y, c_z, r]``.
+    cylinders : (C, 8) float
+        Rows ``[b_x, b_y, b_z, a_x, a_y, a_z, r, h]``: base centre, unit axis,
+        radius, height.
+    """
+
+    planes: np.ndarray
+    plane_offsets: np.ndarray
+    spheres: np.ndarray
+    cylinders: np.ndarray
+
+    @property
+    def obstacle_count(self):
+        """int: number of energy obstacles ``n`` of eq. (6)."""
+        return len(self.plane_offsets) - 1 + len(self.spheres) + len(self.cylinders)
+
+
+def pack_obstacles(obstacles, length_scale=1.0):
+    """Flatten scene obstacles into :class:`PackedObstacles`.
+
+    A mesh contributes one convex obstacle per convex piece.
+
+    Parameters
+    ----------
+    obstacles : sequence of sds_ompl.shapes objects
+    length_scale : float
+        Scene units per model unit.
+
+    Returns
+    -------
+    packed : PackedObstacles
+    """
+    polytopes, spheres, cylinders = [], [], []
+    for obstacle in obstacles:
+        if obstacle.kind == "sphere":
+            spheres.append([*obstacle.center, obstacle.radius])
+        elif obstacle.kind == "cylinder":
+            cylinders.append([*obstacle.base, *obstacle.axis, obstacle.radius, obstacle.height])
+        elif obstacle.kind == "mesh":
+            polytopes.extend(piece.half_spaces() for piece in obstacle.pieces)
+        else:
+            polytopes.append(obstacle.half_spaces())
+    planes = np.concatenate(polytopes) if polytopes else np.zeros((0, 4))
+    planes = planes.copy()
+    planes[:, 3] /= length_scale  # normals are unit, so only the offset scales
+    offsets = np.concatenate([[0], np.cumsum([len(p) for p in polytopes])]).astype(np.int64)
+    spheres = np.array(spheres, dtype=float).reshape(-1, 4) / length_scale
+    cylinders = np.array(cylinders, dtype=float).reshape(-1, 8)
+    cylinders[:, [0, 1, 2, 6, 7]] /= length_scale
+    return PackedObstacles(planes, offsets, spheres, cylinders)
+
+
+def sigmoid(x):
+    """Logistic function ``1 / (1 + exp(-x))``, without overflow for large ``|x|``."""
+    return 0.5 * (1.0 + np.tanh(0.5 * np.asarray(x, dtype=float)))
+
+
+def face_neurons(points, planes, temperature):
+    """First hidden layer of convex obstacles, eq. (3).
+
+    Parameters
+    ----------
+    points : (n, 3) float
+    planes : (P, 4) float
+    temperature : float
+
+    Returns
+    -------
+    u : (n, P) float
+    """
+    return sigmoid((points @ planes[:, :3].T + planes[:, 3]) / temperature)
+
+
+def sphere_neurons(points, spheres, exponent):
+    """First hidden layer of spheres, eq. (4): ``r**e - |p - c|**2``.
+
+    Returns
+    -------
+    u : (n, S) float
+    """
+    squared = ((points[:, None, :] - spheres[None, :, :3]) ** 2).sum(axis=2)
+    return spheres[:, 3] ** exponent - squared
+
+
+def cylinder_neurons(points, cylinders, temperature):
+    """First hidden layer of cylinders: radial, base-cap and top-cap neurons.
+
+    The paper gives no cylinder model; a radial neuron ``sigmoid((r - rho)/T)``
+    plus the two cap planes is the convex-obstacle form of eq. (3) with the
+    side faces replaced by the exact side surface.
+
+    Returns
+    -------
+    u : (n, C, 3) float
+    """
+    offset = points[:, None, :] - cylinders[None, :, :3]
+    axis = cylinders[None, :, 3:6]
+    axial = (offset * axis).sum(axis=2)
+    rho = np.linalg.norm(offset - axial[..., None] * axis, axis=2)
+    radius, height = cylinders[:, 6], cylinders[:, 7]
+    return sigmoid(np.stack([radius - rho, axial, height - axial], axis=2) / temperature)
+
+
+def obstacle_output(neuron_sum, neuron_count, temperature):
+    """Second hidden layer, eq. (5): ``sigmoid((sum u - (k - 0.5)) / T)``."""
+    return sigmoid((neuron_sum - (np.asarray(neuron_count) - 0.5)) / temperature)
+
+
+class PathEnergy(NamedTuple):
+    """Energies of one path.
+
+    Attributes
+    ----------
+    path_energy : float
+        ``L`` of eq. (7).
+    collision_energy : float
+        ``C``: eq. (6) summed over the nodes.
+    total_energy : float
+        ``L + w_c * C``.
+    """
+
+    path_energy: float
+    collision_energy: float
+    total_energy: float
+
+
+def path_energy(path):
+    """Eq. (7): sum of squared segment lengths, ``L``.
+
+    Parameters
+    ----------
+    path : (m, 3) float
+
+    Returns
+    -------
+    L : float
+    """
+    path = check_points(path)
+    return float((np.diff(path, axis=0) ** 2).sum())
+
+
+class ObstacleEnergy:
+    """Collision energy of a set of obstacles, vectorised over points.
+
+    Parameters
+    ----------
+    packed : PackedObstacles
+        In model units (see :func:`pack_obstacles`).
+    params : EnergyParams
+    """
+
+    def __init__(self, packed, params=EnergyParams()):
+        self.packed = packed
+        self.params = params
+        self._face_counts = np.diff(packed.plane_offsets)
+
+    @classmethod
+    def from_obstacles(cls, obstacles, params=EnergyParams()):
+        """Build from :mod:`sds_ompl.shapes` obstacles."""
+        return cls(pack_obstacles(obstacles, params.length_scale), params)
+
+    @classmethod
+    def from_scene(cls, scene, params=None):
+        """Build from a :class:`sds_ompl.scene.Scene`; ``params`` default to :meth:`EnergyParams.for_scene`."""
+        return cls.from_obstacles(scene.obstacles, params or EnergyParams.for_scene(scene))
+
+    def obstacle_energies(self, points):
+        """Energy of each obstacle at each point, eq. (5).
+
+        Parameters
+        ----------
+        points : (n, 3) float
+            Scene coordinates.
+
+        Returns
+        -------
+        o : (n, J) float
+            Convex obstacles first, then spheres, then cylinders (the order
+            of :class:`PackedObstacles`).
+        """
+        params, packed = self.params, self.packed
+        model_points = check_points(points) / params.length_scale
+        T = params.temperature
+        columns = []
+        if len(self._face_counts):
+            u = face_neurons(model_points, packed.planes, T)
+            sums = np.add.reduceat(u, packed.plane_offsets[:-1], axis=1)
+            columns.append(obstacle_output(sums, self._face_counts, T))
+        if len(packed.spheres):
+            u = sphere_neurons(model_points, packed.spheres, params.sphere_exponent)
+            columns.append(obstacle_output(u, 1, T))
+        if len(packed.cylinders):
+            u = cylinder_neurons(model_points, packed.cylinders, T)
+            columns.append(obstacle_output(u.sum(axis=2), 3, T))
+        if not columns:
+            return np.zeros((len(model_points), 0))
+        return np.concatenate(columns, axis=1)
+
+    def collision_energy(self, points):
+        """Eq. (6): ``q_i``, the energy of each point summed over obstacles.
+
+        Parameters
+        ----------
+        points : (n, 3) float
+
+        Returns
+        -------
+        q : (n,) float
+        """
+        return self.obstacle_energies(points).sum(axis=1)
+
+    def evaluate(self, path):
+        """Path, collision and total energy of a path.
+
+        Parameters
+        ----------
+        path : (m, 3) float
+            Scene coordinates, start and goal included.
+
+        Returns
+        -------
+        energy : PathEnergy
+        """
+        path = check_points(path)
+        L = path_energy(path / self.params.length_scale)
+        C = float(self.collision_energy(path).sum())
+        return PathEnergy(L, C, L + self.params.collision_weight * C)
+
+
+@numba.njit(cache=True, fastmath=False, nogil=True)
+def _sigmoid_scalar(x):
+    return 0.5 * (1.0 + math.tanh(0.5 * x))
+
+
+@numba.njit(cache=True, fastmath=False, nogil=True)
+def point_collision_energy(x, y, z, planes, plane_offsets, spheres, cylinders, temperature, sphere_exponent):
+    """Eq. (6) at one point in model units: the compiled twin of :class:`ObstacleEnergy`.
+
+    Parameters
+    ----------
+    x, y, z : float
+    planes, plane_offsets, spheres, cylinders : arrays
+        Fields of :class:`PackedObstacles`.
+    temperature : float
+    sphere_exponent : int
+
+    Returns
+    -------
+    q : float
+    """
+    q = 0.0
+    for j in range(plane_offsets.shape[0] - 1):
+        first, last = plane_offsets[j], plane_offsets[j + 1]
+        neuron_sum = 0.0
+        for k in range(first, last):
+            signed = planes[k, 0] * x + planes[k, 1] * y + planes[k, 2] * z + planes[k, 3]
+            neuron_sum += _sigmoid_scalar(signed / temperature)
+        q += _sigmoid_scalar((neuron_sum - (last - first - 0.5)) / temperature)
+    for j in range(spheres.shape[0]):
+        dx, dy, dz = x - spheres[j, 0], y - spheres[j, 1], z - spheres[j, 2]
+        u = spheres[j, 3] ** sphere_exponent - (dx * dx + dy * dy + dz * dz)
+        q += _sigmoid_scalar((u - 0.5) / temperature)
+    for j in range(cylinders.shape[0]):
+        dx, dy, dz = x - cylinders[j, 0], y - cylinders[j, 1], z - cylinders[j, 2]
+        axial = dx * cylinders[j, 3] + dy * cylinders[j, 4] + dz * cylinders[j, 5]
+        rx = dx - axial * cylinders[j, 3]
+        ry = dy - axial * cylinders[j, 4]
+        rz = dz - axial * cylinders[j, 5]
+        rho = math.sqrt(rx * rx + ry * ry + rz * rz)
+        neuron_sum = (
+            _sigmoid_scalar((cylinders[j, 6] - rho) / temperature)
+            + _sigmoid_scalar(axial / temperature)
+            + _sigmoid_scalar((cylinders[j, 7] - axial) / temperature)
+        )
+        q += _sigmoid_scalar((neuron_sum - 2.5) / temperature)
+    return q

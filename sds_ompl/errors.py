@@ -1,0 +1,25 @@
+"""Exceptions that carry enough context to tell a user what to fix."""
+
+__all__ = ["SceneError"]
+
+
+class SceneError(ValueError):
+    """A scene file (or an option about it) is invalid.
+
+    Parameters
+    ----------
+    source : str
+        The file the problem is in (or ``"<scene>"`` for an in-memory scene).
+    field : str
+        Where in the file, as a path such as ``obstacles[2].radius``;
+        empty when the problem is the file as a whole.
+    message : str
+        What is wrong, in words.
+    """
+
+    def __init__(self, source, field, message):
+        self.source = str(source)
+        self.field = field
+        self.message = message
+        where = f"{self.source}: {field}: " if field else f"{self.source}: "
+        super().__init__(where + message)

@@ -1,0 +1,269 @@
+"""Scene files: YAML checked against a JSON Schema, then built into obstacles.
+
+A scene keeps its units (``m`` or ``mm``) and reports them; nothing here
+converts between them.  Every problem is raised as :class:`SceneError` naming
+the file and the field.
+"""
+
+import json
+import math
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+import yaml
+from jsonschema import Draft202012Validator
+
+from .errors import SceneError
+from .meshes import convex_pieces, load_mesh_file
+from .shapes import Box, ConvexPolytope, Cylinder, MeshObstacle, Sphere, quaternion_to_matrix
+from .tolerances import TOL
+
+__all__ = ["Scene", "scene_schema", "load_scene", "scene_from_dict"]
+
+_IDENTITY = (1.0, 0.0, 0.0, 0.0)
+
+
+def scene_schema():
+    """dict: the JSON Schema every scene file is validated against."""
+    text = resources.files("sds_ompl").joinpath("schemas/scene.schema.json").read_text()
+    return json.loads(text)
+
+
+_VALIDATOR = Draft202012Validator(scene_schema())
+
+
+@dataclass(frozen=True)
+class Scene:
+    """A planning problem in 3D.
+
+    Attributes
+    ----------
+    name : str
+    units : {"m", "mm"}
+    low, high : (3,) float
+        Workspace bounds.
+    start, goal : (3,) float
+    obstacles : tuple
+        :mod:`sds_ompl.shapes` objects.
+    energy_overrides : dict
+        The scene's ``energy`` section, for :class:`sds_ompl.energy.EnergyParams`.
+    source : str
+        The file it came from, for messages.
+    """
+
+    name: str
+    units: str
+    low: np.ndarray
+    high: np.ndarray
+    start: np.ndarray
+    goal: np.ndarray
+    obstacles: tuple = ()
+    energy_overrides: dict = field(default_factory=dict)
+    source: str = "<scene>"
+    description: str = ""
+
+    def summary(self):
+        """str: a one-line description for ``sds-ompl scene check``."""
+        counts = {}
+        for obstacle in self.obstacles:
+            counts[obstacle.kind] = counts.get(obstacle.kind, 0) + 1
+        listed = ", ".join(f"{count} {kind}" for kind, count in counts.items()) or "no obstacles"
+        pieces = sum(len(o.pieces) for o in self.obstacles if o.kind == "mesh")
+        if pieces:
+            listed += f" ({pieces} convex mesh pieces)"
+        extent = "x".join(f"{h - l:g}" for l, h in zip(self.low, self.high))
+        return (
+            f"{self.source}: ok: {self.name}, units {self.units}, bounds {extent}, "
+            f"{len(self.obstacles)} obstacles: {listed}"
+        )
+
+
+def _field_name(path):
+    name = ""
+    for part in path:
+        name += f"[{part}]" if isinstance(part, int) else (f".{part}" if name else str(part))
+    return name
+
+
+def _reject_non_finite(node, path, source):
+    if isinstance(node, float) and not math.isfinite(node):
+        raise SceneError(source, _field_name(path), f"must be a finite number, got {node}")
+    if isinstance(node, dict):
+        for key, value in node.items():
+            _reject_non_finite(value, [*path, key], source)
+    elif isinstance(node, list):
+        for index, value in enumerate(node):
+            _reject_non_finite(value, [*path, index], source)
+
+
+def _schema_message(error):
+    if error.validator == "oneOf" and list(error.schema_path)[-2:-1] != ["allOf"]:
+        return "a box needs either min and max, or center and size (with an optional rotation)"
+    if error.validator == "additionalProperties":
+        return error.message.replace("Additional properties are not allowed", "unknown field")
+    if error.validator == "enum" and error.path and error.path[-1] == "type":
+        return f"unknown obstacle type {error.instance!r}; expected one of box, sphere, cylinder, convex, mesh"
+    if error.validator == "exclusiveMinimum":
+        return f"must be > {error.validator_value}, got {error.instance}"
+    if error.validator == "minimum":
+        return f"must be >= {error.validator_value}, got {error.instance}"
+    return error.message
+
+
+def _validate(data, source):
+    if not isinstance(data, dict):
+        raise SceneError(source, "", "a scene must be a YAML mapping")
+    _reject_non_finite(data, [], source)
+    errors = sorted(_VALIDATOR.iter_errors(data), key=lambda e: (len(e.path), list(e.path)))
+    if errors:
+        # The deepest error on the first offending path is the most specific.
+        first_path = list(errors[0].path)
+        same_path = [e for e in errors if list(e.path)[: len(first_path)] == first_path]
+        error = max(same_path, key=lambda e: len(e.path))
+        raise SceneError(source, _field_name(error.path), _schema_message(error))
+
+
+def _quaternion(raw, source, field_name):
+    quaternion = np.array(raw if raw is not None else _IDENTITY, dtype=float)
+    norm = np.linalg.norm(quaternion)
+    if abs(norm - 1.0) > TOL.quaternion_norm:
+        raise SceneError(source, field_name, f"must be a unit quaternion (w, x, y, z), its norm is {norm:g}")
+    return quaternion / norm
+
+
+def _build_mesh(spec, base_dir, source, field_name, use_mesh_cache):
+    mesh_path = (base_dir / spec["file"]).resolve()
+    try:
+        mesh = load_mesh_file(mesh_path)
+    except OSError as error:
+        reason = error.strerror or str(error)
+        raise SceneError(source, f"{field_name}.file", f"cannot read mesh {mesh_path}: {reason}") from None
+    except ValueError as error:
+        raise SceneError(source, f"{field_name}.file", f"cannot read mesh {mesh_path}: {error}") from None
+    scale = float(spec.get("scale", 1.0))
+    rotation = quaternion_to_matrix(_quaternion(spec.get("rotation"), source, f"{field_name}.rotation"))
+    translation = np.array(spec.get("translation", (0.0, 0.0, 0.0)), dtype=float)
+    mesh2scene = np.eye(4)
+    mesh2scene[:3, :3] = scale * rotation
+    mesh2scene[:3, 3] = translation
+    pieces = []
+    for vertices in convex_pieces(mesh_path, mesh, use_cache=use_mesh_cache):
+        pieces.append(ConvexPolytope(vertices @ mesh2scene[:3, :3].T + translation))
+    mesh = mesh.copy()
+    mesh.apply_transform(mesh2scene)
+    return MeshObstacle(file=spec["file"], mesh=mesh, pieces=tuple(pieces))
+
+
+def _build_obstacle(spec, base_dir, source, field_name, use_mesh_cache):
+    kind = spec["type"]
+    vec = lambda key: np.array(spec[key], dtype=float)  # noqa: E731
+    if kind == "box":
+        if "min" in spec:
+            low, high = vec("min"), vec("max")
+            if np.any(high <= low):
+                raise SceneError(source, f"{field_name}.max", f"must be > min on every axis, got {spec['max']}")
+            return Box(center=0.5 * (low + high), size=high - low)
+        rotation = _quaternion(spec.get("rotation"), source, f"{field_name}.rotation")
+        return Box(center=vec("center"), size=vec("size"), rotation=rotation)
+    if kind == "sphere":
+        return Sphere(center=vec("center"), radius=float(spec["radius"]))
+    if kind == "cylinder":
+        rotation = _quaternion(spec.get("rotation"), source, f"{field_name}.rotation")
+        return Cylinder(base=vec("base"), radius=float(spec["radius"]), height=float(spec["height"]), rotation=rotation)
+    if kind == "convex":
+        try:
+            return ConvexPolytope(vec("vertices"))
+        except ValueError as error:
+            raise SceneError(source, f"{field_name}.vertices", str(error)) from None
+    return _build_mesh(spec, base_dir, source, field_name, use_mesh_cache)
+
+
+def scene_from_dict(data, source="<scene>", base_dir=".", use_mesh_cache=True):
+    """Validate a parsed scene document and build its obstacles.
+
+    Parameters
+    ----------
+    data : dict
+        The document, as parsed from YAML.
+    source : str
+        Name used in error messages.
+    base_dir : str or Path
+        Folder that relative mesh paths start from.
+    use_mesh_cache : bool
+        ``False`` recomputes convex decompositions of meshes.
+
+    Returns
+    -------
+    scene : Scene
+
+    Raises
+    ------
+    SceneError
+    """
+    _validate(data, source)
+    base_dir = Path(base_dir)
+    low = np.array(data["bounds"]["low"], dtype=float)
+    high = np.array(data["bounds"]["high"], dtype=float)
+    if np.any(high <= low):
+        raise SceneError(source, "bounds.high", f"must be > bounds.low on every axis, got low {data['bounds']['low']}, high {data['bounds']['high']}")
+    obstacles = tuple(
+        _build_obstacle(spec, base_dir, source, f"obstacles[{index}]", use_mesh_cache)
+        for index, spec in enumerate(data["obstacles"])
+    )
+    scene = Scene(
+        name=data["name"],
+        units=data["units"],
+        low=low,
+        high=high,
+        start=np.array(data["start"], dtype=float),
+        goal=np.array(data["goal"], dtype=float),
+        obstacles=obstacles,
+        energy_overrides=dict(data.get("energy", {})),
+        source=str(source),
+        description=data.get("description", ""),
+    )
+    for label in ("start", "goal"):
+        point = getattr(scene, label)
+        if np.any(point < low) or np.any(point > high):
+            raise SceneError(source, label, f"{list(point)} is outside the bounds {list(low)} .. {list(high)}")
+        for index, obstacle in enumerate(obstacles):
+            if obstacle.contains(point)[0]:
+                raise SceneError(source, label, f"{list(point)} is inside obstacles[{index}] ({obstacle.kind})")
+    return scene
+
+
+def load_scene(path, use_mesh_cache=True):
+    """Read, validate and build a scene file.
+
+    Parameters
+    ----------
+    path : str or Path
+        A YAML scene file.
+    use_mesh_cache : bool
+        ``False`` recomputes convex decompositions of meshes.
+
+    Returns
+    -------
+    scene : Scene
+
+    Raises
+    ------
+    SceneError
+        For an unreadable file, malformed YAML or any invalid field.
+    """
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except (OSError, UnicodeDecodeError) as error:
+        reason = getattr(error, "strerror", None) or str(error)
+        raise SceneError(path, "", f"cannot read the file: {reason}") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as error:
+        mark = getattr(error, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(error, "problem", None) or str(error)
+        raise SceneError(path, "", f"malformed YAML{where}: {problem}") from None
+    return scene_from_dict(data, source=str(path), base_dir=path.parent, use_mesh_cache=use_mesh_cache)

@@ -1,0 +1,277 @@
+"""Obstacle primitives of a scene, in the scene's own length units.
+
+Every convex obstacle can describe itself as half-spaces in the paper's form
+(eq. 1-2): rows ``[w_x, w_y, w_z, sigma]`` with unit inward normals, so that
+``w . p + sigma >= 0`` holds inside and ``w . p + sigma`` is the signed
+distance to that face's plane.  Spheres and cylinders keep their own
+parameters because the energy model (eq. 4) and FCL treat them natively.
+"""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.spatial import ConvexHull, QhullError
+
+from .tolerances import TOL
+
+__all__ = [
+    "quaternion_to_matrix",
+    "check_points",
+    "Box",
+    "Sphere",
+    "Cylinder",
+    "ConvexPolytope",
+    "MeshObstacle",
+]
+
+
+def quaternion_to_matrix(quaternion):
+    """Rotation matrix of a unit quaternion.
+
+    Parameters
+    ----------
+    quaternion : (4,) float
+        ``(w, x, y, z)``, the convention of FCL and of the scene files.
+
+    Returns
+    -------
+    rotation : (3, 3) float
+        ``child2parent`` rotation, applied as ``rotation @ p``.
+    """
+    w, x, y, z = np.asarray(quaternion, dtype=float) / np.linalg.norm(quaternion)
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+
+
+def check_points(points):
+    """Return ``points`` as a float array of shape ``(n, 3)``.
+
+    Parameters
+    ----------
+    points : (n, 3) or (3,) float
+
+    Raises
+    ------
+    ValueError
+        When the array cannot be read as 3D points.
+    """
+    points = np.asarray(points, dtype=float)
+    if points.ndim == 1:
+        points = points[None, :]
+    if points.ndim != 2 or points.shape[1] != 3:
+        raise ValueError(f"points must have shape (n, 3), got {points.shape}")
+    return points
+
+
+def _inside_half_spaces(half_spaces, points, margin):
+    signed = points @ half_spaces[:, :3].T + half_spaces[:, 3]
+    return np.all(signed > margin + TOL.containment, axis=1)
+
+
+@dataclass(frozen=True)
+class Box:
+    """An oriented cuboid.
+
+    Attributes
+    ----------
+    center : (3,) float
+    size : (3,) float
+        Full side lengths along the box's own axes.
+    rotation : (4,) float
+        ``box2scene`` quaternion ``(w, x, y, z)``.
+    """
+
+    center: np.ndarray
+    size: np.ndarray
+    rotation: np.ndarray = field(default_factory=lambda: np.array([1.0, 0.0, 0.0, 0.0]))
+    kind = "box"
+
+    @property
+    def matrix(self):
+        """(3, 3) float: ``box2scene`` rotation matrix."""
+        return quaternion_to_matrix(self.rotation)
+
+    def half_spaces(self):
+        """Faces as inward half-spaces, eq. (2).
+
+        Returns
+        -------
+        half_spaces : (6, 4) float
+            Rows ``[w_x, w_y, w_z, sigma]`` ordered ``-x, +x, -y, +y, -z, +z``
+            faces, so an axis-aligned box reproduces the paper's Figure 2
+            coefficients row by row.
+        """
+        rows = []
+        half_size = 0.5 * np.asarray(self.size, dtype=float)
+        for axis, half in zip(self.matrix.T, half_size):
+            offset = axis @ self.center
+            rows.append([*axis, half - offset])
+            rows.append([*(-axis), half + offset])
+        return np.array(rows)
+
+    def vertices(self):
+        """(8, 3) float: corners in scene coordinates."""
+        signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
+        return self.center + (signs * 0.5 * self.size) @ self.matrix.T
+
+    def contains(self, points, margin=0.0):
+        """(n,) bool: points deeper than ``margin`` inside the box."""
+        return _inside_half_spaces(self.half_spaces(), check_points(points), margin)
+
+
+@dataclass(frozen=True)
+class Sphere:
+    """A ball.
+
+    Attributes
+    ----------
+    center : (3,) float
+    radius : float
+    """
+
+    center: np.ndarray
+    radius: float
+    kind = "sphere"
+
+    def contains(self, points, margin=0.0):
+        """(n,) bool: points deeper than ``margin`` inside the ball."""
+        distance = np.linalg.norm(check_points(points) - self.center, axis=1)
+        return distance < self.radius - margin - TOL.containment
+
+
+@dataclass(frozen=True)
+class Cylinder:
+    """A solid circular cylinder standing on its base disc.
+
+    Attributes
+    ----------
+    base : (3,) float
+        Centre of the base disc.
+    radius : float
+    height : float
+    rotation : (4,) float
+        ``cylinder2scene`` quaternion; the identity keeps the axis along +z.
+    """
+
+    base: np.ndarray
+    radius: float
+    height: float
+    rotation: np.ndarray = field(default_factory=lambda: np.array([1.0, 0.0, 0.0, 0.0]))
+    kind = "cylinder"
+
+    @property
+    def axis(self):
+        """(3,) float: unit axis from the base disc to the top disc."""
+        return quaternion_to_matrix(self.rotation)[:, 2]
+
+    @property
+    def center(self):
+        """(3,) float: midpoint of the axis (FCL's cylinder origin)."""
+        return self.base + 0.5 * self.height * self.axis
+
+    def axial_radial(self, points):
+        """Axial height above the base and distance from the axis.
+
+        Returns
+        -------
+        axial : (n,) float
+        radial : (n,) float
+        """
+        offset = check_points(points) - self.base
+        axial = offset @ self.axis
+        radial = np.linalg.norm(offset - axial[:, None] * self.axis, axis=1)
+        return axial, radial
+
+    def contains(self, points, margin=0.0):
+        """(n,) bool: points deeper than ``margin`` inside the cylinder."""
+        axial, radial = self.axial_radial(points)
+        depth = np.minimum(np.minimum(axial, self.height - axial), self.radius - radial)
+        return depth > margin + TOL.containment
+
+
+@dataclass(frozen=True)
+class ConvexPolytope:
+    """The convex hull of a point set.
+
+    Attributes
+    ----------
+    vertices : (m, 3) float
+        Points whose hull is the obstacle (interior points are allowed).
+    """
+
+    vertices: np.ndarray
+    kind = "convex"
+
+    def __post_init__(self):
+        try:
+            hull = ConvexHull(np.asarray(self.vertices, dtype=float))
+        except (QhullError, ValueError) as error:
+            raise ValueError("vertices do not span a 3D volume") from error
+        object.__setattr__(self, "_hull", hull)
+
+    @property
+    def hull_vertices(self):
+        """(h, 3) float: the vertices on the hull."""
+        return self._hull.points[self._hull.vertices]
+
+    @property
+    def hull_triangles(self):
+        """(t, 3) int: outward-wound triangles indexing :attr:`vertices`."""
+        return self._hull.simplices
+
+    def half_spaces(self):
+        """Hull facets as inward half-spaces, eq. (2).
+
+        Coplanar triangles of the hull are merged so that each face of the
+        polytope is one neuron: a duplicated plane would change ``k`` in
+        eq. (5) and so the energy near that face.
+
+        Returns
+        -------
+        half_spaces : (k, 4) float
+        """
+        outward = self._hull.equations  # n . p + d <= 0 inside, |n| = 1
+        inward = -outward
+        unique = []
+        for row in inward:
+            if not any(np.all(np.abs(row - kept) < TOL.coplanar) for kept in unique):
+                unique.append(row)
+        return np.array(unique)
+
+    def contains(self, points, margin=0.0):
+        """(n,) bool: points deeper than ``margin`` inside the hull."""
+        return _inside_half_spaces(self.half_spaces(), check_points(points), margin)
+
+
+@dataclass(frozen=True)
+class MeshObstacle:
+    """A triangle mesh, with its convex pieces.
+
+    Attributes
+    ----------
+    file : str
+        The mesh file as written in the scene (relative to the scene file).
+    mesh : trimesh.Trimesh
+        The mesh in scene coordinates (scale, rotation, translation applied).
+    pieces : tuple of ConvexPolytope
+        Convex pieces whose union approximates the solid; the energy model
+        and FCL treat each piece as one convex obstacle.
+    """
+
+    file: str
+    mesh: object
+    pieces: tuple
+    kind = "mesh"
+
+    def contains(self, points, margin=0.0):
+        """(n,) bool: points deeper than ``margin`` inside any convex piece."""
+        points = check_points(points)
+        inside = np.zeros(len(points), dtype=bool)
+        for piece in self.pieces:
+            inside |= piece.contains(points, margin)
+        return inside

@@ -1,0 +1,42 @@
+"""One place for every numerical tolerance the package uses.
+
+Scattered literals such as ``1e-9`` hide which comparisons are meant to be
+exact and which absorb solver noise; naming them here makes that visible and
+lets a user tighten or loosen one of them without hunting through modules.
+"""
+
+from dataclasses import dataclass
+
+__all__ = ["Tolerances", "TOL"]
+
+
+@dataclass(frozen=True)
+class Tolerances:
+    """Numerical tolerances, in scene length units unless stated otherwise.
+
+    Attributes
+    ----------
+    quaternion_norm : float
+        Largest accepted deviation of a rotation quaternion's norm from 1
+        (dimensionless); a quaternion further off is rejected, not normalised,
+        because it is more likely a typo than rounding.
+    coplanar : float
+        Two hull facets whose (normal, offset) differ by less than this are
+        the same plane of a convex polytope.
+    containment : float
+        A point counts as inside an obstacle only when it is deeper than this
+        below the surface: points on the surface are not "inside".
+    analytic_distance : float
+        Agreement expected between closed-form distances.
+    fcl_distance : float
+        Agreement expected where FCL's iterative (GJK/EPA) solver is used.
+    """
+
+    quaternion_norm: float = 1e-6
+    coplanar: float = 1e-7
+    containment: float = 1e-9
+    analytic_distance: float = 1e-6
+    fcl_distance: float = 1e-3
+
+
+TOL = Tolerances()
