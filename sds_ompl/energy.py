@@ -22,6 +22,7 @@ from typing import NamedTuple
 
 import numba
 import numpy as np
+from scipy.special import expit
 
 from .shapes import check_points
 
@@ -159,7 +160,7 @@ def pack_obstacles(obstacles, length_scale=1.0):
 
 def sigmoid(x):
     """Logistic function ``1 / (1 + exp(-x))``, without overflow for large ``|x|``."""
-    return 0.5 * (1.0 + np.tanh(0.5 * np.asarray(x, dtype=float)))
+    return expit(x)
 
 
 def face_neurons(points, planes, temperature):
@@ -336,7 +337,11 @@ class ObstacleEnergy:
 
 @numba.njit(cache=True, fastmath=False, nogil=True)
 def _sigmoid_scalar(x):
-    return 0.5 * (1.0 + math.tanh(0.5 * x))
+    # Two branches keep full relative precision for tiny outputs, like scipy's expit.
+    if x >= 0.0:
+        return 1.0 / (1.0 + math.exp(-x))
+    exp_x = math.exp(x)
+    return exp_x / (1.0 + exp_x)
 
 
 @numba.njit(cache=True, fastmath=False, nogil=True)

@@ -3,9 +3,11 @@
 The energy model (eqs. 1-5) and FCL's penetration queries both need convex
 solids, so a non-convex mesh is split into convex pieces with CoACD.  The
 split takes seconds, so the pieces are cached, keyed by the mesh file's bytes
-and the decomposition settings: first beside the mesh
-(``arch.stl.convex.npz``, which lets a repository ship them), otherwise in the
-user cache (``$SDS_OMPL_CACHE`` or ``~/.cache/sds_ompl``).
+and the decomposition settings.  They are looked up first beside the mesh
+(``arch.stl.convex.npz``, which lets a repository ship them, see
+:func:`write_cache_beside`), then in the user cache (``$SDS_OMPL_CACHE`` or
+``~/.cache/sds_ompl``), which is where new decompositions are written, so that
+loading a scene never adds files to the user's mesh folders.
 """
 
 import hashlib
@@ -19,6 +21,7 @@ __all__ = [
     "load_mesh_file",
     "user_cache_dir",
     "convex_pieces",
+    "write_cache_beside",
 ]
 
 #: CoACD concavity threshold; lower gives more, tighter pieces.
@@ -66,6 +69,10 @@ def user_cache_dir():
     if configured:
         return Path(configured)
     return Path.home() / ".cache" / "sds_ompl"
+
+
+def _beside(path):
+    return path.with_name(path.name + ".convex.npz")
 
 
 def _cache_key(path):
@@ -132,17 +139,31 @@ def convex_pieces(path, mesh, use_cache=True):
     if not use_cache:
         return _decompose(mesh)
     key = _cache_key(path)
-    beside = path.with_name(path.name + ".convex.npz")
     in_user_cache = user_cache_dir() / f"{key}.convex.npz"
-    for cache_file in (beside, in_user_cache):
+    for cache_file in (_beside(path), in_user_cache):
         pieces = _read_cache(cache_file, key)
         if pieces is not None:
             return pieces
     pieces = _decompose(mesh)
-    for cache_file in (beside, in_user_cache):
-        try:
-            _write_cache(cache_file, key, pieces)
-            break
-        except OSError:
-            continue
+    try:
+        _write_cache(in_user_cache, key, pieces)
+    except OSError:
+        pass  # a read-only home only costs the decomposition next time
     return pieces
+
+
+def write_cache_beside(path):
+    """Decompose a mesh file and store its pieces beside it, to ship with it.
+
+    Parameters
+    ----------
+    path : str or Path
+
+    Returns
+    -------
+    cache_file : Path
+    """
+    path = Path(path)
+    cache_file = _beside(path)
+    _write_cache(cache_file, _cache_key(path), _decompose(load_mesh_file(path)))
+    return cache_file

@@ -227,10 +227,10 @@ def scene_from_dict(data, source="<scene>", base_dir=".", use_mesh_cache=True):
     for label in ("start", "goal"):
         point = getattr(scene, label)
         if np.any(point < low) or np.any(point > high):
-            raise SceneError(source, label, f"{list(point)} is outside the bounds {list(low)} .. {list(high)}")
+            raise SceneError(source, label, f"{point.tolist()} is outside the bounds {low.tolist()} .. {high.tolist()}")
         for index, obstacle in enumerate(obstacles):
             if obstacle.contains(point)[0]:
-                raise SceneError(source, label, f"{list(point)} is inside obstacles[{index}] ({obstacle.kind})")
+                raise SceneError(source, label, f"{point.tolist()} is inside obstacles[{index}] ({obstacle.kind})")
     return scene
 
 

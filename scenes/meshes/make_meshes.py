@@ -34,9 +34,12 @@ def corner_trap():
 
 
 if __name__ == "__main__":
+    from sds_ompl.meshes import write_cache_beside
     from sds_ompl.scene import load_scene
 
     arch().export(HERE / "arch.stl")
     corner_trap().export(HERE / "corner_trap.obj")
+    for mesh_file in ("arch.stl", "corner_trap.obj"):
+        print("wrote", write_cache_beside(HERE / mesh_file))
     for scene_file in ("mesh_arch.yaml", "mesh_corner_trap.yaml"):
-        print(load_scene(HERE.parent / scene_file).summary())  # writes the .convex.npz caches
+        print(load_scene(HERE.parent / scene_file).summary())
