@@ -38,6 +38,9 @@ __all__ = [
     "obstacle_output",
     "ObstacleEnergy",
     "path_energy",
+    "sigmoid_scalar",
+    "cylinder_radial_neuron",
+    "cylinder_neuron_sum",
     "point_collision_energy",
 ]
 
@@ -335,16 +338,18 @@ class ObstacleEnergy:
         return PathEnergy(L, C, L + self.params.collision_weight * C)
 
 
-@numba.njit(cache=True, fastmath=False, nogil=True)
-def _sigmoid_scalar(x):
-    # Two branches keep full relative precision for tiny outputs, like scipy's expit.
-    if x >= 0.0:
-        return 1.0 / (1.0 + math.exp(-x))
-    exp_x = math.exp(x)
-    return exp_x / (1.0 + exp_x)
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def sigmoid_scalar(x):
+    """Logistic function of one float, for compiled kernels.
+
+    ``exp(-x)`` overflows to ``inf`` for ``x < -709`` and the result is then
+    exactly 0, the right limit; for negative ``x`` this form keeps full
+    relative precision, unlike ``(1 + tanh(x / 2)) / 2``.
+    """
+    return 1.0 / (1.0 + math.exp(-x))
 
 
-@numba.njit(cache=True, fastmath=False, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def point_collision_energy(x, y, z, planes, plane_offsets, spheres, cylinders, temperature, sphere_exponent):
     """Eq. (6) at one point in model units: the compiled twin of :class:`ObstacleEnergy`.
 
@@ -360,29 +365,45 @@ def point_collision_energy(x, y, z, planes, plane_offsets, spheres, cylinders, t
     -------
     q : float
     """
+    inverse_t = 1.0 / temperature
     q = 0.0
     for j in range(plane_offsets.shape[0] - 1):
         first, last = plane_offsets[j], plane_offsets[j + 1]
         neuron_sum = 0.0
         for k in range(first, last):
             signed = planes[k, 0] * x + planes[k, 1] * y + planes[k, 2] * z + planes[k, 3]
-            neuron_sum += _sigmoid_scalar(signed / temperature)
-        q += _sigmoid_scalar((neuron_sum - (last - first - 0.5)) / temperature)
+            neuron_sum += sigmoid_scalar(signed * inverse_t)
+        q += sigmoid_scalar((neuron_sum - (last - first - 0.5)) * inverse_t)
     for j in range(spheres.shape[0]):
         dx, dy, dz = x - spheres[j, 0], y - spheres[j, 1], z - spheres[j, 2]
-        u = spheres[j, 3] ** sphere_exponent - (dx * dx + dy * dy + dz * dz)
-        q += _sigmoid_scalar((u - 0.5) / temperature)
+        radius = spheres[j, 3]
+        # r * r (* r) rather than r ** e: a float power in this loop slows the whole kernel about 3x
+        power = radius * radius * radius if sphere_exponent == 3 else radius * radius
+        u = power - (dx * dx + dy * dy + dz * dz)
+        q += sigmoid_scalar((u - 0.5) * inverse_t)
     for j in range(cylinders.shape[0]):
-        dx, dy, dz = x - cylinders[j, 0], y - cylinders[j, 1], z - cylinders[j, 2]
-        axial = dx * cylinders[j, 3] + dy * cylinders[j, 4] + dz * cylinders[j, 5]
-        rx = dx - axial * cylinders[j, 3]
-        ry = dy - axial * cylinders[j, 4]
-        rz = dz - axial * cylinders[j, 5]
-        rho = math.sqrt(rx * rx + ry * ry + rz * rz)
-        neuron_sum = (
-            _sigmoid_scalar((cylinders[j, 6] - rho) / temperature)
-            + _sigmoid_scalar(axial / temperature)
-            + _sigmoid_scalar((cylinders[j, 7] - axial) / temperature)
-        )
-        q += _sigmoid_scalar((neuron_sum - 2.5) / temperature)
+        q += sigmoid_scalar((cylinder_neuron_sum(x, y, z, cylinders, j, inverse_t) - 2.5) * inverse_t)
     return q
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def cylinder_radial_neuron(x, y, z, cylinders, j, inverse_t):
+    """The radial neuron ``sigmoid((r - rho) / T)`` of cylinder ``j`` (model units)."""
+    dx, dy, dz = x - cylinders[j, 0], y - cylinders[j, 1], z - cylinders[j, 2]
+    axial = dx * cylinders[j, 3] + dy * cylinders[j, 4] + dz * cylinders[j, 5]
+    rx = dx - axial * cylinders[j, 3]
+    ry = dy - axial * cylinders[j, 4]
+    rz = dz - axial * cylinders[j, 5]
+    return sigmoid_scalar((cylinders[j, 6] - math.sqrt(rx * rx + ry * ry + rz * rz)) * inverse_t)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def cylinder_neuron_sum(x, y, z, cylinders, j, inverse_t):
+    """Radial plus both cap neurons of cylinder ``j`` (model units)."""
+    dx, dy, dz = x - cylinders[j, 0], y - cylinders[j, 1], z - cylinders[j, 2]
+    axial = dx * cylinders[j, 3] + dy * cylinders[j, 4] + dz * cylinders[j, 5]
+    return (
+        cylinder_radial_neuron(x, y, z, cylinders, j, inverse_t)
+        + sigmoid_scalar(axial * inverse_t)
+        + sigmoid_scalar((cylinders[j, 7] - axial) * inverse_t)
+    )

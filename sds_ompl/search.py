@@ -1,0 +1,600 @@
+"""The Six-Direction Search core (Section 2.2, eqs. 7-9, Algorithm 1), free of OMPL.
+
+Plain arrays in, arrays out.  One *iteration* is one sweep over the interior
+nodes: each node tries the six axis moves of eq. (8) with the current step
+and keeps the one that lowers the total energy ``E = L + w_c * C`` most (its
+own collision energy plus its two adjacent segments of eq. 7), if any does.
+Nodes are visited in order and a move takes effect at once (Gauss-Seidel), so
+the total energy never increases from sweep to sweep.
+
+Two engines run the same sweep: a compiled one over
+:class:`~sds_ompl.energy.PackedObstacles` (numba, cached on disk), and a
+plain one over any vectorised collision-energy callable, for energies that
+are not the paper's network (for example one built from an OMPL validity
+checker's ``clearance()``).
+"""
+
+import math
+from dataclasses import dataclass, field
+
+import numba
+import numpy as np
+
+from .energy import EnergyParams, PackedObstacles, cylinder_radial_neuron, sigmoid_scalar
+from .paths import resample_path
+from .shapes import check_points
+
+__all__ = [
+    "SearchOptions",
+    "SearchResult",
+    "SIX_DIRECTIONS",
+    "variable_step",
+    "supplement_nodes",
+    "evaluate_path",
+    "six_direction_search",
+]
+
+#: The six unit moves of eq. (8) (j = 1..4, k = 2..4 give +-x, +-y, +-z).
+SIX_DIRECTIONS = np.array(
+    [[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]], dtype=float
+)
+
+_STOP_RUNNING, _STOP_CONVERGED = 0, 1
+
+
+@dataclass(frozen=True)
+class SearchOptions:
+    """How the search runs; lengths are in scene units.
+
+    Attributes
+    ----------
+    step : float
+        ``delta`` of eq. (8), or ``delta_0`` of eq. (9) with ``variable_step``.
+    variable_step : bool
+        Eq. (9): each sweep uses ``max(||Q||_inf * step, step_floor)``.
+    step_floor : float or None
+        Smallest variable step; ``None`` means ``step / 10``.  Eq. (9)'s step
+        tends to zero as the path leaves the obstacles, so without a floor
+        the search would creep on with ever smaller moves.
+    node_reduction : bool
+        Algorithm 1: search on about half the nodes, supplement them to the
+        full count by midpoint interpolation, and finish at the full count.
+    max_iterations : int
+        Upper bound on sweeps (both phases together with node reduction).
+    tolerance : float
+        The search has converged when a sweep lowers ``E`` by no more than this.
+    """
+
+    step: float = 0.1
+    variable_step: bool = False
+    step_floor: float | None = None
+    node_reduction: bool = False
+    max_iterations: int = 10_000
+    tolerance: float = 1e-9
+
+    def __post_init__(self):
+        problems = []
+        if not self.step > 0 or not np.isfinite(self.step):
+            problems.append(f"step must be > 0, got {self.step}")
+        if self.step_floor is not None and not self.step_floor > 0:
+            problems.append(f"step_floor must be > 0, got {self.step_floor}")
+        if not self.max_iterations >= 1:
+            problems.append(f"max_iterations must be >= 1, got {self.max_iterations}")
+        if not self.tolerance >= 0:
+            problems.append(f"tolerance must be >= 0, got {self.tolerance}")
+        if problems:
+            raise ValueError("; ".join(problems))
+
+    @property
+    def floor(self):
+        """float: the variable step's floor in scene units."""
+        return self.step_floor if self.step_floor is not None else self.step / 10
+
+    @property
+    def scheme(self):
+        """str: ``fixed``, ``variable``, ``reduction`` or ``reduction+variable``."""
+        if self.node_reduction:
+            return "reduction+variable" if self.variable_step else "reduction"
+        return "variable" if self.variable_step else "fixed"
+
+
+@dataclass
+class SearchResult:
+    """Outcome of :func:`six_direction_search`.
+
+    Attributes
+    ----------
+    path : (N, 3) float
+        Final path in scene units, start and goal unchanged.
+    iterations : int
+        Sweeps that changed the path (the final, unchanging sweep that
+        detects convergence is not counted).
+    total_energy, path_energy, collision_energy, step : (rows,) float
+        History.  Each phase adds a row for its starting path and one per
+        sweep, so without node reduction row ``k`` is the path after sweep
+        ``k`` (``rows = iterations + 1``); with it the second phase starts at
+        row ``phase_starts[1]`` on the supplemented path, and the first
+        phase's rows are energies of the reduced (about half-node) path.
+        ``step[k]`` is the step that produced row ``k``.
+    status : {"converged", "max_iterations", "terminated"}
+    initial_energy : float
+        ``E`` of the initial path at the full node count (the paper's 13.180).
+    phase_iterations : tuple of int
+        Sweeps per phase: one entry, or two with node reduction.
+    phase_starts : tuple of int
+        History row where each phase starts.
+    """
+
+    path: np.ndarray
+    iterations: int
+    total_energy: np.ndarray
+    path_energy: np.ndarray
+    collision_energy: np.ndarray
+    step: np.ndarray
+    status: str
+    initial_energy: float
+    phase_iterations: tuple = field(default_factory=tuple)
+    phase_starts: tuple = field(default_factory=tuple)
+
+    @property
+    def final_energy(self):
+        """float: ``E`` of the final path."""
+        return float(self.total_energy[-1])
+
+    def iterations_to_fraction(self, fraction=0.5):
+        """First sweep of the last phase whose ``E`` is at most ``fraction`` of the initial ``E`` (Table 1).
+
+        Returns
+        -------
+        iteration : int or None
+            Counted from the start of the search (earlier phases included).
+        energy : float or None
+        """
+        start = self.phase_starts[-1] if self.phase_starts else 0
+        below = np.flatnonzero(self.total_energy[start:] <= fraction * self.initial_energy)
+        if len(below) == 0:
+            return None, None
+        earlier = sum(self.phase_iterations[:-1])
+        return int(earlier + below[0]), float(self.total_energy[start + below[0]])
+
+
+def variable_step(node_energies, step0, floor):
+    """Eq. (9): ``delta_p = ||Q||_inf * delta_0``, not below ``floor``.
+
+    Parameters
+    ----------
+    node_energies : (N,) float
+        ``Q``, the collision energy of each node.
+    step0, floor : float
+
+    Returns
+    -------
+    delta_p : float
+    """
+    return max(float(np.max(np.abs(node_energies), initial=0.0)) * step0, floor)
+
+
+def supplement_nodes(path, nodes):
+    """Algorithm 1: double the nodes of a path by inserting midpoints.
+
+    Odd output nodes are the input nodes, even ones the midpoints of
+    neighbours (1-based, as in the paper), so ``n`` nodes become ``2n - 1``.
+    When ``nodes`` is even and so one more than that, the longest segment
+    gets one more midpoint.
+
+    Parameters
+    ----------
+    path : (n, 3) float
+    nodes : int
+        ``2n - 1`` or ``2n``.
+
+    Returns
+    -------
+    supplemented : (nodes, 3) float
+    """
+    path = check_points(path)
+    n = len(path)
+    if nodes not in (2 * n - 1, 2 * n):
+        raise ValueError(f"Algorithm 1 turns {n} nodes into {2 * n - 1} (or {2 * n}), not {nodes}")
+    doubled = np.empty((2 * n - 1, 3))
+    doubled[0::2] = path
+    doubled[1::2] = 0.5 * (path[:-1] + path[1:])
+    if nodes == 2 * n - 1:
+        return doubled
+    longest = int(np.argmax(np.linalg.norm(np.diff(doubled, axis=0), axis=1)))
+    midpoint = 0.5 * (doubled[longest] + doubled[longest + 1])
+    return np.insert(doubled, longest + 1, midpoint, axis=0)
+
+
+# --- compiled engine -----------------------------------------------------------------------------------------
+
+
+# The compiled sweep caches, for every node, e_k = exp(-s_k / T) of every plane neuron (the faces of convex
+# obstacles and the two caps of each cylinder, s_k its signed distance).  An axis move by delta changes s_k by
+# delta * w_k[axis], so the moved neuron is 1 / (1 + e_k * f_k) with f_k = exp(-delta * w_k[axis] / T) computed once
+# per sweep: a candidate then costs one exponential per obstacle (the output neuron of eq. 5) instead of one per
+# face.  f_k is exactly 1 where w_k[axis] = 0, so untouched neurons keep their value bit for bit.
+
+
+def _neuron_planes(packed):
+    """(P + 2C, 4) float: face planes, then each cylinder's base and top cap as planes."""
+    caps = []
+    for base_x, base_y, base_z, axis_x, axis_y, axis_z, _, height in packed.cylinders:
+        axis = np.array([axis_x, axis_y, axis_z])
+        offset = axis @ (base_x, base_y, base_z)
+        caps.append([*axis, -offset])
+        caps.append([*(-axis), offset + height])
+    return np.ascontiguousarray(np.concatenate([packed.planes, np.array(caps).reshape(-1, 4)]))
+
+
+_UNMOVED = 6  # row of the move factors that holds ones: the node's own energy
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _plane_exponentials(path, i, neuron_planes, inverse_t, exponentials, neurons):
+    x, y, z = path[i, 0], path[i, 1], path[i, 2]
+    for k in range(neuron_planes.shape[0]):
+        signed = neuron_planes[k, 0] * x + neuron_planes[k, 1] * y + neuron_planes[k, 2] * z + neuron_planes[k, 3]
+        exponential = math.exp(-signed * inverse_t)
+        exponentials[i, k] = exponential
+        neurons[i, k] = 1.0 / (1.0 + exponential)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _energy_from_exponentials(x, y, z, exponentials, neurons, i, factors, d, offsets, spheres, cylinders, inverse_t, exponent):
+    """Eq. (6) at ``(x, y, z)`` from node ``i``'s plane exponentials times the factors of move ``d``.
+
+    Rows are indexed here rather than sliced by the caller: a slice is a new
+    array object whose reference counting costs as much as the arithmetic.
+    """
+    q = 0.0
+    for j in range(offsets.shape[0] - 1):
+        first, last = offsets[j], offsets[j + 1]
+        neuron_sum = 0.0
+        for k in range(first, last):
+            factor = factors[d, k]
+            # factor == 1 exactly when the move leaves this face's distance unchanged; the division
+            # chain is the kernel's critical path, so the cached neuron saves most of it.
+            neuron_sum += neurons[i, k] if factor == 1.0 else 1.0 / (1.0 + exponentials[i, k] * factor)
+        q += sigmoid_scalar((neuron_sum - (last - first - 0.5)) * inverse_t)
+    for j in range(spheres.shape[0]):
+        dx, dy, dz = x - spheres[j, 0], y - spheres[j, 1], z - spheres[j, 2]
+        radius = spheres[j, 3]
+        # r * r (* r) rather than r ** e: a float power in this loop slows the whole kernel about 3x
+        power = radius * radius * radius if exponent == 3 else radius * radius
+        u = power - (dx * dx + dy * dy + dz * dz)
+        q += sigmoid_scalar((u - 0.5) * inverse_t)
+    caps = offsets[offsets.shape[0] - 1]
+    for j in range(cylinders.shape[0]):
+        base, top = caps + 2 * j, caps + 2 * j + 1
+        base_factor, top_factor = factors[d, base], factors[d, top]
+        base_neuron = neurons[i, base] if base_factor == 1.0 else 1.0 / (1.0 + exponentials[i, base] * base_factor)
+        top_neuron = neurons[i, top] if top_factor == 1.0 else 1.0 / (1.0 + exponentials[i, top] * top_factor)
+        neuron_sum = cylinder_radial_neuron(x, y, z, cylinders, j, inverse_t) + base_neuron + top_neuron
+        q += sigmoid_scalar((neuron_sum - 2.5) * inverse_t)
+    return q
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _refresh_node(
+    path, i, neuron_planes, offsets, spheres, cylinders, inverse_t, exponent, exponentials, neurons, factors
+):
+    _plane_exponentials(path, i, neuron_planes, inverse_t, exponentials, neurons)
+    return _energy_from_exponentials(
+        path[i, 0], path[i, 1], path[i, 2], exponentials, neurons, i, factors, _UNMOVED,
+        offsets, spheres, cylinders, inverse_t, exponent,
+    )
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _path_energy(path):
+    total = 0.0
+    for i in range(path.shape[0] - 1):
+        for axis in range(3):
+            d = path[i + 1, axis] - path[i, axis]
+            total += d * d
+    return total
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _segment_energy(x, y, z, path, i):
+    """Eq. (7)'s two terms that involve node ``i`` placed at ``(x, y, z)``."""
+    ax, ay, az = path[i - 1, 0], path[i - 1, 1], path[i - 1, 2]
+    bx, by, bz = path[i + 1, 0], path[i + 1, 1], path[i + 1, 2]
+    before = (x - ax) * (x - ax) + (y - ay) * (y - ay) + (z - az) * (z - az)
+    after = (bx - x) * (bx - x) + (by - y) * (by - y) + (bz - z) * (bz - z)
+    return before + after
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _run_sweeps(
+    path, node_q, exponentials, neurons, dirty, factors, previous_step, first, max_sweeps, step0, floor, variable,
+    tolerance, weight, neuron_planes, offsets, spheres, cylinders, inverse_t, exponent,
+    history_total, history_path, history_collision, history_step,
+):
+    """Run up to ``max_sweeps`` sweeps in model units, writing history rows from ``first``.
+
+    ``dirty[i]`` is False when node ``i`` and both neighbours are unchanged
+    since node ``i`` last found no better move with the same step: the same
+    evaluation would give the same answer, so it is skipped.
+
+    Returns (sweeps that changed the path, converged flag, last step).
+    """
+    n = path.shape[0]
+    done = 0
+    energy = history_total[first - 1]
+    step = previous_step
+    while done < max_sweeps:
+        new_step = step0
+        if variable:
+            largest = 0.0
+            for i in range(n):
+                largest = max(largest, node_q[i])
+            new_step = max(largest * step0, floor)
+        if new_step != step or done == 0:
+            if new_step != step:
+                dirty[:] = True
+            step = new_step
+            for d in range(6):
+                signed_step = step if d % 2 == 0 else -step
+                for k in range(neuron_planes.shape[0]):
+                    factors[d, k] = math.exp(-signed_step * neuron_planes[k, d // 2] * inverse_t)
+        moved = 0
+        for i in range(1, n - 1):
+            if not dirty[i]:
+                continue
+            x, y, z = path[i, 0], path[i, 1], path[i, 2]
+            best = _segment_energy(x, y, z, path, i) + weight * node_q[i]
+            best_direction = -1
+            for d in range(6):
+                delta = step if d % 2 == 0 else -step
+                cx = x + delta if d // 2 == 0 else x
+                cy = y + delta if d // 2 == 1 else y
+                cz = z + delta if d // 2 == 2 else z
+                segments = _segment_energy(cx, cy, cz, path, i)
+                if segments >= best:
+                    continue  # q >= 0, so this move cannot win: skip the network
+                q = _energy_from_exponentials(
+                    cx, cy, cz, exponentials, neurons, i, factors, d, offsets, spheres, cylinders, inverse_t, exponent
+                )
+                candidate = segments + weight * q
+                if candidate < best:
+                    best = candidate
+                    best_direction = d
+            if best_direction < 0:
+                dirty[i] = False
+                continue
+            path[i, best_direction // 2] += step if best_direction % 2 == 0 else -step
+            node_q[i] = _refresh_node(
+                path, i, neuron_planes, offsets, spheres, cylinders, inverse_t, exponent, exponentials, neurons, factors
+            )
+            dirty[i - 1] = True
+            dirty[i + 1] = True
+            moved += 1
+        if moved == 0:
+            return done, True, step
+        length_energy = _path_energy(path)
+        collision = 0.0
+        for i in range(n):
+            collision += node_q[i]
+        new_energy = length_energy + weight * collision
+        row = first + done
+        history_total[row] = new_energy
+        history_path[row] = length_energy
+        history_collision[row] = collision
+        history_step[row] = step
+        done += 1
+        if energy - new_energy <= tolerance:
+            return done, True, step
+        energy = new_energy
+    return done, False, step
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _initial_state(
+    path, neuron_planes, offsets, spheres, cylinders, inverse_t, exponent, exponentials, neurons, factors, node_q
+):
+    for i in range(path.shape[0]):
+        node_q[i] = _refresh_node(
+            path, i, neuron_planes, offsets, spheres, cylinders, inverse_t, exponent, exponentials, neurons, factors
+        )
+
+
+class _History:
+    def __init__(self, capacity):
+        self.total = np.empty(capacity + 1)
+        self.path = np.empty(capacity + 1)
+        self.collision = np.empty(capacity + 1)
+        self.step = np.empty(capacity + 1)
+        self.rows = 0
+
+    def start(self, length_energy, collision, weight, step):
+        row = self.rows
+        self.total[row] = length_energy + weight * collision
+        self.path[row], self.collision[row], self.step[row] = length_energy, collision, step
+        self.rows += 1
+
+
+_SWEEP_CHUNK = 32  # sweeps between termination checks: ~0.1 ms of work on the paper's scenes
+
+
+class _CompiledObstacles:
+    """The packed obstacles in the layout the compiled sweep wants."""
+
+    def __init__(self, packed, params):
+        self.neuron_planes = _neuron_planes(packed)
+        self.offsets, self.spheres, self.cylinders = packed.plane_offsets, packed.spheres, packed.cylinders
+        self.inverse_t = 1.0 / params.temperature
+        self.exponent = int(params.sphere_exponent)
+
+    @property
+    def arguments(self):
+        return self.neuron_planes, self.offsets, self.spheres, self.cylinders, self.inverse_t, self.exponent
+
+    def node_energies(self, model_path):
+        """Node energies, plane exponentials and neurons, and move factors (moves unset) in model units."""
+        n, planes = len(model_path), len(self.neuron_planes)
+        exponentials, neurons, node_q = np.empty((n, planes)), np.empty((n, planes)), np.empty(n)
+        factors = np.ones((_UNMOVED + 1, planes))
+        _initial_state(model_path, *self.arguments, exponentials, neurons, factors, node_q)
+        return node_q, exponentials, neurons, factors
+
+
+def _phase_compiled(path, packed, params, options, budget, history, should_stop):
+    scale = params.length_scale
+    obstacles = _CompiledObstacles(packed, params)
+    model_path = np.ascontiguousarray(path / scale)
+    node_q, exponentials, neurons, factors = obstacles.node_energies(model_path)
+    weight = params.collision_weight
+    step0, floor = options.step / scale, options.floor / scale
+    first_step = max(node_q.max(initial=0.0) * step0, floor) if options.variable_step else step0
+    history.start(_path_energy(model_path), node_q.sum(), weight, first_step)
+    dirty = np.ones(len(model_path), dtype=np.bool_)
+    step = first_step
+    sweeps, status = 0, "max_iterations"
+    while sweeps < budget:
+        if should_stop is not None and should_stop():
+            status = "terminated"
+            break
+        chunk = min(_SWEEP_CHUNK, budget - sweeps)
+        done, converged, step = _run_sweeps(
+            model_path, node_q, exponentials, neurons, dirty, factors, step, history.rows, chunk, step0, floor,
+            options.variable_step, options.tolerance, weight, *obstacles.arguments,
+            history.total, history.path, history.collision, history.step,
+        )
+        sweeps += done
+        history.rows += done
+        if converged:
+            status = "converged"
+            break
+    return model_path * scale, sweeps, status
+
+
+# --- plain engine over a collision-energy callable ------------------------------------------------------------
+
+
+def _phase_callable(path, collision_fn, params, options, budget, history, should_stop):
+    path = np.array(path, dtype=float)
+    weight = params.collision_weight
+    node_q = np.asarray(collision_fn(path), dtype=float)
+    first_step = variable_step(node_q, options.step, options.floor) if options.variable_step else options.step
+    history.start(float((np.diff(path, axis=0) ** 2).sum()), float(node_q.sum()), weight, first_step)
+    energy = history.total[history.rows - 1]
+    sweeps, status = 0, "max_iterations"
+    while sweeps < budget:
+        if should_stop is not None and should_stop():
+            status = "terminated"
+            break
+        step = variable_step(node_q, options.step, options.floor) if options.variable_step else options.step
+        moved = 0
+        for i in range(1, len(path) - 1):
+            candidates = path[i] + step * SIX_DIRECTIONS
+            candidate_q = np.asarray(collision_fn(candidates), dtype=float)
+            neighbours = ((candidates - path[i - 1]) ** 2).sum(axis=1) + ((path[i + 1] - candidates) ** 2).sum(axis=1)
+            local = neighbours + weight * candidate_q
+            current = ((path[i] - path[i - 1]) ** 2).sum() + ((path[i + 1] - path[i]) ** 2).sum() + weight * node_q[i]
+            best = int(np.argmin(local))  # first of equals, the compiled engine's tie rule
+            if local[best] < current:
+                path[i], node_q[i] = candidates[best], candidate_q[best]
+                moved += 1
+        if moved == 0:
+            status = "converged"
+            break
+        length_energy = float((np.diff(path, axis=0) ** 2).sum())
+        collision = float(node_q.sum())
+        new_energy = length_energy + weight * collision
+        row = history.rows
+        history.total[row], history.path[row], history.collision[row], history.step[row] = (
+            new_energy, length_energy, collision, step,
+        )
+        history.rows += 1
+        sweeps += 1
+        if energy - new_energy <= options.tolerance:
+            status = "converged"
+            break
+        energy = new_energy
+    return path, sweeps, status
+
+
+def evaluate_path(path, energy, params=EnergyParams()):
+    """``(L, C, E)`` of a path with either engine's energy (see :func:`six_direction_search`).
+
+    Returns
+    -------
+    path_energy, collision_energy, total_energy : float
+    """
+    path = check_points(path)
+    if isinstance(energy, PackedObstacles):
+        model_path = np.ascontiguousarray(path / params.length_scale)
+        node_q = _CompiledObstacles(energy, params).node_energies(model_path)[0]
+        length_energy = _path_energy(model_path)
+    else:
+        node_q = np.asarray(energy(path), dtype=float)
+        length_energy = float((np.diff(path, axis=0) ** 2).sum())
+    collision = float(node_q.sum())
+    return length_energy, collision, length_energy + params.collision_weight * collision
+
+
+def six_direction_search(initial_path, energy, params=EnergyParams(), options=SearchOptions(), should_stop=None):
+    """Minimise ``E = L + w_c * C`` over a path by six-direction search.
+
+    Parameters
+    ----------
+    initial_path : (m, 3) float
+        Start and goal are its first and last rows and never move.  It is
+        resampled to ``params.nodes`` evenly spaced nodes unless it has that
+        many already (pass the straight line for the paper's setting).
+    energy : PackedObstacles or callable
+        The paper's obstacle network (compiled engine), or a function
+        ``(k, 3) float -> (k,) float`` giving collision energies in scene
+        coordinates (plain engine; ``params.length_scale`` is not applied).
+    params : EnergyParams
+        ``T``, ``w_c``, node count, sphere exponent and length scale.
+    options : SearchOptions
+    should_stop : callable or None
+        Checked between sweeps; returning True ends the search
+        (``status == "terminated"``), for OMPL's termination conditions.
+
+    Returns
+    -------
+    result : SearchResult
+    """
+    path = check_points(initial_path)
+    nodes = params.nodes
+    if len(path) != nodes:
+        path = resample_path(path, nodes)
+    compiled = isinstance(energy, PackedObstacles)
+    if not compiled and not callable(energy):
+        raise TypeError("energy must be PackedObstacles or a callable (k, 3) -> (k,)")
+    run_phase = _phase_compiled if compiled else _phase_callable
+    initial_energy = evaluate_path(path, energy, params)[2]
+    history = _History(options.max_iterations + 2)
+    phases, phase_starts = [], []
+    budget, status = options.max_iterations, "converged"
+    if options.node_reduction:
+        phase_starts.append(history.rows)
+        reduced, sweeps, status = run_phase(
+            resample_path(path, (nodes + 1) // 2), energy, params, options, budget, history, should_stop
+        )
+        phases.append(sweeps)
+        budget -= sweeps
+        path = supplement_nodes(reduced, nodes)
+    if status == "converged" and budget > 0:
+        phase_starts.append(history.rows)
+        path, sweeps, status = run_phase(path, energy, params, options, budget, history, should_stop)
+        phases.append(sweeps)
+    elif status == "converged":
+        status = "max_iterations"
+    rows = history.rows
+    return SearchResult(
+        path=path,
+        iterations=int(sum(phases)),
+        total_energy=history.total[:rows].copy(),
+        path_energy=history.path[:rows].copy(),
+        collision_energy=history.collision[:rows].copy(),
+        step=history.step[:rows].copy(),
+        status=status,
+        initial_energy=float(initial_energy),
+        phase_iterations=tuple(phases),
+        phase_starts=tuple(phase_starts),
+    )
