@@ -346,6 +346,7 @@ def _run_sweeps(
             x, y, z = path[i, 0], path[i, 1], path[i, 2]
             best = _segment_energy(x, y, z, path, i) + weight * node_q[i]
             best_direction = -1
+            best_q = 0.0
             for d in range(6):
                 delta = step if d % 2 == 0 else -step
                 cx = x + delta if d // 2 == 0 else x
@@ -361,13 +362,19 @@ def _run_sweeps(
                 if candidate < best:
                     best = candidate
                     best_direction = d
+                    best_q = q
             if best_direction < 0:
                 dirty[i] = False
                 continue
             path[i, best_direction // 2] += step if best_direction % 2 == 0 else -step
-            node_q[i] = _refresh_node(
-                path, i, neuron_planes, offsets, spheres, cylinders, inverse_t, exponent, exponentials, neurons, factors
-            )
+            # The move's factors give the new exponentials without calling exp; the relative drift is
+            # about 1e-16 per move (tested against the model after whole searches).
+            for k in range(neuron_planes.shape[0]):
+                factor = factors[best_direction, k]
+                if factor != 1.0:
+                    exponentials[i, k] *= factor
+                    neurons[i, k] = 1.0 / (1.0 + exponentials[i, k])
+            node_q[i] = best_q
             dirty[i - 1] = True
             dirty[i + 1] = True
             moved += 1
@@ -415,7 +422,7 @@ class _History:
         self.rows += 1
 
 
-_SWEEP_CHUNK = 32  # sweeps between termination checks: ~0.1 ms of work on the paper's scenes
+_SWEEP_CHUNK = 64  # sweeps between termination checks: well under 1 ms of work on the paper's scenes
 
 
 class _CompiledObstacles:
@@ -567,7 +574,8 @@ def six_direction_search(initial_path, energy, params=EnergyParams(), options=Se
     if not compiled and not callable(energy):
         raise TypeError("energy must be PackedObstacles or a callable (k, 3) -> (k,)")
     run_phase = _phase_compiled if compiled else _phase_callable
-    initial_energy = evaluate_path(path, energy, params)[2]
+    # With node reduction the first phase starts on fewer nodes, so the full-count start is evaluated here.
+    initial_energy = evaluate_path(path, energy, params)[2] if options.node_reduction else None
     history = _History(options.max_iterations + 2)
     phases, phase_starts = [], []
     budget, status = options.max_iterations, "converged"
@@ -586,6 +594,8 @@ def six_direction_search(initial_path, energy, params=EnergyParams(), options=Se
     elif status == "converged":
         status = "max_iterations"
     rows = history.rows
+    if initial_energy is None:
+        initial_energy = history.total[0]
     return SearchResult(
         path=path,
         iterations=int(sum(phases)),

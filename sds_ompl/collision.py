@@ -1,0 +1,198 @@
+"""Collision world of a scene, and the OMPL validity checker and motion validator every planner shares.
+
+Geometry, not the energy model, judges collision for every planner.  Each
+obstacle becomes one FCL object (a mesh becomes its convex pieces, because an
+FCL triangle mesh is a hollow shell and a point inside it would count as
+free), all in one broad-phase manager built once per scene; FCL answers the
+distance (clearance) queries.  The yes/no questions that planners ask
+thousands of times (is this point free, is this segment free) go to the
+exact closed-form tests of :mod:`sds_ompl.geometry`, which the tests check
+against FCL; the motion validator is exact over the whole segment rather
+than sampled at a resolution.  A state is a point robot.
+"""
+
+import fcl
+import numpy as np
+from ompl import base as ob
+
+from .geometry import DEFAULT_DEPTH, pack_world, point_inside_world, segment_hits_world, segments_hit_world
+from .shapes import check_points, quaternion_to_matrix
+
+__all__ = ["fcl_objects", "CollisionWorld", "SceneValidityChecker", "SceneMotionValidator"]
+
+
+def _transform(rotation_matrix, translation):
+    return fcl.Transform(np.asarray(rotation_matrix, dtype=float), np.asarray(translation, dtype=float))
+
+
+def fcl_objects(obstacles):
+    """FCL collision objects of scene obstacles.
+
+    Parameters
+    ----------
+    obstacles : sequence of sds_ompl.shapes objects
+
+    Returns
+    -------
+    objects : list of fcl.CollisionObject
+    owners : list of int
+        Index of the scene obstacle each object belongs to.
+    """
+    objects, owners = [], []
+    for index, obstacle in enumerate(obstacles):
+        if obstacle.kind == "box":
+            geometry = fcl.Box(*np.asarray(obstacle.size, dtype=float))
+            objects.append(fcl.CollisionObject(geometry, _transform(obstacle.matrix, obstacle.center)))
+            owners.append(index)
+        elif obstacle.kind == "sphere":
+            objects.append(fcl.CollisionObject(fcl.Sphere(obstacle.radius), fcl.Transform(np.asarray(obstacle.center))))
+            owners.append(index)
+        elif obstacle.kind == "cylinder":
+            geometry = fcl.Cylinder(obstacle.radius, obstacle.height)  # axis +z, centred on its origin
+            matrix = quaternion_to_matrix(obstacle.rotation)
+            objects.append(fcl.CollisionObject(geometry, _transform(matrix, obstacle.center)))
+            owners.append(index)
+        else:
+            pieces = obstacle.pieces if obstacle.kind == "mesh" else (obstacle,)
+            for piece in pieces:
+                vertices = piece.hull_vertices
+                faces = _hull_faces(piece)
+                geometry = fcl.Convex(vertices, len(faces) // 4, faces)
+                objects.append(fcl.CollisionObject(geometry, fcl.Transform()))
+                owners.append(index)
+    return objects, owners
+
+
+def _hull_faces(piece):
+    """FCL's flat face list ``[3, a, b, c, 3, ...]`` indexing ``piece.hull_vertices``."""
+    hull_vertices = piece.hull_vertices
+    index_of = {tuple(vertex): i for i, vertex in enumerate(hull_vertices)}
+    all_points = piece._hull.points
+    faces = []
+    for triangle in piece.hull_triangles:
+        faces.extend([3, *(index_of[tuple(all_points[v])] for v in triangle)])
+    return np.array(faces, dtype=np.int64)
+
+
+class CollisionWorld:
+    """All obstacles of a scene, for FCL queries and compiled exact tests.
+
+    Parameters
+    ----------
+    scene : sds_ompl.scene.Scene
+    margin : float
+        Safety margin: a point closer than this to an obstacle collides.
+    """
+
+    def __init__(self, scene, margin=0.0):
+        if not margin >= 0:
+            raise ValueError(f"margin must be >= 0, got {margin}")
+        self.scene = scene
+        self.margin = float(margin)
+        self.low, self.high = np.asarray(scene.low, dtype=float), np.asarray(scene.high, dtype=float)
+        self.world = pack_world(scene.obstacles, self.margin)
+        self.objects, self.owners = fcl_objects(scene.obstacles)
+        self.manager = fcl.DynamicAABBTreeCollisionManager()
+        if self.objects:
+            self.manager.registerObjects(self.objects)
+        self.manager.setup()
+        self._point = fcl.CollisionObject(fcl.Sphere(0.0), fcl.Transform())  # FCL's point
+        self._distance_request = fcl.DistanceRequest(enable_signed_distance=True)
+
+    def in_bounds(self, point):
+        """bool: the point lies inside the scene bounds (inclusive)."""
+        x, y, z = point
+        low, high = self.low, self.high
+        return low[0] <= x <= high[0] and low[1] <= y <= high[1] and low[2] <= z <= high[2]
+
+    def point_valid(self, point):
+        """bool: inside the bounds and not within the margin of any obstacle."""
+        x, y, z = point
+        return self.in_bounds(point) and not point_inside_world(self.world, x, y, z, DEFAULT_DEPTH)
+
+    def segment_valid(self, start, end):
+        """bool: both ends in bounds (so the whole segment is) and no point of it within the margin."""
+        if not (self.in_bounds(start) and self.in_bounds(end)):
+            return False
+        return not segment_hits_world(self.world, *start, *end, DEFAULT_DEPTH)
+
+    def segments_valid(self, path):
+        """(m - 1,) bool: :meth:`segment_valid` of each segment of a polyline ``path`` (m, 3)."""
+        path = np.ascontiguousarray(check_points(path))
+        hits = np.empty(max(len(path) - 1, 0), dtype=np.bool_)
+        segments_hit_world(self.world, path, DEFAULT_DEPTH, hits)
+        inside = np.all((path >= self.low) & (path <= self.high), axis=1)
+        return ~hits & inside[:-1] & inside[1:]
+
+    def points_valid(self, points):
+        """(n,) bool: :meth:`point_valid` of each point."""
+        return np.array([self.point_valid(p) for p in check_points(points)], dtype=bool)
+
+    def point_clearance(self, point):
+        """float: FCL distance to the nearest obstacle surface, negative inside (penetration depth)."""
+        if not self.objects:
+            return float("inf")
+        self._point.setTranslation(np.asarray(point, dtype=float))
+        best = float("inf")
+        for obstacle in self.objects:
+            result = fcl.DistanceResult()  # a reused result keeps the old minimum
+            best = min(best, fcl.distance(obstacle, self._point, self._distance_request, result))
+        return best
+
+    def point_collides_fcl(self, point):
+        """bool: FCL's own collision answer for a point (no margin), for cross-checks."""
+        if not self.objects:
+            return False
+        self._point.setTranslation(np.asarray(point, dtype=float))
+        data = fcl.CollisionData(request=fcl.CollisionRequest())
+        self.manager.collide(self._point, data, fcl.defaultCollisionCallback)
+        return bool(data.result.is_collision)
+
+
+class SceneValidityChecker(ob.StateValidityChecker):
+    """OMPL validity checker of a scene, shared by every planner in the harness.
+
+    Parameters
+    ----------
+    si : ompl.base.SpaceInformation
+        Over a 3D ``RealVectorStateSpace``.
+    world : CollisionWorld
+    """
+
+    def __init__(self, si, world):
+        super().__init__(si)
+        self.world = world
+
+    def isValid(self, state):
+        return self.world.point_valid((state[0], state[1], state[2]))
+
+    def clearance(self, state):
+        """FCL distance to the nearest obstacle (negative inside), less the margin."""
+        return self.world.point_clearance((state[0], state[1], state[2])) - self.world.margin
+
+
+class SceneMotionValidator(ob.MotionValidator):
+    """Exact motion validator: a straight motion is valid when no point of it collides.
+
+    OMPL's default validator samples the motion at a resolution and can step
+    over a thin obstacle or a corner; this one tests the whole segment in
+    closed form, and is faster than the samples it replaces.
+
+    Parameters
+    ----------
+    si : ompl.base.SpaceInformation
+    world : CollisionWorld
+    """
+
+    def __init__(self, si, world):
+        super().__init__(si)
+        self.world = world
+
+    def segments_valid(self, path):
+        """(m - 1,) bool: every segment of a polyline ``path`` (m, 3) at once, as :meth:`checkMotion` would."""
+        return self.world.segments_valid(path)
+
+    def checkMotion(self, first, second, *last_valid):
+        # The (s1, s2, lastValid) overload is not reachable from Python in this binding; the planners
+        # shipped with the harness call the two-state form.
+        return self.world.segment_valid((first[0], first[1], first[2]), (second[0], second[1], second[2]))

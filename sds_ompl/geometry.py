@@ -1,0 +1,194 @@
+"""Exact point and segment tests against convex obstacles, compiled.
+
+These closed-form tests are what the validity checker and the motion
+validator call thousands of times per plan; FCL gives the same answers
+(the tests check it) but a Python round trip to FCL costs about 8 us a
+query.  A *world* is one flat float array so that a compiled call from
+Python has few arguments to dispatch:
+
+``[n_polytopes, n_planes, n_spheres, n_cylinders, offsets (n_polytopes + 1),
+planes (n_planes x 4), spheres (n_spheres x 4), cylinders (n_cylinders x 8)]``
+
+A safety margin is applied by inflation: face offsets move out by the
+margin, sphere and cylinder radii grow by it and cylinders grow by it at both
+caps.  For a polytope this contains the true Minkowski sum with a ball, so
+the margin test is conservative (never calls a point within the margin free).
+"""
+
+import math
+
+import numba
+import numpy as np
+
+from .tolerances import TOL
+
+__all__ = ["DEFAULT_DEPTH", "pack_world", "point_inside_world", "segment_hits_world", "segments_hit_world"]
+
+
+#: Points and segments must be deeper than this inside an obstacle to collide: touching is free.
+DEFAULT_DEPTH = TOL.containment
+
+
+def pack_world(obstacles, margin=0.0):
+    """Flatten scene obstacles (scene units) into a world array.
+
+    Parameters
+    ----------
+    obstacles : sequence of sds_ompl.shapes objects
+        A mesh contributes its convex pieces.
+    margin : float
+
+    Returns
+    -------
+    world : (w,) float
+    """
+    polytopes, spheres, cylinders = [], [], []
+    for obstacle in obstacles:
+        if obstacle.kind == "sphere":
+            spheres.append([*obstacle.center, obstacle.radius + margin])
+        elif obstacle.kind == "cylinder":
+            base = obstacle.base - margin * obstacle.axis
+            cylinders.append([*base, *obstacle.axis, obstacle.radius + margin, obstacle.height + 2 * margin])
+        else:
+            for piece in obstacle.pieces if obstacle.kind == "mesh" else (obstacle,):
+                planes = piece.half_spaces().copy()
+                planes[:, 3] += margin
+                polytopes.append(planes)
+    offsets = np.concatenate([[0], np.cumsum([len(p) for p in polytopes])])
+    planes = np.concatenate(polytopes) if polytopes else np.zeros((0, 4))
+    header = [len(polytopes), len(planes), len(spheres), len(cylinders)]
+    return np.concatenate(
+        [
+            np.array(header, dtype=float),
+            offsets.astype(float),
+            planes.ravel(),
+            np.array(spheres, dtype=float).ravel(),
+            np.array(cylinders, dtype=float).ravel(),
+        ]
+    )
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _layout(world):
+    n_polytopes, n_planes = int(world[0]), int(world[1])
+    n_spheres, n_cylinders = int(world[2]), int(world[3])
+    offsets_at = 4
+    planes_at = offsets_at + n_polytopes + 1
+    spheres_at = planes_at + 4 * n_planes
+    cylinders_at = spheres_at + 4 * n_spheres
+    return n_polytopes, n_spheres, n_cylinders, offsets_at, planes_at, spheres_at, cylinders_at
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def point_inside_world(world, x, y, z, depth):
+    """True when the point is deeper than ``depth`` inside any obstacle."""
+    n_polytopes, n_spheres, n_cylinders, offsets_at, planes_at, spheres_at, cylinders_at = _layout(world)
+    for j in range(n_polytopes):
+        first, last = int(world[offsets_at + j]), int(world[offsets_at + j + 1])
+        inside = True
+        for k in range(first, last):
+            row = planes_at + 4 * k
+            if world[row] * x + world[row + 1] * y + world[row + 2] * z + world[row + 3] <= depth:
+                inside = False
+                break
+        if inside:
+            return True
+    for j in range(n_spheres):
+        row = spheres_at + 4 * j
+        dx, dy, dz = x - world[row], y - world[row + 1], z - world[row + 2]
+        if world[row + 3] - math.sqrt(dx * dx + dy * dy + dz * dz) > depth:
+            return True
+    for j in range(n_cylinders):
+        row = cylinders_at + 8 * j
+        dx, dy, dz = x - world[row], y - world[row + 1], z - world[row + 2]
+        ax, ay, az = world[row + 3], world[row + 4], world[row + 5]
+        axial = dx * ax + dy * ay + dz * az
+        rx, ry, rz = dx - axial * ax, dy - axial * ay, dz - axial * az
+        radial = math.sqrt(rx * rx + ry * ry + rz * rz)
+        if min(min(axial, world[row + 7] - axial), world[row + 6] - radial) > depth:
+            return True
+    return False
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def segment_hits_world(world, x0, y0, z0, x1, y1, z1, depth):
+    """True when some point of the segment is deeper than ``depth`` inside an obstacle.
+
+    Exact: each half-space clips the segment's parameter interval; a sphere
+    or cylinder side is a quadratic minimised over the (cap-clipped) interval.
+    """
+    n_polytopes, n_spheres, n_cylinders, offsets_at, planes_at, spheres_at, cylinders_at = _layout(world)
+    ux, uy, uz = x1 - x0, y1 - y0, z1 - z0
+    for j in range(n_polytopes):
+        first, last = int(world[offsets_at + j]), int(world[offsets_at + j + 1])
+        low, high = 0.0, 1.0
+        for k in range(first, last):
+            row = planes_at + 4 * k
+            s0 = world[row] * x0 + world[row + 1] * y0 + world[row + 2] * z0 + world[row + 3] - depth
+            rate = world[row] * ux + world[row + 1] * uy + world[row + 2] * uz
+            # inside this face where s0 + t * rate > 0
+            if rate == 0.0:
+                if s0 <= 0.0:
+                    low, high = 1.0, 0.0
+                    break
+            elif rate > 0.0:
+                low = max(low, -s0 / rate)
+            else:
+                high = min(high, -s0 / rate)
+            if low >= high:
+                break
+        if low < high:
+            return True
+    for j in range(n_spheres):
+        row = spheres_at + 4 * j
+        cx, cy, cz, radius = world[row], world[row + 1], world[row + 2], world[row + 3] - depth
+        if radius <= 0.0:
+            continue
+        length2 = ux * ux + uy * uy + uz * uz
+        t = 0.0
+        if length2 > 0.0:
+            t = min(1.0, max(0.0, ((cx - x0) * ux + (cy - y0) * uy + (cz - z0) * uz) / length2))
+        dx, dy, dz = x0 + t * ux - cx, y0 + t * uy - cy, z0 + t * uz - cz
+        if dx * dx + dy * dy + dz * dz < radius * radius:
+            return True
+    for j in range(n_cylinders):
+        row = cylinders_at + 8 * j
+        bx, by, bz = world[row], world[row + 1], world[row + 2]
+        ax, ay, az = world[row + 3], world[row + 4], world[row + 5]
+        radius, height = world[row + 6] - depth, world[row + 7]
+        if radius <= 0.0:
+            continue
+        # axial(t) = a0 + t * a_rate must lie in (depth, height - depth)
+        dx, dy, dz = x0 - bx, y0 - by, z0 - bz
+        a0 = dx * ax + dy * ay + dz * az
+        a_rate = ux * ax + uy * ay + uz * az
+        low, high = 0.0, 1.0
+        if a_rate == 0.0:
+            if not (depth < a0 < height - depth):
+                continue
+        else:
+            t_a, t_b = (depth - a0) / a_rate, (height - depth - a0) / a_rate
+            low, high = max(low, min(t_a, t_b)), min(high, max(t_a, t_b))
+            if low >= high:
+                continue
+        # radial vector r(t) = r0 + t * r_rate; minimise |r(t)|^2 on [low, high]
+        r0x, r0y, r0z = dx - a0 * ax, dy - a0 * ay, dz - a0 * az
+        rrx, rry, rrz = ux - a_rate * ax, uy - a_rate * ay, uz - a_rate * az
+        rate2 = rrx * rrx + rry * rry + rrz * rrz
+        t = low
+        if rate2 > 0.0:
+            t = min(high, max(low, -(r0x * rrx + r0y * rry + r0z * rrz) / rate2))
+        px, py, pz = r0x + t * rrx, r0y + t * rry, r0z + t * rrz
+        if px * px + py * py + pz * pz < radius * radius:
+            return True
+    return False
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def segments_hit_world(world, path, depth, out):
+    """Segment test for every segment of a polyline ``path`` (m, 3); writes ``out`` (m - 1,) bool."""
+    for i in range(path.shape[0] - 1):
+        out[i] = segment_hits_world(
+            world, path[i, 0], path[i, 1], path[i, 2], path[i + 1, 0], path[i + 1, 1], path[i + 1, 2], depth
+        )
+
