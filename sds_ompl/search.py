@@ -179,8 +179,11 @@ def supplement_nodes(path, nodes):
 
     Odd output nodes are the input nodes, even ones the midpoints of
     neighbours (1-based, as in the paper), so ``n`` nodes become ``2n - 1``.
-    When ``nodes`` is even and so one more than that, the longest segment
-    gets one more midpoint.
+    When ``nodes`` is ``2n`` (the paper supplements 50 nodes "to 100"), the
+    ``2n - 1`` nodes are then resampled evenly along the path: every node
+    stays on it, and a straight path keeps evenly spaced nodes (an extra
+    midpoint in one segment would leave them uneven, which the search would
+    then spend sweeps evening out).
 
     Parameters
     ----------
@@ -201,9 +204,7 @@ def supplement_nodes(path, nodes):
     doubled[1::2] = 0.5 * (path[:-1] + path[1:])
     if nodes == 2 * n - 1:
         return doubled
-    longest = int(np.argmax(np.linalg.norm(np.diff(doubled, axis=0), axis=1)))
-    midpoint = 0.5 * (doubled[longest] + doubled[longest + 1])
-    return np.insert(doubled, longest + 1, midpoint, axis=0)
+    return resample_path(doubled, nodes)
 
 
 # --- compiled engine -----------------------------------------------------------------------------------------

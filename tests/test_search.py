@@ -1,0 +1,230 @@
+"""The SDS core on hand-checkable cases, both engines."""
+
+import numpy as np
+import pytest
+
+from sds_ompl.energy import EnergyParams, ObstacleEnergy, pack_obstacles
+from sds_ompl.paths import straight_line
+from sds_ompl.scene import load_scene
+from sds_ompl.search import (
+    SIX_DIRECTIONS,
+    SearchOptions,
+    evaluate_path,
+    six_direction_search,
+    supplement_nodes,
+    variable_step,
+)
+from sds_ompl.shapes import Box, Sphere
+
+from conftest import SCENES
+
+SCHEMES = {
+    "fixed": SearchOptions(step=0.1),
+    "variable": SearchOptions(step=0.1, variable_step=True),
+    "reduction": SearchOptions(step=0.1, node_reduction=True),
+    "reduction+variable": SearchOptions(step=0.1, node_reduction=True, variable_step=True),
+}
+
+
+@pytest.fixture(scope="module")
+def cuboid():
+    scene = load_scene(SCENES / "paper_single_cuboid.yaml")
+    return scene, ObstacleEnergy.from_scene(scene)
+
+
+@pytest.fixture(scope="module")
+def multi():
+    scene = load_scene(SCENES / "paper_multi_obstacle.yaml")
+    return scene, ObstacleEnergy.from_scene(scene)
+
+
+def test_six_directions_are_eq8_unit_moves():
+    # Eq. (8) with j = 1..4, k = 2..4 (the distinct moves among the 12 combinations).
+    moves = {
+        tuple(np.round([np.cos(j * np.pi / 2) * np.sin(k * np.pi / 2), np.sin(j * np.pi / 2) * np.sin(k * np.pi / 2),
+                        np.cos(k * np.pi / 2)], 12) + 0.0)
+        for j in range(1, 5) for k in range(2, 5)
+    }
+    assert moves == {tuple(row) for row in SIX_DIRECTIONS}
+
+
+@pytest.mark.parametrize("scheme", sorted(SCHEMES))
+def test_no_obstacle_path_stays_straight(scheme):
+    params = EnergyParams(nodes=20)
+    line = straight_line((0, 0, 0), (4, 2, 1), 20)
+    result = six_direction_search(line, pack_obstacles([]), params, SCHEMES[scheme])
+    direction = (line[-1] - line[0]) / np.linalg.norm(line[-1] - line[0])
+    offsets = result.path - line[0]
+    off_line = offsets - (offsets @ direction)[:, None] * direction
+    np.testing.assert_allclose(off_line, 0.0, atol=1e-12)
+    assert np.all(np.diff(offsets @ direction) > 0)  # in order from start to goal
+    assert result.status == "converged"
+    assert result.iterations == 0
+    np.testing.assert_allclose(result.path, line, atol=1e-12)
+
+
+def test_one_sweep_matches_hand_computation():
+    # Three nodes, one interior node at (1, 0, 0) between (0, 0, 0) and (2, 0, 0), a sphere below it.
+    # Its local energy for a move m is |p+m - a|^2 + |b - p - m|^2 + w_c q(p + m); the hand computation
+    # picks the best of the six moves, or none, exactly as eq. (8) describes.
+    sphere = Sphere(center=np.array([1.0, 0.0, -0.9]), radius=1.0)
+    params = EnergyParams(nodes=3, collision_weight=2.0)  # strong enough that the sphere wins over L
+    packed = pack_obstacles([sphere])
+    model = ObstacleEnergy(packed, params)
+    path = np.array([[0.0, 0, 0], [1.0, 0, 0], [2.0, 0, 0]])
+    step = 0.25
+    a, p, b = path
+
+    def local(point):
+        return np.sum((point - a) ** 2) + np.sum((b - point) ** 2) + params.collision_weight * model.collision_energy(point)[0]
+
+    energies = [local(p + step * move) for move in SIX_DIRECTIONS]
+    best = int(np.argmin(energies))
+    assert energies[best] < local(p)
+    expected = p + step * SIX_DIRECTIONS[best]
+    np.testing.assert_allclose(expected, [1.0, 0.0, 0.25])  # up, away from the sphere
+    result = six_direction_search(path, packed, params, SearchOptions(step=step, max_iterations=1))
+    np.testing.assert_allclose(result.path[1], expected, atol=1e-12)
+    assert result.total_energy[1] == pytest.approx(
+        np.sum(np.diff([a, expected, b], axis=0) ** 2) + params.collision_weight * model.collision_energy([a, expected, b]).sum(),
+        rel=1e-12,
+    )
+
+
+@pytest.mark.parametrize("scheme", sorted(SCHEMES))
+def test_energy_never_increases_and_ends_stay_fixed(cuboid, scheme):
+    scene, model = cuboid
+    line = straight_line(scene.start, scene.goal, 100)
+    result = six_direction_search(line, model.packed, model.params, SCHEMES[scheme])
+    for first, last in zip(result.phase_starts, [*result.phase_starts[1:], len(result.total_energy)]):
+        assert np.all(np.diff(result.total_energy[first:last]) < 0)
+    np.testing.assert_array_equal(result.path[0], scene.start)
+    np.testing.assert_array_equal(result.path[-1], scene.goal)
+    assert result.initial_energy == pytest.approx(13.18, abs=0.01)
+    assert result.final_energy < 0.5 * result.initial_energy
+
+
+@pytest.mark.parametrize("scheme", sorted(SCHEMES))
+def test_reported_energies_match_the_model(multi, scheme):
+    scene, model = multi
+    result = six_direction_search(straight_line(scene.start, scene.goal, 100), model.packed, model.params, SCHEMES[scheme])
+    recomputed = model.evaluate(result.path)
+    assert result.final_energy == pytest.approx(recomputed.total_energy, rel=1e-10)
+    assert result.collision_energy[-1] == pytest.approx(recomputed.collision_energy, rel=1e-10)
+    assert result.path_energy[-1] == pytest.approx(recomputed.path_energy, rel=1e-12)
+
+
+@pytest.mark.parametrize("scheme", ["fixed", "variable", "reduction"])
+def test_compiled_and_plain_engines_agree(multi, scheme):
+    # The multi-obstacle scene has no mirror symmetry, so no two moves tie exactly and rounding
+    # differences between the engines cannot pick different moves.
+    scene, model = multi
+    line = straight_line(scene.start, scene.goal, 100)
+    compiled = six_direction_search(line, model.packed, model.params, SCHEMES[scheme])
+    plain = six_direction_search(line, model.collision_energy, model.params, SCHEMES[scheme])
+    assert compiled.iterations == plain.iterations
+    np.testing.assert_allclose(compiled.path, plain.path, atol=1e-9)
+    np.testing.assert_allclose(compiled.total_energy, plain.total_energy, rtol=1e-10)
+
+
+def test_length_scale_gives_the_same_search_in_mm():
+    box = Box(center=np.array([5.5, 5.5, 4.0]), size=np.array([5.0, 5.0, 8.0]))
+    box_mm = Box(center=box.center * 1000, size=box.size * 1000)
+    metres = six_direction_search(
+        straight_line((0, 0, 0), (10, 10, 10), 100), pack_obstacles([box]), EnergyParams(), SearchOptions(step=0.1)
+    )
+    params_mm = EnergyParams(length_scale=1000.0)
+    millimetres = six_direction_search(
+        straight_line((0, 0, 0), (10000, 10000, 10000), 100), pack_obstacles([box_mm], 1000.0), params_mm,
+        SearchOptions(step=100.0),
+    )
+    assert millimetres.iterations == metres.iterations
+    np.testing.assert_allclose(millimetres.path / 1000, metres.path, atol=1e-9)
+    np.testing.assert_allclose(millimetres.total_energy, metres.total_energy, rtol=1e-9)
+
+
+def test_variable_step_is_eq9_with_floor():
+    assert variable_step(np.array([0.1, 0.9, 0.3]), 0.1, 0.01) == pytest.approx(0.09)
+    assert variable_step(np.array([0.01, 0.02]), 0.1, 0.01) == pytest.approx(0.01)
+    assert variable_step(np.array([]), 0.1, 0.01) == pytest.approx(0.01)
+
+
+def test_variable_step_history_shrinks_with_collision_energy(cuboid):
+    scene, model = cuboid
+    result = six_direction_search(
+        straight_line(scene.start, scene.goal, 100), model.packed, model.params, SearchOptions(variable_step=True)
+    )
+    assert result.step[0] == pytest.approx(0.1 * model.collision_energy(straight_line(scene.start, scene.goal, 100)).max())
+    assert result.step[-1] == pytest.approx(0.01)  # at the floor once the path has left the cuboid
+    assert np.all(result.step <= 0.1)
+
+
+def test_supplement_nodes_is_algorithm1():
+    path = np.array([[0.0, 0, 0], [2.0, 0, 0], [2.0, 4, 0]])
+    doubled = supplement_nodes(path, 5)
+    np.testing.assert_allclose(doubled, [[0, 0, 0], [1, 0, 0], [2, 0, 0], [2, 2, 0], [2, 4, 0]])
+    even = supplement_nodes(path, 6)  # the 5 nodes resampled evenly: arc length 6 in 5 equal parts
+    np.testing.assert_allclose(even, [[0, 0, 0], [1.2, 0, 0], [2, 0.4, 0], [2, 1.6, 0], [2, 2.8, 0], [2, 4, 0]])
+    with pytest.raises(ValueError, match="turns 3 nodes into 5"):
+        supplement_nodes(path, 7)
+
+
+def test_node_reduction_runs_two_phases(cuboid):
+    scene, model = cuboid
+    result = six_direction_search(
+        straight_line(scene.start, scene.goal, 100), model.packed, model.params, SearchOptions(node_reduction=True)
+    )
+    assert len(result.phase_iterations) == 2
+    assert result.iterations == sum(result.phase_iterations)
+    assert len(result.path) == 100
+    assert result.phase_starts == (0, result.phase_iterations[0] + 1)
+
+
+def test_max_iterations_and_termination(cuboid):
+    scene, model = cuboid
+    line = straight_line(scene.start, scene.goal, 100)
+    limited = six_direction_search(line, model.packed, model.params, SearchOptions(max_iterations=5))
+    assert limited.iterations == 5
+    assert limited.status == "max_iterations"
+    stopped = six_direction_search(line, model.packed, model.params, should_stop=lambda: True)
+    assert stopped.status == "terminated"
+    assert stopped.iterations == 0
+    np.testing.assert_array_equal(stopped.path, line)
+
+
+def test_half_energy_iteration(cuboid):
+    scene, model = cuboid
+    result = six_direction_search(straight_line(scene.start, scene.goal, 100), model.packed, model.params)
+    iteration, energy = result.iterations_to_fraction(0.5)
+    assert energy <= 0.5 * result.initial_energy < result.total_energy[iteration - 1]
+
+
+def test_seed_path_is_resampled(cuboid):
+    scene, model = cuboid
+    seed = np.array([scene.start, (0, 0, 9), (10, 10, 9), scene.goal], dtype=float)
+    result = six_direction_search(seed, model.packed, model.params)
+    assert len(result.path) == 100
+    assert not scene.obstacles[0].contains(result.path).any()
+
+
+def test_evaluate_path_engines_agree(multi):
+    scene, model = multi
+    line = straight_line(scene.start, scene.goal, 100)
+    np.testing.assert_allclose(evaluate_path(line, model.packed, model.params), tuple(model.evaluate(line)), rtol=1e-12)
+    np.testing.assert_allclose(evaluate_path(line, model.collision_energy, model.params), tuple(model.evaluate(line)))
+
+
+@pytest.mark.parametrize(
+    ("options", "message"),
+    [(dict(step=0.0), "step must be > 0"), (dict(step=-1.0), "step must be > 0"),
+     (dict(max_iterations=0), "max_iterations must be >= 1"), (dict(tolerance=-1.0), "tolerance must be >= 0"),
+     (dict(step_floor=0.0), "step_floor must be > 0")],
+)
+def test_bad_options(options, message):
+    with pytest.raises(ValueError, match=message):
+        SearchOptions(**options)
+
+
+def test_bad_energy_argument():
+    with pytest.raises(TypeError, match="PackedObstacles or a callable"):
+        six_direction_search(straight_line((0, 0, 0), (1, 1, 1), 100), "not an energy")
