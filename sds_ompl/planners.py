@@ -6,6 +6,8 @@ condition, checks every segment of the result with the space information's
 motion validator and reports an exact solution only when all of them pass.
 """
 
+from dataclasses import replace
+
 import numpy as np
 from ompl import base as ob
 from ompl import geometric as og
@@ -163,6 +165,11 @@ class SDS(ob.Planner):
         ``nodes`` and its end points replaced by the problem's start and goal.
     step_floor : float or None
         Smallest variable step (default ``step / 10``).
+    refinements : int
+        When the converged path fails the motion validator (the energy
+        minimum of a coarse step can sit in collision, Section 3.1), search
+        on from it with half the step, up to this many times, while the
+        termination condition allows.  0 gives the paper's plain scheme.
     sphere_exponent : {2, 3}
     length_scale : float
         See :class:`sds_ompl.energy.EnergyParams`; a scene's own value is
@@ -173,7 +180,7 @@ class SDS(ob.Planner):
     def __init__(
         self, si, obstacles=None, *, step=0.1, nodes=100, temperature=0.2, collision_weight=0.25,
         variable_step=False, node_reduction=False, max_iterations=10_000, tolerance=1e-9, seed_path=None,
-        step_floor=None, sphere_exponent=2, length_scale=None, name="SDS",
+        step_floor=None, refinements=4, sphere_exponent=2, length_scale=None, name="SDS",
     ):
         super().__init__(si, name)
         if length_scale is None:
@@ -181,23 +188,23 @@ class SDS(ob.Planner):
         # Validates every value now rather than at the first solve.
         self._params = EnergyParams(temperature, collision_weight, nodes, sphere_exponent, length_scale)
         self._options = SearchOptions(step, variable_step, step_floor, node_reduction, max_iterations, tolerance)
+        if not (isinstance(refinements, (int, np.integer)) and refinements >= 0):
+            raise ValueError(f"refinements must be an integer >= 0, got {refinements!r}")
+        self.refinements = int(refinements)
         self._obstacles = obstacles
         self._packed = None
         self.seed_path = seed_path
         self.last_result = None
+        self.last_results = []
         self.last_invalid_segments = []
 
     # -- parameters, named as OMPL planners name theirs ------------------------------------------------------
 
     def _replace_params(self, **changes):
-        from dataclasses import replace
-
         self._params = replace(self._params, **changes)
         self._packed = None
 
     def _replace_options(self, **changes):
-        from dataclasses import replace
-
         self._options = replace(self._options, **changes)
 
     step = property(lambda self: self._options.step, lambda self, v: self._replace_options(step=float(v)))
@@ -253,6 +260,7 @@ class SDS(ob.Planner):
         """Forget the last run (OMPL's Benchmark calls this before every run)."""
         super().clear()  # without it the planner input states are spent after the first run
         self.last_result = None
+        self.last_results = []
         self.last_invalid_segments = []
 
     def solve(self, ptc):
@@ -283,9 +291,23 @@ class SDS(ob.Planner):
         else:
             initial = straight_line(start, target, self._params.nodes)
         energy = self._packed if self._packed is not None else clearance_energy(si, self._params.temperature)
-        result = six_direction_search(initial, energy, self._params, self._options, should_stop=lambda: bool(ptc()))
-        self.last_result = result
+        should_stop = lambda: bool(ptc())  # noqa: E731
+        options = self._options
+        result = six_direction_search(initial, energy, self._params, options, should_stop=should_stop)
+        results = [result]
         invalid = invalid_segments(si, result.path)
+        for _ in range(self.refinements):
+            if not invalid or result.status == "terminated" or should_stop():
+                break
+            budget = self._options.max_iterations - sum(r.iterations for r in results)
+            if budget < 1:
+                break
+            options = replace(options, step=options.step / 2, node_reduction=False, max_iterations=budget)
+            result = six_direction_search(result.path, energy, self._params, options, should_stop=should_stop)
+            results.append(result)
+            invalid = invalid_segments(si, result.path)
+        self.last_result = result
+        self.last_results = results
         self.last_invalid_segments = invalid
         path = array_to_path(si, result.path)
         if invalid:
@@ -308,13 +330,25 @@ class SDS(ob.Planner):
 
     @property
     def iterations(self):
-        """int or None: sweeps of the last run."""
-        return None if self.last_result is None else self.last_result.iterations
+        """int or None: sweeps of the last run, refinements included."""
+        return sum(result.iterations for result in self.last_results) if self.last_results else None
+
+    @property
+    def refinements_used(self):
+        """int or None: how many times the last run halved its step."""
+        return len(self.last_results) - 1 if self.last_results else None
 
     @property
     def initial_energy(self):
         """float or None: total energy of the last run's initial path."""
-        return None if self.last_result is None else self.last_result.initial_energy
+        return self.last_results[0].initial_energy if self.last_results else None
+
+    @property
+    def energy_history(self):
+        """(k,) float or None: total energy after each sweep of the last run (refinements appended)."""
+        if not self.last_results:
+            return None
+        return np.concatenate([self.last_results[0].total_energy] + [r.total_energy[1:] for r in self.last_results[1:]])
 
     @property
     def final_energy(self):
