@@ -175,6 +175,18 @@ class SDS(ob.Planner):
         See :class:`sds_ompl.energy.EnergyParams`; a scene's own value is
         used when ``obstacles`` is a scene and this is left at ``None``.
     name : str
+
+    Attributes
+    ----------
+    last_result : sds_ompl.search.SearchResult or None
+        The last search (the last refinement's, if any); reset by ``clear()``.
+    last_results : list of SearchResult
+        Every search of the last run, the plain scheme first.
+    last_invalid_segments : list of int
+        Segments of the last path that the motion validator rejected.
+    run_log : list of dict
+        One summary per ``solve()``, kept across ``clear()`` so that the runs
+        of an ``ompl.tools.Benchmark`` can be read afterwards.
     """
 
     def __init__(
@@ -197,6 +209,7 @@ class SDS(ob.Planner):
         self.last_result = None
         self.last_results = []
         self.last_invalid_segments = []
+        self.run_log = []
 
     # -- parameters, named as OMPL planners name theirs ------------------------------------------------------
 
@@ -309,6 +322,7 @@ class SDS(ob.Planner):
         self.last_result = result
         self.last_results = results
         self.last_invalid_segments = invalid
+        self.run_log.append(self._run_summary())
         path = array_to_path(si, result.path)
         if invalid:
             pdef.addSolutionPath(path, True, float(len(invalid)), self.getName())
@@ -327,6 +341,20 @@ class SDS(ob.Planner):
         return None
 
     # -- what the last run did ------------------------------------------------------------------------------
+
+    def _run_summary(self):
+        result = self.last_result
+        return {
+            "iterations": self.iterations,
+            "refinements": self.refinements_used,
+            "initial_energy": self.initial_energy,
+            "total_energy": result.final_energy,
+            "path_energy": float(result.path_energy[-1]),
+            "collision_energy": float(result.collision_energy[-1]),
+            "nodes": len(result.path),
+            "search_status": result.status,
+            "invalid_segments": len(self.last_invalid_segments),
+        }
 
     @property
     def iterations(self):

@@ -1,0 +1,204 @@
+"""SDS through OMPL: SimpleSetup, Benchmark, honest statuses, the clearance fallback."""
+
+import time
+
+import numpy as np
+import pytest
+from ompl import base as ob
+from ompl import geometric as og
+from ompl import tools as ot
+
+from sds_ompl.collision import CollisionWorld
+from sds_ompl.planners import SDS, array_to_path, path_to_array, scene_setup
+from sds_ompl.scene import load_scene, scene_from_dict
+
+from conftest import SCENES
+
+EXACT = ob.PlannerStatus.EXACT_SOLUTION
+APPROXIMATE = ob.PlannerStatus.APPROXIMATE_SOLUTION
+
+
+def densely_collision_free(scene, path, spacing=0.005):
+    """Independent check: FCL's own point query at close samples along every segment."""
+    world = CollisionWorld(scene)
+    for first, second in zip(path[:-1], path[1:]):
+        count = max(2, int(np.ceil(np.linalg.norm(second - first) / spacing)) + 1)
+        for fraction in np.linspace(0.0, 1.0, count):
+            if world.point_collides_fcl(first + fraction * (second - first)):
+                return False
+    return True
+
+
+def solve(scene, seconds=5.0, **planner_options):
+    setup, checker = scene_setup(scene)
+    planner = SDS(setup.getSpaceInformation(), scene, **planner_options)
+    setup.setPlanner(planner)
+    status = setup.solve(ob.timedPlannerTerminationCondition(seconds))
+    return setup, planner, status, checker
+
+
+@pytest.fixture(scope="module", params=["paper_single_cuboid", "paper_multi_obstacle"])
+def paper_scene(request):
+    return load_scene(SCENES / f"{request.param}.yaml")
+
+
+@pytest.mark.parametrize(
+    "options", [{}, {"variable_step": True}, {"step": 0.01}], ids=["default", "variable", "fixed-0.01"]
+)
+def test_sds_solves_paper_scenes_exactly(paper_scene, options):
+    setup, planner, status, _ = solve(paper_scene, **options)
+    assert status.getStatus() == EXACT
+    assert setup.haveExactSolutionPath()
+    path = path_to_array(setup.getSolutionPath())
+    assert len(path) == 100
+    np.testing.assert_array_equal(path[0], paper_scene.start)
+    np.testing.assert_array_equal(path[-1], paper_scene.goal)
+    assert densely_collision_free(paper_scene, path)
+    assert planner.initial_energy == pytest.approx(
+        13.18 if paper_scene.name == "paper_single_cuboid" else 10.815, abs=0.01
+    )
+    assert planner.final_energy < planner.initial_energy
+    assert planner.iterations >= 1
+
+
+def test_plain_scheme_is_approximate_when_its_path_collides():
+    # Fixed step 0.1 without refinement converges with nodes inside the cuboid (REFERENCE.md: 0.35 deep).
+    scene = load_scene(SCENES / "paper_single_cuboid.yaml")
+    setup, planner, status, _ = solve(scene, refinements=0)
+    assert status.getStatus() == APPROXIMATE
+    assert not setup.haveExactSolutionPath()
+    assert planner.last_invalid_segments
+    assert not densely_collision_free(scene, path_to_array(setup.getSolutionPath()))
+
+
+def wall_scene():
+    return scene_from_dict({
+        "name": "wall", "units": "m", "bounds": {"low": [0, 0, 0], "high": [10, 10, 10]},
+        "start": [0, 5, 5], "goal": [10, 5, 5],
+        "obstacles": [{"type": "box", "min": [4, 0.2, 0.2], "max": [6, 9.8, 9.8]}],
+    })
+
+
+def test_energy_minimum_in_collision_gives_approximate_not_exact():
+    scene = wall_scene()
+    setup, planner, status, _ = solve(scene)
+    assert status.getStatus() == APPROXIMATE
+    assert not setup.haveExactSolutionPath()
+    assert setup.haveSolutionPath()
+    assert not densely_collision_free(scene, path_to_array(setup.getSolutionPath()))
+
+
+def test_tight_time_limit_returns_within_it():
+    scene = load_scene(SCENES / "paper_single_cuboid.yaml")
+    setup, checker = scene_setup(scene)
+    planner = SDS(setup.getSpaceInformation(), scene, step=0.001, max_iterations=1_000_000)
+    setup.setPlanner(planner)
+    setup.setup()
+    setup.solve(ob.timedPlannerTerminationCondition(1.0))  # compile and warm up
+    setup.clear()
+    limit = 0.02
+    started = time.perf_counter()
+    setup.solve(ob.timedPlannerTerminationCondition(limit))
+    elapsed = time.perf_counter() - started
+    assert planner.last_result.status == "terminated"
+    assert elapsed < limit + 0.05  # one chunk of sweeps past the deadline at most, plus the path check
+
+
+def test_runs_in_ompl_benchmark_beside_rrt_and_rrtconnect(tmp_path):
+    scene = load_scene(SCENES / "paper_multi_obstacle.yaml")
+    setup, checker = scene_setup(scene)
+    si = setup.getSpaceInformation()
+    benchmark = ot.Benchmark(setup, "sds-beside-rrt")
+    planners = [SDS(si, scene), og.RRT(si), og.RRTConnect(si)]
+    for planner in planners:
+        benchmark.addPlanner(planner)
+    request = ot.Request()
+    request.maxTime, request.runCount, request.displayProgress = 2.0, 3, False
+    benchmark.benchmark(request)
+    log = tmp_path / "benchmark.log"
+    benchmark.saveResultsToFile(str(log))
+    experiment = benchmark.getRecordedExperimentData()
+    names = [planner.name for planner in experiment.planners]
+    assert names == ["geometric_SDS", "geometric_RRT", "geometric_RRTConnect"]
+    assert all(len(planner.runs) == 3 for planner in experiment.planners)
+    text = log.read_text()
+    assert "geometric_SDS" in text
+    # Benchmark calls clear() around every run; the run log keeps what each run did.
+    assert len(planners[0].run_log) == 3
+    assert all(run["iterations"] >= 1 and run["invalid_segments"] == 0 for run in planners[0].run_log)
+
+
+def test_clear_resets_and_solves_again():
+    scene = load_scene(SCENES / "paper_multi_obstacle.yaml")
+    setup, planner, status, _ = solve(scene)
+    first = path_to_array(setup.getSolutionPath())
+    setup.clear()
+    assert planner.last_result is None
+    assert setup.solve(ob.timedPlannerTerminationCondition(5.0)).getStatus() == EXACT
+    np.testing.assert_array_equal(path_to_array(setup.getSolutionPath()), first)  # deterministic
+
+
+def test_parameters_are_properties():
+    scene = load_scene(SCENES / "paper_multi_obstacle.yaml")
+    setup, _ = scene_setup(scene)
+    planner = SDS(setup.getSpaceInformation(), scene, step=0.05, nodes=60, variable_step=True)
+    assert (planner.step, planner.nodes, planner.variable_step, planner.node_reduction) == (0.05, 60, True, False)
+    planner.temperature = 0.3
+    planner.collision_weight = 0.5
+    planner.node_reduction = True
+    assert planner.energy_params.temperature == 0.3
+    assert planner.search_options.node_reduction
+    with pytest.raises(ValueError, match="step must be > 0"):
+        planner.step = 0.0
+    with pytest.raises(ValueError, match="invalid energy parameter nodes"):
+        SDS(setup.getSpaceInformation(), scene, nodes=2)
+
+
+def test_seed_path():
+    scene = load_scene(SCENES / "paper_single_cuboid.yaml")
+    seed = np.array([[0, 0, 0], [0, 0, 9], [10, 10, 9], [10, 10, 10]], dtype=float)
+    setup, planner, status, _ = solve(scene, seed_path=seed, refinements=0)
+    assert status.getStatus() == EXACT
+    assert path_to_array(setup.getSolutionPath())[:, 2].max() > 8  # it went over the top, as seeded
+
+
+class SphereClearanceChecker(ob.StateValidityChecker):
+    """A user's own checker: one ball, with an exact signed-distance clearance()."""
+
+    center, radius = np.array([5.0, 5.3, 4.8]), 1.5
+
+    def isValid(self, state):
+        return self.clearance(state) > 0
+
+    def clearance(self, state):
+        return float(np.linalg.norm(np.array([state[0], state[1], state[2]]) - self.center) - self.radius)
+
+
+def test_clearance_fallback_in_a_users_own_pipeline():
+    space = ob.RealVectorStateSpace(3)
+    bounds = ob.RealVectorBounds(3)
+    bounds.setLow(0)
+    bounds.setHigh(10)
+    space.setBounds(bounds)
+    setup = og.SimpleSetup(space)
+    si = setup.getSpaceInformation()
+    checker = SphereClearanceChecker(si)
+    setup.setStateValidityChecker(checker)
+    start, goal = space.allocState(), space.allocState()
+    for axis in range(3):
+        start[axis], goal[axis] = 0.0, 10.0
+    setup.setStartAndGoalStates(start, goal)
+    planner = SDS(si, nodes=40, step=0.2)
+    assert not planner.uses_scene_energy
+    setup.setPlanner(planner)
+    status = setup.solve(ob.timedPlannerTerminationCondition(30.0))
+    path = path_to_array(setup.getSolutionPath())
+    assert status.getStatus() == EXACT
+    assert np.linalg.norm(path - checker.center, axis=1).min() > checker.radius
+
+
+def test_array_path_round_trip():
+    scene = load_scene(SCENES / "paper_single_cuboid.yaml")
+    setup, _ = scene_setup(scene)
+    points = np.random.default_rng(7).uniform(0, 10, (12, 3))
+    np.testing.assert_array_equal(path_to_array(array_to_path(setup.getSpaceInformation(), points)), points)
