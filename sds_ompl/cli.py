@@ -8,6 +8,8 @@ import argparse
 import json
 import sys
 
+import os
+
 from .energy import EnergyParams, ObstacleEnergy
 from .errors import SceneError
 from .paths import straight_line
@@ -85,6 +87,38 @@ def _cmd_energy(args):
     return 0
 
 
+def _cmd_plan(args):
+    from .files import write_points_csv
+    from .planning import plan, quiet_ompl
+
+    scene = load_scene(args.scene)
+    quiet_ompl()
+    sds_options = {}
+    if args.planner.startswith("sds"):
+        sds_options = {
+            "step": args.step, "nodes": args.nodes,
+            "variable_step": True if args.variable_step else None,
+            "node_reduction": True if args.node_reduction else None,
+        }
+    elif args.variable_step or args.node_reduction or args.step is not None:
+        raise SceneError(args.scene, "", f"--step, --variable-step and --node-reduction are SDS options, not {args.planner}'s")
+    report = plan(scene, args.planner, time_limit=args.time_limit, seed=args.seed, **sds_options)
+    if args.out is not None:
+        try:
+            write_points_csv(args.out, report["path"])
+        except OSError as error:
+            raise SceneError(args.out, "", f"cannot write the path: {error.strerror or error}") from None
+    if args.json:
+        print(json.dumps(report))
+    else:
+        print(
+            f"{scene.name}: {report['planner']}: {report['status']} solution in {report['time_s'] * 1e3:.2f} ms, "
+            f"{report['iterations']} iterations, {report['nodes']} waypoints, length {report['path_length']:.4f} "
+            f"{scene.units}, energy {report['initial_energy']:.4f} -> {report['final_energy'] or float('nan'):.4f}"
+        )
+    return 0 if report["status"] != "failed" else 1
+
+
 def build_parser():
     """argparse.ArgumentParser: the whole command line."""
     parser = argparse.ArgumentParser(prog="sds-ompl", description=__doc__.splitlines()[0])
@@ -101,6 +135,24 @@ def build_parser():
     energy.add_argument("--json", action="store_true", help="print one JSON object")
     _add_energy_options(energy)
     energy.set_defaults(handler=_cmd_energy)
+
+    from .registry import planner_names
+
+    plan = commands.add_parser("plan", help="plan once on a scene with SDS or an OMPL planner")
+    plan.add_argument("scene", metavar="SCENE")
+    plan.add_argument("--planner", default="sds", choices=planner_names(), metavar="NAME",
+                      help="sds (default), sds-0.1, sds-0.01, sds-var, sds-reduce, rrt, rrtconnect, ...")
+    plan.add_argument("--step", type=_number(float, 0, strict=True, label="--step"), default=None,
+                      help="SDS step in scene units (default 0.1 times the scene's length_scale)")
+    plan.add_argument("--variable-step", action="store_true", help="SDS: variable step, eq. (9)")
+    plan.add_argument("--node-reduction", action="store_true", help="SDS: path node reduction, Algorithm 1")
+    plan.add_argument("--nodes", type=_number(int, 3, label="--nodes"), default=None, help="SDS path nodes (default 100)")
+    plan.add_argument("--time-limit", type=_number(float, 0, strict=True, label="--time-limit"), default=5.0,
+                      help="seconds (default 5)")
+    plan.add_argument("--seed", type=_number(int, 0, label="--seed"), default=None, help="OMPL random seed")
+    plan.add_argument("--out", default=None, metavar="PATH.csv", help="write the waypoints as CSV (x,y,z)")
+    plan.add_argument("--json", action="store_true", help="print one JSON object")
+    plan.set_defaults(handler=_cmd_plan)
     return parser
 
 
@@ -116,5 +168,19 @@ def main(argv=None):
         return 0
 
 
+def console_main():
+    """Entry point of the ``sds-ompl`` script.
+
+    Ends the process without the interpreter's teardown, after flushing:
+    OMPL's bindings otherwise print "nanobind: leaked N instances" lines
+    at exit for objects still referenced from C++, which are harmless but
+    would bury the command's own output.
+    """
+    status = main()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(status)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    console_main()

@@ -1,0 +1,100 @@
+"""One planning query on a scene, as the CLI and the benchmark run it."""
+
+import time
+
+import numpy as np
+from ompl import base as ob
+from ompl import util as ou
+
+from .energy import EnergyParams, ObstacleEnergy
+from .paths import path_length, resample_path, straight_line
+from .planners import SDS, path_to_array, scene_setup
+from .registry import make_planner
+
+__all__ = ["quiet_ompl", "warm_up", "plan"]
+
+_STATUS_NAMES = {
+    ob.PlannerStatus.EXACT_SOLUTION: "exact",
+    ob.PlannerStatus.APPROXIMATE_SOLUTION: "approximate",
+}
+
+
+def quiet_ompl():
+    """Keep OMPL's informational log off stdout (machine-readable output goes there)."""
+    ou.setLogLevel(ou.LOG_WARN)
+
+
+def warm_up(scene, checker):
+    """Load the compiled kernels (from numba's disk cache, or compile them) before anything is timed."""
+    from .energy import pack_obstacles
+    from .search import SearchOptions, six_direction_search
+
+    params = EnergyParams.for_scene(scene, nodes=5)
+    line = straight_line(scene.start, scene.goal, 5)
+    six_direction_search(line, pack_obstacles(scene.obstacles, params.length_scale), params, SearchOptions(max_iterations=2))
+    checker.world.point_valid(scene.start)
+    checker.world.segment_valid(scene.start, scene.goal)
+    checker.world.segments_valid(line)
+
+
+def plan(scene, planner_name="sds", time_limit=5.0, seed=None, **sds_options):
+    """Plan once on a scene.
+
+    Parameters
+    ----------
+    scene : sds_ompl.scene.Scene
+    planner_name : str
+        A name of :data:`sds_ompl.registry.PLANNERS`.
+    time_limit : float
+        Seconds for ``SimpleSetup.solve``.
+    seed : int or None
+        OMPL's random seed (set once per process, before the first sampler).
+    **sds_options
+        :class:`sds_ompl.planners.SDS` keywords overriding the planner's own.
+
+    Returns
+    -------
+    report : dict
+        ``status`` (exact, approximate or failed), ``planner``, ``time_s``,
+        ``iterations`` (sweeps for SDS, tree or graph vertices otherwise),
+        ``initial_energy`` (the straight line's), ``final_energy`` (the path
+        resampled to the energy's node count), ``path_length``, ``nodes``,
+        ``path``.
+    """
+    if seed is not None:
+        ou.RNG.setSeed(int(seed))
+    setup, checker = scene_setup(scene)
+    si = setup.getSpaceInformation()
+    planner = make_planner(planner_name, si, scene, **sds_options)
+    setup.setPlanner(planner)
+    setup.setup()
+    warm_up(scene, checker)
+    started = time.perf_counter()
+    status = setup.solve(ob.timedPlannerTerminationCondition(float(time_limit)))
+    elapsed = time.perf_counter() - started
+    have_path = setup.haveSolutionPath()
+    path = path_to_array(setup.getSolutionPath()) if have_path else np.zeros((0, 3))
+    params = planner.energy_params if isinstance(planner, SDS) else EnergyParams.for_scene(scene)
+    model = ObstacleEnergy.from_scene(scene, params)
+    if isinstance(planner, SDS):
+        iterations = planner.iterations
+        initial_energy, final_energy = planner.initial_energy, planner.final_energy
+    else:
+        data = ob.PlannerData(si)
+        planner.getPlannerData(data)
+        iterations = data.numVertices()
+        initial_energy = model.evaluate(straight_line(scene.start, scene.goal, params.nodes)).total_energy
+        final_energy = model.evaluate(resample_path(path, params.nodes)).total_energy if have_path else None
+    return {
+        "status": _STATUS_NAMES.get(status.getStatus(), "failed") if have_path else "failed",
+        "planner": planner_name,
+        "scene": scene.name,
+        "units": scene.units,
+        "time_s": elapsed,
+        "iterations": int(iterations) if iterations is not None else None,
+        "initial_energy": None if initial_energy is None else float(initial_energy),
+        "final_energy": None if final_energy is None else float(final_energy),
+        "path_length": path_length(path) if len(path) > 1 else 0.0,
+        "nodes": int(len(path)),
+        "path": path.tolist(),
+    }

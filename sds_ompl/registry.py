@@ -1,0 +1,94 @@
+"""The planner registry: one name per planner configuration, and how to build it.
+
+SDS schemes are named as in the benchmark (``sds`` is fixed step 0.1 with
+refinement on collision; the other ``sds-*`` names are the paper's plain
+schemes of Tables 1-2).  Every geometric planner of the OMPL wheel can be
+named by its lower-case class name.
+"""
+
+from dataclasses import dataclass, field
+
+from ompl import geometric as og
+
+from .planners import SDS
+
+__all__ = ["PlannerSpec", "PLANNERS", "planner_names", "make_planner"]
+
+
+@dataclass(frozen=True)
+class PlannerSpec:
+    """How to build one named planner.
+
+    Attributes
+    ----------
+    name : str
+    kind : {"sds", "ompl"}
+    ompl_class : str
+        The ``ompl.geometric`` class, for ``kind == "ompl"``.
+    sds_options : dict
+        Keyword arguments of :class:`sds_ompl.planners.SDS`; steps are in
+        paper units and scaled by the scene's length scale.
+    description : str
+    """
+
+    name: str
+    kind: str
+    ompl_class: str = ""
+    sds_options: dict = field(default_factory=dict)
+    description: str = ""
+
+
+_SDS_SPECS = [
+    PlannerSpec("sds", "sds", sds_options={}, description="SDS, fixed step 0.1, halving the step while the path collides"),
+    PlannerSpec("sds-0.1", "sds", sds_options={"refinements": 0}, description="paper scheme: fixed step 0.1"),
+    PlannerSpec("sds-0.01", "sds", sds_options={"step": 0.01, "refinements": 0}, description="paper scheme: fixed step 0.01"),
+    PlannerSpec("sds-var", "sds", sds_options={"variable_step": True, "refinements": 0},
+                description="paper scheme: variable step, eq. (9), delta_0 = 0.1"),
+    PlannerSpec("sds-reduce", "sds", sds_options={"node_reduction": True, "refinements": 0},
+                description="paper scheme: path node reduction, Algorithm 1, step 0.1"),
+]
+_OMPL_CLASSES = [
+    "RRT", "RRTConnect", "RRTstar", "InformedRRTstar", "SORRTstar", "BITstar", "AORRTC", "PRM", "PRMstar",
+    "FMT", "BFMT", "KPIECE1", "BKPIECE1", "LBKPIECE1",
+]
+PLANNERS = {spec.name: spec for spec in _SDS_SPECS}
+PLANNERS.update(
+    {name.lower(): PlannerSpec(name.lower(), "ompl", ompl_class=name, description=f"OMPL {name}")
+     for name in _OMPL_CLASSES if hasattr(og, name)}
+)
+
+
+def planner_names():
+    """list of str: every registered name."""
+    return list(PLANNERS)
+
+
+def make_planner(name, si, scene, **sds_overrides):
+    """Build a registered planner.
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`PLANNERS` (``irrt`` once that planner lands).
+    si : ompl.base.SpaceInformation
+    scene : sds_ompl.scene.Scene
+        Its obstacles feed SDS's energy; its ``length_scale`` scales the SDS step.
+    **sds_overrides
+        SDS keyword arguments that replace the spec's (``None`` values are ignored).
+
+    Returns
+    -------
+    planner : ompl.base.Planner
+    """
+    try:
+        spec = PLANNERS[name]
+    except KeyError:
+        raise ValueError(f"unknown planner {name!r}; expected one of {', '.join(PLANNERS)}") from None
+    if spec.kind == "ompl":
+        return getattr(og, spec.ompl_class)(si)
+    options = {"step": 0.1, **spec.sds_options}
+    options.update({key: value for key, value in sds_overrides.items() if value is not None})
+    scale = scene.energy_overrides.get("length_scale", 1.0)
+    if "step" not in sds_overrides or sds_overrides.get("step") is None:
+        options["step"] = options["step"] * scale  # the paper's steps are in its 10-unit workspace
+    return SDS(si, scene, name=spec.name, **options)
