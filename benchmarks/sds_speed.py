@@ -1,0 +1,173 @@
+"""How fast SDS solves, and how its time grows with nodes and obstacles.
+
+Prints (and writes as CSV under --out):
+
+1. the median time of ``SimpleSetup.solve`` per SDS scheme and paper scene,
+   beside RRT-Connect with the same validity checker measured in the same run
+   (the 1 ms target of issue 3 is for fixed step 0.1 on the single cuboid);
+2. the time of one full sweep against the node count (50 to 2000);
+3. the time of one full sweep against the obstacle count (1 to 200 random boxes).
+
+A sweep's cost should grow linearly in both; the number of sweeps depends on
+the problem, so whole solves are not compared across sizes.  The log-log slope of
+each series is printed: 1.0 is linear.  Timings are medians over --repeats
+runs after one warm-up run that is not counted.
+"""
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from ompl import base as ob
+from ompl import geometric as og
+
+from sds_ompl.energy import EnergyParams, pack_obstacles
+from sds_ompl.paths import straight_line
+from sds_ompl.planners import SDS, scene_setup
+from sds_ompl.planning import quiet_ompl, warm_up
+from sds_ompl.scene import load_scene
+from sds_ompl.search import SearchOptions, six_direction_search
+from sds_ompl.shapes import Box
+
+REPO = Path(__file__).resolve().parents[1]
+SCHEMES = {
+    "fixed 0.1": dict(step=0.1, refinements=0),
+    "fixed 0.01": dict(step=0.01, refinements=0),
+    "variable": dict(step=0.1, variable_step=True, refinements=0),
+    "reduction": dict(step=0.1, node_reduction=True, refinements=0),
+    "sds (refining)": dict(step=0.1),
+}
+
+
+def median_solve_time(setup, repeats):
+    """Median seconds of ``SimpleSetup.solve`` with a thread-free time limit, after one warm-up run."""
+    times = []
+    for run in range(repeats + 1):
+        setup.clear()
+        started = time.perf_counter()
+        setup.solve(ob.timedPlannerTerminationCondition(10.0))
+        if run:
+            times.append(time.perf_counter() - started)
+    return float(np.median(times))
+
+
+def scheme_table(repeats):
+    rows = []
+    for name in ("paper_single_cuboid", "paper_multi_obstacle", "paper_rv2f_cylinder"):
+        scene = load_scene(REPO / "scenes" / f"{name}.yaml")
+        scale = scene.energy_overrides.get("length_scale", 1.0)
+        for scheme, options in SCHEMES.items():
+            setup, checker = scene_setup(scene)
+            planner = SDS(setup.getSpaceInformation(), scene, **{**options, "step": options["step"] * scale})
+            setup.setPlanner(planner)
+            setup.setup()
+            warm_up(scene, checker)
+            seconds = median_solve_time(setup, repeats)
+            rows.append({"scene": name, "planner": f"SDS {scheme}", "median_ms": 1e3 * seconds,
+                         "iterations": planner.iterations, "exact": setup.haveExactSolutionPath()})
+        setup, checker = scene_setup(scene)
+        setup.setPlanner(og.RRTConnect(setup.getSpaceInformation()))
+        setup.setup()
+        seconds = median_solve_time(setup, repeats)
+        rows.append({"scene": name, "planner": "RRTConnect (same checker)", "median_ms": 1e3 * seconds,
+                     "iterations": None, "exact": setup.haveExactSolutionPath()})
+    return pd.DataFrame(rows)
+
+
+def first_sweep_time(packed, params, line, repeats):
+    """Median seconds of a search of one sweep: the energies of every node, then one sweep in which
+    every interior node tries all six moves (later sweeps skip the nodes whose neighbourhood is unchanged,
+    so the first sweep is the full cost)."""
+    options = SearchOptions(step=0.01, max_iterations=1)
+    six_direction_search(line, packed, params, options)
+    times = []
+    for _ in range(repeats):
+        started = time.perf_counter()
+        six_direction_search(line, packed, params, options)
+        times.append(time.perf_counter() - started)
+    return float(np.median(times))
+
+
+def slope(x, y):
+    """Log-log slope of y against x (1.0 is linear growth)."""
+    return float(np.polyfit(np.log(x), np.log(y), 1)[0])
+
+
+def describe_growth(x, y, label):
+    """Print the fit y = a + b x, its largest relative residual, and the log-log slope of the upper half.
+
+    A fixed cost per solve (Python set-up, about 0.07 ms) flattens the log-log slope of small sizes, so the
+    linear fit with a constant is the test of linearity; the upper-half slope shows the marginal growth.
+    """
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    b, a = np.polyfit(x, y, 1)
+    worst = float(np.max(np.abs(a + b * x - y) / y))
+    upper = x >= np.median(x)
+    print(f"fit: {a:.4f} ms + {b * 1e3:.4f} us per {label}; largest residual {100 * worst:.1f}%; "
+          f"log-log slope of the upper half {slope(x[upper], y[upper]):.2f} (1.00 is linear)")
+
+
+def node_table(repeats):
+    scene = load_scene(REPO / "scenes" / "paper_single_cuboid.yaml")
+    packed = pack_obstacles(scene.obstacles)
+    rows = []
+    for nodes in (50, 100, 200, 500, 1000, 2000):
+        params = EnergyParams(nodes=nodes)
+        line = straight_line(scene.start, scene.goal, nodes)
+        rows.append({"nodes": nodes, "ms_first_sweep": 1e3 * first_sweep_time(packed, params, line, repeats)})
+    return pd.DataFrame(rows)
+
+
+def random_boxes(count, rng):
+    """Axis-aligned boxes of side 0.3 to 1.5 scattered in [0, 10]^3 (overlaps allowed)."""
+    centers = rng.uniform(1.0, 9.0, (count, 3))
+    sizes = rng.uniform(0.3, 1.5, (count, 3))
+    return [Box(center=c, size=s) for c, s in zip(centers, sizes)]
+
+
+def obstacle_table(repeats, seed=2024):
+    rng = np.random.default_rng(seed)
+    params = EnergyParams()
+    line = straight_line((0, 0, 0), (10, 10, 10), params.nodes)
+    rows = []
+    for count in (1, 5, 10, 20, 50, 100, 200):
+        packed = pack_obstacles(random_boxes(count, rng))
+        rows.append({"obstacles": count, "ms_first_sweep": 1e3 * first_sweep_time(packed, params, line, repeats)})
+    return pd.DataFrame(rows)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=21, help="timed runs per measurement (default 21)")
+    parser.add_argument("--out", type=Path, default=Path("results"), help="folder for the CSV files")
+    args = parser.parse_args(argv)
+    quiet_ompl()
+    args.out.mkdir(parents=True, exist_ok=True)
+
+    schemes = scheme_table(args.repeats)
+    schemes.to_csv(args.out / "sds_speed_schemes.csv", index=False)
+    print("Median SimpleSetup.solve time (ms), warm-up excluded:")
+    print(schemes.to_string(index=False, float_format=lambda v: f"{v:.3f}"))
+    target = schemes.query("scene == 'paper_single_cuboid' and planner == 'SDS fixed 0.1'")["median_ms"].iloc[0]
+    verdict = "met" if target <= 1.0 else f"missed by {target - 1.0:.3f} ms"
+    print(f"\nTarget: SDS fixed 0.1 on paper_single_cuboid <= 1 ms: {target:.3f} ms, {verdict}.")
+
+    nodes = node_table(args.repeats)
+    nodes.to_csv(args.out / "sds_speed_nodes.csv", index=False)
+    print("\nTime of one full sweep against nodes (fixed step 0.01):")
+    print(nodes.to_string(index=False, float_format=lambda v: f"{v:.4f}"))
+    describe_growth(nodes["nodes"], nodes["ms_first_sweep"], "node")
+
+    obstacles = obstacle_table(args.repeats)
+    obstacles.to_csv(args.out / "sds_speed_obstacles.csv", index=False)
+    print("\nTime of one full sweep against random boxes (100 nodes, fixed step 0.01):")
+    print(obstacles.to_string(index=False, float_format=lambda v: f"{v:.4f}"))
+    describe_growth(obstacles["obstacles"], obstacles["ms_first_sweep"], "box")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
