@@ -11,7 +11,9 @@ from .paths import path_length, resample_path, straight_line
 from .planners import SDS, path_to_array, scene_setup
 from .registry import make_planner
 
-__all__ = ["quiet_ompl", "warm_up", "plan"]
+__all__ = ["quiet_ompl", "seed_ompl", "warm_up", "plan"]
+
+_PROCESS_SEED = None
 
 _STATUS_NAMES = {
     ob.PlannerStatus.EXACT_SOLUTION: "exact",
@@ -22,6 +24,33 @@ _STATUS_NAMES = {
 def quiet_ompl():
     """Keep OMPL's informational log off stdout (machine-readable output goes there)."""
     ou.setLogLevel(ou.LOG_WARN)
+
+
+def seed_ompl(seed):
+    """Seed OMPL's random numbers, once per process.
+
+    OMPL takes a global seed only before its first random number; later
+    calls would not make sampling deterministic, so a second, different seed
+    is refused.
+
+    Returns
+    -------
+    seed : int
+        The seed in force.
+
+    Raises
+    ------
+    ValueError
+        When a different seed was set earlier in this process.
+    """
+    global _PROCESS_SEED
+    seed = int(seed)
+    if _PROCESS_SEED is None:
+        ou.RNG.setSeed(seed)
+        _PROCESS_SEED = seed
+    elif _PROCESS_SEED != seed:
+        raise ValueError(f"OMPL was seeded with {_PROCESS_SEED} in this process; it cannot be reseeded with {seed}")
+    return _PROCESS_SEED
 
 
 def warm_up(scene, checker):
@@ -48,7 +77,7 @@ def plan(scene, planner_name="sds", time_limit=5.0, seed=None, **sds_options):
     time_limit : float
         Seconds for ``SimpleSetup.solve``.
     seed : int or None
-        OMPL's random seed (set once per process, before the first sampler).
+        OMPL's random seed (see :func:`seed_ompl`: once per process).
     **sds_options
         :class:`sds_ompl.planners.SDS` keywords overriding the planner's own.
 
@@ -62,7 +91,7 @@ def plan(scene, planner_name="sds", time_limit=5.0, seed=None, **sds_options):
         ``path``.
     """
     if seed is not None:
-        ou.RNG.setSeed(int(seed))
+        seed_ompl(seed)
     setup, checker = scene_setup(scene)
     si = setup.getSpaceInformation()
     planner = make_planner(planner_name, si, scene, **sds_options)

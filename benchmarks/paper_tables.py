@@ -1,0 +1,188 @@
+"""The paper's Tables 1 and 2 beside this project's numbers on the same scene.
+
+Section 3.1's single cuboid, 100 nodes, from the straight line (13.180 in the
+paper).  For each scheme (fixed step 0.1 and 0.01, variable step, path node
+reduction) it reports iterations, final total energy, the median solve time
+inside ``SimpleSetup.solve`` (warm-up excluded), whether the path avoids the
+obstacle (by the FCL validity checker and exact motion validator), its
+clearance, and Table 1's iterations to half the initial energy.  The
+paper's own values sit beside each.  Two energy calibrations are run, both of
+which give the straight line 13.180: the default T = 0.2, w_c = 0.25, and
+T = 0.15, w_c = 0.2324, the temperature whose results come closest to the
+paper's tables in a sweep of T from 0.13 to 0.21.
+
+``--plots DIR`` writes figures like the paper's Figures 5-12: the path with
+the obstacle in 3D and the total energy against the iteration.
+"""
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from ompl import base as ob
+
+from sds_ompl.energy import EnergyParams, ObstacleEnergy
+from sds_ompl.paths import path_length, straight_line
+from sds_ompl.planners import SDS, path_to_array, scene_setup
+from sds_ompl.planning import quiet_ompl, warm_up
+from sds_ompl.scene import load_scene
+
+REPO = Path(__file__).resolve().parents[1]
+
+#: Section 3, Tables 1 and 2 (MATLAB, hardware not stated).
+PAPER = {
+    "fixed 0.1": {"iterations": 72, "total_energy": 4.921, "time_s": 0.049669, "avoids": "Y", "premature": "Y",
+                  "half_iterations": 35, "half_energy": 7.055},
+    "fixed 0.01": {"iterations": 674, "total_energy": 3.822, "time_s": 0.197290, "avoids": "Y", "premature": "N",
+                   "half_iterations": 244, "half_energy": 7.013},
+    "variable": {"iterations": 150, "total_energy": 4.401, "time_s": 0.064872, "avoids": "Y", "premature": "Y",
+                 "half_iterations": 41, "half_energy": 7.036},
+    "reduction": {"iterations": 80, "total_energy": 3.927, "time_s": 0.064124, "avoids": "Y", "premature": "N",
+                  "half_iterations": None, "half_energy": None},
+}
+SCHEMES = {
+    "fixed 0.1": dict(step=0.1),
+    "fixed 0.01": dict(step=0.01),
+    "variable": dict(step=0.1, variable_step=True),
+    "reduction": dict(step=0.1, node_reduction=True),
+}
+CALIBRATIONS = {
+    "T=0.2, w_c=0.25 (default)": dict(temperature=0.2, collision_weight=0.25),
+    "T=0.15, w_c=0.2324": dict(temperature=0.15, collision_weight=0.2324),
+}
+
+
+def run_scheme(scene, scheme, calibration, repeats):
+    """Solve with one plain scheme (no refinement); returns the row and the planner's last result."""
+    setup, checker = scene_setup(scene)
+    planner = SDS(setup.getSpaceInformation(), scene, refinements=0, **SCHEMES[scheme], **calibration)
+    setup.setPlanner(planner)
+    setup.setup()
+    warm_up(scene, checker)
+    times = []
+    for run in range(repeats + 1):
+        setup.clear()
+        started = time.perf_counter()
+        setup.solve(ob.timedPlannerTerminationCondition(60.0))
+        if run:
+            times.append(time.perf_counter() - started)
+    result = planner.last_result
+    path = path_to_array(setup.getSolutionPath())
+    clearances = [checker.world.point_clearance(point) for point in path]
+    half_iterations, half_energy = result.iterations_to_fraction(0.5)
+    row = {
+        "scheme": scheme,
+        "iterations": result.iterations,
+        "total_energy": result.final_energy,
+        "time_s": float(np.median(times)),
+        "avoids": "Y" if setup.haveExactSolutionPath() else "N",
+        "min_node_clearance": float(np.min(clearances)),
+        "path_length": path_length(path),
+        "half_iterations": half_iterations if scheme != "reduction" else None,
+        "half_energy": half_energy if scheme != "reduction" else None,
+        "initial_energy": result.initial_energy,
+    }
+    return row, planner, path
+
+
+def build_tables(scene, repeats):
+    rows, runs = [], {}
+    for calibration_name, calibration in CALIBRATIONS.items():
+        for scheme in SCHEMES:
+            row, planner, path = run_scheme(scene, scheme, calibration, repeats)
+            paper = PAPER[scheme]
+            rows.append({"calibration": calibration_name, **row, **{f"paper_{k}": v for k, v in paper.items()}})
+            runs[(calibration_name, scheme)] = (planner.energy_history, path)
+    return pd.DataFrame(rows), runs
+
+
+def format_markdown(table):
+    lines = [
+        "| calibration | scheme | iterations (paper) | final E (paper) | time ms (paper) | avoids (paper) "
+        "| min node clearance | half-E iteration (paper) |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for row in table.itertuples():
+        half = "-" if row.half_iterations is None or pd.isna(row.half_iterations) else (
+            f"{int(row.half_iterations)} at {row.half_energy:.3f} ({int(row.paper_half_iterations)} at {row.paper_half_energy})"
+        )
+        lines.append(
+            f"| {row.calibration} | {row.scheme} | {row.iterations} ({row.paper_iterations}) "
+            f"| {row.total_energy:.3f} ({row.paper_total_energy}) | {1e3 * row.time_s:.2f} ({1e3 * row.paper_time_s:.1f}) "
+            f"| {row.avoids} ({row.paper_avoids}) | {row.min_node_clearance:+.3f} | {half} |"
+        )
+    return "\n".join(lines)
+
+
+def cuboid_edges(box):
+    corners = box.vertices()
+    edges = []
+    for i in range(8):
+        for j in range(i + 1, 8):
+            if np.count_nonzero(np.abs(corners[i] - corners[j]) > 1e-9) == 1:
+                edges.append((corners[i], corners[j]))
+    return edges
+
+
+def write_plots(scene, runs, folder):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    folder.mkdir(parents=True, exist_ok=True)
+    box = scene.obstacles[0]
+    line = straight_line(scene.start, scene.goal, 100)
+    written = []
+    for (calibration, scheme), (history, path) in runs.items():
+        if "default" not in calibration:
+            continue
+        figure = plt.figure(figsize=(10, 4.5))
+        axes3d = figure.add_subplot(1, 2, 1, projection="3d")
+        for first, second in cuboid_edges(box):
+            axes3d.plot(*zip(first, second), color="0.4", linewidth=1)
+        axes3d.plot(*line.T, color="red", linewidth=1, label="straight line")
+        axes3d.plot(*path.T, color="blue", linewidth=2, label=f"SDS {scheme}")
+        axes3d.set(xlabel="x", ylabel="y", zlabel="z", xlim=(0, 10), ylim=(0, 10), zlim=(0, 10))
+        axes3d.legend(loc="upper left", fontsize=8)
+        axes = figure.add_subplot(1, 2, 2)
+        axes.plot(np.arange(len(history)), history, color="blue")
+        axes.axhline(0.5 * history[0], color="0.6", linestyle="--", linewidth=1, label="half of the initial energy")
+        axes.set(xlabel="iteration (sweep)", ylabel="total energy E = L + w_c C",
+                 title=f"{scheme}: {history[0]:.3f} -> {history[-1]:.3f} in {len(history) - 1} sweeps")
+        axes.legend(fontsize=8)
+        figure.tight_layout()
+        target = folder / f"single_cuboid_{scheme.replace(' ', '_')}.png"
+        figure.savefig(target, dpi=110)
+        plt.close(figure)
+        written.append(target)
+    return written
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=11, help="timed runs per scheme (default 11)")
+    parser.add_argument("--out", type=Path, default=Path("results"), help="folder for paper_tables.csv and .md")
+    parser.add_argument("--plots", type=Path, default=None, metavar="DIR", help="write PNG figures here")
+    args = parser.parse_args(argv)
+    quiet_ompl()
+    scene = load_scene(REPO / "scenes" / "paper_single_cuboid.yaml")
+    straight = ObstacleEnergy.from_scene(scene, EnergyParams()).evaluate(straight_line(scene.start, scene.goal, 100))
+    table, runs = build_tables(scene, args.repeats)
+    args.out.mkdir(parents=True, exist_ok=True)
+    table.to_csv(args.out / "paper_tables.csv", index=False)
+    markdown = format_markdown(table)
+    (args.out / "paper_tables.md").write_text(markdown + "\n")
+    print(f"Straight line: E = {straight.total_energy:.4f} (paper 13.180)\n")
+    print(markdown)
+    if args.plots is not None:
+        for path in write_plots(scene, runs, args.plots):
+            print("wrote", path)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
