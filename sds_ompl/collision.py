@@ -15,7 +15,7 @@ import fcl
 import numpy as np
 from ompl import base as ob
 
-from .geometry import DEFAULT_DEPTH, pack_world, point_inside_world, segment_hits_world, segments_hit_world
+from .geometry import DEFAULT_DEPTH, pack_world, point_free, segment_free, segments_hit_world
 from .shapes import check_points, quaternion_to_matrix
 
 __all__ = ["fcl_objects", "CollisionWorld", "SceneValidityChecker", "SceneMotionValidator"]
@@ -91,6 +91,7 @@ class CollisionWorld:
         self.margin = float(margin)
         self.low, self.high = np.asarray(scene.low, dtype=float), np.asarray(scene.high, dtype=float)
         self.world = pack_world(scene.obstacles, self.margin)
+        self.bounds = np.concatenate([self.low, self.high])
         self.objects, self.owners = fcl_objects(scene.obstacles)
         self.manager = fcl.DynamicAABBTreeCollisionManager()
         if self.objects:
@@ -108,13 +109,12 @@ class CollisionWorld:
     def point_valid(self, point):
         """bool: inside the bounds and not within the margin of any obstacle."""
         x, y, z = point
-        return self.in_bounds(point) and not point_inside_world(self.world, x, y, z, DEFAULT_DEPTH)
+        return point_free(self.world, self.bounds, x, y, z, DEFAULT_DEPTH)
 
     def segment_valid(self, start, end):
         """bool: both ends in bounds (so the whole segment is) and no point of it within the margin."""
-        if not (self.in_bounds(start) and self.in_bounds(end)):
-            return False
-        return not segment_hits_world(self.world, *start, *end, DEFAULT_DEPTH)
+        (x0, y0, z0), (x1, y1, z1) = start, end
+        return segment_free(self.world, self.bounds, x0, y0, z0, x1, y1, z1, DEFAULT_DEPTH)
 
     def segments_valid(self, path):
         """(m - 1,) bool: :meth:`segment_valid` of each segment of a polyline ``path`` (m, 3)."""
@@ -162,9 +162,12 @@ class SceneValidityChecker(ob.StateValidityChecker):
     def __init__(self, si, world):
         super().__init__(si)
         self.world = world
+        self._arrays = (world.world, world.bounds)
 
     def isValid(self, state):
-        return self.world.point_valid((state[0], state[1], state[2]))
+        # Called thousands of times per plan: one compiled call, no intermediate objects.
+        world, bounds = self._arrays
+        return point_free(world, bounds, state[0], state[1], state[2], DEFAULT_DEPTH)
 
     def clearance(self, state):
         """FCL distance to the nearest obstacle (negative inside), less the margin."""
@@ -187,6 +190,7 @@ class SceneMotionValidator(ob.MotionValidator):
     def __init__(self, si, world):
         super().__init__(si)
         self.world = world
+        self._arrays = (world.world, world.bounds)
 
     def segments_valid(self, path):
         """(m - 1,) bool: every segment of a polyline ``path`` (m, 3) at once, as :meth:`checkMotion` would."""
@@ -195,4 +199,7 @@ class SceneMotionValidator(ob.MotionValidator):
     def checkMotion(self, first, second, *last_valid):
         # The (s1, s2, lastValid) overload is not reachable from Python in this binding; the planners
         # shipped with the harness call the two-state form.
-        return self.world.segment_valid((first[0], first[1], first[2]), (second[0], second[1], second[2]))
+        world, bounds = self._arrays
+        return segment_free(
+            world, bounds, first[0], first[1], first[2], second[0], second[1], second[2], DEFAULT_DEPTH
+        )

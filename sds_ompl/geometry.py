@@ -22,7 +22,15 @@ import numpy as np
 
 from .tolerances import TOL
 
-__all__ = ["DEFAULT_DEPTH", "pack_world", "point_inside_world", "segment_hits_world", "segments_hit_world"]
+__all__ = [
+    "DEFAULT_DEPTH",
+    "pack_world",
+    "point_inside_world",
+    "segment_hits_world",
+    "segments_hit_world",
+    "point_free",
+    "segment_free",
+]
 
 
 #: Points and segments must be deeper than this inside an obstacle to collide: touching is free.
@@ -192,3 +200,23 @@ def segments_hit_world(world, path, depth, out):
             world, path[i, 0], path[i, 1], path[i, 2], path[i + 1, 0], path[i + 1, 1], path[i + 1, 2], depth
         )
 
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _in_box(bounds, x, y, z):
+    return bounds[0] <= x <= bounds[3] and bounds[1] <= y <= bounds[4] and bounds[2] <= z <= bounds[5]
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def point_free(world, bounds, x, y, z, depth):
+    """True when the point is inside ``bounds`` ``[low..., high...]`` and in no obstacle (one compiled call)."""
+    return _in_box(bounds, x, y, z) and not point_inside_world(world, x, y, z, depth)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def segment_free(world, bounds, x0, y0, z0, x1, y1, z1, depth):
+    """True when both ends are inside ``bounds`` (so is the segment: the bounds are convex) and no point
+    of the segment is in an obstacle."""
+    if not (_in_box(bounds, x0, y0, z0) and _in_box(bounds, x1, y1, z1)):
+        return False
+    return not segment_hits_world(world, x0, y0, z0, x1, y1, z1, depth)

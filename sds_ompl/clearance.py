@@ -1,0 +1,534 @@
+"""Exact clearance of a polyline path: over whole segments, not only waypoints.
+
+For each segment and obstacle the signed distance ``SDF(p(t))`` along the
+segment is minimised.  The signed distance of a convex body is a convex
+function of the point, and the segment is affine in ``t``, so the minimum over
+``t`` in ``[0, 1]`` is found to machine precision by golden-section search;
+each ``SDF`` is closed form:
+
+* box: ``|max(q, 0)| + min(max_i q_i, 0)`` with ``q = |R^T (p - c)| - h``;
+* sphere: ``|p - c| - r`` (the segment minimum is itself closed form);
+* cylinder: radial ``rho - r`` and axial excess combined the same way;
+* convex polytope (shapes, mesh pieces): inside, the largest outward face
+  distance; outside, the distance to the nearest hull triangle.
+
+A negative minimum is the deepest penetration of that segment.  FCL answers
+the same question independently (:func:`fcl_path_clearance`); the tests
+compare the two: they agree to 1e-9 on boxes, spheres and convex pieces as
+FCL triangle meshes, and to 1e-7 on cylinders (FCL's GJK).  FCL's own
+``Convex`` distance is wrong for points facing a slanted face (a point at
+(1, 1, 1) from the unit corner tetrahedron: FCL 1.414, a vertex distance;
+true 1.1547), which is why convex pieces go to FCL as triangle meshes.
+"""
+
+import math
+from dataclasses import dataclass
+
+import fcl
+import numba
+import numpy as np
+
+from .shapes import check_points, quaternion_to_matrix
+
+__all__ = [
+    "PathClearance",
+    "ClearanceWorld",
+    "path_clearance",
+    "fcl_path_clearance",
+    "segment_capsule",
+]
+
+_GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
+_SEARCH_STEPS = 90  # 0.618 ** 90 ~ 1e-19: t is exact to double precision
+_BOX, _SPHERE, _CYLINDER, _POLYTOPE = 0, 1, 2, 3
+
+
+@dataclass
+class PathClearance:
+    """Clearance of a path.
+
+    Attributes
+    ----------
+    min_clearance : float
+        Smallest signed distance between the path and any obstacle: negative
+        when the path penetrates (then ``-max_penetration``).
+    segment : int
+        Segment (from waypoint ``segment`` to ``segment + 1``) where it occurs.
+    nearest_points : (2, 3) float
+        The point on the path, then the nearest point on the obstacle's surface.
+    obstacle : int
+        Index of the scene obstacle.
+    collision_free : bool
+        No segment penetrates any obstacle (touching is free).
+    max_penetration : float
+        Deepest penetration over all segments, 0 when collision free.
+    segment_clearance : (m - 1,) float
+        Signed minimum distance of each segment.
+    """
+
+    min_clearance: float
+    segment: int
+    nearest_points: np.ndarray
+    obstacle: int
+    collision_free: bool
+    max_penetration: float
+    segment_clearance: np.ndarray
+
+    def as_dict(self):
+        """dict: the JSON fields of ``sds-ompl clearance``."""
+        return {
+            "min_clearance": float(self.min_clearance),
+            "segment": int(self.segment),
+            "nearest_points": np.asarray(self.nearest_points).tolist(),
+            "obstacle": int(self.obstacle),
+            "collision_free": bool(self.collision_free),
+            "max_penetration": float(self.max_penetration),
+        }
+
+
+class ClearanceWorld:
+    """Scene obstacles packed for the compiled signed-distance kernels.
+
+    Parameters
+    ----------
+    obstacles : sequence of sds_ompl.shapes objects
+
+    Attributes
+    ----------
+    kinds, parameters : arrays
+        One row per primitive: its kind code and 16 parameters.
+    owners : (k,) int
+        Scene obstacle index of each primitive (a mesh owns its pieces).
+    planes, plane_offsets, triangles, triangle_offsets : arrays
+        Faces and hull triangles of the polytopes.
+    """
+
+    def __init__(self, obstacles):
+        kinds, parameters, owners = [], [], []
+        planes, plane_offsets, triangles, triangle_offsets = [], [0], [], [0]
+        for index, obstacle in enumerate(obstacles):
+            row = np.zeros(16)
+            if obstacle.kind == "box":
+                row[:3], row[3:12], row[12:15] = obstacle.center, obstacle.matrix.ravel(), 0.5 * obstacle.size
+                kinds.append(_BOX)
+            elif obstacle.kind == "sphere":
+                row[:3], row[3] = obstacle.center, obstacle.radius
+                kinds.append(_SPHERE)
+            elif obstacle.kind == "cylinder":
+                row[:3], row[3:6], row[6], row[7] = obstacle.base, obstacle.axis, obstacle.radius, obstacle.height
+                kinds.append(_CYLINDER)
+            else:
+                for piece in obstacle.pieces if obstacle.kind == "mesh" else (obstacle,):
+                    row = np.zeros(16)
+                    row[0] = len(plane_offsets) - 1  # polytope number
+                    kinds.append(_POLYTOPE)
+                    parameters.append(row)
+                    owners.append(index)
+                    faces = piece.half_spaces()
+                    planes.append(-faces)  # outward: n . p + d <= 0 inside
+                    plane_offsets.append(plane_offsets[-1] + len(faces))
+                    corners = piece._hull.points[piece.hull_triangles]
+                    triangles.append(corners.reshape(-1, 9))
+                    triangle_offsets.append(triangle_offsets[-1] + len(corners))
+                continue
+            parameters.append(row)
+            owners.append(index)
+        self.kinds = np.array(kinds, dtype=np.int64)
+        self.parameters = np.array(parameters, dtype=float).reshape(-1, 16)
+        self.owners = np.array(owners, dtype=np.int64)
+        self.planes = np.concatenate(planes) if planes else np.zeros((0, 4))
+        self.plane_offsets = np.array(plane_offsets, dtype=np.int64)
+        self.triangles = np.concatenate(triangles) if triangles else np.zeros((0, 9))
+        self.triangle_offsets = np.array(triangle_offsets, dtype=np.int64)
+
+    @property
+    def arrays(self):
+        return self.kinds, self.parameters, self.planes, self.plane_offsets, self.triangles, self.triangle_offsets
+
+    def signed_distance(self, points):
+        """Signed distance of each point to each primitive.
+
+        Parameters
+        ----------
+        points : (n, 3) float
+
+        Returns
+        -------
+        distances : (n, k) float
+            Negative inside.
+        nearest : (n, k, 3) float
+            Nearest point on each primitive's surface.
+        """
+        points = np.ascontiguousarray(check_points(points))
+        distances = np.empty((len(points), len(self.kinds)))
+        nearest = np.empty((len(points), len(self.kinds), 3))
+        _points_sdf(points, *self.arrays, distances, nearest)
+        return distances, nearest
+
+
+# --- closed-form signed distances (numba) -----------------------------------------------------------------
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _box_sdf(px, py, pz, prm, out):
+    dx, dy, dz = px - prm[0], py - prm[1], pz - prm[2]
+    # local = R^T d with R stored row-major in prm[3:12]
+    local = np.empty(3)
+    for i in range(3):
+        local[i] = prm[3 + i] * dx + prm[6 + i] * dy + prm[9 + i] * dz
+    outside2, largest = 0.0, -np.inf
+    clamped = np.empty(3)
+    for i in range(3):
+        half = prm[12 + i]
+        q = abs(local[i]) - half
+        if q > 0.0:
+            outside2 += q * q
+        largest = max(largest, q)
+        clamped[i] = min(max(local[i], -half), half)
+    if outside2 > 0.0:
+        distance = math.sqrt(outside2)
+    else:
+        distance = largest
+        # inside: push the nearest face's coordinate onto that face
+        best, axis = -np.inf, 0
+        for i in range(3):
+            q = abs(local[i]) - prm[12 + i]
+            if q > best:
+                best, axis = q, i
+        clamped[axis] = prm[12 + axis] if local[axis] >= 0.0 else -prm[12 + axis]
+    for j in range(3):
+        out[j] = prm[j] + prm[3 + 3 * j] * clamped[0] + prm[4 + 3 * j] * clamped[1] + prm[5 + 3 * j] * clamped[2]
+    return distance
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _sphere_sdf(px, py, pz, prm, out):
+    dx, dy, dz = px - prm[0], py - prm[1], pz - prm[2]
+    norm = math.sqrt(dx * dx + dy * dy + dz * dz)
+    if norm > 0.0:
+        out[0], out[1], out[2] = prm[0] + prm[3] * dx / norm, prm[1] + prm[3] * dy / norm, prm[2] + prm[3] * dz / norm
+    else:
+        out[0], out[1], out[2] = prm[0] + prm[3], prm[1], prm[2]
+    return norm - prm[3]
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _cylinder_sdf(px, py, pz, prm, out):
+    bx, by, bz, ax, ay, az, radius, height = prm[0], prm[1], prm[2], prm[3], prm[4], prm[5], prm[6], prm[7]
+    dx, dy, dz = px - bx, py - by, pz - bz
+    axial = dx * ax + dy * ay + dz * az
+    rx, ry, rz = dx - axial * ax, dy - axial * ay, dz - axial * az
+    rho = math.sqrt(rx * rx + ry * ry + rz * rz)
+    if rho > 0.0:
+        ux, uy, uz = rx / rho, ry / rho, rz / rho
+    else:  # on the axis: any radial direction
+        ux, uy, uz = (1.0, 0.0, 0.0) if abs(ax) < 0.9 else (0.0, 1.0, 0.0)
+        dot = ux * ax + uy * ay + uz * az
+        ux, uy, uz = ux - dot * ax, uy - dot * ay, uz - dot * az
+        norm = math.sqrt(ux * ux + uy * uy + uz * uz)
+        ux, uy, uz = ux / norm, uy / norm, uz / norm
+    radial_excess = rho - radius
+    axial_excess = max(-axial, axial - height)
+    if radial_excess > 0.0 or axial_excess > 0.0:
+        distance = math.sqrt(max(radial_excess, 0.0) ** 2 + max(axial_excess, 0.0) ** 2)
+        near_rho, near_axial = min(rho, radius), min(max(axial, 0.0), height)
+    else:
+        distance = max(radial_excess, axial_excess)
+        near_rho, near_axial = rho, axial
+        if radial_excess >= axial_excess:
+            near_rho = radius
+        else:
+            near_axial = 0.0 if axial < height - axial else height
+    out[0] = bx + near_axial * ax + near_rho * ux
+    out[1] = by + near_axial * ay + near_rho * uy
+    out[2] = bz + near_axial * az + near_rho * uz
+    return distance
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _closest_on_triangle(px, py, pz, t, out):
+    """Ericson's closest point on triangle ``t`` (9 floats) to p; writes it to ``out``."""
+    ax, ay, az, bx, by, bz, cx, cy, cz = t[0], t[1], t[2], t[3], t[4], t[5], t[6], t[7], t[8]
+    abx, aby, abz = bx - ax, by - ay, bz - az
+    acx, acy, acz = cx - ax, cy - ay, cz - az
+    apx, apy, apz = px - ax, py - ay, pz - az
+    d1 = abx * apx + aby * apy + abz * apz
+    d2 = acx * apx + acy * apy + acz * apz
+    if d1 <= 0.0 and d2 <= 0.0:
+        out[0], out[1], out[2] = ax, ay, az
+        return
+    bpx, bpy, bpz = px - bx, py - by, pz - bz
+    d3 = abx * bpx + aby * bpy + abz * bpz
+    d4 = acx * bpx + acy * bpy + acz * bpz
+    if d3 >= 0.0 and d4 <= d3:
+        out[0], out[1], out[2] = bx, by, bz
+        return
+    vc = d1 * d4 - d3 * d2
+    if vc <= 0.0 and d1 >= 0.0 and d3 <= 0.0:
+        v = d1 / (d1 - d3)
+        out[0], out[1], out[2] = ax + v * abx, ay + v * aby, az + v * abz
+        return
+    cpx, cpy, cpz = px - cx, py - cy, pz - cz
+    d5 = abx * cpx + aby * cpy + abz * cpz
+    d6 = acx * cpx + acy * cpy + acz * cpz
+    if d6 >= 0.0 and d5 <= d6:
+        out[0], out[1], out[2] = cx, cy, cz
+        return
+    vb = d5 * d2 - d1 * d6
+    if vb <= 0.0 and d2 >= 0.0 and d6 <= 0.0:
+        w = d2 / (d2 - d6)
+        out[0], out[1], out[2] = ax + w * acx, ay + w * acy, az + w * acz
+        return
+    va = d3 * d6 - d5 * d4
+    if va <= 0.0 and (d4 - d3) >= 0.0 and (d5 - d6) >= 0.0:
+        w = (d4 - d3) / ((d4 - d3) + (d5 - d6))
+        out[0], out[1], out[2] = bx + w * (cx - bx), by + w * (cy - by), bz + w * (cz - bz)
+        return
+    denominator = 1.0 / (va + vb + vc)
+    v, w = vb * denominator, vc * denominator
+    out[0] = ax + abx * v + acx * w
+    out[1] = ay + aby * v + acy * w
+    out[2] = az + abz * v + acz * w
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _polytope_sdf(px, py, pz, number, planes, plane_offsets, triangles, triangle_offsets, out):
+    largest, face = -np.inf, -1
+    for k in range(plane_offsets[number], plane_offsets[number + 1]):
+        value = planes[k, 0] * px + planes[k, 1] * py + planes[k, 2] * pz + planes[k, 3]
+        if value > largest:
+            largest, face = value, k
+    if largest <= 0.0:  # inside (or on the surface): the nearest face is the nearest surface
+        out[0] = px - largest * planes[face, 0]
+        out[1] = py - largest * planes[face, 1]
+        out[2] = pz - largest * planes[face, 2]
+        return largest
+    best = np.inf
+    candidate = np.empty(3)
+    for k in range(triangle_offsets[number], triangle_offsets[number + 1]):
+        _closest_on_triangle(px, py, pz, triangles[k], candidate)
+        dx, dy, dz = px - candidate[0], py - candidate[1], pz - candidate[2]
+        squared = dx * dx + dy * dy + dz * dz
+        if squared < best:
+            best = squared
+            out[0], out[1], out[2] = candidate[0], candidate[1], candidate[2]
+    return math.sqrt(best)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _sdf(px, py, pz, kind, prm, planes, plane_offsets, triangles, triangle_offsets, out):
+    if kind == _BOX:
+        return _box_sdf(px, py, pz, prm, out)
+    if kind == _SPHERE:
+        return _sphere_sdf(px, py, pz, prm, out)
+    if kind == _CYLINDER:
+        return _cylinder_sdf(px, py, pz, prm, out)
+    return _polytope_sdf(px, py, pz, int(prm[0]), planes, plane_offsets, triangles, triangle_offsets, out)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _points_sdf(points, kinds, parameters, planes, plane_offsets, triangles, triangle_offsets, distances, nearest):
+    for i in range(points.shape[0]):
+        for j in range(kinds.shape[0]):
+            distances[i, j] = _sdf(
+                points[i, 0], points[i, 1], points[i, 2], kinds[j], parameters[j],
+                planes, plane_offsets, triangles, triangle_offsets, nearest[i, j],
+            )
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _segment_min_sdf(p0, p1, kind, prm, planes, plane_offsets, triangles, triangle_offsets, out):
+    """min over t in [0, 1] of SDF(p0 + t (p1 - p0)) by golden section (SDF is convex along the segment).
+
+    Returns (distance, t) and writes the obstacle's nearest surface point to ``out``.
+    """
+    ux, uy, uz = p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]
+    scratch = np.empty(3)
+    low, high = 0.0, 1.0
+    left = high - _GOLDEN * (high - low)
+    right = low + _GOLDEN * (high - low)
+    f_left = _sdf(p0[0] + left * ux, p0[1] + left * uy, p0[2] + left * uz, kind, prm,
+                  planes, plane_offsets, triangles, triangle_offsets, scratch)
+    f_right = _sdf(p0[0] + right * ux, p0[1] + right * uy, p0[2] + right * uz, kind, prm,
+                   planes, plane_offsets, triangles, triangle_offsets, scratch)
+    for _ in range(_SEARCH_STEPS):
+        if f_left <= f_right:
+            high, right, f_right = right, left, f_left
+            left = high - _GOLDEN * (high - low)
+            f_left = _sdf(p0[0] + left * ux, p0[1] + left * uy, p0[2] + left * uz, kind, prm,
+                          planes, plane_offsets, triangles, triangle_offsets, scratch)
+        else:
+            low, left, f_left = left, right, f_right
+            right = low + _GOLDEN * (high - low)
+            f_right = _sdf(p0[0] + right * ux, p0[1] + right * uy, p0[2] + right * uz, kind, prm,
+                           planes, plane_offsets, triangles, triangle_offsets, scratch)
+    best_t, best = 0.0, np.inf
+    for t in (0.0, 0.5 * (low + high), 1.0):  # the ends too: the minimum can sit on one
+        value = _sdf(p0[0] + t * ux, p0[1] + t * uy, p0[2] + t * uz, kind, prm,
+                     planes, plane_offsets, triangles, triangle_offsets, scratch)
+        if value < best:
+            best, best_t = value, t
+            out[0], out[1], out[2] = scratch[0], scratch[1], scratch[2]
+    return best, best_t
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _path_sdf(path, kinds, parameters, planes, plane_offsets, triangles, triangle_offsets,
+              distances, parameters_t, nearest):
+    for s in range(path.shape[0] - 1):
+        for j in range(kinds.shape[0]):
+            distance, t = _segment_min_sdf(
+                path[s], path[s + 1], kinds[j], parameters[j], planes, plane_offsets, triangles,
+                triangle_offsets, nearest[s, j],
+            )
+            distances[s, j] = distance
+            parameters_t[s, j] = t
+
+
+def _summarise(path, distances, parameters_t, nearest, owners):
+    if distances.shape[1] == 0 or len(path) < 2:
+        nothing = np.full(max(len(path) - 1, 0), np.inf)
+        return PathClearance(np.inf, -1, np.full((2, 3), np.nan), -1, True, 0.0, nothing)
+    per_segment = distances.min(axis=1)
+    segment = int(np.argmin(per_segment))
+    primitive = int(np.argmin(distances[segment]))
+    t = parameters_t[segment, primitive]
+    on_path = path[segment] + t * (path[segment + 1] - path[segment])
+    minimum = float(distances[segment, primitive])
+    collision_free = bool(minimum >= 0.0)
+    return PathClearance(
+        min_clearance=minimum,
+        segment=segment,
+        nearest_points=np.array([on_path, nearest[segment, primitive]]),
+        obstacle=int(owners[primitive]),
+        collision_free=collision_free,
+        max_penetration=0.0 if collision_free else -minimum,
+        segment_clearance=per_segment,
+    )
+
+
+def path_clearance(scene_or_world, path):
+    """Exact clearance of a polyline against a scene's obstacles.
+
+    Parameters
+    ----------
+    scene_or_world : Scene or ClearanceWorld
+    path : (m, 3) float
+        At least two waypoints; a single point is treated as a zero-length segment.
+
+    Returns
+    -------
+    clearance : PathClearance
+    """
+    world = scene_or_world if isinstance(scene_or_world, ClearanceWorld) else ClearanceWorld(scene_or_world.obstacles)
+    path = np.ascontiguousarray(check_points(path))
+    if len(path) == 1:
+        path = np.repeat(path, 2, axis=0)
+    segments, primitives = len(path) - 1, len(world.kinds)
+    distances = np.empty((segments, primitives))
+    parameters_t = np.empty((segments, primitives))
+    nearest = np.empty((segments, primitives, 3))
+    _path_sdf(path, *world.arrays, distances, parameters_t, nearest)
+    return _summarise(path, distances, parameters_t, nearest, world.owners)
+
+
+# --- the same question asked of FCL ---------------------------------------------------------------------
+
+
+def segment_capsule(start, end):
+    """fcl.CollisionObject: a zero-radius capsule along a segment (FCL's capsules run along +z)."""
+    start, end = np.asarray(start, dtype=float), np.asarray(end, dtype=float)
+    direction = end - start
+    length = float(np.linalg.norm(direction))
+    if length == 0.0:
+        return fcl.CollisionObject(fcl.Sphere(0.0), fcl.Transform(start))
+    z = direction / length
+    v = np.cross([0.0, 0.0, 1.0], z)
+    c = float(z[2])
+    if np.linalg.norm(v) < 1e-12:
+        rotation = np.eye(3) if c > 0 else np.diag([1.0, -1.0, -1.0])
+    else:
+        skew = np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
+        rotation = np.eye(3) + skew + skew @ skew / (1.0 + c)
+    return fcl.CollisionObject(fcl.Capsule(0.0, length), fcl.Transform(rotation, 0.5 * (start + end)))
+
+
+def _fcl_geometries(obstacles):
+    objects, owners = [], []
+    for index, obstacle in enumerate(obstacles):
+        if obstacle.kind == "box":
+            objects.append(fcl.CollisionObject(fcl.Box(*obstacle.size), fcl.Transform(obstacle.matrix, obstacle.center)))
+            owners.append(index)
+        elif obstacle.kind == "sphere":
+            objects.append(fcl.CollisionObject(fcl.Sphere(obstacle.radius), fcl.Transform(np.asarray(obstacle.center))))
+            owners.append(index)
+        elif obstacle.kind == "cylinder":
+            matrix = quaternion_to_matrix(obstacle.rotation)
+            objects.append(fcl.CollisionObject(fcl.Cylinder(obstacle.radius, obstacle.height),
+                                               fcl.Transform(matrix, obstacle.center)))
+            owners.append(index)
+        else:
+            for piece in obstacle.pieces if obstacle.kind == "mesh" else (obstacle,):
+                model = fcl.BVHModel()
+                triangles = piece.hull_triangles
+                model.beginModel(len(piece._hull.points), len(triangles))
+                model.addSubModel(np.asarray(piece._hull.points, dtype=float), np.asarray(triangles, dtype=np.int64))
+                model.endModel()
+                objects.append(fcl.CollisionObject(model, fcl.Transform()))
+                owners.append(index)
+    return objects, owners
+
+
+def fcl_path_clearance(scene, path):
+    """Clearance of a path by FCL alone: each segment as a zero-radius capsule.
+
+    Outside distances come straight from FCL (boxes and spheres as FCL
+    primitives, cylinders as FCL cylinders, convex shapes and mesh pieces as
+    FCL triangle meshes).  A segment that FCL reports in collision gets the
+    depth 0 here with ``collision_free`` False: FCL's penetration depth is the
+    translation that separates the whole capsule, a different quantity from
+    the deepest point of the segment, and a triangle mesh has no inside.
+
+    Returns
+    -------
+    clearance : PathClearance
+    """
+    path = check_points(path)
+    objects, owners = _fcl_geometries(scene.obstacles)
+    if not objects or len(path) < 2:
+        return _summarise(path, np.zeros((max(len(path) - 1, 0), 0)), None, None, np.array(owners))
+    world = ClearanceWorld(scene.obstacles)
+    request = fcl.DistanceRequest(enable_signed_distance=False)
+    distances = np.empty((len(path) - 1, len(objects)))
+    parameters_t = np.zeros_like(distances)
+    nearest = np.zeros((len(path) - 1, len(objects), 3))
+    for s in range(len(path) - 1):
+        capsule = segment_capsule(path[s], path[s + 1])
+        for j, obstacle in enumerate(objects):
+            result = fcl.DistanceResult()  # a reused result keeps the old minimum
+            distance = fcl.distance(obstacle, capsule, request, result)
+            hits_inside = world.kinds[j] != _POLYTOPE and distance <= 0.0
+            if distance <= 0.0 or hits_inside:
+                distances[s, j] = -0.0
+                nearest[s, j] = np.nan
+                continue
+            distances[s, j] = distance
+            on_obstacle, on_segment = result.nearest_points
+            nearest[s, j] = on_obstacle
+            length2 = float(np.sum((path[s + 1] - path[s]) ** 2))
+            parameters_t[s, j] = 0.0 if length2 == 0 else float(
+                np.clip(np.dot(on_segment - path[s], path[s + 1] - path[s]) / length2, 0.0, 1.0)
+            )
+    clearance = _summarise(path, distances, parameters_t, nearest, np.array(owners))
+    inside_mesh = np.array([_segment_inside_polytopes(world, path[s], path[s + 1]) for s in range(len(path) - 1)])
+    if inside_mesh.any():  # FCL's meshes are hollow: a segment wholly inside one has a positive distance
+        clearance.collision_free = False
+    clearance.collision_free = bool(clearance.collision_free and np.all(distances > 0.0))
+    return clearance
+
+
+def _segment_inside_polytopes(world, start, end):
+    midpoint = 0.5 * (np.asarray(start) + np.asarray(end))
+    distances, _ = world.signed_distance(midpoint[None, :])
+    polytope = world.kinds == _POLYTOPE
+    return bool(np.any(distances[0, polytope] < 0.0))
