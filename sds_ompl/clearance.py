@@ -29,6 +29,7 @@ import numba
 import numpy as np
 
 from .shapes import check_points, quaternion_to_matrix
+from .tolerances import TOL
 
 __all__ = [
     "PathClearance",
@@ -41,6 +42,7 @@ __all__ = [
 _GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
 _SEARCH_STEPS = 90  # 0.618 ** 90 ~ 1e-19: t is exact to double precision
 _BOX, _SPHERE, _CYLINDER, _POLYTOPE = 0, 1, 2, 3
+_SHORTEST_CAPSULE = 1e-6
 
 
 @dataclass
@@ -59,7 +61,8 @@ class PathClearance:
     obstacle : int
         Index of the scene obstacle.
     collision_free : bool
-        No segment penetrates any obstacle (touching is free).
+        Every segment keeps more than ``TOL.contact`` from every obstacle
+        (touching is contact, as for the validity checker and FCL).
     max_penetration : float
         Deepest penetration over all segments, 0 when collision free.
     segment_clearance : (m - 1,) float
@@ -395,14 +398,14 @@ def _summarise(path, distances, parameters_t, nearest, owners):
     t = parameters_t[segment, primitive]
     on_path = path[segment] + t * (path[segment + 1] - path[segment])
     minimum = float(distances[segment, primitive])
-    collision_free = bool(minimum >= 0.0)
+    collision_free = bool(minimum > TOL.contact)
     return PathClearance(
         min_clearance=minimum,
         segment=segment,
         nearest_points=np.array([on_path, nearest[segment, primitive]]),
         obstacle=int(owners[primitive]),
         collision_free=collision_free,
-        max_penetration=0.0 if collision_free else -minimum,
+        max_penetration=max(-minimum, 0.0),
         segment_clearance=per_segment,
     )
 
@@ -440,8 +443,10 @@ def segment_capsule(start, end):
     start, end = np.asarray(start, dtype=float), np.asarray(end, dtype=float)
     direction = end - start
     length = float(np.linalg.norm(direction))
-    if length == 0.0:
-        return fcl.CollisionObject(fcl.Sphere(0.0), fcl.Transform(start))
+    if length < _SHORTEST_CAPSULE:
+        # FCL's GJK misjudges near-degenerate capsules (a 1e-9 long one 1.83 from a box reads 2.31): a point
+        # query is exact there.
+        return fcl.CollisionObject(fcl.Sphere(0.0), fcl.Transform(0.5 * (start + end)))
     z = direction / length
     v = np.cross([0.0, 0.0, 1.0], z)
     c = float(z[2])
@@ -523,7 +528,7 @@ def fcl_path_clearance(scene, path):
     inside_mesh = np.array([_segment_inside_polytopes(world, path[s], path[s + 1]) for s in range(len(path) - 1)])
     if inside_mesh.any():  # FCL's meshes are hollow: a segment wholly inside one has a positive distance
         clearance.collision_free = False
-    clearance.collision_free = bool(clearance.collision_free and np.all(distances > 0.0))
+    clearance.collision_free = bool(clearance.collision_free and np.all(distances > TOL.contact))
     return clearance
 
 

@@ -11,7 +11,7 @@ import sys
 import os
 
 from .energy import EnergyParams, ObstacleEnergy
-from .errors import SceneError
+from .errors import InputError, SceneError
 from .paths import straight_line
 from .scene import load_scene
 
@@ -101,13 +101,13 @@ def _cmd_plan(args):
             "node_reduction": True if args.node_reduction else None,
         }
     elif args.variable_step or args.node_reduction or args.step is not None:
-        raise SceneError(args.scene, "", f"--step, --variable-step and --node-reduction are SDS options, not {args.planner}'s")
+        raise InputError(args.scene, "", f"--step, --variable-step and --node-reduction are SDS options, not {args.planner}'s")
     report = plan(scene, args.planner, time_limit=args.time_limit, seed=args.seed, **sds_options)
     if args.out is not None:
         try:
             write_points_csv(args.out, report["path"])
         except OSError as error:
-            raise SceneError(args.out, "", f"cannot write the path: {error.strerror or error}") from None
+            raise InputError(args.out, "", f"cannot write the path: {error.strerror or error}") from None
     if args.json:
         print(json.dumps(report))
     else:
@@ -117,6 +117,24 @@ def _cmd_plan(args):
             f"{scene.units}, energy {report['initial_energy']:.4f} -> {report['final_energy'] or float('nan'):.4f}"
         )
     return 0 if report["status"] != "failed" else 1
+
+
+def _cmd_clearance(args):
+    from .clearance import path_clearance
+    from .files import read_points_csv
+
+    scene = load_scene(args.scene)
+    points = read_points_csv(args.path)
+    report = {"scene": scene.name, "units": scene.units, **path_clearance(scene, points).as_dict()}
+    if args.json:
+        print(json.dumps(report))
+    else:
+        verdict = "collision-free" if report["collision_free"] else f"in collision, {report['max_penetration']:.6g} deep"
+        print(
+            f"{args.path}: {verdict}; min clearance {report['min_clearance']:.6g} {scene.units} on segment "
+            f"{report['segment']} (obstacles[{report['obstacle']}])"
+        )
+    return 0
 
 
 def build_parser():
@@ -153,6 +171,12 @@ def build_parser():
     plan.add_argument("--out", default=None, metavar="PATH.csv", help="write the waypoints as CSV (x,y,z)")
     plan.add_argument("--json", action="store_true", help="print one JSON object")
     plan.set_defaults(handler=_cmd_plan)
+
+    clearance = commands.add_parser("clearance", help="exact clearance of a path (CSV x,y,z) in a scene")
+    clearance.add_argument("scene", metavar="SCENE")
+    clearance.add_argument("path", metavar="PATH.csv")
+    clearance.add_argument("--json", action="store_true", help="print one JSON object")
+    clearance.set_defaults(handler=_cmd_clearance)
     return parser
 
 
@@ -161,7 +185,7 @@ def main(argv=None):
     args = build_parser().parse_args(argv)
     try:
         return args.handler(args)
-    except SceneError as error:
+    except InputError as error:
         print(f"sds-ompl: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except BrokenPipeError:

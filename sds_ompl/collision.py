@@ -15,7 +15,7 @@ import fcl
 import numpy as np
 from ompl import base as ob
 
-from .geometry import DEFAULT_DEPTH, pack_world, point_free, segment_free, segments_hit_world
+from .geometry import CONTACT_DEPTH, pack_world, point_free, segment_free, segments_hit_world
 from .shapes import check_points, quaternion_to_matrix
 
 __all__ = ["fcl_objects", "CollisionWorld", "SceneValidityChecker", "SceneMotionValidator"]
@@ -109,18 +109,18 @@ class CollisionWorld:
     def point_valid(self, point):
         """bool: inside the bounds and not within the margin of any obstacle."""
         x, y, z = point
-        return point_free(self.world, self.bounds, x, y, z, DEFAULT_DEPTH)
+        return point_free(self.world, self.bounds, x, y, z, CONTACT_DEPTH)
 
     def segment_valid(self, start, end):
         """bool: both ends in bounds (so the whole segment is) and no point of it within the margin."""
         (x0, y0, z0), (x1, y1, z1) = start, end
-        return segment_free(self.world, self.bounds, x0, y0, z0, x1, y1, z1, DEFAULT_DEPTH)
+        return segment_free(self.world, self.bounds, x0, y0, z0, x1, y1, z1, CONTACT_DEPTH)
 
     def segments_valid(self, path):
         """(m - 1,) bool: :meth:`segment_valid` of each segment of a polyline ``path`` (m, 3)."""
         path = np.ascontiguousarray(check_points(path))
         hits = np.empty(max(len(path) - 1, 0), dtype=np.bool_)
-        segments_hit_world(self.world, path, DEFAULT_DEPTH, hits)
+        segments_hit_world(self.world, path, CONTACT_DEPTH, hits)
         inside = np.all((path >= self.low) & (path <= self.high), axis=1)
         return ~hits & inside[:-1] & inside[1:]
 
@@ -167,7 +167,7 @@ class SceneValidityChecker(ob.StateValidityChecker):
     def isValid(self, state):
         # Called thousands of times per plan: one compiled call, no intermediate objects.
         world, bounds = self._arrays
-        return point_free(world, bounds, state[0], state[1], state[2], DEFAULT_DEPTH)
+        return point_free(world, bounds, state[0], state[1], state[2], CONTACT_DEPTH)
 
     def clearance(self, state):
         """FCL distance to the nearest obstacle (negative inside), less the margin."""
@@ -201,5 +201,5 @@ class SceneMotionValidator(ob.MotionValidator):
         # shipped with the harness call the two-state form.
         world, bounds = self._arrays
         return segment_free(
-            world, bounds, first[0], first[1], first[2], second[0], second[1], second[2], DEFAULT_DEPTH
+            world, bounds, first[0], first[1], first[2], second[0], second[1], second[2], CONTACT_DEPTH
         )

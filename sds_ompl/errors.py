@@ -1,10 +1,10 @@
 """Exceptions that carry enough context to tell a user what to fix."""
 
-__all__ = ["SceneError"]
+__all__ = ["InputError", "SceneError"]
 
 
-class SceneError(ValueError):
-    """A scene file (or an option about it) is invalid.
+class InputError(ValueError):
+    """A user's input file (or an option about it) is invalid.
 
     Parameters
     ----------
@@ -23,3 +23,7 @@ class SceneError(ValueError):
         self.message = message
         where = f"{self.source}: {field}: " if field else f"{self.source}: "
         super().__init__(where + message)
+
+
+class SceneError(InputError):
+    """A scene file is invalid."""

@@ -2,11 +2,14 @@
 
 import csv
 import io
+import math
 import os
 import tempfile
 from pathlib import Path
 
-__all__ = ["write_text_atomic", "write_points_csv"]
+from .errors import InputError
+
+__all__ = ["write_text_atomic", "write_points_csv", "read_points_csv"]
 
 
 def write_text_atomic(path, text):
@@ -35,3 +38,47 @@ def write_points_csv(path, points):
     writer.writerow(["x", "y", "z"])
     writer.writerows([[repr(float(v)) for v in point] for point in points])
     write_text_atomic(path, buffer.getvalue())
+
+
+def read_points_csv(path):
+    """Read waypoints from a CSV file with header ``x,y,z`` (as ``--out`` writes them).
+
+    Returns
+    -------
+    points : list of (x, y, z) tuples
+
+    Raises
+    ------
+    InputError
+        Naming the file and the row or column at fault.
+    """
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except (OSError, UnicodeDecodeError) as error:
+        raise InputError(path, "", f"cannot read the file: {getattr(error, 'strerror', None) or error}") from None
+    rows = list(csv.reader(io.StringIO(text)))
+    if not rows:
+        raise InputError(path, "", "the file is empty; expected a header x,y,z and at least two rows")
+    header = [cell.strip() for cell in rows[0]]
+    if header != ["x", "y", "z"]:
+        raise InputError(path, "header", f"must be x,y,z, got {','.join(header)}")
+    points = []
+    for number, row in enumerate(rows[1:], start=2):
+        if not row or all(not cell.strip() for cell in row):
+            continue
+        if len(row) != 3:
+            raise InputError(path, f"row {number}", f"needs 3 values, got {len(row)}")
+        values = []
+        for column, cell in zip("xyz", row):
+            try:
+                value = float(cell)
+            except ValueError:
+                raise InputError(path, f"row {number}.{column}", f"not a number: {cell!r}") from None
+            if not math.isfinite(value):
+                raise InputError(path, f"row {number}.{column}", f"must be a finite number, got {cell}")
+            values.append(value)
+        points.append(tuple(values))
+    if len(points) < 2:
+        raise InputError(path, "", f"a path needs at least 2 waypoints, got {len(points)}")
+    return points

@@ -23,7 +23,7 @@ import numpy as np
 from .tolerances import TOL
 
 __all__ = [
-    "DEFAULT_DEPTH",
+    "CONTACT_DEPTH",
     "pack_world",
     "point_inside_world",
     "segment_hits_world",
@@ -33,8 +33,9 @@ __all__ = [
 ]
 
 
-#: Points and segments must be deeper than this inside an obstacle to collide: touching is free.
-DEFAULT_DEPTH = TOL.containment
+#: Points and segments collide when deeper than this inside an obstacle; it is negative, so that touching
+#: (or passing within TOL.contact of the surface) collides, as FCL's collision queries say.
+CONTACT_DEPTH = -TOL.contact
 
 
 def pack_world(obstacles, margin=0.0):

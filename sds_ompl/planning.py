@@ -6,6 +6,7 @@ import numpy as np
 from ompl import base as ob
 from ompl import util as ou
 
+from .clearance import path_clearance
 from .energy import EnergyParams, ObstacleEnergy
 from .paths import path_length, resample_path, straight_line
 from .planners import SDS, path_to_array, scene_setup
@@ -88,7 +89,8 @@ def plan(scene, planner_name="sds", time_limit=5.0, seed=None, **sds_options):
         ``iterations`` (sweeps for SDS, tree or graph vertices otherwise),
         ``initial_energy`` (the straight line's), ``final_energy`` (the path
         resampled to the energy's node count), ``path_length``, ``nodes``,
-        ``path``.
+        ``min_clearance`` and ``collision_free`` (exact, over whole segments,
+        :func:`sds_ompl.clearance.path_clearance`), ``path``.
     """
     if seed is not None:
         seed_ompl(seed)
@@ -114,6 +116,7 @@ def plan(scene, planner_name="sds", time_limit=5.0, seed=None, **sds_options):
         iterations = data.numVertices()
         initial_energy = model.evaluate(straight_line(scene.start, scene.goal, params.nodes)).total_energy
         final_energy = model.evaluate(resample_path(path, params.nodes)).total_energy if have_path else None
+    clearance = path_clearance(scene, path) if len(path) else None
     return {
         "status": _STATUS_NAMES.get(status.getStatus(), "failed") if have_path else "failed",
         "planner": planner_name,
@@ -125,5 +128,7 @@ def plan(scene, planner_name="sds", time_limit=5.0, seed=None, **sds_options):
         "final_energy": None if final_energy is None else float(final_energy),
         "path_length": path_length(path) if len(path) > 1 else 0.0,
         "nodes": int(len(path)),
+        "min_clearance": None if clearance is None else float(clearance.min_clearance),
+        "collision_free": None if clearance is None else bool(clearance.collision_free),
         "path": path.tolist(),
     }

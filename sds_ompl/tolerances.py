@@ -24,8 +24,12 @@ class Tolerances:
         Two hull facets whose (normal, offset) differ by less than this are
         the same plane of a convex polytope.
     containment : float
-        A point counts as inside an obstacle only when it is deeper than this
-        below the surface: points on the surface are not "inside".
+        For scene checks (a start or goal inside an obstacle): a point counts
+        as inside only when it is deeper than this below the surface.
+    contact : float
+        For collision checks: a point or segment closer than this to an
+        obstacle's surface collides.  Touching is contact, as in FCL, so a
+        path reported collision-free keeps a positive distance.
     analytic_distance : float
         Agreement expected between closed-form distances.
     fcl_distance : float
@@ -35,6 +39,7 @@ class Tolerances:
     quaternion_norm: float = 1e-6
     coplanar: float = 1e-7
     containment: float = 1e-9
+    contact: float = 1e-9
     analytic_distance: float = 1e-6
     fcl_distance: float = 1e-3
 

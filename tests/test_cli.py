@@ -2,6 +2,7 @@
 
 import json
 
+import numpy as np
 import pytest
 
 from sds_ompl.cli import main
@@ -130,3 +131,70 @@ def test_plan_unwritable_out_keeps_nothing_half_written(tmp_path):
     assert result.returncode == 2
     assert "cannot write the path" in result.stderr
     assert not (tmp_path / "missing").exists()
+
+
+def independent_clearance_of_multi_obstacle_path(path, samples_per_segment=400):
+    """Closed-form point distances to the Section 3.4 obstacles, written out here, at dense samples.
+
+    The cuboid [3, 6] x [2, 4] x [0, 7], the cylinder of base (2, 8, 0), r = 1, h = 8, and the sphere
+    (7, 7, 7), r = 1.5; only valid outside them (the path is collision-free).
+    """
+    low, high = np.array([3.0, 2.0, 0.0]), np.array([6.0, 4.0, 7.0])
+    best = np.inf
+    for first, second in zip(path[:-1], path[1:]):
+        points = first + np.linspace(0, 1, samples_per_segment)[:, None] * (second - first)
+        to_box = np.linalg.norm(np.maximum(np.maximum(low - points, points - high), 0), axis=1)
+        radial = np.maximum(np.hypot(points[:, 0] - 2, points[:, 1] - 8) - 1, 0)
+        axial = np.maximum(np.maximum(-points[:, 2], points[:, 2] - 8), 0)
+        to_cylinder = np.hypot(radial, axial)
+        to_sphere = np.linalg.norm(points - [7, 7, 7], axis=1) - 1.5
+        best = min(best, to_box.min(), to_cylinder.min(), to_sphere.min())
+    return best
+
+
+def test_plan_min_clearance_matches_an_independent_closed_form():
+    result = run_cli("plan", str(SCENES / "paper_multi_obstacle.yaml"), "--json")
+    report = json.loads(result.stdout)
+    assert report["status"] == "exact" and report["collision_free"] is True
+    path = np.array(report["path"])
+    assert report["min_clearance"] == pytest.approx(independent_clearance_of_multi_obstacle_path(path), abs=1e-3)
+    assert report["min_clearance"] > 0
+
+
+def test_clearance_command_json(tmp_path):
+    path = tmp_path / "path.csv"
+    path.write_text("x,y,z\n0,3,3.5\n9,3,3.5\n")  # along the middle of the cuboid [3, 6] x [2, 4] x [0, 7]
+    result = run_cli("clearance", str(SCENES / "paper_multi_obstacle.yaml"), str(path), "--json")
+    assert result.returncode == 0, result.stderr
+    report = json.loads(result.stdout)
+    assert report["collision_free"] is False
+    assert report["max_penetration"] == pytest.approx(1.0, abs=1e-9)  # 1 from the y faces at the middle
+    assert report["min_clearance"] == pytest.approx(-1.0, abs=1e-9)
+    assert (report["segment"], report["obstacle"]) == (0, 0)
+    on_path, on_obstacle = np.array(report["nearest_points"])
+    assert np.linalg.norm(on_path - on_obstacle) == pytest.approx(1.0, abs=1e-9)
+    assert 4.0 - 1e-6 <= on_path[0] <= 5.0 + 1e-6  # the segment is deepest (1.0) for x in [4, 5]
+
+
+def test_plan_and_clearance_agree_through_the_csv(tmp_path):
+    out = tmp_path / "p.csv"
+    planned = json.loads(run_cli("plan", str(SCENES / "paper_single_cuboid.yaml"), "--json", "--out", str(out)).stdout)
+    checked = json.loads(run_cli("clearance", str(SCENES / "paper_single_cuboid.yaml"), str(out), "--json").stdout)
+    assert checked["min_clearance"] == pytest.approx(planned["min_clearance"], abs=1e-12)
+    assert checked["collision_free"] == planned["collision_free"]
+
+
+@pytest.mark.parametrize(
+    ("text", "field", "message"),
+    [("", "", "the file is empty"), ("a,b,c\n1,2,3\n4,5,6\n", "header", "must be x,y,z"),
+     ("x,y,z\n1,2\n3,4,5\n", "row 2", "needs 3 values"), ("x,y,z\n1,2,3\n4,nope,6\n", "row 3.y", "not a number"),
+     ("x,y,z\n1,2,3\n4,inf,6\n", "row 3.y", "must be a finite number"), ("x,y,z\n1,2,3\n", "", "a path needs at least 2 waypoints")],
+    ids=["empty", "header", "short-row", "not-a-number", "infinite", "one-point"],
+)
+def test_clearance_bad_csv_exits_2(text, field, message, tmp_path, capsys):
+    path = tmp_path / "path.csv"
+    path.write_text(text)
+    assert main(["clearance", str(SCENES / "paper_multi_obstacle.yaml"), str(path)]) == 2
+    error = capsys.readouterr().err
+    assert f"{path}: {field + ': ' if field else ''}{message}" in error
+    assert "Traceback" not in error

@@ -1,0 +1,245 @@
+"""Collision and clearance geometry against closed-form values and against FCL."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from sds_ompl.clearance import ClearanceWorld, fcl_path_clearance, path_clearance
+from sds_ompl.collision import CollisionWorld
+from sds_ompl.planners import scene_setup
+from sds_ompl.scene import load_scene, scene_from_dict
+from sds_ompl.shapes import quaternion_to_matrix
+from sds_ompl.tolerances import TOL
+
+from conftest import SCENES
+
+ANALYTIC = TOL.analytic_distance  # closed-form kernels: 1e-6
+ITERATIVE = TOL.fcl_distance  # FCL's GJK on cylinders: 1e-3
+
+
+def scene_with(*obstacles, low=-10.0, high=10.0):
+    return scene_from_dict({
+        "name": "geometry", "units": "m", "bounds": {"low": [low] * 3, "high": [high] * 3},
+        "start": [low] * 3, "goal": [high] * 3, "obstacles": list(obstacles),
+    })
+
+
+BOX = {"type": "box", "center": [0, 0, 0], "size": [2, 2, 2]}
+ROTATED_BOX = {"type": "box", "center": [0, 0, 0], "size": [2, 2, 2],
+               "rotation": [math.cos(math.pi / 8), 0, 0, math.sin(math.pi / 8)]}  # 45 degrees about z
+SPHERE = {"type": "sphere", "center": [1, 2, 3], "radius": 1.5}
+CYLINDER = {"type": "cylinder", "base": [0, 0, 0], "radius": 1, "height": 2}
+TETRAHEDRON = {"type": "convex", "vertices": [[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]]}
+
+# (obstacle, segment start, segment end, closed-form signed distance); a point is a zero-length segment.
+CASES = {
+    "box-face-point": (BOX, [3, 0.2, 0.3], [3, 0.2, 0.3], 2.0),
+    "box-corner-point": (BOX, [2, 2, 2], [2, 2, 2], math.sqrt(3)),
+    "box-inside-point": (BOX, [0.5, 0.2, 0.1], [0.5, 0.2, 0.1], -0.5),
+    "box-parallel-segment": (BOX, [2.5, -3, 0], [2.5, 3, 0], 1.5),
+    "box-edge-segment": (BOX, [3, 1, 1], [1, 3, 1], math.sqrt(2)),
+    "box-through-segment": (BOX, [-3, 0, 0], [3, 0, 0], -1.0),
+    "rotated-box-point": (ROTATED_BOX, [3, 0, 0], [3, 0, 0], 3 - math.sqrt(2)),
+    "rotated-box-face-point": (ROTATED_BOX, [2, 2, 0], [2, 2, 0], 2 * math.sqrt(2) - 1),
+    "rotated-box-inside": (ROTATED_BOX, [0, 0, 0.5], [0, 0, 0.5], -0.5),
+    "sphere-point": (SPHERE, [1, 2, 7], [1, 2, 7], 2.5),
+    "sphere-inside": (SPHERE, [1, 2, 3.5], [1, 2, 3.5], -1.0),
+    "sphere-segment": (SPHERE, [-4, 4, 3], [6, 4, 3], 0.5),
+    "sphere-through": (SPHERE, [1, -4, 3], [1, 8, 3], -1.5),
+    "cylinder-side": (CYLINDER, [3, 0, 1], [3, 0, 1], 2.0),
+    "cylinder-cap": (CYLINDER, [0.3, 0.2, 5], [0.3, 0.2, 5], 3.0),
+    "cylinder-rim": (CYLINDER, [2, 0, 3], [2, 0, 3], math.sqrt(2)),
+    "cylinder-inside-side": (CYLINDER, [0.7, 0, 1], [0.7, 0, 1], -0.3),
+    "cylinder-inside-cap": (CYLINDER, [0, 0, 1.9], [0, 0, 1.9], -0.1),
+    "cylinder-segment-side": (CYLINDER, [-3, 2, 1], [3, 2, 1], 1.0),
+    "cylinder-segment-rim": (CYLINDER, [2, -3, 3], [2, 3, 3], math.sqrt(2)),
+    "tetrahedron-slanted-face": (TETRAHEDRON, [1, 1, 1], [1, 1, 1], 2 / math.sqrt(3)),
+    "tetrahedron-vertex": (TETRAHEDRON, [2, -1, -1], [2, -1, -1], math.sqrt(3)),
+    "tetrahedron-inside": (TETRAHEDRON, [0.1, 0.2, 0.3], [0.1, 0.2, 0.3], -0.1),
+    "tetrahedron-segment": (TETRAHEDRON, [-1, -1, 0.2], [-1, 2, 0.2], 1.0),
+}
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_signed_distance_against_closed_form(case):
+    obstacle, start, end, expected = CASES[case]
+    clearance = path_clearance(scene_with(obstacle), [start, end])
+    assert clearance.min_clearance == pytest.approx(expected, abs=ANALYTIC)
+    assert clearance.collision_free == (expected >= 0)
+    assert clearance.max_penetration == pytest.approx(max(-expected, 0.0), abs=ANALYTIC)
+    on_path, on_obstacle = clearance.nearest_points
+    assert np.linalg.norm(on_path - on_obstacle) == pytest.approx(abs(expected), abs=1e-6)
+
+
+@pytest.mark.parametrize("case", sorted(name for name in CASES if CASES[name][3] > 0))
+def test_fcl_agrees_outside(case):
+    obstacle, start, end, expected = CASES[case]
+    measured = fcl_path_clearance(scene_with(obstacle), [start, end]).min_clearance
+    tolerance = ITERATIVE if obstacle["type"] == "cylinder" else ANALYTIC
+    assert measured == pytest.approx(expected, abs=tolerance)
+
+
+def test_fcl_convex_shape_distance_is_wrong_and_is_not_used():
+    import fcl
+
+    tetrahedron = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], dtype=float)
+    faces = np.array([3, 0, 2, 1, 3, 0, 1, 3, 3, 0, 3, 2, 3, 1, 2, 3])
+    convex = fcl.CollisionObject(fcl.Convex(tetrahedron, 4, faces), fcl.Transform())
+    point = fcl.CollisionObject(fcl.Sphere(0.0), fcl.Transform(np.array([1.0, 1.0, 1.0])))
+    distance = fcl.distance(convex, point, fcl.DistanceRequest(), fcl.DistanceResult())
+    assert distance == pytest.approx(math.sqrt(2))  # a vertex distance; the true value is below
+    assert path_clearance(scene_with(TETRAHEDRON), [[1, 1, 1], [1, 1, 1]]).min_clearance == pytest.approx(2 / math.sqrt(3))
+
+
+def test_segment_cutting_a_box_corner_collides_though_its_ends_are_clear():
+    scene = scene_with(BOX)
+    start, end = [1.4, 0.5, 0.0], [0.5, 1.4, 0.0]  # both outside the box; the middle (0.95, 0.95) is inside
+    world = CollisionWorld(scene)
+    assert world.point_valid(start) and world.point_valid(end)
+    assert not world.segment_valid(start, end)
+    clearance = path_clearance(scene, [start, end])
+    assert not clearance.collision_free
+    assert clearance.max_penetration == pytest.approx(0.05, abs=ANALYTIC)  # (0.95, 0.95) is 0.05 deep
+
+
+def test_point_inside_a_closed_mesh_is_in_collision():
+    scene = load_scene(SCENES / "mesh_arch.yaml")
+    world = CollisionWorld(scene)
+    beam, under_the_beam = (5.0, 5.0, 6.0), (5.0, 5.0, 2.0)
+    assert not world.point_valid(beam)
+    assert world.point_valid(under_the_beam)
+    assert path_clearance(scene, [beam, beam]).min_clearance < 0
+    assert world.point_clearance(beam) < 0  # FCL, through the convex pieces
+
+
+@pytest.mark.parametrize("kind", [BOX, ROTATED_BOX, SPHERE, CYLINDER, TETRAHEDRON], ids=lambda o: o["type"])
+def test_compiled_point_tests_match_fcl_collisions(kind):
+    scene = scene_with(kind)
+    world = CollisionWorld(scene)
+    rng = np.random.default_rng(11)
+    points = rng.uniform(-2.5, 4.5, (400, 3))
+    compiled = np.array([not world.point_valid(p) for p in points])
+    fcl_answer = np.array([world.point_collides_fcl(p) for p in points])
+    distances, _ = ClearanceWorld(scene.obstacles).signed_distance(points)
+    clear_of_surface = np.abs(distances[:, 0]) > 1e-6  # FCL and the closed form may differ on the surface
+    np.testing.assert_array_equal(compiled[clear_of_surface], fcl_answer[clear_of_surface])
+    np.testing.assert_array_equal(compiled, distances[:, 0] < TOL.contact)
+
+
+def random_rigid_transform(draw):
+    angle = draw(st.floats(0, 2 * math.pi))
+    axis = np.array([draw(st.floats(-1, 1)) for _ in range(3)]) + [0, 0, 1e-3]
+    axis /= np.linalg.norm(axis)
+    quaternion = np.array([math.cos(angle / 2), *(math.sin(angle / 2) * axis)])
+    shift = np.array([draw(st.floats(-5, 5)) for _ in range(3)])
+    return quaternion, shift
+
+
+def quaternion_product(a, b):
+    w1, x1, y1, z1 = a
+    w2, x2, y2, z2 = b
+    return np.array([
+        w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2, w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+        w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2, w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
+    ])
+
+
+def transformed(obstacles, quaternion, shift):
+    matrix = quaternion_to_matrix(quaternion)
+    moved = []
+    for obstacle in obstacles:
+        obstacle = dict(obstacle)
+        rotation = obstacle.get("rotation", [1, 0, 0, 0])
+        if obstacle["type"] == "box":
+            obstacle["center"] = (matrix @ obstacle["center"] + shift).tolist()
+            obstacle["rotation"] = quaternion_product(quaternion, rotation).tolist()
+        elif obstacle["type"] == "sphere":
+            obstacle["center"] = (matrix @ obstacle["center"] + shift).tolist()
+        elif obstacle["type"] == "cylinder":
+            obstacle["base"] = (matrix @ obstacle["base"] + shift).tolist()
+            obstacle["rotation"] = quaternion_product(quaternion, rotation).tolist()
+        else:
+            obstacle["vertices"] = (np.asarray(obstacle["vertices"]) @ matrix.T + shift).tolist()
+        moved.append(obstacle)
+    return moved
+
+
+@given(st.data())
+def test_clearance_is_invariant_under_a_rigid_transform_of_the_scene(data):
+    obstacles = [
+        {"type": "box", "center": [0, 0, 0], "size": [2, 1, 3], "rotation": [0.9238795, 0.3826834, 0, 0]},
+        {"type": "sphere", "center": [4, 1, 0], "radius": 1.2},
+        {"type": "cylinder", "base": [-4, 0, -1], "radius": 0.8, "height": 2.5},
+        {"type": "convex", "vertices": [[0, 4, 0], [1.5, 4, 0], [0, 5.5, 0], [0, 4, 1.5], [1, 5, 1]]},
+    ]
+    path = np.array([[data.draw(st.floats(-6, 6)) for _ in range(3)] for _ in range(4)])
+    quaternion, shift = random_rigid_transform(data.draw)
+    quaternion = quaternion / np.linalg.norm(quaternion)
+    before = path_clearance(scene_with(*obstacles, low=-30, high=30), path)
+    after = path_clearance(
+        scene_with(*transformed(obstacles, quaternion, shift), low=-30, high=30),
+        path @ quaternion_to_matrix(quaternion).T + shift,
+    )
+    assert after.min_clearance == pytest.approx(before.min_clearance, abs=1e-9)
+    np.testing.assert_allclose(after.segment_clearance, before.segment_clearance, atol=1e-9)
+
+
+@pytest.mark.parametrize("name", ["paper_single_cuboid", "paper_multi_obstacle", "mesh_arch", "mesh_corner_trap"])
+def test_validity_checker_agrees_with_path_clearance_on_random_paths(name):
+    scene = load_scene(SCENES / f"{name}.yaml")
+    setup, checker = scene_setup(scene)
+    motion = checker.motion_validator
+    world = ClearanceWorld(scene.obstacles)
+    rng = np.random.default_rng(5)
+    agreed = 0
+    for _ in range(60):
+        path = rng.uniform(scene.low, scene.high, (5, 3))
+        clearance = path_clearance(world, path)
+        valid = motion.segments_valid(path)
+        for segment, distance in enumerate(clearance.segment_clearance):
+            if abs(distance) < 1e-6:
+                continue  # grazing contact: either answer is right within the tolerance
+            assert valid[segment] == (distance > 0), (segment, distance)
+            agreed += 1
+    assert agreed > 200
+
+
+def test_fcl_and_closed_form_agree_on_random_clear_paths():
+    scene = load_scene(SCENES / "paper_multi_obstacle.yaml")
+    rng = np.random.default_rng(3)
+    compared = 0
+    for _ in range(300):
+        path = rng.uniform(scene.low, scene.high, (2, 3))
+        analytic = path_clearance(scene, path)
+        if not analytic.collision_free:
+            continue
+        by_fcl = fcl_path_clearance(scene, path)
+        tolerance = ITERATIVE if scene.obstacles[analytic.obstacle].kind == "cylinder" else ANALYTIC
+        assert by_fcl.min_clearance == pytest.approx(analytic.min_clearance, abs=tolerance)
+        compared += 1
+    assert compared > 30
+
+
+def test_margin_makes_points_near_obstacles_invalid():
+    scene = scene_with(BOX, SPHERE)
+    strict, careful = CollisionWorld(scene), CollisionWorld(scene, margin=0.3)
+    near_box, near_sphere = (1.2, 0, 0), (1, 2, 4.7)
+    assert strict.point_valid(near_box) and strict.point_valid(near_sphere)
+    assert not careful.point_valid(near_box) and not careful.point_valid(near_sphere)
+    with pytest.raises(ValueError, match="margin must be >= 0"):
+        CollisionWorld(scene, margin=-1.0)
+
+
+def test_bounds_are_part_of_validity():
+    scene = scene_with(BOX, low=-2, high=2)
+    world = CollisionWorld(scene)
+    assert not world.point_valid((2.5, 0, 0))
+    assert not world.segment_valid((1.5, 1.5, 1.5), (2.5, 1.5, 1.5))
+
+
+def test_no_obstacles():
+    clearance = path_clearance(scene_with(), [[0, 0, 0], [1, 1, 1]])
+    assert clearance.collision_free and clearance.min_clearance == math.inf
