@@ -3,18 +3,19 @@
 Geometry, not the energy model, judges collision for every planner.  Each
 obstacle becomes one FCL object (a mesh becomes its convex pieces, because an
 FCL triangle mesh is a hollow shell and a point inside it would count as
-free), all in one broad-phase manager built once per scene; FCL answers the
-distance (clearance) queries.  The yes/no questions that planners ask
-thousands of times (is this point free, is this segment free) go to the
-exact closed-form tests of :mod:`sds_ompl.geometry`, which the tests check
-against FCL; the motion validator is exact over the whole segment rather
-than sampled at a resolution.  A state is a point robot.
+free), all in one broad-phase manager built once per scene.  The yes/no
+questions that planners ask thousands of times (is this point free, is this
+segment free) go to the exact closed-form tests of :mod:`sds_ompl.geometry`,
+and distances to the closed forms of :mod:`sds_ompl.clearance`; the tests
+hold both against FCL's own queries.  The motion validator is exact over the
+whole segment rather than sampled at a resolution.  A state is a point robot.
 """
 
 import fcl
 import numpy as np
 from ompl import base as ob
 
+from .clearance import ClearanceWorld
 from .geometry import CONTACT_DEPTH, pack_world, point_free, segment_free, segments_hit_world
 from .shapes import check_points, quaternion_to_matrix
 
@@ -98,7 +99,7 @@ class CollisionWorld:
             self.manager.registerObjects(self.objects)
         self.manager.setup()
         self._point = fcl.CollisionObject(fcl.Sphere(0.0), fcl.Transform())  # FCL's point
-        self._distance_request = fcl.DistanceRequest(enable_signed_distance=True)
+        self._clearance = ClearanceWorld(scene.obstacles)
 
     def in_bounds(self, point):
         """bool: the point lies inside the scene bounds (inclusive)."""
@@ -129,15 +130,16 @@ class CollisionWorld:
         return np.array([self.point_valid(p) for p in check_points(points)], dtype=bool)
 
     def point_clearance(self, point):
-        """float: FCL distance to the nearest obstacle surface, negative inside (penetration depth)."""
-        if not self.objects:
+        """float: exact signed distance to the nearest obstacle surface, negative inside (penetration depth).
+
+        Closed form (:class:`sds_ompl.clearance.ClearanceWorld`), not FCL's ``distance``: FCL's ``Convex``
+        distance is wrong outside slanted faces and its cylinder distance is off by up to 1e-3; the tests
+        hold the closed form against FCL where FCL is right.
+        """
+        if not len(self._clearance.kinds):
             return float("inf")
-        self._point.setTranslation(np.asarray(point, dtype=float))
-        best = float("inf")
-        for obstacle in self.objects:
-            result = fcl.DistanceResult()  # a reused result keeps the old minimum
-            best = min(best, fcl.distance(obstacle, self._point, self._distance_request, result))
-        return best
+        distances, _ = self._clearance.signed_distance(np.asarray(point, dtype=float)[None, :])
+        return float(distances.min())
 
     def point_collides_fcl(self, point):
         """bool: FCL's own collision answer for a point (no margin), for cross-checks."""
@@ -170,7 +172,7 @@ class SceneValidityChecker(ob.StateValidityChecker):
         return point_free(world, bounds, state[0], state[1], state[2], CONTACT_DEPTH)
 
     def clearance(self, state):
-        """FCL distance to the nearest obstacle (negative inside), less the margin."""
+        """Exact signed distance to the nearest obstacle (negative inside), less the margin."""
         return self.world.point_clearance((state[0], state[1], state[2])) - self.world.margin
 
 

@@ -130,5 +130,7 @@ def plan(scene, planner_name="sds", time_limit=5.0, seed=None, **sds_options):
         "nodes": int(len(path)),
         "min_clearance": None if clearance is None else float(clearance.min_clearance),
         "collision_free": None if clearance is None else bool(clearance.collision_free),
+        "checker": type(si.getStateValidityChecker()).__name__,
+        "motion_validator": type(si.getMotionValidator()).__name__,
         "path": path.tolist(),
     }

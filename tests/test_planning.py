@@ -1,0 +1,55 @@
+"""Every registered planner on the shared checker; exact means collision-free by the clearance module."""
+
+import pytest
+
+from sds_ompl.planning import plan, seed_ompl
+from sds_ompl.registry import PLANNERS, make_planner, planner_names
+from sds_ompl.planners import SDS, scene_setup
+from sds_ompl.scene import load_scene
+
+from conftest import SCENES
+
+
+@pytest.fixture(scope="module")
+def multi():
+    return load_scene(SCENES / "paper_multi_obstacle.yaml")
+
+
+@pytest.mark.parametrize("name", planner_names())
+def test_every_planner_uses_the_shared_checker_and_exact_means_collision_free(multi, name):
+    report = plan(multi, name, time_limit=0.3)
+    assert report["status"] in ("exact", "approximate", "failed")
+    if report["status"] == "exact":
+        assert report["collision_free"] is True
+        assert report["min_clearance"] > 0
+    assert report["checker"] == "SceneValidityChecker" and report["motion_validator"] == "SceneMotionValidator"
+
+
+def test_registry_names_the_paper_schemes(multi):
+    assert {"sds", "sds-0.1", "sds-0.01", "sds-var", "sds-reduce", "rrt", "rrtconnect"} <= set(PLANNERS)
+    setup, _ = scene_setup(multi)
+    planner = make_planner("sds-var", setup.getSpaceInformation(), multi)
+    assert isinstance(planner, SDS) and planner.variable_step and planner.refinements == 0
+    with pytest.raises(ValueError, match="unknown planner 'irrt-x'"):
+        make_planner("irrt-x", setup.getSpaceInformation(), multi)
+
+
+def test_sds_step_scales_with_the_scene_length_scale():
+    scene = load_scene(SCENES / "paper_rv2f_cylinder.yaml")  # length_scale 20 (mm per model unit)
+    setup, _ = scene_setup(scene)
+    assert make_planner("sds", setup.getSpaceInformation(), scene).step == pytest.approx(2.0)
+    assert make_planner("sds", setup.getSpaceInformation(), scene, step=5.0).step == pytest.approx(5.0)
+
+
+def test_seed_is_set_once_per_process():
+    seed = seed_ompl(12345) if not _already_seeded() else None
+    if seed is not None:
+        assert seed_ompl(12345) == 12345
+        with pytest.raises(ValueError, match="cannot be reseeded"):
+            seed_ompl(7)
+
+
+def _already_seeded():
+    from sds_ompl import planning
+
+    return planning._PROCESS_SEED is not None
