@@ -17,7 +17,7 @@ from .energy import EnergyParams, PackedObstacles, pack_obstacles, sigmoid
 from .paths import straight_line
 from .search import SearchOptions, six_direction_search
 
-__all__ = ["SDS", "invalid_segments", "clearance_energy", "scene_space", "scene_setup", "path_to_array", "array_to_path"]
+__all__ = ["PythonPlanner", "SDS", "invalid_segments", "clearance_energy", "scene_space", "scene_setup", "path_to_array", "array_to_path"]
 
 
 def scene_space(scene):
@@ -134,7 +134,39 @@ def clearance_energy(si, temperature):
     return collision_fn
 
 
-class SDS(ob.Planner):
+class PythonPlanner(ob.Planner):
+    """Base of the package's Python planners: ``solve`` never lets an exception escape into OMPL.
+
+    An exception that crossed into C++ would end an ``ompl.tools.Benchmark``
+    campaign; instead it is logged, kept in :attr:`last_error`, and the run
+    returns ``PlannerStatus.CRASH``, which the benchmark records as a failed
+    run.  Subclasses implement :meth:`plan`.
+    """
+
+    def __init__(self, si, name):
+        super().__init__(si, name)
+        self.last_error = None
+
+    def solve(self, ptc):
+        """Run :meth:`plan`; an exception becomes ``PlannerStatus.CRASH``."""
+        self.last_error = None
+        try:
+            return self.plan(ptc)
+        except Exception as error:  # noqa: BLE001 - any failure is one failed run, not a lost campaign
+            import traceback
+
+            from ompl import util as ou
+
+            self.last_error = f"{type(error).__name__}: {error}"
+            ou.OMPL_ERROR(f"{self.getName()} crashed: {self.last_error}\n{traceback.format_exc()}")
+            return ob.PlannerStatus(ob.PlannerStatus.CRASH)
+
+    def plan(self, ptc):
+        """The planner's own solve; returns an ``ompl.base.PlannerStatus``."""
+        raise NotImplementedError
+
+
+class SDS(PythonPlanner):
     """Six-Direction Search (Li et al., Sensors 2024) as an OMPL geometric planner.
 
     Parameters
@@ -276,7 +308,7 @@ class SDS(ob.Planner):
         self.last_results = []
         self.last_invalid_segments = []
 
-    def solve(self, ptc):
+    def plan(self, ptc):
         """Search from the straight line (or the seed path) until converged or ``ptc`` fires.
 
         Returns

@@ -12,7 +12,7 @@ from .paths import path_length, resample_path, straight_line
 from .planners import SDS, path_to_array, scene_setup
 from .registry import make_planner
 
-__all__ = ["quiet_ompl", "seed_ompl", "warm_up", "plan"]
+__all__ = ["quiet_ompl", "seed_ompl", "tree_vertices", "warm_up", "plan"]
 
 _PROCESS_SEED = None
 
@@ -52,6 +52,17 @@ def seed_ompl(seed):
     elif _PROCESS_SEED != seed:
         raise ValueError(f"OMPL was seeded with {_PROCESS_SEED} in this process; it cannot be reseeded with {seed}")
     return _PROCESS_SEED
+
+
+def tree_vertices(planner, si):
+    """int: vertices of a tree or roadmap planner's graph after a run (IRRT keeps its own tree)."""
+    from .irrt import IRRT
+
+    if isinstance(planner, IRRT):
+        return planner.vertices
+    data = ob.PlannerData(si)
+    planner.getPlannerData(data)
+    return data.numVertices()
 
 
 def warm_up(scene, checker):
@@ -111,9 +122,7 @@ def plan(scene, planner_name="sds", time_limit=5.0, seed=None, **sds_options):
         iterations = planner.iterations
         initial_energy, final_energy = planner.initial_energy, planner.final_energy
     else:
-        data = ob.PlannerData(si)
-        planner.getPlannerData(data)
-        iterations = data.numVertices()
+        iterations = tree_vertices(planner, si)
         initial_energy = model.evaluate(straight_line(scene.start, scene.goal, params.nodes)).total_energy
         final_energy = model.evaluate(resample_path(path, params.nodes)).total_energy if have_path else None
     clearance = path_clearance(scene, path) if len(path) else None

@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 
 from ompl import geometric as og
 
+from .irrt import IRRT
 from .planners import SDS
 
 __all__ = ["PlannerSpec", "PLANNERS", "planner_names", "make_planner"]
@@ -22,7 +23,7 @@ class PlannerSpec:
     Attributes
     ----------
     name : str
-    kind : {"sds", "ompl"}
+    kind : {"sds", "irrt", "ompl"}
     ompl_class : str
         The ``ompl.geometric`` class, for ``kind == "ompl"``.
     sds_options : dict
@@ -46,6 +47,7 @@ _SDS_SPECS = [
                 description="paper scheme: variable step, eq. (9), delta_0 = 0.1"),
     PlannerSpec("sds-reduce", "sds", sds_options={"node_reduction": True, "refinements": 0},
                 description="paper scheme: path node reduction, Algorithm 1, step 0.1"),
+    PlannerSpec("irrt", "irrt", description="the paper's comparison planner: improved RRT (sds_ompl.irrt)"),
 ]
 _OMPL_CLASSES = [
     "RRT", "RRTConnect", "RRTstar", "InformedRRTstar", "SORRTstar", "BITstar", "AORRTC", "PRM", "PRMstar",
@@ -69,7 +71,7 @@ def make_planner(name, si, scene, **sds_overrides):
     Parameters
     ----------
     name : str
-        A key of :data:`PLANNERS` (``irrt`` once that planner lands).
+        A key of :data:`PLANNERS`.
     si : ompl.base.SpaceInformation
     scene : sds_ompl.scene.Scene
         Its obstacles feed SDS's energy; its ``length_scale`` scales the SDS step.
@@ -85,7 +87,11 @@ def make_planner(name, si, scene, **sds_overrides):
     except KeyError:
         raise ValueError(f"unknown planner {name!r}; expected one of {', '.join(PLANNERS)}") from None
     if spec.kind == "ompl":
-        return getattr(og, spec.ompl_class)(si)
+        planner = getattr(og, spec.ompl_class)(si)
+        planner.setName(spec.name)
+        return planner
+    if spec.kind == "irrt":
+        return IRRT(si, name=spec.name)
     options = {"step": 0.1, **spec.sds_options}
     options.update({key: value for key, value in sds_overrides.items() if value is not None})
     scale = scene.energy_overrides.get("length_scale", 1.0)
