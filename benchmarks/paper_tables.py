@@ -1,4 +1,4 @@
-"""The paper's Tables 1 and 2 beside this project's numbers on the same scene.
+"""The paper's Tables 1, 2 and 3 beside this project's numbers on the same scenes.
 
 Section 3.1's single cuboid, 100 nodes, from the straight line (13.180 in the
 paper).  For each scheme (fixed step 0.1 and 0.01, variable step, path node
@@ -10,6 +10,13 @@ paper's own values sit beside each.  Two energy calibrations are run, both of
 which give the straight line 13.180: the default T = 0.2, w_c = 0.25, and
 T = 0.15, w_c = 0.2324, the temperature whose results come closest to the
 paper's tables in a sweep of T from 0.13 to 0.21.
+
+Table 3 runs SDS, RRT and IRRT (and RRT-Connect, for reference) on
+Section 3.4's multi-obstacle scene: medians over ``--runs`` runs of the
+iterations (sweeps for SDS, tree vertices for the trees) and of the
+``SimpleSetup.solve`` time, beside the paper's 205 / 359 / 329 iterations and
+0.112 / 4.30 / 0.469 s, and what the paper only claims in words: the minimum
+clearance (exact, over whole segments) and the path length.
 
 ``--plots DIR`` writes figures like the paper's Figures 5-12: the path with
 the obstacle in 3D and the total energy against the iteration.
@@ -26,8 +33,10 @@ from ompl import base as ob
 
 from sds_ompl.energy import EnergyParams, ObstacleEnergy
 from sds_ompl.paths import path_length, straight_line
+from sds_ompl.clearance import path_clearance
 from sds_ompl.planners import SDS, path_to_array, scene_setup
-from sds_ompl.planning import quiet_ompl, warm_up
+from sds_ompl.planning import quiet_ompl, seed_ompl, tree_vertices, warm_up
+from sds_ompl.registry import make_planner
 from sds_ompl.scene import load_scene
 
 REPO = Path(__file__).resolve().parents[1]
@@ -117,6 +126,71 @@ def format_markdown(table):
     return "\n".join(lines)
 
 
+#: Table 3 (Section 3.4): iterations and time (s).
+PAPER_TABLE3 = {"SDS": (205, 0.112469), "RRT": (359, 4.301346), "IRRT": (329, 0.469415)}
+TABLE3_PLANNERS = {
+    "sds": "SDS", "sds-0.1": "SDS", "sds-var": "SDS", "sds-reduce": "SDS", "sds-0.01": "SDS",
+    "rrt": "RRT", "irrt": "IRRT", "rrtconnect": None,
+}
+
+
+def table3(runs, time_limit=10.0):
+    """Table 3 rows: medians over ``runs`` runs per planner on the multi-obstacle scene."""
+    scene = load_scene(REPO / "scenes" / "paper_multi_obstacle.yaml")
+    rows = []
+    for name, paper_name in TABLE3_PLANNERS.items():
+        setup, checker = scene_setup(scene)
+        si = setup.getSpaceInformation()
+        planner = make_planner(name, si, scene)
+        setup.setPlanner(planner)
+        setup.setup()
+        warm_up(scene, checker)
+        iterations, times, clearances, lengths, exact = [], [], [], [], 0
+        for run in range(runs + 1):
+            setup.clear()
+            if hasattr(planner, "_rng"):  # IRRT draws from its own generator: one seed per run
+                planner._rng = np.random.default_rng([2024, run])
+            started = time.perf_counter()
+            status = setup.solve(ob.timedPlannerTerminationCondition(time_limit))
+            elapsed = time.perf_counter() - started
+            if run == 0:
+                continue  # warm-up
+            times.append(elapsed)
+            iterations.append(planner.iterations if isinstance(planner, SDS) else tree_vertices(planner, si))
+            if setup.haveExactSolutionPath():
+                exact += 1
+                path = path_to_array(setup.getSolutionPath())
+                clearances.append(path_clearance(scene, path).min_clearance)
+                lengths.append(path_length(path))
+        paper = PAPER_TABLE3.get(paper_name) if paper_name else None
+        rows.append({
+            "planner": name, "paper_planner": paper_name or "-", "runs": runs, "exact_rate": exact / runs,
+            "iterations_median": float(np.median(iterations)), "paper_iterations": paper[0] if paper else None,
+            "time_ms_median": 1e3 * float(np.median(times)), "paper_time_ms": 1e3 * paper[1] if paper else None,
+            "min_clearance_median": float(np.median(clearances)) if clearances else None,
+            "path_length_median": float(np.median(lengths)) if lengths else None,
+        })
+    return pd.DataFrame(rows)
+
+
+def format_table3(table):
+    lines = [
+        "| planner | paper's | exact runs | iterations, median (paper) | time ms, median (paper) "
+        "| min clearance, median | length, median |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for row in table.itertuples():
+        paper_iterations = "-" if pd.isna(row.paper_iterations) else int(row.paper_iterations)
+        paper_time = "-" if pd.isna(row.paper_time_ms) else f"{row.paper_time_ms:.1f}"
+        clearance = "-" if row.min_clearance_median is None or pd.isna(row.min_clearance_median) else f"{row.min_clearance_median:.3f}"
+        length = "-" if row.path_length_median is None or pd.isna(row.path_length_median) else f"{row.path_length_median:.2f}"
+        lines.append(
+            f"| {row.planner} | {row.paper_planner} | {row.exact_rate:.0%} | {row.iterations_median:g} ({paper_iterations}) "
+            f"| {row.time_ms_median:.2f} ({paper_time}) | {clearance} | {length} |"
+        )
+    return "\n".join(lines)
+
+
 def cuboid_edges(box):
     corners = box.vertices()
     edges = []
@@ -165,10 +239,14 @@ def write_plots(scene, runs, folder):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=11, help="timed runs per scheme (default 11)")
-    parser.add_argument("--out", type=Path, default=Path("results"), help="folder for paper_tables.csv and .md")
+    parser.add_argument("--out", type=Path, default=Path("results"),
+                        help="folder for paper_tables.csv, paper_table3.csv and paper_tables.md")
     parser.add_argument("--plots", type=Path, default=None, metavar="DIR", help="write PNG figures here")
+    parser.add_argument("--runs", type=int, default=20, help="Table 3 runs per planner (default 20)")
+    parser.add_argument("--seed", type=int, default=1, help="OMPL's seed for Table 3's RRT (default 1)")
     args = parser.parse_args(argv)
     quiet_ompl()
+    seed_ompl(args.seed)
     scene = load_scene(REPO / "scenes" / "paper_single_cuboid.yaml")
     straight = ObstacleEnergy.from_scene(scene, EnergyParams()).evaluate(straight_line(scene.start, scene.goal, 100))
     table, runs = build_tables(scene, args.repeats)
@@ -176,8 +254,14 @@ def main(argv=None):
     table.to_csv(args.out / "paper_tables.csv", index=False)
     markdown = format_markdown(table)
     (args.out / "paper_tables.md").write_text(markdown + "\n")
+    third = table3(args.runs)
+    third.to_csv(args.out / "paper_table3.csv", index=False)
+    third_markdown = format_table3(third)
+    (args.out / "paper_tables.md").write_text(markdown + "\n\n" + third_markdown + "\n")
     print(f"Straight line: E = {straight.total_energy:.4f} (paper 13.180)\n")
     print(markdown)
+    print("\nTable 3 (paper_multi_obstacle):\n")
+    print(third_markdown)
     if args.plots is not None:
         for path in write_plots(scene, runs, args.plots):
             print("wrote", path)

@@ -137,6 +137,69 @@ def _cmd_clearance(args):
     return 0
 
 
+def _cmd_scene_random(args):
+    from .random_scenes import write_random_scene
+    from .scene import load_scene as reload
+
+    try:
+        write_random_scene(args.out, args.seed, args.obstacles, args.name)
+    except OSError as error:
+        raise InputError(args.out, "", f"cannot write the scene: {error.strerror or error}") from None
+    print(reload(args.out).summary())
+    return 0
+
+
+def _planner_list(text):
+    from .registry import PLANNERS
+
+    names = [name.strip() for name in text.split(",") if name.strip()]
+    unknown = [name for name in names if name not in PLANNERS]
+    if unknown or not names:
+        raise argparse.ArgumentTypeError(
+            f"unknown planner {', '.join(unknown) or '(none)'}; expected names from: {', '.join(PLANNERS)}"
+        )
+    return names
+
+
+def _cmd_bench(args):
+    from .bench import Campaign, run_campaign
+    from .planning import quiet_ompl
+
+    scenes = args.scenes or [str(path) for path in default_bench_scenes()]
+    for scene in scenes:
+        load_scene(scene)  # every scene is checked before anything runs
+    quiet_ompl()
+    campaign = Campaign(
+        scenes=scenes, planners=args.planners, runs=args.runs, time_limit=args.time_limit, seed=args.seed,
+        simplify=args.simplify, save_paths=args.save_paths,
+    )
+    try:
+        args.out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise InputError(args.out, "", f"cannot create the output folder: {error.strerror or error}") from None
+    runs, summary = run_campaign(
+        campaign, args.out, resume=args.resume, jobs=args.jobs, show_progress=True,
+        log=lambda line: print(line, file=sys.stderr),
+    )
+    columns = ["scene", "planner", "runs", "success_rate", "exact_collision_free_rate", "time_s_median",
+               "iterations_median", "path_length_median", "min_clearance_median"]
+    if len(summary):
+        print(summary[columns].to_string(index=False, float_format=lambda v: f"{v:.4g}"))
+    print(f"wrote {args.out}/runs.csv, summary.csv, benchmark.db, logs/, paths/, plots/")
+    return 0
+
+
+def default_bench_scenes():
+    """list of Path: the paper's scenes, from the repository's or the working folder's ``scenes/``."""
+    from pathlib import Path
+
+    for folder in (Path(__file__).resolve().parents[1] / "scenes", Path("scenes")):
+        found = sorted(folder.glob("paper_*.yaml"))
+        if found:
+            return found
+    raise InputError("scenes/", "", "no paper_*.yaml scenes found; name the scene files to benchmark")
+
+
 def build_parser():
     """argparse.ArgumentParser: the whole command line."""
     parser = argparse.ArgumentParser(prog="sds-ompl", description=__doc__.splitlines()[0])
@@ -147,6 +210,12 @@ def build_parser():
     check = scene_commands.add_parser("check", help="validate scene files and print a summary line each")
     check.add_argument("files", nargs="+", metavar="FILE")
     check.set_defaults(handler=_cmd_scene_check)
+    random = scene_commands.add_parser("random", help="write a seeded random cluttered scene")
+    random.add_argument("--seed", type=_number(int, 0, label="--seed"), required=True)
+    random.add_argument("--obstacles", type=_number(int, 0, label="--obstacles"), default=12)
+    random.add_argument("--name", default=None)
+    random.add_argument("--out", required=True, metavar="FILE.yaml")
+    random.set_defaults(handler=_cmd_scene_random)
 
     energy = commands.add_parser("energy", help="energy of the straight start-goal line (eqs. 1-7)")
     energy.add_argument("file", metavar="FILE")
@@ -177,6 +246,26 @@ def build_parser():
     clearance.add_argument("path", metavar="PATH.csv")
     clearance.add_argument("--json", action="store_true", help="print one JSON object")
     clearance.set_defaults(handler=_cmd_clearance)
+
+    from pathlib import Path
+
+    from .bench import DEFAULT_PLANNERS
+
+    bench = commands.add_parser("bench", help="benchmark planners on scenes through ompl.tools.Benchmark")
+    bench.add_argument("scenes", nargs="*", metavar="SCENE", help="scene files (default: scenes/paper_*.yaml)")
+    bench.add_argument("--planners", type=_planner_list, default=list(DEFAULT_PLANNERS),
+                       help=f"comma-separated registry names (default {','.join(DEFAULT_PLANNERS)})")
+    bench.add_argument("--runs", type=_number(int, 1, label="--runs"), default=20, help="runs per planner (default 20)")
+    bench.add_argument("--time-limit", type=_number(float, 0, strict=True, label="--time-limit"), default=10.0,
+                       help="seconds per run (default 10)")
+    bench.add_argument("--seed", type=_number(int, 0, label="--seed"), default=1, help="OMPL seed (default 1)")
+    bench.add_argument("--out", type=Path, default=Path("results"), metavar="DIR", help="output folder (default results)")
+    bench.add_argument("--simplify", action=argparse.BooleanOptionalAction, default=True,
+                       help="also report each path after OMPL's PathSimplifier (default on)")
+    bench.add_argument("--jobs", type=_number(int, 1, label="--jobs"), default=1, help="scenes in parallel processes")
+    bench.add_argument("--save-paths", action="store_true", help="write every run's path as CSV")
+    bench.add_argument("--resume", action="store_true", help="skip scenes already complete in DIR")
+    bench.set_defaults(handler=_cmd_bench)
     return parser
 
 

@@ -1,0 +1,547 @@
+"""The benchmark harness: SDS beside RRT, RRT-Connect, IRRT and any OMPL planner, through ``ompl.tools.Benchmark``.
+
+One experiment per scene, every planner on the scene's one validity checker
+and motion validator.  Outputs in the campaign folder:
+
+* ``runs.csv``: one row per run, columns :data:`RUN_COLUMNS` (see :func:`result_row`);
+* ``summary.csv``: per scene and planner (see :func:`summarise`);
+* ``logs/SCENE.log``: OMPL's benchmark log, with this package's per-run
+  columns added, and ``benchmark.db``, the Planner Arena database built from
+  the logs by ``ompl.tools.readBenchmarkLog``;
+* ``paths/SCENE/PLANNER/RUN.csv`` (header ``x,y,z``): every run with ``save_paths``, run 0 always;
+* ``plots/``: time and minimum-clearance box plots, one 3D view per scene.
+
+Each scene's results are written when it finishes (``parts/SCENE.csv`` and
+its configuration), and ``runs.csv``, ``summary.csv`` and the database are
+rebuilt from the parts, so a crash loses at most the scene in progress and
+``resume`` skips scenes already complete with the same configuration.
+"""
+
+import json
+import math
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from ompl import base as ob
+from ompl import geometric as og
+from ompl import tools as ot
+
+from .clearance import ClearanceWorld, path_clearance
+from .energy import EnergyParams, ObstacleEnergy
+from .files import write_points_csv, write_text_atomic
+from .irrt import IRRT
+from .paths import path_length, resample_path
+from .planners import SDS, path_to_array, scene_setup
+from .planning import seed_ompl, tree_vertices, warm_up
+from .registry import make_planner
+
+__all__ = [
+    "RUN_COLUMNS",
+    "DEFAULT_PLANNERS",
+    "Campaign",
+    "result_row",
+    "summarise",
+    "run_scene",
+    "run_campaign",
+    "add_columns_to_log",
+]
+
+#: ``runs.csv`` columns, in order, with their units.  Lengths and clearances are in the scene's units;
+#: times in seconds; energies are the paper's (dimensionless); ``iterations`` is the sweep count for SDS
+#: and the number of tree (or roadmap) vertices for every other planner.
+RUN_COLUMNS = {
+    "scene": "scene name",
+    "planner": "registry name",
+    "run": "run index from 0",
+    "seed": "OMPL's process-wide random seed (IRRT's own generator is seeded from it and the run)",
+    "status": "exact, approximate, timeout, crash, invalid_start, invalid_goal, unrecognized_goal_type, ...",
+    "solved": "OMPL found a path (exact or approximate)",
+    "exact": "OMPL's exact solution",
+    "time_s": "planning time reported by OMPL, s",
+    "iterations": "SDS sweeps; tree or roadmap vertices otherwise",
+    "path_length": "length of the returned path",
+    "segments": "segments of the returned path",
+    "min_clearance": "exact minimum signed distance to the obstacles over whole segments (negative: inside)",
+    "mean_clearance": "mean of the checker's clearance() over the waypoints (OMPL's 'solution clearance')",
+    "collision_free": "no segment within 1e-9 of an obstacle, by the clearance module",
+    "smoothness": "OMPL's path smoothness (sum of squared turning terms; lower is smoother)",
+    "total_energy": "E = L + w_c C of the path resampled to the energy's nodes (SDS: its own path)",
+    "collision_energy": "C of that path",
+    "path_energy": "L of that path",
+    "nodes": "waypoints of the returned path",
+    "simplified_length": "length after OMPL's PathSimplifier (empty without simplification)",
+    "simplified_min_clearance": "exact minimum clearance of the simplified path",
+}
+
+DEFAULT_PLANNERS = ["sds", "sds-var", "sds-reduce", "sds-0.01", "rrt", "rrtconnect", "irrt"]
+
+_STATUS_NAMES = {
+    0: "unknown", 1: "invalid_start", 2: "invalid_goal", 3: "unrecognized_goal_type", 4: "timeout",
+    5: "approximate", 6: "exact", 7: "crash", 8: "abort", 9: "infeasible",
+}
+
+#: Extra per-run columns added to OMPL's log (and so to the Planner Arena database), with OMPL's types.
+_LOG_COLUMNS = {
+    "iterations": "INTEGER",
+    "min_clearance": "REAL",
+    "collision_free": "BOOLEAN",
+    "total_energy": "REAL",
+    "collision_energy": "REAL",
+    "path_energy": "REAL",
+    "simplified_min_clearance": "REAL",
+}
+
+
+@dataclass(frozen=True)
+class Campaign:
+    """What a benchmark campaign runs.
+
+    Attributes
+    ----------
+    scenes : list of str
+        Scene files.
+    planners : list of str
+        Registry names.
+    runs : int
+        Runs per scene and planner.
+    time_limit : float
+        Seconds per run.
+    seed : int
+        OMPL's random seed (in each worker process: ``seed + scene index``).
+    simplify : bool
+        Also simplify each path with OMPL's PathSimplifier and report it.
+    save_paths : bool
+        Write every run's path as CSV.
+    """
+
+    scenes: list
+    planners: list = field(default_factory=lambda: list(DEFAULT_PLANNERS))
+    runs: int = 20
+    time_limit: float = 10.0
+    seed: int = 1
+    simplify: bool = True
+    save_paths: bool = False
+
+    def scene_config(self):
+        """dict: the settings that make a finished scene reusable by ``resume``."""
+        return {"planners": list(self.planners), "runs": self.runs, "time_limit": self.time_limit,
+                "seed": self.seed, "simplify": self.simplify, "save_paths": self.save_paths}
+
+
+def _number(value):
+    return None if value is None or (isinstance(value, float) and math.isnan(value)) else value
+
+
+def result_row(scene, planner, run, seed, ompl_run, measured):
+    """One row of ``runs.csv``: the single definition of a benchmark result.
+
+    Parameters
+    ----------
+    scene, planner : str
+    run, seed : int
+    ompl_run : dict
+        OMPL's recorded properties of the run (``RunProperties.to_dict()``), keys with their types.
+    measured : dict
+        What the harness measured on the run's path (see :data:`RUN_COLUMNS`).
+
+    Returns
+    -------
+    row : dict
+        Keys exactly :data:`RUN_COLUMNS`.
+    """
+
+    def ompl(name, kind=float):
+        for key, value in ompl_run.items():
+            if key.rsplit(" ", 1)[0] == name:
+                try:
+                    return kind(float(value))
+                except ValueError:
+                    return None
+        return None
+
+    status_code = ompl("status", int)
+    status = measured.get("status") or _STATUS_NAMES.get(status_code, "unknown")
+    solved = bool(ompl("solved", int)) if ompl("solved", int) is not None else False
+    row = {
+        "scene": scene,
+        "planner": planner,
+        "run": int(run),
+        "seed": int(seed),
+        "status": status,
+        "solved": solved and status in ("exact", "approximate"),
+        "exact": status == "exact",
+        "time_s": ompl("time"),
+        "iterations": measured.get("iterations"),
+        "path_length": ompl("solution length") if solved else None,
+        "segments": ompl("solution segments", int) if solved else None,
+        "min_clearance": measured.get("min_clearance"),
+        "mean_clearance": ompl("solution clearance") if solved else None,
+        "collision_free": measured.get("collision_free"),
+        "smoothness": ompl("solution smoothness") if solved else None,
+        "total_energy": measured.get("total_energy"),
+        "collision_energy": measured.get("collision_energy"),
+        "path_energy": measured.get("path_energy"),
+        "nodes": measured.get("nodes"),
+        "simplified_length": measured.get("simplified_length"),
+        "simplified_min_clearance": measured.get("simplified_min_clearance"),
+    }
+    return {key: _number(row[key]) for key in RUN_COLUMNS}
+
+
+def _quantiles(column):
+    values = column.dropna()
+    if values.empty:
+        return (None, None, None)
+    return tuple(float(values.quantile(q)) for q in (0.25, 0.5, 0.75))
+
+
+def summarise(runs):
+    """Per scene and planner: runs, success rates, and quartiles of time, iterations, length and clearance.
+
+    Parameters
+    ----------
+    runs : pandas.DataFrame
+        ``runs.csv``.
+
+    Returns
+    -------
+    summary : pandas.DataFrame
+        ``success_rate``: share of runs with an exact solution; ``exact_collision_free_rate``: exact and
+        collision-free by the clearance module; ``*_q1``, ``*_median``, ``*_q3`` over the exact runs.
+    """
+    rows = []
+    for (scene, planner), group in runs.groupby(["scene", "planner"], sort=False):
+        exact = group[group["exact"].astype(bool)]
+        row = {
+            "scene": scene, "planner": planner, "runs": len(group),
+            "success_rate": float(group["exact"].astype(bool).mean()),
+            "exact_collision_free_rate": float((group["exact"].astype(bool) & group["collision_free"].fillna(False).astype(bool)).mean()),
+            "crashes": int((group["status"] == "crash").sum()),
+        }
+        for column in ("time_s", "iterations", "path_length", "min_clearance"):
+            q1, median, q3 = _quantiles(exact[column])
+            row.update({f"{column}_q1": q1, f"{column}_median": median, f"{column}_q3": q3})
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def _measure(scene, world, model, params, planner, setup, simplify, save_to):
+    """What the harness measures after one run (called from Benchmark's post-run event)."""
+    measured = {}
+    if isinstance(planner, SDS):
+        summary = planner.run_log[-1] if planner.run_log else {}
+        measured["iterations"] = summary.get("iterations")
+    elif isinstance(planner, IRRT):
+        measured["iterations"] = planner.vertices
+        if planner.last_error:
+            measured["status"] = "crash"
+    else:
+        measured["iterations"] = tree_vertices(planner, setup.getSpaceInformation())
+    if getattr(planner, "last_error", None):
+        measured["status"] = "crash"
+    if not setup.haveSolutionPath():
+        return measured
+    path = path_to_array(setup.getSolutionPath())
+    clearance = path_clearance(world, path)
+    energy = model.evaluate(path if len(path) == params.nodes else resample_path(path, params.nodes))
+    measured.update(
+        min_clearance=float(clearance.min_clearance), collision_free=bool(clearance.collision_free),
+        total_energy=energy.total_energy, collision_energy=energy.collision_energy, path_energy=energy.path_energy,
+        nodes=len(path),
+    )
+    if simplify:
+        simplified = og.PathGeometric(setup.getSolutionPath())
+        og.PathSimplifier(setup.getSpaceInformation()).simplify(simplified, 1.0)
+        points = path_to_array(simplified)
+        measured["simplified_length"] = path_length(points)
+        measured["simplified_min_clearance"] = float(path_clearance(world, points).min_clearance)
+    if save_to is not None:
+        save_to.parent.mkdir(parents=True, exist_ok=True)
+        write_points_csv(save_to, path)
+    return measured
+
+
+def run_scene(scene, campaign, out_dir, progress=None, seed=None):
+    """Benchmark every planner of a campaign on one scene.
+
+    Parameters
+    ----------
+    scene : sds_ompl.scene.Scene
+    campaign : Campaign
+    out_dir : Path
+        The campaign folder (``logs/`` and ``paths/`` are written under it).
+    progress : callable or None
+        Called with no argument after each run.
+    seed : int or None
+        OMPL's seed for this process; default ``campaign.seed``.
+
+    Returns
+    -------
+    rows : list of dict
+        :func:`result_row` rows, planners in campaign order, runs in order.
+    """
+    seed = seed_ompl(campaign.seed if seed is None else seed)
+    setup, checker = scene_setup(scene)
+    si = setup.getSpaceInformation()
+    warm_up(scene, checker)
+    params = EnergyParams.for_scene(scene)
+    model = ObstacleEnergy.from_scene(scene, params)
+    world = ClearanceWorld(scene.obstacles)
+    benchmark = ot.Benchmark(setup, scene.name)
+    planners = {}
+    for name in campaign.planners:
+        planner = make_planner(name, si, scene)
+        planners[planner.getName()] = planner
+        benchmark.addPlanner(planner)
+    run_index = {name: 0 for name in planners}
+    measured = {name: [] for name in planners}
+
+    def before_run(planner):
+        python_planner = planners.get(planner.getName())
+        if isinstance(python_planner, IRRT):
+            python_planner._rng = np.random.default_rng([seed, run_index[planner.getName()]])
+
+    def after_run(planner, run):
+        name = planner.getName()
+        index = run_index[name]
+        # Run 0 is always kept: the 3D plot shows it.
+        keep = campaign.save_paths or index == 0
+        save_to = out_dir / "paths" / scene.name / name / f"{index}.csv" if keep else None
+        try:
+            values = _measure(scene, world, model, params, planners[name], setup, campaign.simplify, save_to)
+        except Exception as error:  # noqa: BLE001 - a failed measurement is one bad row, not a lost campaign
+            values = {"status": "crash", "error": f"{type(error).__name__}: {error}"}
+        measured[name].append(values)
+        run_index[name] = index + 1
+        if progress is not None:
+            progress()
+
+    benchmark.setPreRunEvent(before_run)
+    benchmark.setPostRunEvent(after_run)
+    request = ot.Request(
+        maxTime=float(campaign.time_limit), maxMem=4096.0, runCount=int(campaign.runs),
+        displayProgress=False, saveConsoleOutput=False, simplify=False,
+    )
+    benchmark.benchmark(request)
+    log = out_dir / "logs" / f"{scene.name}.log"
+    log.parent.mkdir(parents=True, exist_ok=True)
+    benchmark.saveResultsToFile(str(log))
+    experiment = benchmark.getRecordedExperimentData()
+    rows = []
+    for planner_data in experiment.planners:
+        name = planner_data.name.removeprefix("geometric_")
+        for index, run in enumerate(planner_data.runs):
+            values = measured[name][index] if index < len(measured[name]) else {"status": "crash"}
+            rows.append(result_row(scene.name, name, index, seed, run.to_dict(), values))
+    add_columns_to_log(log, {name: measured[name] for name in measured})
+    return rows
+
+
+def add_columns_to_log(log, measured):
+    """Add this package's per-run columns to an OMPL benchmark log, in place (atomically).
+
+    OMPL's post-run event gets a copy of the run's properties, so extra
+    properties cannot reach the log through it; the saved log is rewritten
+    instead, which is what ``readBenchmarkLog`` then puts into the database.
+
+    Parameters
+    ----------
+    log : Path
+    measured : dict
+        Planner name (without ``geometric_``) -> list of per-run dicts.
+    """
+    lines = Path(log).read_text().splitlines()
+    output, index, planner = [], 0, None
+    while index < len(lines):
+        line = lines[index]
+        if line.startswith("geometric_") and index + 1 < len(lines) and lines[index + 1].endswith("common properties"):
+            planner = line.removeprefix("geometric_")
+        if planner is not None and line.endswith("properties for each run"):
+            count = int(line.split()[0])
+            output.append(f"{count + len(_LOG_COLUMNS)} properties for each run")
+            output.extend(lines[index + 1 : index + 1 + count])
+            output.extend(f"{name} {kind}" for name, kind in _LOG_COLUMNS.items())
+            index += 1 + count
+            runs_line = lines[index]
+            run_count = int(runs_line.split()[0])
+            output.append(runs_line)
+            for run in range(run_count):
+                values = measured.get(planner, [])
+                extra = values[run] if run < len(values) else {}
+                cells = []
+                for name, kind in _LOG_COLUMNS.items():
+                    value = extra.get(name)
+                    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+                        cells.append("")
+                    elif kind == "BOOLEAN":
+                        cells.append(str(int(bool(value))))
+                    else:
+                        cells.append(repr(float(value)) if kind == "REAL" else str(int(value)))
+                output.append(lines[index + 1 + run].rstrip() + " " + "; ".join(cells) + "; ")
+            index += 1 + run_count
+            planner = None
+            continue
+        output.append(line)
+        index += 1
+    write_text_atomic(log, "\n".join(output) + "\n")
+
+
+def _write_tables(out_dir, scene_order=()):
+    order = {name: index for index, name in enumerate(scene_order)}
+    parts = sorted((out_dir / "parts").glob("*.csv"), key=lambda part: (order.get(part.stem, len(order)), part.stem))
+    runs = pd.concat([pd.read_csv(part) for part in parts], ignore_index=True) if parts else pd.DataFrame(columns=list(RUN_COLUMNS))
+    runs = runs[list(RUN_COLUMNS)]
+    write_text_atomic(out_dir / "runs.csv", runs.to_csv(index=False))
+    summary = summarise(runs) if len(runs) else pd.DataFrame()
+    write_text_atomic(out_dir / "summary.csv", summary.to_csv(index=False))
+    return runs, summary
+
+
+def _write_database(out_dir):
+    logs = sorted((out_dir / "logs").glob("*.log"))
+    database = out_dir / "benchmark.db"
+    temporary = out_dir / ".benchmark.db.tmp"
+    temporary.unlink(missing_ok=True)
+    if logs:
+        import contextlib
+        import io
+
+        with contextlib.redirect_stdout(io.StringIO()):  # readBenchmarkLog prints a line per file
+            ot.readBenchmarkLog(str(temporary), [str(log) for log in logs], False)
+        temporary.replace(database)
+
+
+def _scene_done(out_dir, scene_name, config):
+    marker = out_dir / "parts" / f"{scene_name}.json"
+    part = out_dir / "parts" / f"{scene_name}.csv"
+    if not (marker.exists() and part.exists() and (out_dir / "logs" / f"{scene_name}.log").exists()):
+        return False
+    try:
+        return json.loads(marker.read_text()) == config
+    except (OSError, ValueError):
+        return False
+
+
+def _record_scene(out_dir, scene_name, rows, config):
+    parts = out_dir / "parts"
+    parts.mkdir(parents=True, exist_ok=True)
+    write_text_atomic(parts / f"{scene_name}.csv", pd.DataFrame(rows, columns=list(RUN_COLUMNS)).to_csv(index=False))
+    write_text_atomic(parts / f"{scene_name}.json", json.dumps(config, sort_keys=True))
+
+
+def _worker(scene_file, campaign_fields, out_dir, seed):
+    """Run one scene in a worker process (``jobs > 1``)."""
+    from .planning import quiet_ompl
+    from .scene import load_scene
+
+    quiet_ompl()
+    campaign = Campaign(**campaign_fields)
+    scene = load_scene(scene_file)
+    return scene.name, run_scene(scene, campaign, Path(out_dir), seed=seed)
+
+
+def _crash_rows(scene_name, campaign, seed):
+    return [
+        result_row(scene_name, planner, run, seed, {}, {"status": "crash"})
+        for planner in campaign.planners for run in range(campaign.runs)
+    ]
+
+
+def run_campaign(campaign, out_dir, resume=False, jobs=1, show_progress=True, plots=True, log=print):
+    """Run a campaign and write every output (see the module text).
+
+    Parameters
+    ----------
+    campaign : Campaign
+    out_dir : str or Path
+    resume : bool
+        Skip scenes already complete in ``out_dir`` with the same configuration.
+    jobs : int
+        Scenes run in parallel worker processes when > 1 (each scene also
+        isolated from a crash of another); 1 runs them in this process.
+    show_progress : bool
+        A progress bar over all runs on the terminal.
+    plots : bool
+        Write the PNG plots.
+    log : callable
+        Receives one line per finished or skipped scene.
+
+    Returns
+    -------
+    runs, summary : pandas.DataFrame
+    """
+    from .scene import load_scene
+
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    config = campaign.scene_config()
+    scenes = [load_scene(path) for path in campaign.scenes]  # validate them all before running any
+    pending = []
+    for index, scene in enumerate(scenes):
+        if resume and _scene_done(out_dir, scene.name, config):
+            log(f"{scene.name}: complete in {out_dir}, skipped (--resume)")
+        else:
+            pending.append((index, scene))
+    order = [scene.name for scene in scenes]
+    total = len(pending) * len(campaign.planners) * campaign.runs
+    bar = _progress_bar(total, show_progress)
+    started = time.perf_counter()
+    try:
+        if jobs <= 1:
+            for index, scene in pending:
+                rows = run_scene(scene, campaign, out_dir, progress=bar.update if bar else None)
+                _finish_scene(out_dir, scene.name, rows, config, log, started, order)
+        else:
+            _run_parallel(pending, campaign, out_dir, jobs, bar, config, log, started, order)
+    finally:
+        if bar is not None:
+            bar.close()
+    runs, summary = _write_tables(out_dir, order)
+    _write_database(out_dir)
+    if plots and len(runs):
+        from .bench_plots import write_plots
+
+        write_plots(runs, scenes, out_dir)
+    return runs, summary
+
+
+def _finish_scene(out_dir, scene_name, rows, config, log, started, scene_order):
+    _record_scene(out_dir, scene_name, rows, config)
+    _write_tables(out_dir, scene_order)  # runs.csv is current after every scene
+    log(f"{scene_name}: {len(rows)} runs written ({time.perf_counter() - started:.1f} s so far)")
+
+
+def _run_parallel(pending, campaign, out_dir, jobs, bar, config, log, started, scene_order):
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+    from concurrent.futures.process import BrokenProcessPool
+
+    context = multiprocessing.get_context("spawn")  # OMPL and numba are not fork-safe
+    with ProcessPoolExecutor(max_workers=jobs, mp_context=context) as pool:
+        futures = {
+            pool.submit(_worker, str(Path(scene.source)), asdict(campaign), str(out_dir), campaign.seed + index): (index, scene)
+            for index, scene in pending
+        }
+        for future in as_completed(futures):
+            index, scene = futures[future]
+            try:
+                name, rows = future.result()
+            except (BrokenProcessPool, Exception) as error:  # noqa: BLE001 - a dead worker is one failed scene
+                log(f"{scene.name}: the worker failed ({type(error).__name__}: {error}); its runs are recorded as crashes")
+                name, rows = scene.name, _crash_rows(scene.name, campaign, campaign.seed + index)
+            if bar is not None:
+                bar.update(len(campaign.planners) * campaign.runs)
+            _finish_scene(out_dir, name, rows, config, log, started, scene_order)
+
+
+def _progress_bar(total, show):
+    if not show or total == 0:
+        return None
+    import sys
+
+    from tqdm import tqdm
+
+    return tqdm(total=total, unit="run", desc="benchmark", file=sys.stderr, disable=not sys.stderr.isatty())

@@ -1,0 +1,76 @@
+"""Seeded cluttered scenes beyond the paper: boxes, spheres and cylinders in the paper's [0, 10]^3 workspace."""
+
+import numpy as np
+import yaml
+
+from .scene import scene_from_dict
+
+__all__ = ["random_scene_document", "write_random_scene"]
+
+
+def random_scene_document(seed, obstacles=12, name=None, size=10.0, max_tries=1000):
+    """A valid scene document (dict) with ``obstacles`` random obstacles.
+
+    Start and goal are opposite corners, 0.5 inside the bounds; obstacles are
+    drawn uniformly (a third each of boxes, spheres and vertical cylinders,
+    sized 0.6 to 2.4) and redrawn while they would contain the start or the goal.
+
+    Parameters
+    ----------
+    seed : int
+    obstacles : int
+    name : str or None
+        Default ``random_{obstacles}_{seed}``.
+    size : float
+        Edge of the cubic workspace.
+
+    Returns
+    -------
+    document : dict
+        Ready for :func:`sds_ompl.scene.scene_from_dict` or YAML.
+    """
+    if obstacles < 0:
+        raise ValueError(f"obstacles must be >= 0, got {obstacles}")
+    rng = np.random.default_rng(seed)
+    start, goal = [0.5, 0.5, 0.5], [size - 0.5, size - 0.5, size - 0.5]
+    document = {
+        "name": name or f"random_{obstacles}_{seed}",
+        "description": f"{obstacles} random obstacles, seed {seed} (sds_ompl.random_scenes)",
+        "units": "m",
+        "bounds": {"low": [0.0, 0.0, 0.0], "high": [size] * 3},
+        "start": start,
+        "goal": goal,
+        "obstacles": [],
+    }
+    kinds = ["box", "sphere", "cylinder"]
+    for index in range(obstacles):
+        for _ in range(max_tries):
+            kind = kinds[index % 3]
+            center = rng.uniform(1.0, size - 1.0, 3).round(3)
+            extent = rng.uniform(0.6, 2.4, 3).round(3)
+            if kind == "box":
+                spec = {"type": "box", "min": (center - extent / 2).tolist(), "max": (center + extent / 2).tolist()}
+            elif kind == "sphere":
+                spec = {"type": "sphere", "center": center.tolist(), "radius": float(extent[0] / 2)}
+            else:
+                base = [float(center[0]), float(center[1]), float(max(center[2] - extent[2], 0.0))]
+                spec = {"type": "cylinder", "base": base, "radius": float(extent[0] / 2), "height": float(2 * extent[2])}
+            trial = dict(document, obstacles=[*document["obstacles"], spec])
+            try:
+                scene_from_dict(trial)
+            except ValueError:
+                continue  # it swallowed the start or the goal: draw again
+            document = trial
+            break
+        else:
+            raise RuntimeError(f"could not place obstacle {index} in {max_tries} tries")
+    return document
+
+
+def write_random_scene(path, seed, obstacles=12, name=None):
+    """Write :func:`random_scene_document` as YAML; returns the document."""
+    document = random_scene_document(seed, obstacles, name)
+    from .files import write_text_atomic
+
+    write_text_atomic(path, yaml.safe_dump(document, sort_keys=False, default_flow_style=None))
+    return document
