@@ -504,7 +504,10 @@ def run_campaign(campaign, out_dir, resume=False, jobs=1, show_progress=True, pl
     if plots and len(runs):
         from .bench_plots import write_plots
 
-        write_plots(runs, scenes, out_dir)
+        try:
+            write_plots(runs, scenes, out_dir)
+        except Exception as error:  # noqa: BLE001 - the tables are written; a plot failure must not hide them
+            log(f"plots: not written ({type(error).__name__}: {error})")
     return runs, summary
 
 
@@ -520,7 +523,8 @@ def _run_parallel(pending, campaign, out_dir, jobs, bar, config, log, started, s
     from concurrent.futures.process import BrokenProcessPool
 
     context = multiprocessing.get_context("spawn")  # OMPL and numba are not fork-safe
-    with ProcessPoolExecutor(max_workers=jobs, mp_context=context) as pool:
+    # A fresh process per scene: OMPL takes one seed per process, and a crash takes only its own scene.
+    with ProcessPoolExecutor(max_workers=jobs, mp_context=context, max_tasks_per_child=1) as pool:
         futures = {
             pool.submit(_worker, str(Path(scene.source)), asdict(campaign), str(out_dir), campaign.seed + index): (index, scene)
             for index, scene in pending

@@ -22,7 +22,7 @@ def _box_plot(runs, column, label, target, log_scale=False):
         axis.set_xticks(range(1, len(planners) + 1), planners, rotation=45, ha="right", fontsize=8)
         axis.set_title(scene, fontsize=9)
         axis.set_ylabel(label)
-        if log_scale:
+        if log_scale and (group[column] > 0).any():
             axis.set_yscale("log")
         if column == "min_clearance":
             axis.axhline(0.0, color="red", linewidth=0.8)

@@ -49,12 +49,14 @@ def random_scene_document(seed, obstacles=12, name=None, size=10.0, max_tries=10
             center = rng.uniform(1.0, size - 1.0, 3).round(3)
             extent = rng.uniform(0.6, 2.4, 3).round(3)
             if kind == "box":
-                spec = {"type": "box", "min": (center - extent / 2).tolist(), "max": (center + extent / 2).tolist()}
+                spec = {"type": "box", "min": (center - extent / 2).round(4).tolist(),
+                        "max": (center + extent / 2).round(4).tolist()}
             elif kind == "sphere":
-                spec = {"type": "sphere", "center": center.tolist(), "radius": float(extent[0] / 2)}
+                spec = {"type": "sphere", "center": center.tolist(), "radius": round(float(extent[0] / 2), 4)}
             else:
-                base = [float(center[0]), float(center[1]), float(max(center[2] - extent[2], 0.0))]
-                spec = {"type": "cylinder", "base": base, "radius": float(extent[0] / 2), "height": float(2 * extent[2])}
+                base = [float(center[0]), float(center[1]), round(float(max(center[2] - extent[2], 0.0)), 4)]
+                spec = {"type": "cylinder", "base": base, "radius": round(float(extent[0] / 2), 4),
+                        "height": round(float(2 * extent[2]), 4)}
             trial = dict(document, obstacles=[*document["obstacles"], spec])
             try:
                 scene_from_dict(trial)
