@@ -1,0 +1,105 @@
+"""IRRT's three rules, and that it solves the paper's scenes."""
+
+import numpy as np
+import pytest
+from ompl import base as ob
+
+from sds_ompl.clearance import path_clearance
+from sds_ompl.irrt import IRRT
+from sds_ompl.planners import path_to_array, scene_setup
+from sds_ompl.scene import load_scene
+
+from conftest import SCENES
+
+
+def solve(scene_name, seconds=10.0, **options):
+    scene = load_scene(SCENES / f"{scene_name}.yaml")
+    setup, checker = scene_setup(scene)
+    planner = IRRT(setup.getSpaceInformation(), seed=options.pop("seed", 3), **options)
+    setup.setPlanner(planner)
+    status = setup.solve(ob.timedPlannerTerminationCondition(seconds))
+    return scene, setup, planner, status, checker
+
+
+@pytest.mark.parametrize("scene_name", ["paper_single_cuboid", "paper_multi_obstacle", "paper_rv2f_cylinder"])
+def test_irrt_solves_the_paper_scenes(scene_name):
+    scene, setup, planner, status, _ = solve(scene_name)
+    assert status.getStatus() == ob.PlannerStatus.EXACT_SOLUTION
+    path = path_to_array(setup.getSolutionPath())
+    np.testing.assert_array_equal(path[0], scene.start)
+    np.testing.assert_allclose(path[-1], scene.goal)
+    assert path_clearance(scene, path).collision_free
+    assert planner.vertices == len(planner.positions) >= 2
+
+
+def test_node_screening_keeps_nodes_apart():
+    scene, setup, planner, status, _ = solve("paper_multi_obstacle")
+    step = 0.05 * np.linalg.norm(scene.high - scene.low)
+    gaps = np.linalg.norm(planner.positions[:, None] - planner.positions[None], axis=2)
+    np.fill_diagonal(gaps, np.inf)
+    assert gaps.min() >= 0.25 * step - 1e-12
+    assert planner.screened > 0
+
+
+def test_secondary_parent_selection_picks_the_cheapest_valid_parent():
+    scene, setup, planner, status, checker = solve("paper_multi_obstacle")
+    step = 0.05 * np.linalg.norm(scene.high - scene.low)
+    world = checker.world
+    positions, parents, costs = planner.positions, planner.parents, planner.costs
+    for node in range(1, len(positions)):
+        parent = parents[node]
+        assert parent < node
+        assert costs[node] == pytest.approx(costs[parent] + np.linalg.norm(positions[node] - positions[parent]))
+        for earlier in range(node):
+            distance = np.linalg.norm(positions[node] - positions[earlier])
+            if distance <= 2 * step and world.segment_valid(positions[earlier], positions[node]):
+                assert costs[earlier] + distance >= costs[node] - 1e-9
+    assert planner.reparented > 0
+
+
+def test_goal_bias_one_grows_straight_at_the_goal():
+    scene, setup, planner, status, _ = solve("paper_rv2f_cylinder", goal_bias=1.0, subtarget_bias=0.0, seconds=0.5)
+    direction = (scene.goal - scene.start) / np.linalg.norm(scene.goal - scene.start)
+    first = planner.positions[1] - planner.positions[0]
+    np.testing.assert_allclose(first / np.linalg.norm(first), direction, atol=1e-12)
+
+
+def test_subtarget_samples_lie_ahead_of_the_node_nearest_the_goal():
+    scene = load_scene(SCENES / "paper_single_cuboid.yaml")
+    setup, _ = scene_setup(scene)
+    planner = IRRT(setup.getSpaceInformation(), goal_bias=0.0, subtarget_bias=1.0, subtarget_spread=0.1, seed=1)
+    planner.positions = np.array([[1.0, 1.0, 1.0]])
+    step = 0.5
+    samples = np.array([planner._sample(scene.low, scene.high, scene.goal, step) for _ in range(400)])
+    expected = np.array([1.0, 1.0, 1.0]) + step * (scene.goal - 1.0) / np.linalg.norm(scene.goal - 1.0)
+    np.testing.assert_allclose(samples.mean(axis=0), expected, atol=0.02)
+    assert samples.std(axis=0) == pytest.approx([0.1 * step] * 3, rel=0.2)
+
+
+def test_seeded_runs_repeat():
+    paths = [path_to_array(solve("paper_multi_obstacle", seed=11)[1].getSolutionPath()) for _ in range(2)]
+    np.testing.assert_array_equal(*paths)
+
+
+def test_tight_time_limit_returns_promptly_and_never_claims_exact_without_the_goal():
+    import time
+
+    started = time.perf_counter()
+    scene, setup, planner, status, _ = solve("paper_multi_obstacle", seconds=2e-3)
+    assert time.perf_counter() - started < 0.2
+    if status.getStatus() == ob.PlannerStatus.EXACT_SOLUTION:
+        np.testing.assert_allclose(path_to_array(setup.getSolutionPath())[-1], scene.goal)
+    else:
+        assert status.getStatus() in (ob.PlannerStatus.APPROXIMATE_SOLUTION, ob.PlannerStatus.TIMEOUT)
+        assert not setup.haveExactSolutionPath()
+
+
+@pytest.mark.parametrize(
+    ("options", "message"),
+    [({"goal_bias": 1.5}, "goal_bias must be in"), ({"goal_bias": 0.6, "subtarget_bias": 0.6}, "must be <= 1"),
+     ({"range": 0.0}, "range must be > 0"), ({"screen_radius": -1.0}, "screen_radius must be > 0")],
+)
+def test_bad_parameters(options, message):
+    setup, _ = scene_setup(load_scene(SCENES / "paper_single_cuboid.yaml"))
+    with pytest.raises(ValueError, match=message):
+        IRRT(setup.getSpaceInformation(), **options)
