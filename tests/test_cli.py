@@ -97,9 +97,10 @@ def test_plan_default_is_exact_from_13_18():
     assert report["final_energy"] < report["initial_energy"]
 
 
-def test_plan_with_rrtconnect(capsys):
-    assert main(["plan", str(SCENES / "paper_multi_obstacle.yaml"), "--planner", "rrtconnect", "--seed", "3", "--json"]) == 0
-    report = json.loads(capsys.readouterr().out)
+def test_plan_with_rrtconnect():
+    result = run_cli("plan", str(SCENES / "paper_multi_obstacle.yaml"), "--planner", "rrtconnect", "--seed", "3", "--json")
+    assert result.returncode == 0, result.stderr
+    report = json.loads(result.stdout)
     assert report["planner"] == "rrtconnect"
     assert report["status"] == "exact"
     assert report["iterations"] >= 2  # tree vertices
