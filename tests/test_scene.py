@@ -222,3 +222,46 @@ def test_mm_scene_with_text_wrapped_description_loads(tmp_path):
         """))
     scene = load_scene(path)
     assert scene.energy_overrides == {"length_scale": 100, "temperature": 0.1}
+
+
+@pytest.mark.parametrize("extension", ["ply", "glb", "obj", "stl"])
+def test_mesh_formats_load_through_trimesh(extension, tmp_path, isolated_cache):
+    import trimesh
+
+    box = trimesh.creation.box(extents=[1, 2, 3])
+    box.apply_translation([5, 5, 5])
+    box.export(tmp_path / f"box.{extension}")
+    path = tmp_path / "scene.yaml"
+    path.write_text(VALID.replace("  - {type: box, min: [3, 3, 0], max: [8, 8, 8]}",
+                                  f"  - {{type: mesh, file: box.{extension}}}"))
+    mesh = load_scene(path).obstacles[0]
+    assert len(mesh.pieces) == 1  # convex: no decomposition
+    np.testing.assert_allclose(mesh.pieces[0].hull_vertices.min(axis=0), [4.5, 4, 3.5], atol=1e-9)
+
+
+RANDOM_SUITE = sorted((SCENES / "random").glob("*.yaml"))
+
+
+def test_random_suite_has_20_valid_scenes():
+    assert len(RANDOM_SUITE) >= 20
+    names = [load_scene(path).name for path in RANDOM_SUITE]
+    assert names == [path.stem for path in RANDOM_SUITE]
+
+
+def test_random_generator_is_seeded_and_valid():
+    from sds_ompl.random_scenes import random_scene_document
+
+    first, again, other = (random_scene_document(seed, 15) for seed in (4, 4, 5))
+    assert first == again and first != other
+    scene = scene_from_dict(first)
+    assert len(scene.obstacles) == 15
+    assert {obstacle.kind for obstacle in scene.obstacles} == {"box", "sphere", "cylinder"}
+
+
+def test_cli_scene_random(tmp_path, capsys):
+    from sds_ompl.cli import main
+
+    out = tmp_path / "r.yaml"
+    assert main(["scene", "random", "--seed", "9", "--obstacles", "6", "--out", str(out)]) == 0
+    assert "6 obstacles" in capsys.readouterr().out
+    assert load_scene(out).name == "random_6_9"
