@@ -12,7 +12,6 @@ Medians over --runs solves after a warm-up, both measured in the same process.
 import argparse
 import math
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -20,7 +19,7 @@ from ompl import base as ob
 from ompl import geometric as og
 
 from sds_ompl.planners import scene_setup, scene_space
-from sds_ompl.planning import quiet_ompl, warm_up
+from sds_ompl.planning import quiet_ompl, timed_solves, warm_up
 from sds_ompl.scene import load_scene
 
 REPO = Path(__file__).resolve().parents[1]
@@ -64,14 +63,7 @@ def plain_setup(scene):
 def median_rrtconnect_time(setup, runs):
     setup.setPlanner(og.RRTConnect(setup.getSpaceInformation()))
     setup.setup()
-    times = []
-    for run in range(runs + 1):
-        setup.clear()
-        started = time.perf_counter()
-        setup.solve(ob.timedPlannerTerminationCondition(10.0))
-        if run:
-            times.append(time.perf_counter() - started)
-    return float(np.median(times))
+    return float(np.median(timed_solves(setup, runs)))
 
 
 def main(argv=None):

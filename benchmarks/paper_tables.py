@@ -24,18 +24,17 @@ the obstacle in 3D and the total energy against the iteration.
 
 import argparse
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from ompl import base as ob
 
 from sds_ompl.energy import EnergyParams, ObstacleEnergy
 from sds_ompl.paths import path_length, straight_line
 from sds_ompl.clearance import path_clearance
 from sds_ompl.planners import SDS, path_to_array, scene_setup
-from sds_ompl.planning import quiet_ompl, seed_ompl, tree_vertices, warm_up
+from sds_ompl.irrt import IRRT
+from sds_ompl.planning import quiet_ompl, seed_ompl, timed_solves, tree_vertices, warm_up
 from sds_ompl.registry import make_planner
 from sds_ompl.scene import load_scene
 
@@ -71,13 +70,7 @@ def run_scheme(scene, scheme, calibration, repeats):
     setup.setPlanner(planner)
     setup.setup()
     warm_up(scene, checker)
-    times = []
-    for run in range(repeats + 1):
-        setup.clear()
-        started = time.perf_counter()
-        setup.solve(ob.timedPlannerTerminationCondition(60.0))
-        if run:
-            times.append(time.perf_counter() - started)
+    times = timed_solves(setup, repeats, time_limit=60.0)
     result = planner.last_result
     path = path_to_array(setup.getSolutionPath())
     clearances = [checker.world.point_clearance(point) for point in path]
@@ -145,23 +138,24 @@ def table3(runs, time_limit=10.0):
         setup.setPlanner(planner)
         setup.setup()
         warm_up(scene, checker)
-        iterations, times, clearances, lengths, exact = [], [], [], [], 0
-        for run in range(runs + 1):
-            setup.clear()
-            if hasattr(planner, "_rng"):  # IRRT draws from its own generator: one seed per run
+        iterations, clearances, lengths, exact = [], [], [], []
+
+        def reseed(run):
+            if isinstance(planner, IRRT):  # IRRT draws from its own generator: one seed per run
                 planner._rng = np.random.default_rng([2024, run])
-            started = time.perf_counter()
-            status = setup.solve(ob.timedPlannerTerminationCondition(time_limit))
-            elapsed = time.perf_counter() - started
+
+        def record(run, status):
             if run == 0:
-                continue  # warm-up
-            times.append(elapsed)
+                return  # warm-up
             iterations.append(planner.iterations if isinstance(planner, SDS) else tree_vertices(planner, si))
-            if setup.haveExactSolutionPath():
-                exact += 1
+            exact.append(setup.haveExactSolutionPath())
+            if exact[-1]:
                 path = path_to_array(setup.getSolutionPath())
                 clearances.append(path_clearance(scene, path).min_clearance)
                 lengths.append(path_length(path))
+
+        times = timed_solves(setup, runs, time_limit, before_each=reseed, after_each=record)
+        exact = sum(exact)
         paper = PAPER_TABLE3.get(paper_name) if paper_name else None
         rows.append({
             "planner": name, "paper_planner": paper_name or "-", "runs": runs, "exact_rate": exact / runs,

@@ -21,13 +21,12 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from ompl import base as ob
 from ompl import geometric as og
 
 from sds_ompl.energy import EnergyParams, pack_obstacles
 from sds_ompl.paths import straight_line
 from sds_ompl.planners import SDS, scene_setup
-from sds_ompl.planning import quiet_ompl, warm_up
+from sds_ompl.planning import quiet_ompl, timed_solves, warm_up
 from sds_ompl.scene import load_scene
 from sds_ompl.search import SearchOptions, six_direction_search
 from sds_ompl.shapes import Box
@@ -43,15 +42,8 @@ SCHEMES = {
 
 
 def median_solve_time(setup, repeats):
-    """Median seconds of ``SimpleSetup.solve`` with a thread-free time limit, after one warm-up run."""
-    times = []
-    for run in range(repeats + 1):
-        setup.clear()
-        started = time.perf_counter()
-        setup.solve(ob.timedPlannerTerminationCondition(10.0))
-        if run:
-            times.append(time.perf_counter() - started)
-    return float(np.median(times))
+    """Median seconds of ``SimpleSetup.solve``, warm-up excluded (see ``timed_solves``)."""
+    return float(np.median(timed_solves(setup, repeats)))
 
 
 def scheme_table(repeats):

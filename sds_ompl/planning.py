@@ -12,7 +12,7 @@ from .paths import path_length, resample_path, straight_line
 from .planners import SDS, path_to_array, scene_setup
 from .registry import make_planner
 
-__all__ = ["quiet_ompl", "seed_ompl", "tree_vertices", "warm_up", "plan"]
+__all__ = ["quiet_ompl", "seed_ompl", "tree_vertices", "warm_up", "timed_solves", "plan"]
 
 _PROCESS_SEED = None
 
@@ -76,6 +76,42 @@ def warm_up(scene, checker):
     checker.world.point_valid(scene.start)
     checker.world.segment_valid(scene.start, scene.goal)
     checker.world.segments_valid(line)
+
+
+def timed_solves(setup, repeats, time_limit=10.0, before_each=None, after_each=None):
+    """Seconds of ``repeats`` calls of ``SimpleSetup.solve`` after one warm-up call that is not counted.
+
+    Each call is preceded by ``setup.clear()`` and uses the thread-free
+    ``timedPlannerTerminationCondition`` (``solve(seconds)`` would add the up
+    to 1 ms shutdown of its checker thread).
+
+    Parameters
+    ----------
+    setup : ompl.geometric.SimpleSetup
+        With its planner set.
+    repeats : int
+    time_limit : float
+    before_each, after_each : callable or None
+        Called with the run number (0 is the warm-up) before the clock starts
+        and after it stops; ``after_each`` also gets the ``PlannerStatus``.
+
+    Returns
+    -------
+    seconds : list of float
+    """
+    times = []
+    for run in range(repeats + 1):
+        setup.clear()
+        if before_each is not None:
+            before_each(run)
+        started = time.perf_counter()
+        status = setup.solve(ob.timedPlannerTerminationCondition(float(time_limit)))
+        elapsed = time.perf_counter() - started
+        if after_each is not None:
+            after_each(run, status)
+        if run:
+            times.append(elapsed)
+    return times
 
 
 def plan(scene, planner_name="sds", time_limit=5.0, seed=None, **sds_options):
