@@ -127,44 +127,47 @@ TABLE3_PLANNERS = {
 }
 
 
+def table3_row(scene, name, paper_name, runs, time_limit):
+    """One planner's Table 3 row: medians over ``runs`` timed solves after a warm-up."""
+    setup, checker = scene_setup(scene)
+    si = setup.getSpaceInformation()
+    planner = make_planner(name, si, scene)
+    setup.setPlanner(planner)
+    setup.setup()
+    warm_up(scene, checker)
+    iterations, clearances, lengths, exact = [], [], [], []
+
+    def reseed(run):
+        if isinstance(planner, IRRT):  # IRRT draws from its own generator: one seed per run
+            planner._rng = np.random.default_rng([2024, run])
+
+    def record(run, status):
+        if run == 0:
+            return  # warm-up
+        iterations.append(planner.iterations if isinstance(planner, SDS) else tree_vertices(planner, si))
+        exact.append(setup.haveExactSolutionPath())
+        if exact[-1]:
+            path = path_to_array(setup.getSolutionPath())
+            clearances.append(path_clearance(scene, path).min_clearance)
+            lengths.append(path_length(path))
+
+    times = timed_solves(setup, runs, time_limit, before_each=reseed, after_each=record)
+    paper = PAPER_TABLE3.get(paper_name) if paper_name else None
+    return {
+        "planner": name, "paper_planner": paper_name or "-", "runs": runs, "exact_rate": sum(exact) / runs,
+        "iterations_median": float(np.median(iterations)), "paper_iterations": paper[0] if paper else None,
+        "time_ms_median": 1e3 * float(np.median(times)), "paper_time_ms": 1e3 * paper[1] if paper else None,
+        "min_clearance_median": float(np.median(clearances)) if clearances else None,
+        "path_length_median": float(np.median(lengths)) if lengths else None,
+    }
+
+
 def table3(runs, time_limit=10.0):
-    """Table 3 rows: medians over ``runs`` runs per planner on the multi-obstacle scene."""
+    """Table 3: one row per planner on the multi-obstacle scene."""
     scene = load_scene(REPO / "scenes" / "paper_multi_obstacle.yaml")
-    rows = []
-    for name, paper_name in TABLE3_PLANNERS.items():
-        setup, checker = scene_setup(scene)
-        si = setup.getSpaceInformation()
-        planner = make_planner(name, si, scene)
-        setup.setPlanner(planner)
-        setup.setup()
-        warm_up(scene, checker)
-        iterations, clearances, lengths, exact = [], [], [], []
-
-        def reseed(run):
-            if isinstance(planner, IRRT):  # IRRT draws from its own generator: one seed per run
-                planner._rng = np.random.default_rng([2024, run])
-
-        def record(run, status):
-            if run == 0:
-                return  # warm-up
-            iterations.append(planner.iterations if isinstance(planner, SDS) else tree_vertices(planner, si))
-            exact.append(setup.haveExactSolutionPath())
-            if exact[-1]:
-                path = path_to_array(setup.getSolutionPath())
-                clearances.append(path_clearance(scene, path).min_clearance)
-                lengths.append(path_length(path))
-
-        times = timed_solves(setup, runs, time_limit, before_each=reseed, after_each=record)
-        exact = sum(exact)
-        paper = PAPER_TABLE3.get(paper_name) if paper_name else None
-        rows.append({
-            "planner": name, "paper_planner": paper_name or "-", "runs": runs, "exact_rate": exact / runs,
-            "iterations_median": float(np.median(iterations)), "paper_iterations": paper[0] if paper else None,
-            "time_ms_median": 1e3 * float(np.median(times)), "paper_time_ms": 1e3 * paper[1] if paper else None,
-            "min_clearance_median": float(np.median(clearances)) if clearances else None,
-            "path_length_median": float(np.median(lengths)) if lengths else None,
-        })
-    return pd.DataFrame(rows)
+    return pd.DataFrame(
+        [table3_row(scene, name, paper_name, runs, time_limit) for name, paper_name in TABLE3_PLANNERS.items()]
+    )
 
 
 def format_table3(table):

@@ -25,7 +25,6 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from ompl import base as ob
 from ompl import geometric as og
 from ompl import tools as ot
 
@@ -491,7 +490,7 @@ def run_campaign(campaign, out_dir, resume=False, jobs=1, show_progress=True, pl
     started = time.perf_counter()
     try:
         if jobs <= 1:
-            for index, scene in pending:
+            for _, scene in pending:
                 rows = run_scene(scene, campaign, out_dir, progress=bar.update if bar else None)
                 _finish_scene(out_dir, scene.name, rows, config, log, started, order)
         else:

@@ -524,7 +524,11 @@ def _phase_callable(path, collision_fn, params, options, budget, history, should
     return path, sweeps, status
 
 
-def evaluate_path(path, energy, params=EnergyParams()):
+_PAPER_PARAMS = EnergyParams()
+_DEFAULT_OPTIONS = SearchOptions()
+
+
+def evaluate_path(path, energy, params=_PAPER_PARAMS):
     """``(L, C, E)`` of a path with either engine's energy (see :func:`six_direction_search`).
 
     Returns
@@ -543,7 +547,7 @@ def evaluate_path(path, energy, params=EnergyParams()):
     return length_energy, collision, length_energy + params.collision_weight * collision
 
 
-def six_direction_search(initial_path, energy, params=EnergyParams(), options=SearchOptions(), should_stop=None):
+def six_direction_search(initial_path, energy, params=_PAPER_PARAMS, options=_DEFAULT_OPTIONS, should_stop=None):
     """Minimise ``E = L + w_c * C`` over a path by six-direction search.
 
     Parameters
