@@ -114,6 +114,7 @@ def test_runs_in_ompl_benchmark_beside_rrt_and_rrtconnect(tmp_path):
         benchmark.addPlanner(planner)
     request = ot.Request()
     request.maxTime, request.runCount, request.displayProgress = 2.0, 3, False
+    request.saveConsoleOutput = False  # it would write a .console file into the working folder
     benchmark.benchmark(request)
     log = tmp_path / "benchmark.log"
     benchmark.saveResultsToFile(str(log))
