@@ -102,13 +102,9 @@ class IRRT(PythonPlanner):
     def plan(self, ptc):
         si = self.getSpaceInformation()
         pdef = self.getProblemDefinition()
-        start_state = self.getPlannerInputStates().nextStart()
-        if start_state is None:
-            return ob.PlannerStatus(ob.PlannerStatus.INVALID_START)
-        goal = pdef.getGoal()
-        if not hasattr(goal, "getState"):
-            return ob.PlannerStatus(ob.PlannerStatus.UNRECOGNIZED_GOAL_TYPE)
-        goal_point = np.array([goal.getState()[i] for i in range(3)])
+        start, goal_point, failure = self.query()
+        if failure is not None:
+            return failure
         bounds = si.getStateSpace().getBounds()
         low, high = np.array(bounds.low), np.array(bounds.high)
         step, screen, parent_radius = self._settings(low, high)
@@ -119,7 +115,6 @@ class IRRT(PythonPlanner):
                 first[axis], second[axis] = float(a[axis]), float(b[axis])
             return si.isValid(second) and si.checkMotion(first, second)
 
-        start = np.array([start_state[i] for i in range(3)])
         self.positions, self.parents, self.costs = start[None, :].copy(), np.array([-1]), np.array([0.0])
         capacity = 1
         goal_parent = None

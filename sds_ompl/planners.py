@@ -165,6 +165,33 @@ class PythonPlanner(ob.Planner):
         """The planner's own solve; returns an ``ompl.base.PlannerStatus``."""
         raise NotImplementedError
 
+    def query(self):
+        """The start and goal points of the problem definition.
+
+        Goals with ``getState()`` give their state; sampleable goal regions
+        give one sample.
+
+        Returns
+        -------
+        start, goal : (3,) float or None
+        failure : ompl.base.PlannerStatus or None
+            ``INVALID_START`` or ``UNRECOGNIZED_GOAL_TYPE`` when there is no query.
+        """
+        si = self.getSpaceInformation()
+        start_state = self.getPlannerInputStates().nextStart()
+        if start_state is None:
+            return None, None, ob.PlannerStatus(ob.PlannerStatus.INVALID_START)
+        goal = self.getProblemDefinition().getGoal()
+        if hasattr(goal, "getState"):
+            goal_state = goal.getState()
+        elif hasattr(goal, "sampleGoal") and goal.maxSampleCount() > 0:
+            goal_state = si.allocState()
+            goal.sampleGoal(goal_state)
+        else:
+            return None, None, ob.PlannerStatus(ob.PlannerStatus.UNRECOGNIZED_GOAL_TYPE)
+        start = np.array([start_state[0], start_state[1], start_state[2]])
+        return start, np.array([goal_state[0], goal_state[1], goal_state[2]]), None
+
 
 class SDS(PythonPlanner):
     """Six-Direction Search (Li et al., Sensors 2024) as an OMPL geometric planner.
@@ -321,15 +348,9 @@ class SDS(PythonPlanner):
         self._pack()
         si = self.getSpaceInformation()
         pdef = self.getProblemDefinition()
-        start_state = self.getPlannerInputStates().nextStart()
-        if start_state is None:
-            return ob.PlannerStatus(ob.PlannerStatus.INVALID_START)
-        goal = pdef.getGoal()
-        goal_state = self._goal_state(goal, si)
-        if goal_state is None:
-            return ob.PlannerStatus(ob.PlannerStatus.UNRECOGNIZED_GOAL_TYPE)
-        start = np.array([start_state[0], start_state[1], start_state[2]])
-        target = np.array([goal_state[0], goal_state[1], goal_state[2]])
+        start, target, failure = self.query()
+        if failure is not None:
+            return failure
         if self.seed_path is not None:
             initial = np.array(self.seed_path, dtype=float)
             initial[0], initial[-1] = start, target
@@ -361,16 +382,6 @@ class SDS(PythonPlanner):
             return ob.PlannerStatus(ob.PlannerStatus.APPROXIMATE_SOLUTION)
         pdef.addSolutionPath(path, False, 0.0, self.getName())
         return ob.PlannerStatus(ob.PlannerStatus.EXACT_SOLUTION)
-
-    @staticmethod
-    def _goal_state(goal, si):
-        if hasattr(goal, "getState"):
-            return goal.getState()
-        if hasattr(goal, "sampleGoal") and goal.maxSampleCount() > 0:
-            state = si.allocState()
-            goal.sampleGoal(state)
-            return state
-        return None
 
     # -- what the last run did ------------------------------------------------------------------------------
 
