@@ -42,14 +42,14 @@ def test_sds_step_scales_with_the_scene_length_scale():
 
 
 def test_seed_is_set_once_per_process():
-    seed = seed_ompl(12345) if not _already_seeded() else None
-    if seed is not None:
-        assert seed_ompl(12345) == 12345
-        with pytest.raises(ValueError, match="cannot be reseeded"):
-            seed_ompl(7)
+    import subprocess
+    import sys
 
-
-def _already_seeded():
-    from sds_ompl import planning
-
-    return planning._PROCESS_SEED is not None
+    program = (
+        "from sds_ompl.planning import seed_ompl\n"
+        "assert seed_ompl(5) == 5 and seed_ompl(5) == 5\n"
+        "try:\n    seed_ompl(6)\nexcept ValueError as error:\n    print('refused:', error)\n"
+    )
+    result = subprocess.run([sys.executable, "-c", program], capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    assert "refused: OMPL was seeded with 5 in this process; it cannot be reseeded with 6" in result.stdout
