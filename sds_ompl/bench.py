@@ -124,6 +124,19 @@ class Campaign:
     simplify: bool = True
     save_paths: bool = False
 
+    def __post_init__(self):
+        from .registry import PLANNERS
+
+        for name in self.planners:
+            if name not in PLANNERS:
+                raise ValueError(f"unknown planner {name!r}")
+            if PLANNERS[name].benchmark_failure:
+                raise ValueError(f"{name} cannot be benchmarked: {PLANNERS[name].benchmark_failure}")
+        if self.runs < 1:
+            raise ValueError(f"runs must be >= 1, got {self.runs}")
+        if not self.time_limit > 0:
+            raise ValueError(f"time_limit must be > 0, got {self.time_limit}")
+
     def scene_config(self):
         """dict: the settings that make a finished scene reusable by ``resume``."""
         return {"planners": list(self.planners), "runs": self.runs, "time_limit": self.time_limit,
@@ -516,23 +529,31 @@ def _finish_scene(out_dir, scene_name, rows, config, log, started, scene_order):
     log(f"{scene_name}: {len(rows)} runs written ({time.perf_counter() - started:.1f} s so far)")
 
 
-def _run_parallel(pending, campaign, out_dir, jobs, bar, config, log, started, scene_order):
+def _run_scene_in_own_process(scene, index, campaign, out_dir):
+    """One scene in a fresh spawned process; a crash of that process is this scene's alone."""
     import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor, as_completed
-    from concurrent.futures.process import BrokenProcessPool
+    from concurrent.futures import ProcessPoolExecutor
 
     context = multiprocessing.get_context("spawn")  # OMPL and numba are not fork-safe
-    # A fresh process per scene: OMPL takes one seed per process, and a crash takes only its own scene.
-    with ProcessPoolExecutor(max_workers=jobs, mp_context=context, max_tasks_per_child=1) as pool:
+    with ProcessPoolExecutor(max_workers=1, mp_context=context) as pool:
+        return pool.submit(_worker, str(Path(scene.source)), asdict(campaign), str(out_dir), campaign.seed + index).result()
+
+
+def _run_parallel(pending, campaign, out_dir, jobs, bar, config, log, started, scene_order):
+    # Threads only wait; each scene gets its own process: OMPL takes one seed per process, and a segfault
+    # (BrokenProcessPool) ends that scene's process without touching the others.
+    from concurrent.futures import ThreadPoolExecutor, as_completed
+
+    with ThreadPoolExecutor(max_workers=jobs) as threads:
         futures = {
-            pool.submit(_worker, str(Path(scene.source)), asdict(campaign), str(out_dir), campaign.seed + index): (index, scene)
+            threads.submit(_run_scene_in_own_process, scene, index, campaign, out_dir): (index, scene)
             for index, scene in pending
         }
         for future in as_completed(futures):
             index, scene = futures[future]
             try:
                 name, rows = future.result()
-            except (BrokenProcessPool, Exception) as error:  # noqa: BLE001 - a dead worker is one failed scene
+            except Exception as error:  # noqa: BLE001 - a dead worker is one failed scene
                 log(f"{scene.name}: the worker failed ({type(error).__name__}: {error}); its runs are recorded as crashes")
                 name, rows = scene.name, _crash_rows(scene.name, campaign, campaign.seed + index)
             if bar is not None:

@@ -169,10 +169,13 @@ def _cmd_bench(args):
     for scene in scenes:
         load_scene(scene)  # every scene is checked before anything runs
     quiet_ompl()
-    campaign = Campaign(
-        scenes=scenes, planners=args.planners, runs=args.runs, time_limit=args.time_limit, seed=args.seed,
-        simplify=args.simplify, save_paths=args.save_paths,
-    )
+    try:
+        campaign = Campaign(
+            scenes=scenes, planners=args.planners, runs=args.runs, time_limit=args.time_limit, seed=args.seed,
+            simplify=args.simplify, save_paths=args.save_paths,
+        )
+    except ValueError as error:
+        raise InputError("--planners", "", str(error)) from None
     try:
         args.out.mkdir(parents=True, exist_ok=True)
     except OSError as error:

@@ -30,6 +30,8 @@ class PlannerSpec:
         Keyword arguments of :class:`sds_ompl.planners.SDS`; steps are in
         paper units and scaled by the scene's length scale.
     description : str
+    benchmark_failure : str
+        Why the planner cannot run inside ``ompl.tools.Benchmark`` (empty when it can).
     """
 
     name: str
@@ -37,6 +39,7 @@ class PlannerSpec:
     ompl_class: str = ""
     sds_options: dict = field(default_factory=dict)
     description: str = ""
+    benchmark_failure: str = ""
 
 
 _SDS_SPECS = [
@@ -54,8 +57,14 @@ _OMPL_CLASSES = [
     "FMT", "BFMT", "KPIECE1", "BKPIECE1", "LBKPIECE1",
 ]
 PLANNERS = {spec.name: spec for spec in _SDS_SPECS}
+#: Found by running each planner three times in ompl.tools.Benchmark on the multi-obstacle scene.
+_BENCHMARK_FAILURES = {
+    "AORRTC": "it crashes the process (segmentation fault) inside ompl.tools.Benchmark in the OMPL 2.0.1 "
+              "wheel; `sds-ompl plan --planner aorrtc` runs it",
+}
 PLANNERS.update(
-    {name.lower(): PlannerSpec(name.lower(), "ompl", ompl_class=name, description=f"OMPL {name}")
+    {name.lower(): PlannerSpec(name.lower(), "ompl", ompl_class=name, description=f"OMPL {name}",
+                               benchmark_failure=_BENCHMARK_FAILURES.get(name, ""))
      for name in _OMPL_CLASSES if hasattr(og, name)}
 )
 

@@ -188,6 +188,15 @@ def test_cli_bench_bad_options(argv, message, capsys, tmp_path):
     assert message in capsys.readouterr().err
 
 
+def test_a_planner_that_crashes_ompl_benchmark_is_refused_up_front(tmp_path, capsys):
+    from sds_ompl.cli import main
+
+    assert main(["bench", str(SCENES / "paper_rv2f_cylinder.yaml"), "--planners", "sds,aorrtc", "--out",
+                 str(tmp_path / "out")]) == 2
+    assert "aorrtc cannot be benchmarked" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
+
+
 def test_cli_bench_bad_scene_runs_nothing(tmp_path, capsys):
     from sds_ompl.cli import main
 
@@ -196,3 +205,13 @@ def test_cli_bench_bad_scene_runs_nothing(tmp_path, capsys):
     assert main(["bench", str(SCENES / "paper_rv2f_cylinder.yaml"), str(bad), "--out", str(tmp_path / "out")]) == 2
     assert "is a required property" in capsys.readouterr().err
     assert not (tmp_path / "out").exists()
+
+
+def test_parallel_scenes_each_in_their_own_process(tmp_path):
+    campaign = Campaign(**{**SMALL, "planners": ["rrtconnect", "sds"], "save_paths": False, "seed": 7})
+    runs, summary = run_campaign(campaign, tmp_path, jobs=2, show_progress=False, plots=False, log=lambda line: None)
+    assert len(runs) == 2 * 2 * 2
+    assert (runs["status"] == "exact").all()
+    seeds = runs.groupby("scene")["seed"].first()
+    assert seeds.to_dict() == {"paper_single_cuboid": 7, "paper_multi_obstacle": 8}  # seed + scene index
+    assert list(dict.fromkeys(runs["scene"])) == ["paper_single_cuboid", "paper_multi_obstacle"]
