@@ -2,7 +2,7 @@
 
 import pytest
 
-from sds_ompl.planning import plan, seed_ompl
+from sds_ompl.planning import plan
 from sds_ompl.registry import PLANNERS, make_planner, planner_names
 from sds_ompl.planners import SDS, scene_setup
 from sds_ompl.scene import load_scene
