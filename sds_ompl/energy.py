@@ -39,6 +39,7 @@ __all__ = [
     "ObstacleEnergy",
     "path_energy",
     "sigmoid_scalar",
+    "sphere_output",
     "cylinder_radial_neuron",
     "cylinder_neuron_sum",
     "point_collision_energy",
@@ -375,15 +376,20 @@ def point_collision_energy(x, y, z, planes, plane_offsets, spheres, cylinders, t
             neuron_sum += sigmoid_scalar(signed * inverse_t)
         q += sigmoid_scalar((neuron_sum - (last - first - 0.5)) * inverse_t)
     for j in range(spheres.shape[0]):
-        dx, dy, dz = x - spheres[j, 0], y - spheres[j, 1], z - spheres[j, 2]
-        radius = spheres[j, 3]
-        # r * r (* r) rather than r ** e: a float power in this loop slows the whole kernel about 3x
-        power = radius * radius * radius if sphere_exponent == 3 else radius * radius
-        u = power - (dx * dx + dy * dy + dz * dz)
-        q += sigmoid_scalar((u - 0.5) * inverse_t)
+        q += sphere_output(x, y, z, spheres, j, inverse_t, sphere_exponent)
     for j in range(cylinders.shape[0]):
         q += sigmoid_scalar((cylinder_neuron_sum(x, y, z, cylinders, j, inverse_t) - 2.5) * inverse_t)
     return q
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def sphere_output(x, y, z, spheres, j, inverse_t, sphere_exponent):
+    """Eqs. (4)-(5) of sphere ``j`` at one point (model units): ``sigmoid((r**e - |p - c|**2 - 0.5) / T)``."""
+    dx, dy, dz = x - spheres[j, 0], y - spheres[j, 1], z - spheres[j, 2]
+    radius = spheres[j, 3]
+    # r * r (* r) rather than r ** e: a float power in the kernels' loops slows them about 3x
+    power = radius * radius * radius if sphere_exponent == 3 else radius * radius
+    return sigmoid_scalar((power - (dx * dx + dy * dy + dz * dz) - 0.5) * inverse_t)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")

@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 import numba
 import numpy as np
 
-from .energy import EnergyParams, PackedObstacles, cylinder_radial_neuron, sigmoid_scalar
+from .energy import EnergyParams, PackedObstacles, cylinder_radial_neuron, sigmoid_scalar, sphere_output
 from .paths import resample_path
 from .shapes import check_points
 
@@ -259,12 +259,7 @@ def _energy_from_exponentials(x, y, z, exponentials, neurons, i, factors, d, off
             neuron_sum += neurons[i, k] if factor == 1.0 else 1.0 / (1.0 + exponentials[i, k] * factor)
         q += sigmoid_scalar((neuron_sum - (last - first - 0.5)) * inverse_t)
     for j in range(spheres.shape[0]):
-        dx, dy, dz = x - spheres[j, 0], y - spheres[j, 1], z - spheres[j, 2]
-        radius = spheres[j, 3]
-        # r * r (* r) rather than r ** e: a float power in this loop slows the whole kernel about 3x
-        power = radius * radius * radius if exponent == 3 else radius * radius
-        u = power - (dx * dx + dy * dy + dz * dz)
-        q += sigmoid_scalar((u - 0.5) * inverse_t)
+        q += sphere_output(x, y, z, spheres, j, inverse_t, exponent)
     caps = offsets[offsets.shape[0] - 1]
     for j in range(cylinders.shape[0]):
         base, top = caps + 2 * j, caps + 2 * j + 1
