@@ -512,8 +512,7 @@ def fcl_path_clearance(scene, path):
         for j, obstacle in enumerate(objects):
             result = fcl.DistanceResult()  # a reused result keeps the old minimum
             distance = fcl.distance(obstacle, capsule, request, result)
-            hits_inside = world.kinds[j] != _POLYTOPE and distance <= 0.0
-            if distance <= 0.0 or hits_inside:
+            if distance <= 0.0:
                 distances[s, j] = -0.0
                 nearest[s, j] = np.nan
                 continue
@@ -525,15 +524,9 @@ def fcl_path_clearance(scene, path):
                 np.clip(np.dot(on_segment - path[s], path[s + 1] - path[s]) / length2, 0.0, 1.0)
             )
     clearance = _summarise(path, distances, parameters_t, nearest, np.array(owners))
-    inside_mesh = np.array([_segment_inside_polytopes(world, path[s], path[s + 1]) for s in range(len(path) - 1)])
-    if inside_mesh.any():  # FCL's meshes are hollow: a segment wholly inside one has a positive distance
-        clearance.collision_free = False
-    clearance.collision_free = bool(clearance.collision_free and np.all(distances > TOL.contact))
+    # FCL's triangle meshes are hollow: a segment wholly inside a convex piece has a positive distance, so the
+    # segments' midpoints are tested against the pieces' solid insides.
+    midpoint_distances, _ = world.signed_distance(0.5 * (path[:-1] + path[1:]))
+    inside_piece = np.any(midpoint_distances[:, world.kinds == _POLYTOPE] < 0.0)
+    clearance.collision_free = bool(np.all(distances > TOL.contact) and not inside_piece)
     return clearance
-
-
-def _segment_inside_polytopes(world, start, end):
-    midpoint = 0.5 * (np.asarray(start) + np.asarray(end))
-    distances, _ = world.signed_distance(midpoint[None, :])
-    polytope = world.kinds == _POLYTOPE
-    return bool(np.any(distances[0, polytope] < 0.0))

@@ -101,12 +101,6 @@ class CollisionWorld:
         self._point = fcl.CollisionObject(fcl.Sphere(0.0), fcl.Transform())  # FCL's point
         self._clearance = ClearanceWorld(scene.obstacles)
 
-    def in_bounds(self, point):
-        """bool: the point lies inside the scene bounds (inclusive)."""
-        x, y, z = point
-        low, high = self.low, self.high
-        return low[0] <= x <= high[0] and low[1] <= y <= high[1] and low[2] <= z <= high[2]
-
     def point_valid(self, point):
         """bool: inside the bounds and not within the margin of any obstacle."""
         x, y, z = point
@@ -124,10 +118,6 @@ class CollisionWorld:
         segments_hit_world(self.world, path, CONTACT_DEPTH, hits)
         inside = np.all((path >= self.low) & (path <= self.high), axis=1)
         return ~hits & inside[:-1] & inside[1:]
-
-    def points_valid(self, points):
-        """(n,) bool: :meth:`point_valid` of each point."""
-        return np.array([self.point_valid(p) for p in check_points(points)], dtype=bool)
 
     def point_clearance(self, point):
         """float: exact signed distance to the nearest obstacle surface, negative inside (penetration depth).
