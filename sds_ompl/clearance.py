@@ -36,6 +36,7 @@ __all__ = [
     "ClearanceWorld",
     "path_clearance",
     "fcl_path_clearance",
+    "fcl_objects",
     "segment_capsule",
 ]
 
@@ -458,29 +459,53 @@ def segment_capsule(start, end):
     return fcl.CollisionObject(fcl.Capsule(0.0, length), fcl.Transform(rotation, 0.5 * (start + end)))
 
 
-def _fcl_geometries(obstacles):
+def _fcl_piece(piece, pieces_as):
+    points = np.asarray(piece._hull.points, dtype=float)
+    triangles = np.asarray(piece.hull_triangles, dtype=np.int64)
+    if pieces_as == "mesh":
+        model = fcl.BVHModel()
+        model.beginModel(len(points), len(triangles))
+        model.addSubModel(points, triangles)
+        model.endModel()
+        return model
+    faces = np.concatenate([np.full((len(triangles), 1), 3), triangles], axis=1).ravel()
+    return fcl.Convex(points, len(triangles), faces)
+
+
+def fcl_objects(obstacles, pieces_as="convex"):
+    """FCL collision objects of scene obstacles.
+
+    Parameters
+    ----------
+    obstacles : sequence of sds_ompl.shapes objects
+    pieces_as : {"convex", "mesh"}
+        How convex shapes and mesh pieces become FCL geometry: ``fcl.Convex``
+        (solid: right for collision queries, wrong for some distances) or a
+        ``BVHModel`` of the hull triangles (hollow: right for outside distances).
+
+    Returns
+    -------
+    objects : list of fcl.CollisionObject
+    owners : list of int
+        Index of the scene obstacle each object belongs to.
+    """
+    if pieces_as not in ("convex", "mesh"):
+        raise ValueError(f"pieces_as must be 'convex' or 'mesh', got {pieces_as!r}")
     objects, owners = [], []
     for index, obstacle in enumerate(obstacles):
         if obstacle.kind == "box":
-            objects.append(fcl.CollisionObject(fcl.Box(*obstacle.size), fcl.Transform(obstacle.matrix, obstacle.center)))
-            owners.append(index)
+            geometries = [(fcl.Box(*obstacle.size), fcl.Transform(obstacle.matrix, obstacle.center))]
         elif obstacle.kind == "sphere":
-            objects.append(fcl.CollisionObject(fcl.Sphere(obstacle.radius), fcl.Transform(np.asarray(obstacle.center))))
-            owners.append(index)
-        elif obstacle.kind == "cylinder":
+            geometries = [(fcl.Sphere(obstacle.radius), fcl.Transform(np.asarray(obstacle.center)))]
+        elif obstacle.kind == "cylinder":  # FCL's cylinder: axis +z, centred on its origin
             matrix = quaternion_to_matrix(obstacle.rotation)
-            objects.append(fcl.CollisionObject(fcl.Cylinder(obstacle.radius, obstacle.height),
-                                               fcl.Transform(matrix, obstacle.center)))
-            owners.append(index)
+            geometries = [(fcl.Cylinder(obstacle.radius, obstacle.height), fcl.Transform(matrix, obstacle.center))]
         else:
-            for piece in obstacle.pieces if obstacle.kind == "mesh" else (obstacle,):
-                model = fcl.BVHModel()
-                triangles = piece.hull_triangles
-                model.beginModel(len(piece._hull.points), len(triangles))
-                model.addSubModel(np.asarray(piece._hull.points, dtype=float), np.asarray(triangles, dtype=np.int64))
-                model.endModel()
-                objects.append(fcl.CollisionObject(model, fcl.Transform()))
-                owners.append(index)
+            pieces = obstacle.pieces if obstacle.kind == "mesh" else (obstacle,)
+            geometries = [(_fcl_piece(piece, pieces_as), fcl.Transform()) for piece in pieces]
+        for geometry, transform in geometries:
+            objects.append(fcl.CollisionObject(geometry, transform))
+            owners.append(index)
     return objects, owners
 
 
@@ -499,7 +524,7 @@ def fcl_path_clearance(scene, path):
     clearance : PathClearance
     """
     path = check_points(path)
-    objects, owners = _fcl_geometries(scene.obstacles)
+    objects, owners = fcl_objects(scene.obstacles, pieces_as="mesh")
     if not objects or len(path) < 2:
         return _summarise(path, np.zeros((max(len(path) - 1, 0), 0)), None, None, np.array(owners))
     world = ClearanceWorld(scene.obstacles)

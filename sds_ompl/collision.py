@@ -15,64 +15,11 @@ import fcl
 import numpy as np
 from ompl import base as ob
 
-from .clearance import ClearanceWorld
+from .clearance import ClearanceWorld, fcl_objects
 from .geometry import CONTACT_DEPTH, pack_world, point_free, segment_free, segments_hit_world
-from .shapes import check_points, quaternion_to_matrix
+from .shapes import check_points
 
-__all__ = ["fcl_objects", "CollisionWorld", "SceneValidityChecker", "SceneMotionValidator"]
-
-
-def _transform(rotation_matrix, translation):
-    return fcl.Transform(np.asarray(rotation_matrix, dtype=float), np.asarray(translation, dtype=float))
-
-
-def fcl_objects(obstacles):
-    """FCL collision objects of scene obstacles.
-
-    Parameters
-    ----------
-    obstacles : sequence of sds_ompl.shapes objects
-
-    Returns
-    -------
-    objects : list of fcl.CollisionObject
-    owners : list of int
-        Index of the scene obstacle each object belongs to.
-    """
-    objects, owners = [], []
-    for index, obstacle in enumerate(obstacles):
-        if obstacle.kind == "box":
-            geometry = fcl.Box(*np.asarray(obstacle.size, dtype=float))
-            objects.append(fcl.CollisionObject(geometry, _transform(obstacle.matrix, obstacle.center)))
-            owners.append(index)
-        elif obstacle.kind == "sphere":
-            objects.append(fcl.CollisionObject(fcl.Sphere(obstacle.radius), fcl.Transform(np.asarray(obstacle.center))))
-            owners.append(index)
-        elif obstacle.kind == "cylinder":
-            geometry = fcl.Cylinder(obstacle.radius, obstacle.height)  # axis +z, centred on its origin
-            matrix = quaternion_to_matrix(obstacle.rotation)
-            objects.append(fcl.CollisionObject(geometry, _transform(matrix, obstacle.center)))
-            owners.append(index)
-        else:
-            pieces = obstacle.pieces if obstacle.kind == "mesh" else (obstacle,)
-            for piece in pieces:
-                vertices = piece.hull_vertices
-                faces = _hull_faces(piece)
-                geometry = fcl.Convex(vertices, len(faces) // 4, faces)
-                objects.append(fcl.CollisionObject(geometry, fcl.Transform()))
-                owners.append(index)
-    return objects, owners
-
-
-def _hull_faces(piece):
-    """FCL's flat face list ``[3, a, b, c, 3, ...]`` indexing ``piece.hull_vertices``."""
-    hull_vertices = piece.hull_vertices
-    index_of = {tuple(vertex): i for i, vertex in enumerate(hull_vertices)}
-    all_points = piece._hull.points
-    faces = []
-    for triangle in piece.hull_triangles:
-        faces.extend([3, *(index_of[tuple(all_points[v])] for v in triangle)])
-    return np.array(faces, dtype=np.int64)
+__all__ = ["CollisionWorld", "SceneValidityChecker", "SceneMotionValidator"]
 
 
 class CollisionWorld:
