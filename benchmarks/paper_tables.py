@@ -29,13 +29,13 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from sds_ompl.energy import EnergyParams, ObstacleEnergy
-from sds_ompl.paths import path_length, straight_line
-from sds_ompl.clearance import path_clearance
+from sds_ompl.core.energy import EnergyParams, ObstacleEnergy
+from sds_ompl.core.paths import path_length, straight_line
+from sds_ompl.geometry.clearance import path_clearance
 from sds_ompl.planners import SDS, path_to_array, scene_setup
-from sds_ompl.irrt import IRRT
-from sds_ompl.planning import quiet_ompl, seed_ompl, timed_solves, tree_vertices, warm_up
-from sds_ompl.registry import make_planner
+from sds_ompl.planners.irrt import IRRT
+from sds_ompl.bench.query import quiet_ompl, seed_ompl, timed_solves, planner_iterations, warm_up
+from sds_ompl.planners.registry import make_planner
 from sds_ompl.scene import load_scene
 
 REPO = Path(__file__).resolve().parents[1]
@@ -139,12 +139,12 @@ def table3_row(scene, name, paper_name, runs, time_limit):
 
     def reseed(run):
         if isinstance(planner, IRRT):  # IRRT draws from its own generator: one seed per run
-            planner._rng = np.random.default_rng([2024, run])
+            planner.seed = [2024, run]
 
     def record(run, status):
         if run == 0:
             return  # warm-up
-        iterations.append(planner.iterations if isinstance(planner, SDS) else tree_vertices(planner, si))
+        iterations.append(planner_iterations(planner, si))
         exact.append(setup.haveExactSolutionPath())
         if exact[-1]:
             path = path_to_array(setup.getSolutionPath())
@@ -245,7 +245,7 @@ def main(argv=None):
     quiet_ompl()
     seed_ompl(args.seed)
     scene = load_scene(REPO / "scenes" / "paper_single_cuboid.yaml")
-    straight = ObstacleEnergy.from_scene(scene, EnergyParams()).evaluate(straight_line(scene.start, scene.goal, 100))
+    straight = scene.energy(EnergyParams()).evaluate(straight_line(scene.start, scene.goal, 100))
     table, runs = build_tables(scene, args.repeats)
     args.out.mkdir(parents=True, exist_ok=True)
     table.to_csv(args.out / "paper_tables.csv", index=False)

@@ -23,13 +23,14 @@ import numpy as np
 import pandas as pd
 from ompl import geometric as og
 
-from sds_ompl.energy import EnergyParams, pack_obstacles
-from sds_ompl.paths import straight_line
+from sds_ompl.core.energy import EnergyParams
+from sds_ompl.geometry.world import ObstacleGeometry
+from sds_ompl.core.paths import straight_line
 from sds_ompl.planners import SDS, scene_setup
-from sds_ompl.planning import quiet_ompl, timed_solves, warm_up
+from sds_ompl.bench.query import quiet_ompl, timed_solves, warm_up
 from sds_ompl.scene import load_scene
-from sds_ompl.search import SearchOptions, six_direction_search
-from sds_ompl.shapes import Box
+from sds_ompl.core.search import SearchOptions, six_direction_search
+from sds_ompl.geometry.shapes import Box
 
 REPO = Path(__file__).resolve().parents[1]
 SCHEMES = {
@@ -104,7 +105,7 @@ def describe_growth(x, y, label):
 
 def node_table(repeats):
     scene = load_scene(REPO / "scenes" / "paper_single_cuboid.yaml")
-    packed = pack_obstacles(scene.obstacles)
+    packed = scene.geometry.energy_obstacles()
     rows = []
     for nodes in (50, 100, 200, 500, 1000, 2000):
         params = EnergyParams(nodes=nodes)
@@ -126,7 +127,7 @@ def obstacle_table(repeats, seed=2024):
     line = straight_line((0, 0, 0), (10, 10, 10), params.nodes)
     rows = []
     for count in (1, 5, 10, 20, 50, 100, 200):
-        packed = pack_obstacles(random_boxes(count, rng))
+        packed = ObstacleGeometry(random_boxes(count, rng)).energy_obstacles()
         rows.append({"obstacles": count, "ms_first_sweep": 1e3 * first_sweep_time(packed, params, line, repeats)})
     return pd.DataFrame(rows)
 

@@ -1,16 +1,16 @@
 """Six-Direction Search (Li et al., Sensors 2024) as an OMPL planner.
 
-Layers, each importing only those below it: ``scene`` (files, schema,
-obstacles) -> ``energy`` (eqs. 1-7) -> ``search`` (the SDS core on plain
-arrays) -> ``planners`` (OMPL adapters) -> ``bench``; ``cli`` uses them all.
+Subpackages, each importing only those below it: ``core`` (numpy and numba:
+the energy, eqs. 1-7, and the search, eqs. 8-9 and Algorithm 1) ->
+``geometry`` (shapes, meshes, exact distances) -> ``scene`` (files and
+schema) -> ``planners`` (the OMPL adapters) -> ``bench`` (queries,
+measurements, the harness); ``cli`` uses them all.
+
+The names that need OMPL (``SDS``, ``IRRT``, ``scene_setup``) are imported
+on first use (PEP 562), so ``import sds_ompl.core`` loads neither OMPL nor FCL.
 """
 
-from .clearance import path_clearance
-from .energy import EnergyParams, ObstacleEnergy
-from .errors import InputError, SceneError
-from .irrt import IRRT
-from .planners import SDS, scene_setup
-from .scene import Scene, load_scene
+from importlib import import_module
 
 __all__ = [
     "EnergyParams",
@@ -19,9 +19,35 @@ __all__ = [
     "SceneError",
     "InputError",
     "load_scene",
+    "path_clearance",
     "SDS",
     "IRRT",
     "scene_setup",
-    "path_clearance",
 ]
 __version__ = "0.1.0"
+
+_HOMES = {
+    "EnergyParams": "sds_ompl.core.energy",
+    "ObstacleEnergy": "sds_ompl.core.energy",
+    "Scene": "sds_ompl.scene.loader",
+    "load_scene": "sds_ompl.scene.loader",
+    "SceneError": "sds_ompl.errors",
+    "InputError": "sds_ompl.errors",
+    "path_clearance": "sds_ompl.geometry.clearance",
+    "SDS": "sds_ompl.planners.sds",
+    "IRRT": "sds_ompl.planners.irrt",
+    "scene_setup": "sds_ompl.planners.problem",
+}
+
+
+def __getattr__(name):
+    home = _HOMES.get(name)
+    if home is None:
+        raise AttributeError(f"module 'sds_ompl' has no attribute {name!r}")
+    value = getattr(import_module(home), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted([*globals(), *__all__])

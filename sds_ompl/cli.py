@@ -6,13 +6,13 @@ file and the field, and exit status 2; never a traceback.
 
 import argparse
 import json
-import sys
-
 import os
+import sys
+from pathlib import Path
 
-from .energy import EnergyParams, ObstacleEnergy
+from .core.paths import straight_line
 from .errors import InputError, SceneError
-from .paths import straight_line
+from .files import read_points_csv, write_points_csv
 from .scene import load_scene
 
 __all__ = ["main", "build_parser"]
@@ -46,9 +46,7 @@ def _add_energy_options(parser):
 
 
 def _energy_params(scene, args):
-    return EnergyParams.for_scene(
-        scene, nodes=args.nodes, temperature=args.temperature, collision_weight=args.collision_weight
-    )
+    return scene.energy_params(nodes=args.nodes, temperature=args.temperature, collision_weight=args.collision_weight)
 
 
 def _cmd_scene_check(args):
@@ -65,7 +63,7 @@ def _cmd_scene_check(args):
 def _cmd_energy(args):
     scene = load_scene(args.file)
     params = _energy_params(scene, args)
-    energy = ObstacleEnergy.from_scene(scene, params).evaluate(straight_line(scene.start, scene.goal, params.nodes))
+    energy = scene.energy(params).evaluate(straight_line(scene.start, scene.goal, params.nodes))
     report = {
         "scene": scene.name,
         "units": scene.units,
@@ -88,9 +86,9 @@ def _cmd_energy(args):
 
 
 def _cmd_plan(args):
-    from .files import write_points_csv
-    from .planning import plan, quiet_ompl
+    from .bench.query import plan, quiet_ompl  # OMPL loads only for the commands that plan
 
+    [args.planner] = _planner_names(args.planner, "--planner", single=True)
     scene = load_scene(args.scene)
     quiet_ompl()
     sds_options = {}
@@ -112,16 +110,15 @@ def _cmd_plan(args):
         print(json.dumps(report))
     else:
         print(
-            f"{scene.name}: {report['planner']}: {report['status']} solution in {report['time_s'] * 1e3:.2f} ms, "
+            f"{scene.name}: {report['planner']}: {report['status']} in {report['time_s'] * 1e3:.2f} ms, "
             f"{report['iterations']} iterations, {report['nodes']} waypoints, length {report['path_length']:.4f} "
             f"{scene.units}, energy {report['initial_energy']:.4f} -> {report['final_energy'] or float('nan'):.4f}"
         )
-    return 0 if report["status"] != "failed" else 1
+    return 0 if report["status"] in ("exact", "approximate") else 1
 
 
 def _cmd_clearance(args):
-    from .clearance import path_clearance
-    from .files import read_points_csv
+    from .geometry.clearance import path_clearance
 
     scene = load_scene(args.scene)
     points = read_points_csv(args.path)
@@ -138,33 +135,35 @@ def _cmd_clearance(args):
 
 
 def _cmd_scene_random(args):
-    from .random_scenes import write_random_scene
-    from .scene import load_scene as reload
+    from .scene.random_scenes import write_random_scene
 
     try:
         write_random_scene(args.out, args.seed, args.obstacles, args.name)
     except OSError as error:
         raise InputError(args.out, "", f"cannot write the scene: {error.strerror or error}") from None
-    print(reload(args.out).summary())
+    print(load_scene(args.out).summary())
     return 0
 
 
-def _planner_list(text):
-    from .registry import PLANNERS
+def _planner_names(text, option, single=False):
+    """The registry names in a comma-separated option; bad names are an input error naming the option."""
+    from .planners.registry import PLANNERS
 
     names = [name.strip() for name in text.split(",") if name.strip()]
     unknown = [name for name in names if name not in PLANNERS]
-    if unknown or not names:
-        raise argparse.ArgumentTypeError(
-            f"unknown planner {', '.join(unknown) or '(none)'}; expected names from: {', '.join(PLANNERS)}"
+    if unknown or not names or (single and len(names) != 1):
+        raise InputError(
+            option, "", f"unknown planner {', '.join(unknown) or text or '(none)'}; expected "
+            f"{'one name' if single else 'names'} from: {', '.join(PLANNERS)}"
         )
     return names
 
 
 def _cmd_bench(args):
-    from .bench import Campaign, run_campaign
-    from .planning import quiet_ompl
+    from .bench.harness import DEFAULT_PLANNERS, Campaign, run_campaign
+    from .bench.query import quiet_ompl
 
+    args.planners = DEFAULT_PLANNERS if args.planners is None else _planner_names(args.planners, "--planners")
     scenes = args.scenes or [str(path) for path in default_bench_scenes()]
     for scene in scenes:
         load_scene(scene)  # every scene is checked before anything runs
@@ -194,8 +193,6 @@ def _cmd_bench(args):
 
 def default_bench_scenes():
     """list of Path: the paper's scenes, from the repository's or the working folder's ``scenes/``."""
-    from pathlib import Path
-
     for folder in (Path(__file__).resolve().parents[1] / "scenes", Path("scenes")):
         found = sorted(folder.glob("paper_*.yaml"))
         if found:
@@ -226,11 +223,9 @@ def build_parser():
     _add_energy_options(energy)
     energy.set_defaults(handler=_cmd_energy)
 
-    from .registry import planner_names
-
     plan = commands.add_parser("plan", help="plan once on a scene with SDS or an OMPL planner")
     plan.add_argument("scene", metavar="SCENE")
-    plan.add_argument("--planner", default="sds", choices=planner_names(), metavar="NAME",
+    plan.add_argument("--planner", default="sds", metavar="NAME",
                       help="sds (default), sds-0.1, sds-0.01, sds-var, sds-reduce, rrt, rrtconnect, ...")
     plan.add_argument("--step", type=_number(float, 0, strict=True, label="--step"), default=None,
                       help="SDS step in scene units (default 0.1 times the scene's length_scale)")
@@ -250,14 +245,10 @@ def build_parser():
     clearance.add_argument("--json", action="store_true", help="print one JSON object")
     clearance.set_defaults(handler=_cmd_clearance)
 
-    from pathlib import Path
-
-    from .bench import DEFAULT_PLANNERS
-
     bench = commands.add_parser("bench", help="benchmark planners on scenes through ompl.tools.Benchmark")
     bench.add_argument("scenes", nargs="*", metavar="SCENE", help="scene files (default: scenes/paper_*.yaml)")
-    bench.add_argument("--planners", type=_planner_list, default=list(DEFAULT_PLANNERS),
-                       help=f"comma-separated registry names (default {','.join(DEFAULT_PLANNERS)})")
+    bench.add_argument("--planners", default=None,
+                       help="comma-separated registry names (default sds,sds-var,sds-reduce,sds-0.01,rrt,rrtconnect,irrt)")
     bench.add_argument("--runs", type=_number(int, 1, label="--runs"), default=20, help="runs per planner (default 20)")
     bench.add_argument("--time-limit", type=_number(float, 0, strict=True, label="--time-limit"), default=10.0,
                        help="seconds per run (default 10)")

@@ -6,9 +6,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from sds_ompl import registry
+from sds_ompl.planners import registry
 from sds_ompl.bench import RUN_COLUMNS, Campaign, add_columns_to_log, run_campaign, summarise
-from sds_ompl.clearance import path_clearance
+from sds_ompl.geometry.clearance import path_clearance
 from sds_ompl.planners import SDS
 from sds_ompl.scene import load_scene
 
@@ -125,7 +125,7 @@ def test_a_planner_that_raises_is_a_failed_run_and_the_campaign_goes_on(tmp_path
     monkeypatch.setitem(registry.PLANNERS, "exploding", spec)
     original = registry.make_planner
     monkeypatch.setattr(
-        "sds_ompl.bench.make_planner",
+        "sds_ompl.bench.harness.make_planner",
         lambda name, si, scene, **kw: exploding(si, scene) if name == "exploding" else original(name, si, scene, **kw),
     )
     campaign = Campaign(**{**SMALL, "scenes": SMALL["scenes"][:1], "planners": ["exploding", "rrtconnect"],
@@ -177,8 +177,7 @@ def test_cli_bench_small(tmp_path):
 
 @pytest.mark.parametrize(
     ("argv", "message"),
-    [(["--planners", "sds,bogus"], "unknown planner bogus"), (["--runs", "0"], "--runs must be >= 1"),
-     (["--time-limit", "-1"], "--time-limit must be > 0")],
+    [(["--runs", "0"], "--runs must be >= 1"), (["--time-limit", "-1"], "--time-limit must be > 0")],
 )
 def test_cli_bench_bad_options(argv, message, capsys, tmp_path):
     from sds_ompl.cli import main
@@ -186,6 +185,14 @@ def test_cli_bench_bad_options(argv, message, capsys, tmp_path):
     with pytest.raises(SystemExit, match="2"):
         main(["bench", "--out", str(tmp_path), *argv])
     assert message in capsys.readouterr().err
+
+
+def test_cli_bench_unknown_planner_runs_nothing(capsys, tmp_path):
+    from sds_ompl.cli import main
+
+    assert main(["bench", "--out", str(tmp_path / "out"), "--planners", "sds,bogus"]) == 2
+    assert "sds-ompl: error: --planners: unknown planner bogus" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
 
 
 def test_a_planner_that_crashes_ompl_benchmark_is_refused_up_front(tmp_path, capsys):

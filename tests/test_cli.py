@@ -110,7 +110,7 @@ def test_plan_with_rrtconnect():
     ("argv", "message"),
     [(["--step", "0"], "--step must be > 0"), (["--step", "-0.1"], "--step must be > 0"),
      (["--nodes", "2"], "--nodes must be >= 3"), (["--time-limit", "0"], "--time-limit must be > 0"),
-     (["--planner", "nope"], "invalid choice"), (["--planner", "rrt", "--variable-step"], "are SDS options")],
+     (["--planner", "nope"], "--planner: unknown planner nope"), (["--planner", "rrt", "--variable-step"], "are SDS options")],
 )
 def test_plan_bad_options_exit_2(argv, message):
     result = run_cli("plan", str(SCENES / "paper_single_cuboid.yaml"), *argv)

@@ -7,12 +7,13 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from sds_ompl.clearance import ClearanceWorld, fcl_path_clearance, path_clearance
-from sds_ompl.collision import CollisionWorld
+from sds_ompl.geometry.clearance import ClearanceWorld, path_clearance
+from sds_ompl.geometry.fcl_check import fcl_path_clearance, fcl_points_collide
+from sds_ompl.planners.validity import CollisionWorld
 from sds_ompl.planners import scene_setup
 from sds_ompl.scene import load_scene, scene_from_dict
-from sds_ompl.shapes import quaternion_to_matrix
-from sds_ompl.tolerances import TOL
+from sds_ompl.geometry.transforms import quaternion_to_matrix
+from sds_ompl.core.tolerances import TOL
 
 from conftest import SCENES
 
@@ -122,8 +123,8 @@ def test_compiled_point_tests_match_fcl_collisions(kind):
     rng = np.random.default_rng(11)
     points = rng.uniform(-2.5, 4.5, (400, 3))
     compiled = np.array([not world.point_valid(p) for p in points])
-    fcl_answer = np.array([world.point_collides_fcl(p) for p in points])
-    distances, _ = ClearanceWorld(scene.obstacles).signed_distance(points)
+    fcl_answer = fcl_points_collide(scene.geometry, points)
+    distances, _ = scene.geometry.clearance.signed_distance(points)
     clear_of_surface = np.abs(distances[:, 0]) > 1e-6  # FCL and the closed form may differ on the surface
     np.testing.assert_array_equal(compiled[clear_of_surface], fcl_answer[clear_of_surface])
     np.testing.assert_array_equal(compiled, distances[:, 0] < TOL.contact)
@@ -192,7 +193,7 @@ def test_validity_checker_agrees_with_path_clearance_on_random_paths(name):
     scene = load_scene(SCENES / f"{name}.yaml")
     setup, checker = scene_setup(scene)
     motion = checker.motion_validator
-    world = ClearanceWorld(scene.obstacles)
+    world = scene.geometry.clearance
     rng = np.random.default_rng(5)
     agreed = 0
     for _ in range(60):

@@ -8,10 +8,12 @@ from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from sds_ompl.energy import EnergyParams, ObstacleEnergy, path_energy, point_collision_energy
-from sds_ompl.paths import straight_line
+from sds_ompl.core.energy import EnergyParams, ObstacleEnergy, path_energy
+from sds_ompl.core.search import evaluate_path
+from sds_ompl.geometry.world import ObstacleGeometry
+from sds_ompl.core.paths import straight_line
 from sds_ompl.scene import load_scene
-from sds_ompl.shapes import Box, ConvexPolytope, Cylinder, Sphere
+from sds_ompl.geometry.shapes import Box, ConvexPolytope, Cylinder, Sphere
 
 T = 0.2
 
@@ -31,7 +33,8 @@ def box_energy_by_hand(point, low, high, temperature=T):
 
 
 def model_of(*obstacles, **params):
-    return ObstacleEnergy.from_obstacles(obstacles, EnergyParams(**params))
+    params = EnergyParams(**params)
+    return ObstacleEnergy(ObstacleGeometry(obstacles).energy_obstacles(params.length_scale), params)
 
 
 def test_box_half_spaces_are_the_papers_figure2_coefficients():
@@ -111,7 +114,7 @@ def test_convex_merges_coplanar_hull_triangles():
 
 def test_paper_straight_line_energy_is_13_18(scene_dir):
     scene = load_scene(scene_dir / "paper_single_cuboid.yaml")
-    energy = ObstacleEnergy.from_scene(scene).evaluate(straight_line(scene.start, scene.goal, 100))
+    energy = scene.energy().evaluate(straight_line(scene.start, scene.goal, 100))
     assert energy.path_energy == pytest.approx(300 / 99, rel=1e-12)  # 99 segments of squared length 3 / 99^2 * 100
     assert energy.total_energy == pytest.approx(13.180, abs=0.01)
 
@@ -159,11 +162,8 @@ def test_vectorised_energy_equals_per_point_loop(points):
 @given(arrays(np.float64, (5, 3), elements=coordinates))
 def test_compiled_kernel_equals_vectorised_model(points):
     model = model_of(*MIXED)
-    packed = model.packed
-    compiled = [
-        point_collision_energy(x, y, z, packed.planes, packed.plane_offsets, packed.spheres, packed.cylinders, T, 2)
-        for x, y, z in points
-    ]
+    # The compiled search's node energies (evaluate_path sums them) against the vectorised network, point by point.
+    compiled = [evaluate_path([point, point], model.packed, model.params)[1] / 2 for point in points]
     np.testing.assert_allclose(compiled, model.collision_energy(points), rtol=1e-12, atol=1e-15)
 
 

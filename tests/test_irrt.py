@@ -4,8 +4,9 @@ import numpy as np
 import pytest
 from ompl import base as ob
 
-from sds_ompl.clearance import path_clearance
-from sds_ompl.irrt import IRRT
+from sds_ompl.geometry.clearance import path_clearance
+from sds_ompl.core.irrt import IRRTSettings, sample_target
+from sds_ompl.planners.irrt import IRRT
 from sds_ompl.planners import path_to_array, scene_setup
 from sds_ompl.scene import load_scene
 
@@ -29,23 +30,24 @@ def test_irrt_solves_the_paper_scenes(scene_name):
     np.testing.assert_array_equal(path[0], scene.start)
     np.testing.assert_allclose(path[-1], scene.goal)
     assert path_clearance(scene, path).collision_free
-    assert planner.vertices == len(planner.positions) >= 2
+    assert planner.vertices == len(planner.tree.positions) >= 2
 
 
 def test_node_screening_keeps_nodes_apart():
     scene, setup, planner, status, _ = solve("paper_multi_obstacle")
     step = 0.05 * np.linalg.norm(scene.high - scene.low)
-    gaps = np.linalg.norm(planner.positions[:, None] - planner.positions[None], axis=2)
+    gaps = np.linalg.norm(planner.tree.positions[:, None] - planner.tree.positions[None], axis=2)
     np.fill_diagonal(gaps, np.inf)
     assert gaps.min() >= 0.25 * step - 1e-12
-    assert planner.screened > 0
+    assert planner.tree.screened > 0
 
 
 def test_secondary_parent_selection_picks_the_cheapest_valid_parent():
     scene, setup, planner, status, checker = solve("paper_multi_obstacle")
     step = 0.05 * np.linalg.norm(scene.high - scene.low)
     world = checker.world
-    positions, parents, costs = planner.positions, planner.parents, planner.costs
+    tree = planner.tree
+    positions, parents, costs = tree.positions, tree.parents, tree.costs
     for node in range(1, len(positions)):
         parent = parents[node]
         assert parent < node
@@ -54,23 +56,25 @@ def test_secondary_parent_selection_picks_the_cheapest_valid_parent():
             distance = np.linalg.norm(positions[node] - positions[earlier])
             if distance <= 2 * step and world.segment_valid(positions[earlier], positions[node]):
                 assert costs[earlier] + distance >= costs[node] - 1e-9
-    assert planner.reparented > 0
+    assert tree.reparented > 0
 
 
 def test_goal_bias_one_grows_straight_at_the_goal():
     scene, setup, planner, status, _ = solve("paper_rv2f_cylinder", goal_bias=1.0, subtarget_bias=0.0, seconds=0.5)
     direction = (scene.goal - scene.start) / np.linalg.norm(scene.goal - scene.start)
-    first = planner.positions[1] - planner.positions[0]
+    first = planner.tree.positions[1] - planner.tree.positions[0]
     np.testing.assert_allclose(first / np.linalg.norm(first), direction, atol=1e-12)
 
 
 def test_subtarget_samples_lie_ahead_of_the_node_nearest_the_goal():
     scene = load_scene(SCENES / "paper_single_cuboid.yaml")
-    setup, _ = scene_setup(scene)
-    planner = IRRT(setup.getSpaceInformation(), goal_bias=0.0, subtarget_bias=1.0, subtarget_spread=0.1, seed=1)
-    planner.positions = np.array([[1.0, 1.0, 1.0]])
     step = 0.5
-    samples = np.array([planner._sample(scene.low, scene.high, scene.goal, step) for _ in range(400)])
+    settings = IRRTSettings(step, goal_bias=0.0, subtarget_bias=1.0, subtarget_spread=0.1)
+    rng = np.random.default_rng(1)
+    tree = np.array([[1.0, 1.0, 1.0]])
+    samples = np.array(
+        [sample_target(tree, scene.goal, scene.low, scene.high, settings, rng, None) for _ in range(400)]
+    )
     expected = np.array([1.0, 1.0, 1.0]) + step * (scene.goal - 1.0) / np.linalg.norm(scene.goal - 1.0)
     np.testing.assert_allclose(samples.mean(axis=0), expected, atol=0.02)
     assert samples.std(axis=0) == pytest.approx([0.1 * step] * 3, rel=0.2)
@@ -81,12 +85,9 @@ def test_seeded_runs_repeat():
     np.testing.assert_array_equal(*paths)
 
 
-def test_tight_time_limit_returns_promptly_and_never_claims_exact_without_the_goal():
-    import time
-
-    started = time.perf_counter()
+def test_tight_time_limit_never_claims_exact_without_the_goal():
+    # How promptly it returns is measured in benchmarks/time_limits.py.
     scene, setup, planner, status, _ = solve("paper_multi_obstacle", seconds=2e-3)
-    assert time.perf_counter() - started < 0.2
     if status.getStatus() == ob.PlannerStatus.EXACT_SOLUTION:
         np.testing.assert_allclose(path_to_array(setup.getSolutionPath())[-1], scene.goal)
     else:

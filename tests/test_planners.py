@@ -1,6 +1,5 @@
 """SDS through OMPL: SimpleSetup, Benchmark, honest statuses, the clearance fallback."""
 
-import time
 
 import numpy as np
 import pytest
@@ -8,7 +7,8 @@ from ompl import base as ob
 from ompl import geometric as og
 from ompl import tools as ot
 
-from sds_ompl.collision import CollisionWorld
+from sds_ompl.geometry.fcl_check import fcl_points_collide
+from sds_ompl.planners.validity import CollisionWorld
 from sds_ompl.planners import SDS, array_to_path, path_to_array, scene_setup
 from sds_ompl.scene import load_scene, scene_from_dict
 
@@ -20,12 +20,11 @@ APPROXIMATE = ob.PlannerStatus.APPROXIMATE_SOLUTION
 
 def densely_collision_free(scene, path, spacing=0.005):
     """Independent check: FCL's own point query at close samples along every segment."""
-    world = CollisionWorld(scene)
     for first, second in zip(path[:-1], path[1:]):
         count = max(2, int(np.ceil(np.linalg.norm(second - first) / spacing)) + 1)
-        for fraction in np.linspace(0.0, 1.0, count):
-            if world.point_collides_fcl(first + fraction * (second - first)):
-                return False
+        samples = first + np.linspace(0.0, 1.0, count)[:, None] * (second - first)
+        if fcl_points_collide(scene.geometry, samples).any():
+            return False
     return True
 
 
@@ -88,20 +87,17 @@ def test_energy_minimum_in_collision_gives_approximate_not_exact():
     assert not densely_collision_free(scene, path_to_array(setup.getSolutionPath()))
 
 
-def test_tight_time_limit_returns_within_it():
+def test_a_termination_condition_that_fires_ends_the_search():
+    # How promptly it returns is measured in benchmarks/time_limits.py.
     scene = load_scene(SCENES / "paper_single_cuboid.yaml")
     setup, checker = scene_setup(scene)
     planner = SDS(setup.getSpaceInformation(), scene, step=0.001, max_iterations=1_000_000)
     setup.setPlanner(planner)
     setup.setup()
-    setup.solve(ob.timedPlannerTerminationCondition(1.0))  # compile and warm up
-    setup.clear()
-    limit = 0.02
-    started = time.perf_counter()
-    setup.solve(ob.timedPlannerTerminationCondition(limit))
-    elapsed = time.perf_counter() - started
+    polls = []
+    setup.solve(ob.PlannerTerminationCondition(lambda: polls.append(1) or len(polls) > 3))
     assert planner.last_result.status == "terminated"
-    assert elapsed < limit + 0.05  # one chunk of sweeps past the deadline at most, plus the path check
+    assert planner.iterations < 1_000_000
 
 
 def test_runs_in_ompl_benchmark_beside_rrt_and_rrtconnect(tmp_path):

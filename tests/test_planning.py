@@ -2,8 +2,8 @@
 
 import pytest
 
-from sds_ompl.planning import plan
-from sds_ompl.registry import PLANNERS, make_planner, planner_names
+from sds_ompl.bench.query import plan
+from sds_ompl.planners.registry import PLANNERS, make_planner, planner_names
 from sds_ompl.planners import SDS, scene_setup
 from sds_ompl.scene import load_scene
 
@@ -46,7 +46,7 @@ def test_seed_is_set_once_per_process():
     import sys
 
     program = (
-        "from sds_ompl.planning import seed_ompl\n"
+        "from sds_ompl.bench.query import seed_ompl\n"
         "assert seed_ompl(5) == 5 and seed_ompl(5) == 5\n"
         "try:\n    seed_ompl(6)\nexcept ValueError as error:\n    print('refused:', error)\n"
     )

@@ -9,11 +9,11 @@ import textwrap
 import numpy as np
 import pytest
 
-from sds_ompl.energy import ObstacleEnergy
+from sds_ompl.core.energy import ObstacleEnergy
 from sds_ompl.errors import SceneError
-from sds_ompl.paths import straight_line
+from sds_ompl.core.paths import straight_line
 from sds_ompl.scene import load_scene, scene_from_dict, scene_schema
-from sds_ompl.shapes import Box
+from sds_ompl.geometry.shapes import Box
 
 from conftest import SCENES
 
@@ -65,9 +65,9 @@ def test_mesh_scene_energy_is_the_same_with_and_without_cache(path, tmp_path, is
     cached = load_scene(copy / path.name)
     shipped = load_scene(path)
     line = straight_line(shipped.start, shipped.goal, 100)
-    reference = ObstacleEnergy.from_scene(uncached).evaluate(line)
+    reference = uncached.energy().evaluate(line)
     for scene in (first, cached, shipped):
-        np.testing.assert_allclose(ObstacleEnergy.from_scene(scene).evaluate(line), reference, rtol=1e-12)
+        np.testing.assert_allclose(scene.energy().evaluate(line), reference, rtol=1e-12)
 
 
 def test_corrupt_cache_is_ignored(tmp_path, isolated_cache):
@@ -249,7 +249,7 @@ def test_random_suite_has_20_valid_scenes():
 
 
 def test_random_generator_is_seeded_and_valid():
-    from sds_ompl.random_scenes import random_scene_document
+    from sds_ompl.scene.random_scenes import random_scene_document
 
     first, again, other = (random_scene_document(seed, 15) for seed in (4, 4, 5))
     assert first == again and first != other

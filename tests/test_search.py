@@ -3,10 +3,11 @@
 import numpy as np
 import pytest
 
-from sds_ompl.energy import EnergyParams, ObstacleEnergy, pack_obstacles
-from sds_ompl.paths import straight_line
+from sds_ompl.core.energy import EnergyParams, ObstacleEnergy, pack_obstacles
+from sds_ompl.geometry.world import ObstacleGeometry
+from sds_ompl.core.paths import straight_line
 from sds_ompl.scene import load_scene
-from sds_ompl.search import (
+from sds_ompl.core.search import (
     SIX_DIRECTIONS,
     SearchOptions,
     evaluate_path,
@@ -14,7 +15,7 @@ from sds_ompl.search import (
     supplement_nodes,
     variable_step,
 )
-from sds_ompl.shapes import Box, Sphere
+from sds_ompl.geometry.shapes import Box, Sphere
 
 from conftest import SCENES
 
@@ -29,13 +30,13 @@ SCHEMES = {
 @pytest.fixture(scope="module")
 def cuboid():
     scene = load_scene(SCENES / "paper_single_cuboid.yaml")
-    return scene, ObstacleEnergy.from_scene(scene)
+    return scene, scene.energy()
 
 
 @pytest.fixture(scope="module")
 def multi():
     scene = load_scene(SCENES / "paper_multi_obstacle.yaml")
-    return scene, ObstacleEnergy.from_scene(scene)
+    return scene, scene.energy()
 
 
 def test_six_directions_are_eq8_unit_moves():
@@ -69,7 +70,7 @@ def test_one_sweep_matches_hand_computation():
     # picks the best of the six moves, or none, exactly as eq. (8) describes.
     sphere = Sphere(center=np.array([1.0, 0.0, -0.9]), radius=1.0)
     params = EnergyParams(nodes=3, collision_weight=2.0)  # strong enough that the sphere wins over L
-    packed = pack_obstacles([sphere])
+    packed = ObstacleGeometry([sphere]).energy_obstacles()
     model = ObstacleEnergy(packed, params)
     path = np.array([[0.0, 0, 0], [1.0, 0, 0], [2.0, 0, 0]])
     step = 0.25
@@ -131,11 +132,11 @@ def test_length_scale_gives_the_same_search_in_mm():
     box = Box(center=np.array([5.5, 5.5, 4.0]), size=np.array([5.0, 5.0, 8.0]))
     box_mm = Box(center=box.center * 1000, size=box.size * 1000)
     metres = six_direction_search(
-        straight_line((0, 0, 0), (10, 10, 10), 100), pack_obstacles([box]), EnergyParams(), SearchOptions(step=0.1)
+        straight_line((0, 0, 0), (10, 10, 10), 100), ObstacleGeometry([box]).energy_obstacles(), EnergyParams(), SearchOptions(step=0.1)
     )
     params_mm = EnergyParams(length_scale=1000.0)
     millimetres = six_direction_search(
-        straight_line((0, 0, 0), (10000, 10000, 10000), 100), pack_obstacles([box_mm], 1000.0), params_mm,
+        straight_line((0, 0, 0), (10000, 10000, 10000), 100), ObstacleGeometry([box_mm]).energy_obstacles(1000.0), params_mm,
         SearchOptions(step=100.0),
     )
     assert millimetres.iterations == metres.iterations

@@ -34,7 +34,7 @@ def corner_trap():
 
 
 if __name__ == "__main__":
-    from sds_ompl.meshes import write_cache_beside
+    from sds_ompl.geometry.meshes import write_cache_beside
     from sds_ompl.scene import load_scene
 
     arch().export(HERE / "arch.stl")

@@ -2,7 +2,7 @@
 
 from pathlib import Path
 
-from sds_ompl.random_scenes import write_random_scene
+from sds_ompl.scene.random_scenes import write_random_scene
 
 HERE = Path(__file__).resolve().parent
 OBSTACLE_COUNTS = [8, 12, 16, 20, 30]

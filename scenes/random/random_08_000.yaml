@@ -1,5 +1,5 @@
 name: random_08_000
-description: 8 random obstacles, seed 0 (sds_ompl.random_scenes)
+description: 8 random obstacles, seed 0 (sds_ompl.scene.random_scenes)
 units: m
 bounds:
   low: [0.0, 0.0, 0.0]

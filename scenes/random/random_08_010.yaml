@@ -1,5 +1,5 @@
 name: random_08_010
-description: 8 random obstacles, seed 10 (sds_ompl.random_scenes)
+description: 8 random obstacles, seed 10 (sds_ompl.scene.random_scenes)
 units: m
 bounds:
   low: [0.0, 0.0, 0.0]

@@ -1,5 +1,5 @@
 name: random_12_011
-description: 12 random obstacles, seed 11 (sds_ompl.random_scenes)
+description: 12 random obstacles, seed 11 (sds_ompl.scene.random_scenes)
 units: m
 bounds:
   low: [0.0, 0.0, 0.0]

@@ -1,5 +1,5 @@
 name: random_16_012
-description: 16 random obstacles, seed 12 (sds_ompl.random_scenes)
+description: 16 random obstacles, seed 12 (sds_ompl.scene.random_scenes)
 units: m
 bounds:
   low: [0.0, 0.0, 0.0]

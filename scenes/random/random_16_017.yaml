@@ -1,5 +1,5 @@
 name: random_16_017
-description: 16 random obstacles, seed 17 (sds_ompl.random_scenes)
+description: 16 random obstacles, seed 17 (sds_ompl.scene.random_scenes)
 units: m
 bounds:
   low: [0.0, 0.0, 0.0]

@@ -1,5 +1,5 @@
 name: random_20_018
-description: 20 random obstacles, seed 18 (sds_ompl.random_scenes)
+description: 20 random obstacles, seed 18 (sds_ompl.scene.random_scenes)
 units: m
 bounds:
   low: [0.0, 0.0, 0.0]

@@ -1,5 +1,5 @@
 name: random_30_009
-description: 30 random obstacles, seed 9 (sds_ompl.random_scenes)
+description: 30 random obstacles, seed 9 (sds_ompl.scene.random_scenes)
 units: m
 bounds:
   low: [0.0, 0.0, 0.0]

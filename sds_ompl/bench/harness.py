@@ -19,23 +19,24 @@ rebuilt from the parts, so a crash loses at most the scene in progress and
 
 import json
 import math
+import multiprocessing
+import sys
 import time
+from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor, as_completed
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
-from ompl import geometric as og
 from ompl import tools as ot
+from tqdm import tqdm
 
-from .clearance import ClearanceWorld, path_clearance
-from .energy import EnergyParams, ObstacleEnergy
-from .files import write_points_csv, write_text_atomic
-from .irrt import IRRT
-from .paths import path_length, resample_path
-from .planners import SDS, path_to_array, scene_setup
-from .planning import seed_ompl, tree_vertices, warm_up
-from .registry import make_planner
+from ..files import write_points_csv, write_text_atomic
+from ..planners.irrt import IRRT
+from ..planners.problem import scene_setup
+from ..planners.registry import PLANNERS, make_planner
+from ..scene import load_scene
+from .ompl_log import add_columns_to_log, write_database
+from .query import STATUS_NAMES, measure_run, quiet_ompl, seed_ompl, warm_up
 
 __all__ = [
     "RUN_COLUMNS",
@@ -45,7 +46,6 @@ __all__ = [
     "summarise",
     "run_scene",
     "run_campaign",
-    "add_columns_to_log",
 ]
 
 #: ``runs.csv`` columns, in order, with their units.  Lengths and clearances are in the scene's units;
@@ -65,7 +65,7 @@ RUN_COLUMNS = {
     "segments": "segments of the returned path",
     "min_clearance": "exact minimum signed distance to the obstacles over whole segments (negative: inside)",
     "mean_clearance": "mean of the checker's clearance() over the waypoints (OMPL's 'solution clearance')",
-    "collision_free": "no segment within 1e-9 of an obstacle, by the clearance module",
+    "collision_free": "no segment within TOL.contact (1e-9) of an obstacle, by the exact clearance",
     "smoothness": "OMPL's path smoothness (sum of squared turning terms; lower is smoother)",
     "total_energy": "E = L + w_c C of the path resampled to the energy's nodes (SDS: its own path)",
     "collision_energy": "C of that path",
@@ -76,23 +76,6 @@ RUN_COLUMNS = {
 }
 
 DEFAULT_PLANNERS = ["sds", "sds-var", "sds-reduce", "sds-0.01", "rrt", "rrtconnect", "irrt"]
-
-_STATUS_NAMES = {
-    0: "unknown", 1: "invalid_start", 2: "invalid_goal", 3: "unrecognized_goal_type", 4: "timeout",
-    5: "approximate", 6: "exact", 7: "crash", 8: "abort", 9: "infeasible",
-}
-
-#: Extra per-run columns added to OMPL's log (and so to the Planner Arena database), with OMPL's types.
-_LOG_COLUMNS = {
-    "iterations": "INTEGER",
-    "min_clearance": "REAL",
-    "collision_free": "BOOLEAN",
-    "total_energy": "REAL",
-    "collision_energy": "REAL",
-    "path_energy": "REAL",
-    "simplified_min_clearance": "REAL",
-}
-
 
 @dataclass(frozen=True)
 class Campaign:
@@ -125,8 +108,6 @@ class Campaign:
     save_paths: bool = False
 
     def __post_init__(self):
-        from .registry import PLANNERS
-
         for name in self.planners:
             if name not in PLANNERS:
                 raise ValueError(f"unknown planner {name!r}")
@@ -175,7 +156,7 @@ def result_row(scene, planner, run, seed, ompl_run, measured):
         return None
 
     status_code = ompl("status", int)
-    status = measured.get("status") or _STATUS_NAMES.get(status_code, "unknown")
+    status = measured.get("status") or STATUS_NAMES.get(status_code, "unknown")
     solved = bool(ompl("solved", int)) if ompl("solved", int) is not None else False
     row = {
         "scene": scene,
@@ -240,42 +221,6 @@ def summarise(runs):
     return pd.DataFrame(rows)
 
 
-def _measure(scene, world, model, params, planner, setup, simplify, save_to):
-    """What the harness measures after one run (called from Benchmark's post-run event)."""
-    measured = {}
-    if isinstance(planner, SDS):
-        summary = planner.run_log[-1] if planner.run_log else {}
-        measured["iterations"] = summary.get("iterations")
-    elif isinstance(planner, IRRT):
-        measured["iterations"] = planner.vertices
-        if planner.last_error:
-            measured["status"] = "crash"
-    else:
-        measured["iterations"] = tree_vertices(planner, setup.getSpaceInformation())
-    if getattr(planner, "last_error", None):
-        measured["status"] = "crash"
-    if not setup.haveSolutionPath():
-        return measured
-    path = path_to_array(setup.getSolutionPath())
-    clearance = path_clearance(world, path)
-    energy = model.evaluate(path if len(path) == params.nodes else resample_path(path, params.nodes))
-    measured.update(
-        min_clearance=float(clearance.min_clearance), collision_free=bool(clearance.collision_free),
-        total_energy=energy.total_energy, collision_energy=energy.collision_energy, path_energy=energy.path_energy,
-        nodes=len(path),
-    )
-    if simplify:
-        simplified = og.PathGeometric(setup.getSolutionPath())
-        og.PathSimplifier(setup.getSpaceInformation()).simplify(simplified, 1.0)
-        points = path_to_array(simplified)
-        measured["simplified_length"] = path_length(points)
-        measured["simplified_min_clearance"] = float(path_clearance(world, points).min_clearance)
-    if save_to is not None:
-        save_to.parent.mkdir(parents=True, exist_ok=True)
-        write_points_csv(save_to, path)
-    return measured
-
-
 def run_scene(scene, campaign, out_dir, progress=None, seed=None):
     """Benchmark every planner of a campaign on one scene.
 
@@ -299,9 +244,6 @@ def run_scene(scene, campaign, out_dir, progress=None, seed=None):
     setup, checker = scene_setup(scene)
     si = setup.getSpaceInformation()
     warm_up(scene, checker)
-    params = EnergyParams.for_scene(scene)
-    model = ObstacleEnergy.from_scene(scene, params)
-    world = ClearanceWorld(scene.obstacles)
     benchmark = ot.Benchmark(setup, scene.name)
     planners = {}
     for name in campaign.planners:
@@ -314,16 +256,19 @@ def run_scene(scene, campaign, out_dir, progress=None, seed=None):
     def before_run(planner):
         python_planner = planners.get(planner.getName())
         if isinstance(python_planner, IRRT):
-            python_planner._rng = np.random.default_rng([seed, run_index[planner.getName()]])
+            python_planner.seed = [seed, run_index[planner.getName()]]
 
     def after_run(planner, run):
         name = planner.getName()
         index = run_index[name]
         # Run 0 is always kept: the 3D plot shows it.
         keep = campaign.save_paths or index == 0
-        save_to = out_dir / "paths" / scene.name / name / f"{index}.csv" if keep else None
         try:
-            values = _measure(scene, world, model, params, planners[name], setup, campaign.simplify, save_to)
+            values = measure_run(scene, setup, planners[name], simplify=campaign.simplify)
+            if keep and "path" in values:
+                save_to = out_dir / "paths" / scene.name / name / f"{index}.csv"
+                save_to.parent.mkdir(parents=True, exist_ok=True)
+                write_points_csv(save_to, values["path"])
         except Exception as error:  # noqa: BLE001 - a failed measurement is one bad row, not a lost campaign
             values = {"status": "crash", "error": f"{type(error).__name__}: {error}"}
         measured[name].append(values)
@@ -352,55 +297,6 @@ def run_scene(scene, campaign, out_dir, progress=None, seed=None):
     return rows
 
 
-def add_columns_to_log(log, measured):
-    """Add this package's per-run columns to an OMPL benchmark log, in place (atomically).
-
-    OMPL's post-run event gets a copy of the run's properties, so extra
-    properties cannot reach the log through it; the saved log is rewritten
-    instead, which is what ``readBenchmarkLog`` then puts into the database.
-
-    Parameters
-    ----------
-    log : Path
-    measured : dict
-        Planner name (without ``geometric_``) -> list of per-run dicts.
-    """
-    lines = Path(log).read_text().splitlines()
-    output, index, planner = [], 0, None
-    while index < len(lines):
-        line = lines[index]
-        if line.startswith("geometric_") and index + 1 < len(lines) and lines[index + 1].endswith("common properties"):
-            planner = line.removeprefix("geometric_")
-        if planner is not None and line.endswith("properties for each run"):
-            count = int(line.split()[0])
-            output.append(f"{count + len(_LOG_COLUMNS)} properties for each run")
-            output.extend(lines[index + 1 : index + 1 + count])
-            output.extend(f"{name} {kind}" for name, kind in _LOG_COLUMNS.items())
-            index += 1 + count
-            runs_line = lines[index]
-            run_count = int(runs_line.split()[0])
-            output.append(runs_line)
-            for run in range(run_count):
-                values = measured.get(planner, [])
-                extra = values[run] if run < len(values) else {}
-                cells = []
-                for name, kind in _LOG_COLUMNS.items():
-                    value = extra.get(name)
-                    if value is None or (isinstance(value, float) and not math.isfinite(value)):
-                        cells.append("")
-                    elif kind == "BOOLEAN":
-                        cells.append(str(int(bool(value))))
-                    else:
-                        cells.append(repr(float(value)) if kind == "REAL" else str(int(value)))
-                output.append(lines[index + 1 + run].rstrip() + " " + "; ".join(cells) + "; ")
-            index += 1 + run_count
-            planner = None
-            continue
-        output.append(line)
-        index += 1
-    write_text_atomic(log, "\n".join(output) + "\n")
-
-
 def _write_tables(out_dir, scene_order=()):
     order = {name: index for index, name in enumerate(scene_order)}
     parts = sorted((out_dir / "parts").glob("*.csv"), key=lambda part: (order.get(part.stem, len(order)), part.stem))
@@ -410,20 +306,6 @@ def _write_tables(out_dir, scene_order=()):
     summary = summarise(runs) if len(runs) else pd.DataFrame()
     write_text_atomic(out_dir / "summary.csv", summary.to_csv(index=False))
     return runs, summary
-
-
-def _write_database(out_dir):
-    logs = sorted((out_dir / "logs").glob("*.log"))
-    database = out_dir / "benchmark.db"
-    temporary = out_dir / ".benchmark.db.tmp"
-    temporary.unlink(missing_ok=True)
-    if logs:
-        import contextlib
-        import io
-
-        with contextlib.redirect_stdout(io.StringIO()):  # readBenchmarkLog prints a line per file
-            ot.readBenchmarkLog(str(temporary), [str(log) for log in logs], False)
-        temporary.replace(database)
 
 
 def _scene_done(out_dir, scene_name, config):
@@ -446,9 +328,6 @@ def _record_scene(out_dir, scene_name, rows, config):
 
 def _worker(scene_file, campaign_fields, out_dir, seed):
     """Run one scene in a worker process (``jobs > 1``)."""
-    from .planning import quiet_ompl
-    from .scene import load_scene
-
     quiet_ompl()
     campaign = Campaign(**campaign_fields)
     scene = load_scene(scene_file)
@@ -485,8 +364,6 @@ def run_campaign(campaign, out_dir, resume=False, jobs=1, show_progress=True, pl
     -------
     runs, summary : pandas.DataFrame
     """
-    from .scene import load_scene
-
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     config = campaign.scene_config()
@@ -512,9 +389,9 @@ def run_campaign(campaign, out_dir, resume=False, jobs=1, show_progress=True, pl
         if bar is not None:
             bar.close()
     runs, summary = _write_tables(out_dir, order)
-    _write_database(out_dir)
+    write_database(out_dir)
     if plots and len(runs):
-        from .bench_plots import write_plots
+        from .plots import write_plots  # matplotlib loads only when plots are written
 
         try:
             write_plots(runs, scenes, out_dir)
@@ -531,9 +408,6 @@ def _finish_scene(out_dir, scene_name, rows, config, log, started, scene_order):
 
 def _run_scene_in_own_process(scene, index, campaign, out_dir):
     """One scene in a fresh spawned process; a crash of that process is this scene's alone."""
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor
-
     context = multiprocessing.get_context("spawn")  # OMPL and numba are not fork-safe
     with ProcessPoolExecutor(max_workers=1, mp_context=context) as pool:
         return pool.submit(_worker, str(Path(scene.source)), asdict(campaign), str(out_dir), campaign.seed + index).result()
@@ -542,8 +416,6 @@ def _run_scene_in_own_process(scene, index, campaign, out_dir):
 def _run_parallel(pending, campaign, out_dir, jobs, bar, config, log, started, scene_order):
     # Threads only wait; each scene gets its own process: OMPL takes one seed per process, and a segfault
     # (BrokenProcessPool) ends that scene's process without touching the others.
-    from concurrent.futures import ThreadPoolExecutor, as_completed
-
     with ThreadPoolExecutor(max_workers=jobs) as threads:
         futures = {
             threads.submit(_run_scene_in_own_process, scene, index, campaign, out_dir): (index, scene)
@@ -564,8 +436,4 @@ def _run_parallel(pending, campaign, out_dir, jobs, bar, config, log, started, s
 def _progress_bar(total, show):
     if not show or total == 0:
         return None
-    import sys
-
-    from tqdm import tqdm
-
     return tqdm(total=total, unit="run", desc="benchmark", file=sys.stderr, disable=not sys.stderr.isatty())

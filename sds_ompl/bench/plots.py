@@ -5,6 +5,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from ..core.tolerances import TOL
+from ..geometry.primitives import flatten_obstacles
+
 __all__ = ["write_plots"]
 
 
@@ -31,12 +34,13 @@ def _box_plot(runs, column, label, target, log_scale=False):
     plt.close(figure)
 
 
-def _obstacle_outline(axis, obstacle):
+def _primitive_outline(axis, obstacle):
     if obstacle.kind == "box":
         corners = obstacle.vertices()
         for i in range(8):
             for j in range(i + 1, 8):
-                differs = np.abs(np.linalg.inv(obstacle.matrix) @ (corners[i] - corners[j])) > 1e-9
+                # corners that differ along exactly one box axis are joined by an edge
+                differs = np.abs(obstacle.matrix.T @ (corners[i] - corners[j])) > TOL.coplanar
                 if np.count_nonzero(differs) == 1:
                     axis.plot(*zip(corners[i], corners[j]), color="0.45", linewidth=0.8)
     elif obstacle.kind == "sphere":
@@ -58,12 +62,8 @@ def _obstacle_outline(axis, obstacle):
             )
             axis.plot(*ring.T, color="0.45", linewidth=0.8)
     else:
-        pieces = obstacle.pieces if obstacle.kind == "mesh" else (obstacle,)
-        for piece in pieces:
-            points = piece._hull.points
-            for triangle in piece.hull_triangles:
-                loop = points[list(triangle) + [triangle[0]]]
-                axis.plot(*loop.T, color="0.7", linewidth=0.3)
+        for corners in obstacle.hull_corners:
+            axis.plot(*np.vstack([corners, corners[:1]]).T, color="0.7", linewidth=0.3)
 
 
 def _scene_view(scene, out_dir, target):
@@ -71,8 +71,8 @@ def _scene_view(scene, out_dir, target):
 
     figure = plt.figure(figsize=(6.5, 5.5))
     axis = figure.add_subplot(projection="3d")
-    for obstacle in scene.obstacles:
-        _obstacle_outline(axis, obstacle)
+    for _, shape in flatten_obstacles(scene.obstacles):
+        _primitive_outline(axis, shape)
     for folder in sorted((out_dir / "paths" / scene.name).glob("*")):
         run0 = folder / "0.csv"
         if run0.exists():

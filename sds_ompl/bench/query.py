@@ -1,25 +1,48 @@
-"""One planning query on a scene, as the CLI and the benchmark run it."""
+"""One planning query on a scene and its measurement: the single definition the CLI, the harness and the
+benchmark scripts share."""
 
 import time
 
 import numpy as np
 from ompl import base as ob
+from ompl import geometric as og
 from ompl import util as ou
 
-from .clearance import path_clearance
-from .energy import EnergyParams, ObstacleEnergy
-from .paths import path_length, resample_path, straight_line
-from .planners import SDS, path_to_array, scene_setup
-from .registry import make_planner
+from ..core.paths import path_length, resample_path, straight_line
+from ..core.search import SearchOptions, six_direction_search
+from ..geometry.clearance import path_clearance
+from ..planners.irrt import IRRT
+from ..planners.problem import path_to_array, scene_setup
+from ..planners.registry import make_planner
+from ..planners.sds import SDS
 
-__all__ = ["quiet_ompl", "seed_ompl", "tree_vertices", "warm_up", "timed_solves", "plan"]
+__all__ = [
+    "STATUS_NAMES",
+    "status_name",
+    "quiet_ompl",
+    "seed_ompl",
+    "planner_iterations",
+    "warm_up",
+    "timed_solves",
+    "measure_run",
+    "plan",
+]
 
 _PROCESS_SEED = None
 
-_STATUS_NAMES = {
-    ob.PlannerStatus.EXACT_SOLUTION: "exact",
-    ob.PlannerStatus.APPROXIMATE_SOLUTION: "approximate",
+#: The one status vocabulary: OMPL's ``PlannerStatus`` codes by name.
+STATUS_NAMES = {
+    0: "unknown", 1: "invalid_start", 2: "invalid_goal", 3: "unrecognized_goal_type", 4: "timeout",
+    5: "approximate", 6: "exact", 7: "crash", 8: "abort", 9: "infeasible",
 }
+
+
+def status_name(status) -> str:
+    """str: the name of an ``ompl.base.PlannerStatus`` (or of its integer code) in :data:`STATUS_NAMES`."""
+    if isinstance(status, ob.PlannerStatus):
+        status = status.getStatus()
+    code = getattr(status, "value", status)  # the binding's PlannerStatusType enum carries its code as value
+    return STATUS_NAMES.get(int(code), "unknown")
 
 
 def quiet_ompl():
@@ -54,10 +77,10 @@ def seed_ompl(seed):
     return _PROCESS_SEED
 
 
-def tree_vertices(planner, si):
-    """int: vertices of a tree or roadmap planner's graph after a run (IRRT keeps its own tree)."""
-    from .irrt import IRRT
-
+def planner_iterations(planner, si):
+    """int or None: sweeps of SDS's last run; tree (or roadmap) vertices of any other planner's."""
+    if isinstance(planner, SDS):
+        return planner.iterations
     if isinstance(planner, IRRT):
         return planner.vertices
     data = ob.PlannerData(si)
@@ -67,15 +90,13 @@ def tree_vertices(planner, si):
 
 def warm_up(scene, checker):
     """Load the compiled kernels (from numba's disk cache, or compile them) before anything is timed."""
-    from .energy import pack_obstacles
-    from .search import SearchOptions, six_direction_search
-
-    params = EnergyParams.for_scene(scene, nodes=5)
+    params = scene.energy_params(nodes=5)
     line = straight_line(scene.start, scene.goal, 5)
-    six_direction_search(line, pack_obstacles(scene.obstacles, params.length_scale), params, SearchOptions(max_iterations=2))
+    six_direction_search(line, scene.geometry.energy_obstacles(params.length_scale), params, SearchOptions(max_iterations=2))
     checker.world.point_valid(scene.start)
     checker.world.segment_valid(scene.start, scene.goal)
     checker.world.segments_valid(line)
+    path_clearance(scene, line[:2])
 
 
 def timed_solves(setup, repeats, time_limit=10.0, before_each=None, after_each=None):
@@ -114,6 +135,59 @@ def timed_solves(setup, repeats, time_limit=10.0, before_each=None, after_each=N
     return times
 
 
+def measure_run(scene, setup, planner, params=None, simplify=False):
+    """What is measured after one run of a planner on a scene: the one definition for plan, bench and tables.
+
+    Parameters
+    ----------
+    scene : sds_ompl.scene.Scene
+    setup : ompl.geometric.SimpleSetup
+        After its ``solve``.
+    planner : ompl.base.Planner
+    params : EnergyParams or None
+        The energy that scores the path; default SDS's own, else the scene's.
+    simplify : bool
+        Also measure the path after OMPL's ``PathSimplifier`` (1 s).
+
+    Returns
+    -------
+    measured : dict
+        ``iterations`` always, ``status`` only when it overrides OMPL's
+        (``crash`` when a Python planner raised); with a path: ``path``
+        ((m, 3) float), ``path_length``, ``nodes``, ``min_clearance`` and
+        ``collision_free`` (exact, over whole segments), ``initial_energy``
+        (the straight line's), ``total_energy``, ``collision_energy`` and
+        ``path_energy`` (of the path resampled to the energy's node count,
+        so that every planner's path is scored alike), and with
+        ``simplify`` ``simplified_length`` and ``simplified_min_clearance``.
+    """
+    si = setup.getSpaceInformation()
+    measured = {"iterations": planner_iterations(planner, si)}
+    if getattr(planner, "last_error", None):
+        measured["status"] = "crash"
+    if params is None:
+        params = planner.energy_params if isinstance(planner, SDS) else scene.energy_params()
+    model = scene.energy(params)
+    measured["initial_energy"] = model.evaluate(straight_line(scene.start, scene.goal, params.nodes)).total_energy
+    if not setup.haveSolutionPath():
+        return measured
+    path = path_to_array(setup.getSolutionPath())
+    clearance = path_clearance(scene, path)
+    energy = model.evaluate(path if len(path) == params.nodes else resample_path(path, params.nodes))
+    measured.update(
+        path=path, path_length=path_length(path), nodes=len(path),
+        min_clearance=float(clearance.min_clearance), collision_free=bool(clearance.collision_free),
+        total_energy=energy.total_energy, collision_energy=energy.collision_energy, path_energy=energy.path_energy,
+    )
+    if simplify:
+        simplified = og.PathGeometric(setup.getSolutionPath())
+        og.PathSimplifier(si).simplify(simplified, 1.0)
+        points = path_to_array(simplified)
+        measured["simplified_length"] = path_length(points)
+        measured["simplified_min_clearance"] = float(path_clearance(scene, points).min_clearance)
+    return measured
+
+
 def plan(scene, planner_name="sds", time_limit=5.0, seed=None, **sds_options):
     """Plan once on a scene.
 
@@ -121,7 +195,7 @@ def plan(scene, planner_name="sds", time_limit=5.0, seed=None, **sds_options):
     ----------
     scene : sds_ompl.scene.Scene
     planner_name : str
-        A name of :data:`sds_ompl.registry.PLANNERS`.
+        A name of :data:`sds_ompl.planners.registry.PLANNERS`.
     time_limit : float
         Seconds for ``SimpleSetup.solve``.
     seed : int or None
@@ -132,12 +206,10 @@ def plan(scene, planner_name="sds", time_limit=5.0, seed=None, **sds_options):
     Returns
     -------
     report : dict
-        ``status`` (exact, approximate or failed), ``planner``, ``time_s``,
-        ``iterations`` (sweeps for SDS, tree or graph vertices otherwise),
-        ``initial_energy`` (the straight line's), ``final_energy`` (the path
-        resampled to the energy's node count), ``path_length``, ``nodes``,
-        ``min_clearance`` and ``collision_free`` (exact, over whole segments,
-        :func:`sds_ompl.clearance.path_clearance`), ``path``.
+        ``status`` (a name of :data:`STATUS_NAMES`), ``planner``, ``scene``,
+        ``units``, ``time_s``, the fields of :func:`measure_run` (the path as
+        a list, ``final_energy`` for its ``total_energy``), ``checker`` and
+        ``motion_validator``.
     """
     if seed is not None:
         seed_ompl(seed)
@@ -150,31 +222,21 @@ def plan(scene, planner_name="sds", time_limit=5.0, seed=None, **sds_options):
     started = time.perf_counter()
     status = setup.solve(ob.timedPlannerTerminationCondition(float(time_limit)))
     elapsed = time.perf_counter() - started
-    have_path = setup.haveSolutionPath()
-    path = path_to_array(setup.getSolutionPath()) if have_path else np.zeros((0, 3))
-    params = planner.energy_params if isinstance(planner, SDS) else EnergyParams.for_scene(scene)
-    model = ObstacleEnergy.from_scene(scene, params)
-    if isinstance(planner, SDS):
-        iterations = planner.iterations
-        initial_energy, final_energy = planner.initial_energy, planner.final_energy
-    else:
-        iterations = tree_vertices(planner, si)
-        initial_energy = model.evaluate(straight_line(scene.start, scene.goal, params.nodes)).total_energy
-        final_energy = model.evaluate(resample_path(path, params.nodes)).total_energy if have_path else None
-    clearance = path_clearance(scene, path) if len(path) else None
+    measured = measure_run(scene, setup, planner)
+    path = measured.get("path", np.zeros((0, 3)))
     return {
-        "status": _STATUS_NAMES.get(status.getStatus(), "failed") if have_path else "failed",
+        "status": measured.get("status") or status_name(status),
         "planner": planner_name,
         "scene": scene.name,
         "units": scene.units,
         "time_s": elapsed,
-        "iterations": int(iterations) if iterations is not None else None,
-        "initial_energy": None if initial_energy is None else float(initial_energy),
-        "final_energy": None if final_energy is None else float(final_energy),
-        "path_length": path_length(path) if len(path) > 1 else 0.0,
+        "iterations": None if measured["iterations"] is None else int(measured["iterations"]),
+        "initial_energy": float(measured["initial_energy"]),
+        "final_energy": measured.get("total_energy"),
+        "path_length": measured.get("path_length", 0.0),
         "nodes": int(len(path)),
-        "min_clearance": None if clearance is None else float(clearance.min_clearance),
-        "collision_free": None if clearance is None else bool(clearance.collision_free),
+        "min_clearance": measured.get("min_clearance"),
+        "collision_free": measured.get("collision_free"),
         "checker": type(si.getStateValidityChecker()).__name__,
         "motion_validator": type(si.getMotionValidator()).__name__,
         "path": path.tolist(),

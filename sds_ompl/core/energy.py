@@ -13,18 +13,23 @@ Layer by layer, for a point ``p`` (all in model units ``p / length_scale``):
 
 The total energy of a path is ``E = L + w_c * C`` with ``L`` of eq. (7) and
 ``C = sum_i q_i`` over its nodes; ``T = 0.2``, ``w_c = 0.25`` and 100 nodes
-reproduce the paper's straight-line 13.180 (REFERENCE.md).
+reproduce the paper's straight-line 13.180 (Section 3.1; the paper gives
+neither ``T`` nor ``w_c``, see the README's calibration).
+
+This module is framework-free (numpy and numba): obstacles reach it as flat
+arrays (:class:`PackedObstacles`), built from scene shapes by
+:mod:`sds_ompl.geometry.primitives`.
 """
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, fields, replace
 from typing import NamedTuple
 
 import numba
 import numpy as np
-from scipy.special import expit
 
-from .shapes import check_points
+from .paths import check_points
 
 __all__ = [
     "EnergyParams",
@@ -41,8 +46,6 @@ __all__ = [
     "sigmoid_scalar",
     "sphere_output",
     "cylinder_radial_neuron",
-    "cylinder_neuron_sum",
-    "point_collision_energy",
 ]
 
 
@@ -87,14 +90,14 @@ class EnergyParams:
                 raise ValueError(f"invalid energy parameter {name} = {value!r}")
 
     @classmethod
-    def for_scene(cls, scene, **overrides):
-        """Defaults, then the scene's ``energy`` section, then ``overrides``.
+    def from_overrides(cls, section: Mapping | None = None, **overrides) -> "EnergyParams":
+        """Defaults, then ``section`` (a scene's ``energy:`` mapping), then ``overrides``.
 
-        ``overrides`` whose value is ``None`` are ignored, so CLI options that
+        ``overrides`` whose value is ``None`` are ignored, so options that
         were not given can be passed straight through.
         """
         known = {f.name for f in fields(cls)}
-        values = {k: v for k, v in scene.energy_overrides.items() if k in known}
+        values = {k: v for k, v in (section or {}).items() if k in known}
         values.update({k: v for k, v in overrides.items() if v is not None})
         return replace(cls(), **values)
 
@@ -127,14 +130,18 @@ class PackedObstacles(NamedTuple):
         return len(self.plane_offsets) - 1 + len(self.spheres) + len(self.cylinders)
 
 
-def pack_obstacles(obstacles, length_scale=1.0):
-    """Flatten scene obstacles into :class:`PackedObstacles`.
-
-    A mesh contributes one convex obstacle per convex piece.
+def pack_obstacles(polytopes=(), spheres=(), cylinders=(), length_scale=1.0) -> PackedObstacles:
+    """Pack obstacle parameters given in scene units into :class:`PackedObstacles` (model units).
 
     Parameters
     ----------
-    obstacles : sequence of sds_ompl.shapes objects
+    polytopes : sequence of (k_j, 4) float
+        Each convex obstacle's inward half-spaces ``[w_x, w_y, w_z, sigma]``
+        with unit normals (eq. 2).
+    spheres : (S, 4) float
+        Rows ``[c_x, c_y, c_z, r]``.
+    cylinders : (C, 8) float
+        Rows ``[b_x, b_y, b_z, a_x, a_y, a_z, r, h]``.
     length_scale : float
         Scene units per model unit.
 
@@ -142,18 +149,8 @@ def pack_obstacles(obstacles, length_scale=1.0):
     -------
     packed : PackedObstacles
     """
-    polytopes, spheres, cylinders = [], [], []
-    for obstacle in obstacles:
-        if obstacle.kind == "sphere":
-            spheres.append([*obstacle.center, obstacle.radius])
-        elif obstacle.kind == "cylinder":
-            cylinders.append([*obstacle.base, *obstacle.axis, obstacle.radius, obstacle.height])
-        elif obstacle.kind == "mesh":
-            polytopes.extend(piece.half_spaces() for piece in obstacle.pieces)
-        else:
-            polytopes.append(obstacle.half_spaces())
+    polytopes = [np.asarray(planes, dtype=float).reshape(-1, 4) for planes in polytopes]
     planes = np.concatenate(polytopes) if polytopes else np.zeros((0, 4))
-    planes = planes.copy()
     planes[:, 3] /= length_scale  # normals are unit, so only the offset scales
     offsets = np.concatenate([[0], np.cumsum([len(p) for p in polytopes])]).astype(np.int64)
     spheres = np.array(spheres, dtype=float).reshape(-1, 4) / length_scale
@@ -163,8 +160,14 @@ def pack_obstacles(obstacles, length_scale=1.0):
 
 
 def sigmoid(x):
-    """Logistic function ``1 / (1 + exp(-x))``, without overflow for large ``|x|``."""
-    return expit(x)
+    """Logistic function ``1 / (1 + exp(-x))``, elementwise, without overflow for large ``|x|``.
+
+    ``exp(-|x|)`` never overflows, and dividing it by ``1 + exp(-|x|)`` for
+    negative ``x`` keeps full relative precision far into the tail.
+    """
+    x = np.asarray(x, dtype=float)
+    decay = np.exp(-np.abs(x))
+    return np.where(x >= 0.0, 1.0 / (1.0 + decay), decay / (1.0 + decay))
 
 
 def face_neurons(points, planes, temperature):
@@ -261,20 +264,10 @@ class ObstacleEnergy:
     params : EnergyParams
     """
 
-    def __init__(self, packed, params=EnergyParams()):
+    def __init__(self, packed: PackedObstacles, params: EnergyParams = EnergyParams()):
         self.packed = packed
         self.params = params
         self._face_counts = np.diff(packed.plane_offsets)
-
-    @classmethod
-    def from_obstacles(cls, obstacles, params=EnergyParams()):
-        """Build from :mod:`sds_ompl.shapes` obstacles."""
-        return cls(pack_obstacles(obstacles, params.length_scale), params)
-
-    @classmethod
-    def from_scene(cls, scene, params=None):
-        """Build from a :class:`sds_ompl.scene.Scene`; ``params`` default to :meth:`EnergyParams.for_scene`."""
-        return cls.from_obstacles(scene.obstacles, params or EnergyParams.for_scene(scene))
 
     def obstacle_energies(self, points):
         """Energy of each obstacle at each point, eq. (5).
@@ -350,38 +343,6 @@ def sigmoid_scalar(x):
     return 1.0 / (1.0 + math.exp(-x))
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def point_collision_energy(x, y, z, planes, plane_offsets, spheres, cylinders, temperature, sphere_exponent):
-    """Eq. (6) at one point in model units: the compiled twin of :class:`ObstacleEnergy`.
-
-    Parameters
-    ----------
-    x, y, z : float
-    planes, plane_offsets, spheres, cylinders : arrays
-        Fields of :class:`PackedObstacles`.
-    temperature : float
-    sphere_exponent : int
-
-    Returns
-    -------
-    q : float
-    """
-    inverse_t = 1.0 / temperature
-    q = 0.0
-    for j in range(plane_offsets.shape[0] - 1):
-        first, last = plane_offsets[j], plane_offsets[j + 1]
-        neuron_sum = 0.0
-        for k in range(first, last):
-            signed = planes[k, 0] * x + planes[k, 1] * y + planes[k, 2] * z + planes[k, 3]
-            neuron_sum += sigmoid_scalar(signed * inverse_t)
-        q += sigmoid_scalar((neuron_sum - (last - first - 0.5)) * inverse_t)
-    for j in range(spheres.shape[0]):
-        q += sphere_output(x, y, z, spheres, j, inverse_t, sphere_exponent)
-    for j in range(cylinders.shape[0]):
-        q += sigmoid_scalar((cylinder_neuron_sum(x, y, z, cylinders, j, inverse_t) - 2.5) * inverse_t)
-    return q
-
-
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def sphere_output(x, y, z, spheres, j, inverse_t, sphere_exponent):
     """Eqs. (4)-(5) of sphere ``j`` at one point (model units): ``sigmoid((r**e - |p - c|**2 - 0.5) / T)``."""
@@ -401,15 +362,3 @@ def cylinder_radial_neuron(x, y, z, cylinders, j, inverse_t):
     ry = dy - axial * cylinders[j, 4]
     rz = dz - axial * cylinders[j, 5]
     return sigmoid_scalar((cylinders[j, 6] - math.sqrt(rx * rx + ry * ry + rz * rz)) * inverse_t)
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def cylinder_neuron_sum(x, y, z, cylinders, j, inverse_t):
-    """Radial plus both cap neurons of cylinder ``j`` (model units)."""
-    dx, dy, dz = x - cylinders[j, 0], y - cylinders[j, 1], z - cylinders[j, 2]
-    axial = dx * cylinders[j, 3] + dy * cylinders[j, 4] + dz * cylinders[j, 5]
-    return (
-        cylinder_radial_neuron(x, y, z, cylinders, j, inverse_t)
-        + sigmoid_scalar(axial * inverse_t)
-        + sigmoid_scalar((cylinders[j, 7] - axial) * inverse_t)
-    )

@@ -1,10 +1,34 @@
-"""Polyline helpers shared by the energy model, the search and the planners."""
+"""Polylines as arrays: the input check, the paper's straight line, resampling and length."""
 
 import numpy as np
 
-from .shapes import check_points
+__all__ = ["check_points", "straight_line", "resample_path", "path_length"]
 
-__all__ = ["straight_line", "resample_path", "path_length"]
+
+def check_points(points, dimension=3):
+    """Return ``points`` as a float array of shape ``(n, dimension)``.
+
+    Parameters
+    ----------
+    points : (n, d) or (d,) float
+    dimension : int
+        Expected number of coordinates ``d``.
+
+    Returns
+    -------
+    points : (n, d) float
+
+    Raises
+    ------
+    ValueError
+        When the array cannot be read as points of that dimension.
+    """
+    points = np.asarray(points, dtype=float)
+    if points.ndim == 1:
+        points = points[None, :]
+    if points.ndim != 2 or points.shape[1] != dimension:
+        raise ValueError(f"points must have shape (n, {dimension}), got {points.shape}")
+    return points
 
 
 def straight_line(start, goal, nodes):
@@ -12,13 +36,13 @@ def straight_line(start, goal, nodes):
 
     Parameters
     ----------
-    start, goal : (3,) float
+    start, goal : (d,) float
     nodes : int
         Number of nodes ``s + 1`` (at least 2).
 
     Returns
     -------
-    path : (nodes, 3) float
+    path : (nodes, d) float
     """
     if nodes < 2:
         raise ValueError(f"nodes must be >= 2, got {nodes}")
@@ -31,17 +55,17 @@ def resample_path(path, nodes):
 
     Parameters
     ----------
-    path : (m, 3) float
+    path : (m, d) float
         At least two waypoints.
     nodes : int
 
     Returns
     -------
-    resampled : (nodes, 3) float
+    resampled : (nodes, d) float
         Same first and last point; every resampled point lies on ``path``.
     """
-    path = check_points(path)
-    if len(path) < 2:
+    path = np.asarray(path, dtype=float)
+    if path.ndim != 2 or len(path) < 2:
         raise ValueError("a path needs at least 2 waypoints")
     if nodes < 2:
         raise ValueError(f"nodes must be >= 2, got {nodes}")
@@ -49,10 +73,10 @@ def resample_path(path, nodes):
     if arc[-1] == 0.0:
         return np.repeat(path[:1], nodes, axis=0)
     targets = np.linspace(0.0, arc[-1], nodes)
-    return np.column_stack([np.interp(targets, arc, path[:, axis]) for axis in range(3)])
+    return np.column_stack([np.interp(targets, arc, path[:, axis]) for axis in range(path.shape[1])])
 
 
 def path_length(path):
-    """float: Euclidean length of a polyline ``(m, 3)``."""
-    path = check_points(path)
+    """float: Euclidean length of a polyline ``(m, d)``."""
+    path = np.atleast_2d(np.asarray(path, dtype=float))
     return float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum())

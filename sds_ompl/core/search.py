@@ -16,13 +16,13 @@ checker's ``clearance()``).
 
 import math
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numba
 import numpy as np
 
 from .energy import EnergyParams, PackedObstacles, cylinder_radial_neuron, sigmoid_scalar, sphere_output
-from .paths import resample_path
-from .shapes import check_points
+from .paths import check_points, resample_path
 
 __all__ = [
     "SearchOptions",
@@ -38,9 +38,6 @@ __all__ = [
 SIX_DIRECTIONS = np.array(
     [[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]], dtype=float
 )
-
-_STOP_RUNNING, _STOP_CONVERGED = 0, 1
-
 
 @dataclass(frozen=True)
 class SearchOptions:
@@ -89,13 +86,6 @@ class SearchOptions:
     def floor(self):
         """float: the variable step's floor in scene units."""
         return self.step_floor if self.step_floor is not None else self.step / 10
-
-    @property
-    def scheme(self):
-        """str: ``fixed``, ``variable``, ``reduction`` or ``reduction+variable``."""
-        if self.node_reduction:
-            return "reduction+variable" if self.variable_step else "reduction"
-        return "variable" if self.variable_step else "fixed"
 
 
 @dataclass
@@ -217,37 +207,68 @@ def supplement_nodes(path, nodes):
 # face.  f_k is exactly 1 where w_k[axis] = 0, so untouched neurons keep their value bit for bit.
 
 
-def _neuron_planes(packed):
-    """(P + 2C, 4) float: face planes, then each cylinder's base and top cap as planes."""
-    caps = []
-    for base_x, base_y, base_z, axis_x, axis_y, axis_z, _, height in packed.cylinders:
-        axis = np.array([axis_x, axis_y, axis_z])
-        offset = axis @ (base_x, base_y, base_z)
-        caps.append([*axis, -offset])
-        caps.append([*(-axis), offset + height])
-    return np.ascontiguousarray(np.concatenate([packed.planes, np.array(caps).reshape(-1, 4)]))
-
-
 _UNMOVED = 6  # row of the move factors that holds ones: the node's own energy
 
 
+class _Network(NamedTuple):
+    """The packed obstacles in the layout the compiled sweep wants (model units)."""
+
+    neuron_planes: np.ndarray  # (P + 2C, 4): face planes, then each cylinder's two caps
+    offsets: np.ndarray  # (J + 1,) int64: obstacle j owns neuron_planes[offsets[j]:offsets[j + 1]]
+    spheres: np.ndarray  # (S, 4)
+    cylinders: np.ndarray  # (C, 8)
+    inverse_t: float
+    exponent: int
+
+
+class _Nodes(NamedTuple):
+    """Per-node state of the compiled sweep, updated in place."""
+
+    path: np.ndarray  # (N, 3) model units
+    node_q: np.ndarray  # (N,) eq. (6) at each node
+    exponentials: np.ndarray  # (N, P + 2C): e_k = exp(-s_k / T)
+    neurons: np.ndarray  # (N, P + 2C): 1 / (1 + e_k)
+    dirty: np.ndarray  # (N,) bool: node i must be evaluated again
+    factors: np.ndarray  # (7, P + 2C): f_k of each move, then ones (_UNMOVED)
+
+
+class _Sweep(NamedTuple):
+    """What stays fixed over a phase of sweeps (model units)."""
+
+    step0: float
+    floor: float
+    variable: bool
+    tolerance: float
+    weight: float
+
+
+class _HistoryRows(NamedTuple):
+    total: np.ndarray
+    path: np.ndarray
+    collision: np.ndarray
+    step: np.ndarray
+
+
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _plane_exponentials(path, i, neuron_planes, inverse_t, exponentials, neurons):
-    x, y, z = path[i, 0], path[i, 1], path[i, 2]
-    for k in range(neuron_planes.shape[0]):
-        signed = neuron_planes[k, 0] * x + neuron_planes[k, 1] * y + neuron_planes[k, 2] * z + neuron_planes[k, 3]
-        exponential = math.exp(-signed * inverse_t)
-        exponentials[i, k] = exponential
-        neurons[i, k] = 1.0 / (1.0 + exponential)
+def _plane_exponentials(nodes, i, network):
+    x, y, z = nodes.path[i, 0], nodes.path[i, 1], nodes.path[i, 2]
+    planes = network.neuron_planes
+    for k in range(planes.shape[0]):
+        signed = planes[k, 0] * x + planes[k, 1] * y + planes[k, 2] * z + planes[k, 3]
+        exponential = math.exp(-signed * network.inverse_t)
+        nodes.exponentials[i, k] = exponential
+        nodes.neurons[i, k] = 1.0 / (1.0 + exponential)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def _energy_from_exponentials(x, y, z, exponentials, neurons, i, factors, d, offsets, spheres, cylinders, inverse_t, exponent):
+def _energy_from_exponentials(x, y, z, nodes, i, d, network):
     """Eq. (6) at ``(x, y, z)`` from node ``i``'s plane exponentials times the factors of move ``d``.
 
     Rows are indexed here rather than sliced by the caller: a slice is a new
     array object whose reference counting costs as much as the arithmetic.
     """
+    exponentials, neurons, factors = nodes.exponentials, nodes.neurons, nodes.factors
+    offsets, inverse_t = network.offsets, network.inverse_t
     q = 0.0
     for j in range(offsets.shape[0] - 1):
         first, last = offsets[j], offsets[j + 1]
@@ -258,28 +279,17 @@ def _energy_from_exponentials(x, y, z, exponentials, neurons, i, factors, d, off
             # chain is the kernel's critical path, so the cached neuron saves most of it.
             neuron_sum += neurons[i, k] if factor == 1.0 else 1.0 / (1.0 + exponentials[i, k] * factor)
         q += sigmoid_scalar((neuron_sum - (last - first - 0.5)) * inverse_t)
-    for j in range(spheres.shape[0]):
-        q += sphere_output(x, y, z, spheres, j, inverse_t, exponent)
+    for j in range(network.spheres.shape[0]):
+        q += sphere_output(x, y, z, network.spheres, j, inverse_t, network.exponent)
     caps = offsets[offsets.shape[0] - 1]
-    for j in range(cylinders.shape[0]):
+    for j in range(network.cylinders.shape[0]):
         base, top = caps + 2 * j, caps + 2 * j + 1
         base_factor, top_factor = factors[d, base], factors[d, top]
         base_neuron = neurons[i, base] if base_factor == 1.0 else 1.0 / (1.0 + exponentials[i, base] * base_factor)
         top_neuron = neurons[i, top] if top_factor == 1.0 else 1.0 / (1.0 + exponentials[i, top] * top_factor)
-        neuron_sum = cylinder_radial_neuron(x, y, z, cylinders, j, inverse_t) + base_neuron + top_neuron
+        neuron_sum = cylinder_radial_neuron(x, y, z, network.cylinders, j, inverse_t) + base_neuron + top_neuron
         q += sigmoid_scalar((neuron_sum - 2.5) * inverse_t)
     return q
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _refresh_node(
-    path, i, neuron_planes, offsets, spheres, cylinders, inverse_t, exponent, exponentials, neurons, factors
-):
-    _plane_exponentials(path, i, neuron_planes, inverse_t, exponentials, neurons)
-    return _energy_from_exponentials(
-        path[i, 0], path[i, 1], path[i, 2], exponentials, neurons, i, factors, _UNMOVED,
-        offsets, spheres, cylinders, inverse_t, exponent,
-    )
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -303,30 +313,28 @@ def _segment_energy(x, y, z, path, i):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _run_sweeps(
-    path, node_q, exponentials, neurons, dirty, factors, previous_step, first, max_sweeps, step0, floor, variable,
-    tolerance, weight, neuron_planes, offsets, spheres, cylinders, inverse_t, exponent,
-    history_total, history_path, history_collision, history_step,
-):
+def _run_sweeps(nodes, network, sweep, history, previous_step, first, max_sweeps):
     """Run up to ``max_sweeps`` sweeps in model units, writing history rows from ``first``.
 
-    ``dirty[i]`` is False when node ``i`` and both neighbours are unchanged
-    since node ``i`` last found no better move with the same step: the same
-    evaluation would give the same answer, so it is skipped.
+    ``nodes.dirty[i]`` is False when node ``i`` and both neighbours are
+    unchanged since node ``i`` last found no better move with the same step:
+    the same evaluation would give the same answer, so it is skipped.
 
     Returns (sweeps that changed the path, converged flag, last step).
     """
+    path, node_q, dirty, factors = nodes.path, nodes.node_q, nodes.dirty, nodes.factors
+    neuron_planes, inverse_t, weight = network.neuron_planes, network.inverse_t, sweep.weight
     n = path.shape[0]
     done = 0
-    energy = history_total[first - 1]
+    energy = history.total[first - 1]
     step = previous_step
     while done < max_sweeps:
-        new_step = step0
-        if variable:
+        new_step = sweep.step0
+        if sweep.variable:
             largest = 0.0
             for i in range(n):
                 largest = max(largest, node_q[i])
-            new_step = max(largest * step0, floor)
+            new_step = max(largest * sweep.step0, sweep.floor)
         if new_step != step or done == 0:
             if new_step != step:
                 dirty[:] = True
@@ -351,9 +359,7 @@ def _run_sweeps(
                 segments = _segment_energy(cx, cy, cz, path, i)
                 if segments >= best:
                     continue  # q >= 0, so this move cannot win: skip the network
-                q = _energy_from_exponentials(
-                    cx, cy, cz, exponentials, neurons, i, factors, d, offsets, spheres, cylinders, inverse_t, exponent
-                )
+                q = _energy_from_exponentials(cx, cy, cz, nodes, i, d, network)
                 candidate = segments + weight * q
                 if candidate < best:
                     best = candidate
@@ -368,8 +374,8 @@ def _run_sweeps(
             for k in range(neuron_planes.shape[0]):
                 factor = factors[best_direction, k]
                 if factor != 1.0:
-                    exponentials[i, k] *= factor
-                    neurons[i, k] = 1.0 / (1.0 + exponentials[i, k])
+                    nodes.exponentials[i, k] *= factor
+                    nodes.neurons[i, k] = 1.0 / (1.0 + nodes.exponentials[i, k])
             node_q[i] = best_q
             dirty[i - 1] = True
             dirty[i + 1] = True
@@ -382,33 +388,30 @@ def _run_sweeps(
             collision += node_q[i]
         new_energy = length_energy + weight * collision
         row = first + done
-        history_total[row] = new_energy
-        history_path[row] = length_energy
-        history_collision[row] = collision
-        history_step[row] = step
+        history.total[row] = new_energy
+        history.path[row] = length_energy
+        history.collision[row] = collision
+        history.step[row] = step
         done += 1
-        if energy - new_energy <= tolerance:
+        if energy - new_energy <= sweep.tolerance:
             return done, True, step
         energy = new_energy
     return done, False, step
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _initial_state(
-    path, neuron_planes, offsets, spheres, cylinders, inverse_t, exponent, exponentials, neurons, factors, node_q
-):
-    for i in range(path.shape[0]):
-        node_q[i] = _refresh_node(
-            path, i, neuron_planes, offsets, spheres, cylinders, inverse_t, exponent, exponentials, neurons, factors
+def _initial_state(nodes, network):
+    for i in range(nodes.path.shape[0]):
+        _plane_exponentials(nodes, i, network)
+        nodes.node_q[i] = _energy_from_exponentials(
+            nodes.path[i, 0], nodes.path[i, 1], nodes.path[i, 2], nodes, i, _UNMOVED, network
         )
 
 
 class _History:
     def __init__(self, capacity):
-        self.total = np.empty(capacity + 1)
-        self.path = np.empty(capacity + 1)
-        self.collision = np.empty(capacity + 1)
-        self.step = np.empty(capacity + 1)
+        self.rows_of = _HistoryRows(*(np.empty(capacity + 1) for _ in range(4)))
+        self.total, self.path, self.collision, self.step = self.rows_of
         self.rows = 0
 
     def start(self, length_energy, collision, weight, step):
@@ -421,38 +424,40 @@ class _History:
 _SWEEP_CHUNK = 64  # sweeps between termination checks: well under 1 ms of work on the paper's scenes
 
 
-class _CompiledObstacles:
-    """The packed obstacles in the layout the compiled sweep wants."""
+def _network(packed, params):
+    """The compiled sweep's :class:`_Network` for packed obstacles (model units)."""
+    caps = []
+    for base_x, base_y, base_z, axis_x, axis_y, axis_z, _, height in packed.cylinders:
+        axis = np.array([axis_x, axis_y, axis_z])
+        offset = axis @ (base_x, base_y, base_z)
+        caps.append([*axis, -offset])
+        caps.append([*(-axis), offset + height])
+    neuron_planes = np.ascontiguousarray(np.concatenate([packed.planes, np.array(caps).reshape(-1, 4)]))
+    return _Network(
+        neuron_planes, packed.plane_offsets, packed.spheres, packed.cylinders,
+        1.0 / params.temperature, int(params.sphere_exponent),
+    )
 
-    def __init__(self, packed, params):
-        self.neuron_planes = _neuron_planes(packed)
-        self.offsets, self.spheres, self.cylinders = packed.plane_offsets, packed.spheres, packed.cylinders
-        self.inverse_t = 1.0 / params.temperature
-        self.exponent = int(params.sphere_exponent)
 
-    @property
-    def arguments(self):
-        return self.neuron_planes, self.offsets, self.spheres, self.cylinders, self.inverse_t, self.exponent
-
-    def node_energies(self, model_path):
-        """Node energies, plane exponentials and neurons, and move factors (moves unset) in model units."""
-        n, planes = len(model_path), len(self.neuron_planes)
-        exponentials, neurons, node_q = np.empty((n, planes)), np.empty((n, planes)), np.empty(n)
-        factors = np.ones((_UNMOVED + 1, planes))
-        _initial_state(model_path, *self.arguments, exponentials, neurons, factors, node_q)
-        return node_q, exponentials, neurons, factors
+def _initial_nodes(model_path, network):
+    """Node energies, plane exponentials and neurons, and move factors (moves unset) in model units."""
+    n, planes = len(model_path), len(network.neuron_planes)
+    nodes = _Nodes(
+        path=model_path, node_q=np.empty(n), exponentials=np.empty((n, planes)), neurons=np.empty((n, planes)),
+        dirty=np.ones(n, dtype=np.bool_), factors=np.ones((_UNMOVED + 1, planes)),
+    )
+    _initial_state(nodes, network)
+    return nodes
 
 
 def _phase_compiled(path, packed, params, options, budget, history, should_stop):
     scale = params.length_scale
-    obstacles = _CompiledObstacles(packed, params)
-    model_path = np.ascontiguousarray(path / scale)
-    node_q, exponentials, neurons, factors = obstacles.node_energies(model_path)
-    weight = params.collision_weight
+    network = _network(packed, params)
+    nodes = _initial_nodes(np.ascontiguousarray(path / scale), network)
     step0, floor = options.step / scale, options.floor / scale
-    first_step = max(node_q.max(initial=0.0) * step0, floor) if options.variable_step else step0
-    history.start(_path_energy(model_path), node_q.sum(), weight, first_step)
-    dirty = np.ones(len(model_path), dtype=np.bool_)
+    sweep = _Sweep(step0, floor, bool(options.variable_step), float(options.tolerance), float(params.collision_weight))
+    first_step = max(nodes.node_q.max(initial=0.0) * step0, floor) if options.variable_step else step0
+    history.start(_path_energy(nodes.path), nodes.node_q.sum(), sweep.weight, first_step)
     step = first_step
     sweeps, status = 0, "max_iterations"
     while sweeps < budget:
@@ -460,17 +465,13 @@ def _phase_compiled(path, packed, params, options, budget, history, should_stop)
             status = "terminated"
             break
         chunk = min(_SWEEP_CHUNK, budget - sweeps)
-        done, converged, step = _run_sweeps(
-            model_path, node_q, exponentials, neurons, dirty, factors, step, history.rows, chunk, step0, floor,
-            options.variable_step, options.tolerance, weight, *obstacles.arguments,
-            history.total, history.path, history.collision, history.step,
-        )
+        done, converged, step = _run_sweeps(nodes, network, sweep, history.rows_of, step, history.rows, chunk)
         sweeps += done
         history.rows += done
         if converged:
             status = "converged"
             break
-    return model_path * scale, sweeps, status
+    return nodes.path * scale, sweeps, status
 
 
 # --- plain engine over a collision-energy callable ------------------------------------------------------------
@@ -533,7 +534,7 @@ def evaluate_path(path, energy, params=_PAPER_PARAMS):
     path = check_points(path)
     if isinstance(energy, PackedObstacles):
         model_path = np.ascontiguousarray(path / params.length_scale)
-        node_q = _CompiledObstacles(energy, params).node_energies(model_path)[0]
+        node_q = _initial_nodes(model_path, _network(energy, params)).node_q
         length_energy = _path_energy(model_path)
     else:
         node_q = np.asarray(energy(path), dtype=float)

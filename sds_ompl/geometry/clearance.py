@@ -13,37 +13,32 @@ each ``SDF`` is closed form:
   distance; outside, the distance to the nearest hull triangle.
 
 A negative minimum is the deepest penetration of that segment.  FCL answers
-the same question independently (:func:`fcl_path_clearance`); the tests
-compare the two: they agree to 1e-9 on boxes, spheres and convex pieces as
-FCL triangle meshes, and to 1e-7 on cylinders (FCL's GJK).  FCL's own
-``Convex`` distance is wrong for points facing a slanted face (a point at
-(1, 1, 1) from the unit corner tetrahedron: FCL 1.414, a vertex distance;
-true 1.1547), which is why convex pieces go to FCL as triangle meshes.
+the same question independently (:func:`sds_ompl.geometry.fcl_check.fcl_path_clearance`);
+the tests compare the two within ``TOL.analytic_distance`` where FCL is
+exact (boxes, spheres, convex pieces as FCL triangle meshes) and
+``TOL.fcl_distance`` on cylinders (FCL's GJK).
 """
 
 import math
 from dataclasses import dataclass
 
-import fcl
 import numba
 import numpy as np
 
-from .shapes import check_points, quaternion_to_matrix
-from .tolerances import TOL
+from ..core.paths import check_points
+from ..core.tolerances import TOL
+from .primitives import flatten_obstacles
 
 __all__ = [
     "PathClearance",
     "ClearanceWorld",
     "path_clearance",
-    "fcl_path_clearance",
-    "fcl_objects",
-    "segment_capsule",
+    "clearance_from_distances",
 ]
 
 _GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
 _SEARCH_STEPS = 90  # 0.618 ** 90 ~ 1e-19: t is exact to double precision
 _BOX, _SPHERE, _CYLINDER, _POLYTOPE = 0, 1, 2, 3
-_SHORTEST_CAPSULE = 1e-6
 
 
 @dataclass
@@ -91,11 +86,11 @@ class PathClearance:
 
 
 class ClearanceWorld:
-    """Scene obstacles packed for the compiled signed-distance kernels.
+    """Convex primitives packed for the compiled signed-distance kernels.
 
     Parameters
     ----------
-    obstacles : sequence of sds_ompl.shapes objects
+    primitives : sequence of sds_ompl.geometry.primitives.Primitive
 
     Attributes
     ----------
@@ -107,36 +102,31 @@ class ClearanceWorld:
         Faces and hull triangles of the polytopes.
     """
 
-    def __init__(self, obstacles):
+    def __init__(self, primitives):
         kinds, parameters, owners = [], [], []
         planes, plane_offsets, triangles, triangle_offsets = [], [0], [], [0]
-        for index, obstacle in enumerate(obstacles):
+        for owner, shape in primitives:
             row = np.zeros(16)
-            if obstacle.kind == "box":
-                row[:3], row[3:12], row[12:15] = obstacle.center, obstacle.matrix.ravel(), 0.5 * obstacle.size
+            if shape.kind == "box":
+                row[:3], row[3:12], row[12:15] = shape.center, shape.matrix.ravel(), 0.5 * shape.size
                 kinds.append(_BOX)
-            elif obstacle.kind == "sphere":
-                row[:3], row[3] = obstacle.center, obstacle.radius
+            elif shape.kind == "sphere":
+                row[:3], row[3] = shape.center, shape.radius
                 kinds.append(_SPHERE)
-            elif obstacle.kind == "cylinder":
-                row[:3], row[3:6], row[6], row[7] = obstacle.base, obstacle.axis, obstacle.radius, obstacle.height
+            elif shape.kind == "cylinder":
+                row[:3], row[3:6], row[6], row[7] = shape.base, shape.axis, shape.radius, shape.height
                 kinds.append(_CYLINDER)
             else:
-                for piece in obstacle.pieces if obstacle.kind == "mesh" else (obstacle,):
-                    row = np.zeros(16)
-                    row[0] = len(plane_offsets) - 1  # polytope number
-                    kinds.append(_POLYTOPE)
-                    parameters.append(row)
-                    owners.append(index)
-                    faces = piece.half_spaces()
-                    planes.append(-faces)  # outward: n . p + d <= 0 inside
-                    plane_offsets.append(plane_offsets[-1] + len(faces))
-                    corners = piece._hull.points[piece.hull_triangles]
-                    triangles.append(corners.reshape(-1, 9))
-                    triangle_offsets.append(triangle_offsets[-1] + len(corners))
-                continue
+                row[0] = len(plane_offsets) - 1  # polytope number
+                kinds.append(_POLYTOPE)
+                faces = shape.half_spaces()
+                planes.append(-faces)  # outward: n . p + d <= 0 inside
+                plane_offsets.append(plane_offsets[-1] + len(faces))
+                corners = shape.hull_corners
+                triangles.append(corners.reshape(-1, 9))
+                triangle_offsets.append(triangle_offsets[-1] + len(corners))
             parameters.append(row)
-            owners.append(index)
+            owners.append(owner)
         self.kinds = np.array(kinds, dtype=np.int64)
         self.parameters = np.array(parameters, dtype=float).reshape(-1, 16)
         self.owners = np.array(owners, dtype=np.int64)
@@ -145,8 +135,19 @@ class ClearanceWorld:
         self.triangles = np.concatenate(triangles) if triangles else np.zeros((0, 9))
         self.triangle_offsets = np.array(triangle_offsets, dtype=np.int64)
 
+    @classmethod
+    def from_obstacles(cls, obstacles):
+        """Build from scene obstacles (meshes become their pieces)."""
+        return cls(flatten_obstacles(obstacles))
+
+    @property
+    def polytope_mask(self):
+        """(k,) bool: the primitives that are convex polytopes (boxes excluded: they are closed form)."""
+        return self.kinds == _POLYTOPE
+
     @property
     def arrays(self):
+        """The arrays the compiled kernels take, in their order."""
         return self.kinds, self.parameters, self.planes, self.plane_offsets, self.triangles, self.triangle_offsets
 
     def signed_distance(self, points):
@@ -389,7 +390,21 @@ def _path_sdf(path, kinds, parameters, planes, plane_offsets, triangles, triangl
             parameters_t[s, j] = t
 
 
-def _summarise(path, distances, parameters_t, nearest, owners):
+def clearance_from_distances(path, distances, parameters_t, nearest, owners):
+    """The :class:`PathClearance` of per-segment, per-primitive distances.
+
+    Parameters
+    ----------
+    path : (m, 3) float
+    distances : (m - 1, k) float
+        Signed minimum distance of each segment to each primitive.
+    parameters_t : (m - 1, k) float
+        Where along each segment (0 to 1) that minimum lies.
+    nearest : (m - 1, k, 3) float
+        The nearest point on each primitive.
+    owners : (k,) int
+        Scene obstacle of each primitive.
+    """
     if distances.shape[1] == 0 or len(path) < 2:
         nothing = np.full(max(len(path) - 1, 0), np.inf)
         return PathClearance(np.inf, -1, np.full((2, 3), np.nan), -1, True, 0.0, nothing)
@@ -416,7 +431,8 @@ def path_clearance(scene_or_world, path):
 
     Parameters
     ----------
-    scene_or_world : Scene or ClearanceWorld
+    scene_or_world : Scene, ObstacleGeometry or ClearanceWorld
+        Anything with a ``geometry`` (a scene) or a ``clearance`` world, or the world itself.
     path : (m, 3) float
         At least two waypoints; a single point is treated as a zero-length segment.
 
@@ -424,7 +440,11 @@ def path_clearance(scene_or_world, path):
     -------
     clearance : PathClearance
     """
-    world = scene_or_world if isinstance(scene_or_world, ClearanceWorld) else ClearanceWorld(scene_or_world.obstacles)
+    world = scene_or_world
+    if hasattr(world, "geometry"):
+        world = world.geometry
+    if not isinstance(world, ClearanceWorld):
+        world = world.clearance
     path = np.ascontiguousarray(check_points(path))
     if len(path) == 1:
         path = np.repeat(path, 2, axis=0)
@@ -433,125 +453,4 @@ def path_clearance(scene_or_world, path):
     parameters_t = np.empty((segments, primitives))
     nearest = np.empty((segments, primitives, 3))
     _path_sdf(path, *world.arrays, distances, parameters_t, nearest)
-    return _summarise(path, distances, parameters_t, nearest, world.owners)
-
-
-# --- the same question asked of FCL ---------------------------------------------------------------------
-
-
-def segment_capsule(start, end):
-    """fcl.CollisionObject: a zero-radius capsule along a segment (FCL's capsules run along +z)."""
-    start, end = np.asarray(start, dtype=float), np.asarray(end, dtype=float)
-    direction = end - start
-    length = float(np.linalg.norm(direction))
-    if length < _SHORTEST_CAPSULE:
-        # FCL's GJK misjudges near-degenerate capsules (a 1e-9 long one 1.83 from a box reads 2.31): a point
-        # query is exact there.
-        return fcl.CollisionObject(fcl.Sphere(0.0), fcl.Transform(0.5 * (start + end)))
-    z = direction / length
-    v = np.cross([0.0, 0.0, 1.0], z)
-    c = float(z[2])
-    if np.linalg.norm(v) < 1e-12:
-        rotation = np.eye(3) if c > 0 else np.diag([1.0, -1.0, -1.0])
-    else:
-        skew = np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
-        rotation = np.eye(3) + skew + skew @ skew / (1.0 + c)
-    return fcl.CollisionObject(fcl.Capsule(0.0, length), fcl.Transform(rotation, 0.5 * (start + end)))
-
-
-def _fcl_piece(piece, pieces_as):
-    points = np.asarray(piece._hull.points, dtype=float)
-    triangles = np.asarray(piece.hull_triangles, dtype=np.int64)
-    if pieces_as == "mesh":
-        model = fcl.BVHModel()
-        model.beginModel(len(points), len(triangles))
-        model.addSubModel(points, triangles)
-        model.endModel()
-        return model
-    faces = np.concatenate([np.full((len(triangles), 1), 3), triangles], axis=1).ravel()
-    return fcl.Convex(points, len(triangles), faces)
-
-
-def fcl_objects(obstacles, pieces_as="convex"):
-    """FCL collision objects of scene obstacles.
-
-    Parameters
-    ----------
-    obstacles : sequence of sds_ompl.shapes objects
-    pieces_as : {"convex", "mesh"}
-        How convex shapes and mesh pieces become FCL geometry: ``fcl.Convex``
-        (solid: right for collision queries, wrong for some distances) or a
-        ``BVHModel`` of the hull triangles (hollow: right for outside distances).
-
-    Returns
-    -------
-    objects : list of fcl.CollisionObject
-    owners : list of int
-        Index of the scene obstacle each object belongs to.
-    """
-    if pieces_as not in ("convex", "mesh"):
-        raise ValueError(f"pieces_as must be 'convex' or 'mesh', got {pieces_as!r}")
-    objects, owners = [], []
-    for index, obstacle in enumerate(obstacles):
-        if obstacle.kind == "box":
-            geometries = [(fcl.Box(*obstacle.size), fcl.Transform(obstacle.matrix, obstacle.center))]
-        elif obstacle.kind == "sphere":
-            geometries = [(fcl.Sphere(obstacle.radius), fcl.Transform(np.asarray(obstacle.center)))]
-        elif obstacle.kind == "cylinder":  # FCL's cylinder: axis +z, centred on its origin
-            matrix = quaternion_to_matrix(obstacle.rotation)
-            geometries = [(fcl.Cylinder(obstacle.radius, obstacle.height), fcl.Transform(matrix, obstacle.center))]
-        else:
-            pieces = obstacle.pieces if obstacle.kind == "mesh" else (obstacle,)
-            geometries = [(_fcl_piece(piece, pieces_as), fcl.Transform()) for piece in pieces]
-        for geometry, transform in geometries:
-            objects.append(fcl.CollisionObject(geometry, transform))
-            owners.append(index)
-    return objects, owners
-
-
-def fcl_path_clearance(scene, path):
-    """Clearance of a path by FCL alone: each segment as a zero-radius capsule.
-
-    Outside distances come straight from FCL (boxes and spheres as FCL
-    primitives, cylinders as FCL cylinders, convex shapes and mesh pieces as
-    FCL triangle meshes).  A segment that FCL reports in collision gets the
-    depth 0 here with ``collision_free`` False: FCL's penetration depth is the
-    translation that separates the whole capsule, a different quantity from
-    the deepest point of the segment, and a triangle mesh has no inside.
-
-    Returns
-    -------
-    clearance : PathClearance
-    """
-    path = check_points(path)
-    objects, owners = fcl_objects(scene.obstacles, pieces_as="mesh")
-    if not objects or len(path) < 2:
-        return _summarise(path, np.zeros((max(len(path) - 1, 0), 0)), None, None, np.array(owners))
-    world = ClearanceWorld(scene.obstacles)
-    request = fcl.DistanceRequest(enable_signed_distance=False)
-    distances = np.empty((len(path) - 1, len(objects)))
-    parameters_t = np.zeros_like(distances)
-    nearest = np.zeros((len(path) - 1, len(objects), 3))
-    for s in range(len(path) - 1):
-        capsule = segment_capsule(path[s], path[s + 1])
-        for j, obstacle in enumerate(objects):
-            result = fcl.DistanceResult()  # a reused result keeps the old minimum
-            distance = fcl.distance(obstacle, capsule, request, result)
-            if distance <= 0.0:
-                distances[s, j] = -0.0
-                nearest[s, j] = np.nan
-                continue
-            distances[s, j] = distance
-            on_obstacle, on_segment = result.nearest_points
-            nearest[s, j] = on_obstacle
-            length2 = float(np.sum((path[s + 1] - path[s]) ** 2))
-            parameters_t[s, j] = 0.0 if length2 == 0 else float(
-                np.clip(np.dot(on_segment - path[s], path[s + 1] - path[s]) / length2, 0.0, 1.0)
-            )
-    clearance = _summarise(path, distances, parameters_t, nearest, np.array(owners))
-    # FCL's triangle meshes are hollow: a segment wholly inside a convex piece has a positive distance, so the
-    # segments' midpoints are tested against the pieces' solid insides.
-    midpoint_distances, _ = world.signed_distance(0.5 * (path[:-1] + path[1:]))
-    inside_piece = np.any(midpoint_distances[:, world.kinds == _POLYTOPE] < 0.0)
-    clearance.collision_free = bool(np.all(distances > TOL.contact) and not inside_piece)
-    return clearance
+    return clearance_from_distances(path, distances, parameters_t, nearest, world.owners)

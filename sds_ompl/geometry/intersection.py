@@ -20,7 +20,7 @@ import math
 import numba
 import numpy as np
 
-from .tolerances import TOL
+from ..core.tolerances import TOL
 
 __all__ = [
     "CONTACT_DEPTH",
@@ -38,13 +38,12 @@ __all__ = [
 CONTACT_DEPTH = -TOL.contact
 
 
-def pack_world(obstacles, margin=0.0):
-    """Flatten scene obstacles (scene units) into a world array.
+def pack_world(primitives, margin=0.0):
+    """Pack convex primitives (scene units) into a world array.
 
     Parameters
     ----------
-    obstacles : sequence of sds_ompl.shapes objects
-        A mesh contributes its convex pieces.
+    primitives : sequence of sds_ompl.geometry.primitives.Primitive
     margin : float
 
     Returns
@@ -52,17 +51,16 @@ def pack_world(obstacles, margin=0.0):
     world : (w,) float
     """
     polytopes, spheres, cylinders = [], [], []
-    for obstacle in obstacles:
-        if obstacle.kind == "sphere":
-            spheres.append([*obstacle.center, obstacle.radius + margin])
-        elif obstacle.kind == "cylinder":
-            base = obstacle.base - margin * obstacle.axis
-            cylinders.append([*base, *obstacle.axis, obstacle.radius + margin, obstacle.height + 2 * margin])
+    for _, shape in primitives:
+        if shape.kind == "sphere":
+            spheres.append([*shape.center, shape.radius + margin])
+        elif shape.kind == "cylinder":
+            base = shape.base - margin * shape.axis
+            cylinders.append([*base, *shape.axis, shape.radius + margin, shape.height + 2 * margin])
         else:
-            for piece in obstacle.pieces if obstacle.kind == "mesh" else (obstacle,):
-                planes = piece.half_spaces().copy()
-                planes[:, 3] += margin
-                polytopes.append(planes)
+            planes = shape.half_spaces().copy()
+            planes[:, 3] += margin
+            polytopes.append(planes)
     offsets = np.concatenate([[0], np.cumsum([len(p) for p in polytopes])])
     planes = np.concatenate(polytopes) if polytopes else np.zeros((0, 4))
     header = [len(polytopes), len(planes), len(spheres), len(cylinders)]
@@ -200,7 +198,6 @@ def segments_hit_world(world, path, depth, out):
         out[i] = segment_hits_world(
             world, path[i, 0], path[i, 1], path[i, 2], path[i + 1, 0], path[i + 1, 1], path[i + 1, 2], depth
         )
-
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")

@@ -5,6 +5,9 @@ Every convex obstacle can describe itself as half-spaces in the paper's form
 ``w . p + sigma >= 0`` holds inside and ``w . p + sigma`` is the signed
 distance to that face's plane.  Spheres and cylinders keep their own
 parameters because the energy model (eq. 4) and FCL treat them natively.
+A mesh is the one non-convex shape: it carries its convex pieces, and
+:func:`sds_ompl.geometry.primitives.flatten_obstacles` is the one place that
+turns obstacles into convex primitives.
 """
 
 from dataclasses import dataclass, field
@@ -12,60 +15,17 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.spatial import ConvexHull, QhullError
 
-from .tolerances import TOL
+from ..core.paths import check_points
+from ..core.tolerances import TOL
+from .transforms import quaternion_to_matrix
 
 __all__ = [
-    "quaternion_to_matrix",
-    "check_points",
     "Box",
     "Sphere",
     "Cylinder",
     "ConvexPolytope",
     "MeshObstacle",
 ]
-
-
-def quaternion_to_matrix(quaternion):
-    """Rotation matrix of a unit quaternion.
-
-    Parameters
-    ----------
-    quaternion : (4,) float
-        ``(w, x, y, z)``, the convention of FCL and of the scene files.
-
-    Returns
-    -------
-    rotation : (3, 3) float
-        ``child2parent`` rotation, applied as ``rotation @ p``.
-    """
-    w, x, y, z = np.asarray(quaternion, dtype=float) / np.linalg.norm(quaternion)
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-        ]
-    )
-
-
-def check_points(points):
-    """Return ``points`` as a float array of shape ``(n, 3)``.
-
-    Parameters
-    ----------
-    points : (n, 3) or (3,) float
-
-    Raises
-    ------
-    ValueError
-        When the array cannot be read as 3D points.
-    """
-    points = np.asarray(points, dtype=float)
-    if points.ndim == 1:
-        points = points[None, :]
-    if points.ndim != 2 or points.shape[1] != 3:
-        raise ValueError(f"points must have shape (n, 3), got {points.shape}")
-    return points
 
 
 def _inside_half_spaces(half_spaces, points, margin):
@@ -215,14 +175,24 @@ class ConvexPolytope:
         object.__setattr__(self, "_hull", hull)
 
     @property
+    def hull_points(self):
+        """(m, 3) float: :attr:`vertices` as the hull indexes them (:attr:`hull_triangles` index this)."""
+        return self._hull.points
+
+    @property
     def hull_vertices(self):
         """(h, 3) float: the vertices on the hull."""
         return self._hull.points[self._hull.vertices]
 
     @property
     def hull_triangles(self):
-        """(t, 3) int: outward-wound triangles indexing :attr:`vertices`."""
+        """(t, 3) int: outward-wound triangles indexing :attr:`hull_points`."""
         return self._hull.simplices
+
+    @property
+    def hull_corners(self):
+        """(t, 3, 3) float: the corners of each hull triangle."""
+        return self._hull.points[self._hull.simplices]
 
     def half_spaces(self):
         """Hull facets as inward half-spaces, eq. (2).

@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 from ompl import geometric as og
 
 from .irrt import IRRT
-from .planners import SDS
+from .sds import SDS
 
 __all__ = ["PlannerSpec", "PLANNERS", "planner_names", "make_planner"]
 
@@ -27,8 +27,8 @@ class PlannerSpec:
     ompl_class : str
         The ``ompl.geometric`` class, for ``kind == "ompl"``.
     sds_options : dict
-        Keyword arguments of :class:`sds_ompl.planners.SDS`; steps are in
-        paper units and scaled by the scene's length scale.
+        Keyword arguments of :class:`sds_ompl.planners.SDS` (a ``model_step``
+        is in energy model units: SDS scales it by the energy's length scale).
     description : str
     benchmark_failure : str
         Why the planner cannot run inside ``ompl.tools.Benchmark`` (empty when it can).
@@ -45,7 +45,7 @@ class PlannerSpec:
 _SDS_SPECS = [
     PlannerSpec("sds", "sds", sds_options={}, description="SDS, fixed step 0.1, halving the step while the path collides"),
     PlannerSpec("sds-0.1", "sds", sds_options={"refinements": 0}, description="paper scheme: fixed step 0.1"),
-    PlannerSpec("sds-0.01", "sds", sds_options={"step": 0.01, "refinements": 0}, description="paper scheme: fixed step 0.01"),
+    PlannerSpec("sds-0.01", "sds", sds_options={"model_step": 0.01, "refinements": 0}, description="paper scheme: fixed step 0.01"),
     PlannerSpec("sds-var", "sds", sds_options={"variable_step": True, "refinements": 0},
                 description="paper scheme: variable step, eq. (9), delta_0 = 0.1"),
     PlannerSpec("sds-reduce", "sds", sds_options={"node_reduction": True, "refinements": 0},
@@ -83,9 +83,10 @@ def make_planner(name, si, scene, **sds_overrides):
         A key of :data:`PLANNERS`.
     si : ompl.base.SpaceInformation
     scene : sds_ompl.scene.Scene
-        Its obstacles feed SDS's energy; its ``length_scale`` scales the SDS step.
+        Its obstacles and ``energy:`` section are SDS's energy.
     **sds_overrides
-        SDS keyword arguments that replace the spec's (``None`` values are ignored).
+        SDS keyword arguments that replace the spec's (``None`` values are ignored); a
+        ``step`` is in scene units.
 
     Returns
     -------
@@ -101,9 +102,6 @@ def make_planner(name, si, scene, **sds_overrides):
         return planner
     if spec.kind == "irrt":
         return IRRT(si, name=spec.name)
-    options = {"step": 0.1, **spec.sds_options}
+    options = dict(spec.sds_options)
     options.update({key: value for key, value in sds_overrides.items() if value is not None})
-    scale = scene.energy_overrides.get("length_scale", 1.0)
-    if "step" not in sds_overrides or sds_overrides.get("step") is None:
-        options["step"] = options["step"] * scale  # the paper's steps are in its 10-unit workspace
     return SDS(si, scene, name=spec.name, **options)

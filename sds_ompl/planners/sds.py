@@ -1,114 +1,28 @@
-"""OMPL adapters: SDS as an ``ompl.base.Planner``, and problem setup from a scene.
+"""SDS as an ``ompl.base.Planner``: a thin adapter over the OMPL-free core.
 
-The planner is a thin layer over :mod:`sds_ompl.search`: it reads the start
-and goal from the problem definition, runs the search with OMPL's termination
-condition, checks every segment of the result with the space information's
-motion validator and reports an exact solution only when all of them pass.
+The planner reads the start and goal from the problem definition, runs
+:func:`sds_ompl.core.refine.search_with_refinement` with OMPL's termination
+condition and the space information's segment checks, and reports an exact
+solution only when every segment of the result passes the motion validator.
 """
 
 from dataclasses import replace
 
 import numpy as np
 from ompl import base as ob
-from ompl import geometric as og
 
-from .collision import CollisionWorld, SceneMotionValidator, SceneValidityChecker
-from .energy import EnergyParams, PackedObstacles, pack_obstacles, sigmoid
-from .paths import straight_line
-from .search import SearchOptions, six_direction_search
+from ..core.energy import EnergyParams, PackedObstacles, sigmoid
+from ..core.paths import straight_line
+from ..core.refine import search_with_refinement
+from ..core.search import SearchOptions
+from ..geometry.world import ObstacleGeometry
+from .base import PythonPlanner
+from .problem import array_to_path, segments_valid_function, set_state
 
-__all__ = ["PythonPlanner", "SDS", "invalid_segments", "clearance_energy", "scene_space", "scene_setup", "path_to_array", "array_to_path"]
+__all__ = ["SDS", "clearance_energy", "PAPER_STEP"]
 
-
-def scene_space(scene):
-    """ompl.base.RealVectorStateSpace: the scene's bounded 3D workspace."""
-    space = ob.RealVectorStateSpace(3)
-    bounds = ob.RealVectorBounds(3)
-    for axis in range(3):
-        bounds.setLow(axis, float(scene.low[axis]))
-        bounds.setHigh(axis, float(scene.high[axis]))
-    space.setBounds(bounds)
-    return space
-
-
-def _set_state(state, point):
-    for axis in range(3):
-        state[axis] = float(point[axis])
-    return state
-
-
-def scene_setup(scene, margin=0.0):
-    """A ``SimpleSetup`` for a scene, with its FCL validity checker, start and goal.
-
-    Parameters
-    ----------
-    scene : sds_ompl.scene.Scene
-    margin : float
-        Safety margin of the validity checker.
-
-    Returns
-    -------
-    setup : ompl.geometric.SimpleSetup
-    checker : SceneValidityChecker
-        Its ``motion_validator`` attribute holds the :class:`SceneMotionValidator`.
-        Keep a reference to it: the Python objects must outlive the setup.
-    """
-    space = scene_space(scene)
-    setup = og.SimpleSetup(space)
-    si = setup.getSpaceInformation()
-    world = CollisionWorld(scene, margin)
-    checker = SceneValidityChecker(si, world)
-    checker.motion_validator = SceneMotionValidator(si, world)
-    setup.setStateValidityChecker(checker)
-    si.setMotionValidator(checker.motion_validator)
-    start, goal = space.allocState(), space.allocState()
-    setup.setStartAndGoalStates(_set_state(start, scene.start), _set_state(goal, scene.goal))
-    return setup, checker
-
-
-def path_to_array(path):
-    """(m, 3) float: the states of an ``og.PathGeometric``."""
-    return np.array([[state[0], state[1], state[2]] for state in path.getStates()], dtype=float)
-
-
-def array_to_path(si, points):
-    """og.PathGeometric through ``points`` (m, 3)."""
-    path = og.PathGeometric(si)
-    state = si.allocState()  # append() copies the state, so one scratch state serves every waypoint
-    for x, y, z in np.asarray(points, dtype=float).tolist():
-        state[0], state[1], state[2] = x, y, z
-        path.append(state)
-    return path
-
-
-def invalid_segments(si, points):
-    """Indices of the segments of a polyline that the space information's motion validator rejects.
-
-    A segment counts as valid when its first state is valid and the motion
-    validator accepts the motion (so an invalid start or goal fails too).  An
-    exact :class:`SceneMotionValidator` is asked for all segments in one
-    compiled call; any other validator is asked segment by segment.
-
-    Parameters
-    ----------
-    si : ompl.base.SpaceInformation
-    points : (m, 3) float
-
-    Returns
-    -------
-    invalid : list of int
-    """
-    validator = si.getMotionValidator()
-    if isinstance(validator, SceneMotionValidator):
-        return [int(i) for i in np.flatnonzero(~validator.segments_valid(points))]
-    first, second = si.allocState(), si.allocState()
-    invalid = []
-    for i in range(len(points) - 1):
-        _set_state(first, points[i])
-        _set_state(second, points[i + 1])
-        if not (si.isValid(first) and si.isValid(second) and si.checkMotion(first, second)):
-            invalid.append(i)
-    return invalid
+#: The paper's step ``delta`` (Section 3.1), in energy model units: 0.1 in its 10-unit workspace.
+PAPER_STEP = 0.1
 
 
 def clearance_energy(si, temperature):
@@ -128,69 +42,10 @@ def clearance_energy(si, temperature):
     state = si.allocState()
 
     def collision_fn(points):
-        distances = np.array([checker.clearance(_set_state(state, point)) for point in points], dtype=float)
+        distances = np.array([checker.clearance(set_state(state, point)) for point in points], dtype=float)
         return sigmoid(-distances / temperature)
 
     return collision_fn
-
-
-class PythonPlanner(ob.Planner):
-    """Base of the package's Python planners: ``solve`` never lets an exception escape into OMPL.
-
-    An exception that crossed into C++ would end an ``ompl.tools.Benchmark``
-    campaign; instead it is logged, kept in :attr:`last_error`, and the run
-    returns ``PlannerStatus.CRASH``, which the benchmark records as a failed
-    run.  Subclasses implement :meth:`plan`.
-    """
-
-    def __init__(self, si, name):
-        super().__init__(si, name)
-        self.last_error = None
-
-    def solve(self, ptc):
-        """Run :meth:`plan`; an exception becomes ``PlannerStatus.CRASH``."""
-        self.last_error = None
-        try:
-            return self.plan(ptc)
-        except Exception as error:  # noqa: BLE001 - any failure is one failed run, not a lost campaign
-            import traceback
-
-            from ompl import util as ou
-
-            self.last_error = f"{type(error).__name__}: {error}"
-            ou.OMPL_ERROR(f"{self.getName()} crashed: {self.last_error}\n{traceback.format_exc()}")
-            return ob.PlannerStatus(ob.PlannerStatus.CRASH)
-
-    def plan(self, ptc):
-        """The planner's own solve; returns an ``ompl.base.PlannerStatus``."""
-        raise NotImplementedError
-
-    def query(self):
-        """The start and goal points of the problem definition.
-
-        Goals with ``getState()`` give their state; sampleable goal regions
-        give one sample.
-
-        Returns
-        -------
-        start, goal : (3,) float or None
-        failure : ompl.base.PlannerStatus or None
-            ``INVALID_START`` or ``UNRECOGNIZED_GOAL_TYPE`` when there is no query.
-        """
-        si = self.getSpaceInformation()
-        start_state = self.getPlannerInputStates().nextStart()
-        if start_state is None:
-            return None, None, ob.PlannerStatus(ob.PlannerStatus.INVALID_START)
-        goal = self.getProblemDefinition().getGoal()
-        if hasattr(goal, "getState"):
-            goal_state = goal.getState()
-        elif hasattr(goal, "sampleGoal") and goal.maxSampleCount() > 0:
-            goal_state = si.allocState()
-            goal.sampleGoal(goal_state)
-        else:
-            return None, None, ob.PlannerStatus(ob.PlannerStatus.UNRECOGNIZED_GOAL_TYPE)
-        start = np.array([start_state[0], start_state[1], start_state[2]])
-        return start, np.array([goal_state[0], goal_state[1], goal_state[2]]), None
 
 
 class SDS(PythonPlanner):
@@ -201,15 +56,22 @@ class SDS(PythonPlanner):
     si : ompl.base.SpaceInformation
         Over a 3D ``RealVectorStateSpace``.
     obstacles : sds_ompl.scene.Scene, sequence of shapes, PackedObstacles or None
-        The obstacles of the paper's energy network.  ``None`` builds the
-        energy from the validity checker's ``clearance()`` (see
-        :func:`clearance_energy`), which is slower and only as good as that
-        clearance.
-    step : float
+        The obstacles of the paper's energy network.  A scene also supplies
+        its ``energy:`` section, so SDS minimises the energy the benchmark
+        scores.  ``PackedObstacles`` must be in model units already.
+        ``None`` builds the energy from the validity checker's
+        ``clearance()`` (see :func:`clearance_energy`), which is slower and
+        only as good as that clearance.
+    step : float or None
         ``delta`` of eq. (8), or ``delta_0`` of eq. (9), in state-space units.
-    nodes : int
+        ``None`` is ``model_step`` times the energy's ``length_scale``.
+    model_step : float
+        The step in energy model units, used when ``step`` is ``None``: the
+        paper's 0.1 by default, which is 0.1 on the paper's scenes and 2 mm
+        on the arm scene (``length_scale: 20``).
+    nodes : int or None
         Path nodes (start and goal included).
-    temperature, collision_weight : float
+    temperature, collision_weight : float or None
         ``T`` and ``w_c`` of the energy.
     variable_step : bool
         Eq. (9).
@@ -229,15 +91,19 @@ class SDS(PythonPlanner):
         minimum of a coarse step can sit in collision, Section 3.1), search
         on from it with half the step, up to this many times, while the
         termination condition allows.  0 gives the paper's plain scheme.
-    sphere_exponent : {2, 3}
-    length_scale : float
-        See :class:`sds_ompl.energy.EnergyParams`; a scene's own value is
-        used when ``obstacles`` is a scene and this is left at ``None``.
+    sphere_exponent : {2, 3} or None
+    length_scale : float or None
+        See :class:`sds_ompl.core.energy.EnergyParams`.
     name : str
+
+    Energy parameters left at ``None`` come from the scene's ``energy:``
+    section when ``obstacles`` is a scene, else from
+    :class:`~sds_ompl.core.energy.EnergyParams`' defaults (the paper's
+    calibration).
 
     Attributes
     ----------
-    last_result : sds_ompl.search.SearchResult or None
+    last_result : sds_ompl.core.search.SearchResult or None
         The last search (the last refinement's, if any); reset by ``clear()``.
     last_results : list of SearchResult
         Every search of the last run, the plain scheme first.
@@ -249,15 +115,21 @@ class SDS(PythonPlanner):
     """
 
     def __init__(
-        self, si, obstacles=None, *, step=0.1, nodes=100, temperature=0.2, collision_weight=0.25,
-        variable_step=False, node_reduction=False, max_iterations=10_000, tolerance=1e-9, seed_path=None,
-        step_floor=None, refinements=4, sphere_exponent=2, length_scale=None, name="SDS",
+        self, si, obstacles=None, *, step=None, model_step=PAPER_STEP, nodes=None, temperature=None,
+        collision_weight=None, variable_step=False, node_reduction=False, max_iterations=10_000, tolerance=1e-9,
+        seed_path=None, step_floor=None, refinements=4, sphere_exponent=None, length_scale=None, name="SDS",
     ):
         super().__init__(si, name)
-        if length_scale is None:
-            length_scale = getattr(obstacles, "energy_overrides", {}).get("length_scale", 1.0)
+        section = getattr(obstacles, "energy_overrides", None)
         # Validates every value now rather than at the first solve.
-        self._params = EnergyParams(temperature, collision_weight, nodes, sphere_exponent, length_scale)
+        self._params = EnergyParams.from_overrides(
+            section, temperature=temperature, collision_weight=collision_weight, nodes=nodes,
+            sphere_exponent=sphere_exponent, length_scale=length_scale,
+        )
+        if step is None:
+            if not model_step > 0:
+                raise ValueError(f"model_step must be > 0, got {model_step}")
+            step = model_step * self._params.length_scale
         self._options = SearchOptions(step, variable_step, step_floor, node_reduction, max_iterations, tolerance)
         if not (isinstance(refinements, (int, np.integer)) and refinements >= 0):
             raise ValueError(f"refinements must be an integer >= 0, got {refinements!r}")
@@ -322,11 +194,14 @@ class SDS(PythonPlanner):
         self._pack()
 
     def _pack(self):
-        if self._obstacles is not None and self._packed is None:
-            obstacles = self._obstacles
-            if not isinstance(obstacles, PackedObstacles):
-                obstacles = pack_obstacles(getattr(obstacles, "obstacles", obstacles), self._params.length_scale)
+        if self._obstacles is None or self._packed is not None:
+            return
+        obstacles = self._obstacles
+        if isinstance(obstacles, PackedObstacles):
             self._packed = obstacles
+            return
+        geometry = getattr(obstacles, "geometry", None) or ObstacleGeometry(obstacles)
+        self._packed = geometry.energy_obstacles(self._params.length_scale)
 
     def clear(self):
         """Forget the last run (OMPL's Benchmark calls this before every run)."""
@@ -357,23 +232,13 @@ class SDS(PythonPlanner):
         else:
             initial = straight_line(start, target, self._params.nodes)
         energy = self._packed if self._packed is not None else clearance_energy(si, self._params.temperature)
-        should_stop = lambda: bool(ptc())  # noqa: E731
-        options = self._options
-        result = six_direction_search(initial, energy, self._params, options, should_stop=should_stop)
-        results = [result]
-        invalid = invalid_segments(si, result.path)
-        for _ in range(self.refinements):
-            if not invalid or result.status == "terminated" or should_stop():
-                break
-            budget = self._options.max_iterations - sum(r.iterations for r in results)
-            if budget < 1:
-                break
-            options = replace(options, step=options.step / 2, node_reduction=False, max_iterations=budget)
-            result = six_direction_search(result.path, energy, self._params, options, should_stop=should_stop)
-            results.append(result)
-            invalid = invalid_segments(si, result.path)
+        refined = search_with_refinement(
+            initial, energy, self._params, self._options, segments_valid_function(si), self.refinements,
+            should_stop=lambda: bool(ptc()),
+        )
+        result, invalid = refined.last, refined.invalid_segments
         self.last_result = result
-        self.last_results = results
+        self.last_results = refined.results
         self.last_invalid_segments = invalid
         self.run_log.append(self._run_summary())
         path = array_to_path(si, result.path)

@@ -1,33 +1,30 @@
-"""Collision world of a scene, and the OMPL validity checker and motion validator every planner shares.
+"""The OMPL validity checker and exact motion validator that every planner on a scene shares.
 
-Geometry, not the energy model, judges collision for every planner.  Each
-obstacle becomes one FCL object (a mesh becomes its convex pieces, because an
-FCL triangle mesh is a hollow shell and a point inside it would count as
-free), all in one broad-phase manager built once per scene.  The yes/no
-questions that planners ask thousands of times (is this point free, is this
-segment free) go to the exact closed-form tests of :mod:`sds_ompl.geometry`,
-and distances to the closed forms of :mod:`sds_ompl.clearance`; the tests
-hold both against FCL's own queries.  The motion validator is exact over the
-whole segment rather than sampled at a resolution.  A state is a point robot.
+Geometry, not the energy model, judges collision for every planner.  The
+yes/no questions that planners ask thousands of times (is this point free,
+is this segment free) go to the compiled closed-form tests of
+:mod:`sds_ompl.geometry.intersection`, and distances to the closed forms of
+:mod:`sds_ompl.geometry.clearance`; the tests hold both against FCL's own
+queries.  The motion validator is exact over the whole segment rather than
+sampled at a resolution.  A state is a point robot.
 """
 
-import fcl
 import numpy as np
 from ompl import base as ob
 
-from .clearance import ClearanceWorld, fcl_objects
-from .geometry import CONTACT_DEPTH, pack_world, point_free, segment_free, segments_hit_world
-from .shapes import check_points
+from ..core.paths import check_points
+from ..geometry.intersection import CONTACT_DEPTH, point_free, segment_free, segments_hit_world
 
 __all__ = ["CollisionWorld", "SceneValidityChecker", "SceneMotionValidator"]
 
 
 class CollisionWorld:
-    """All obstacles of a scene, for FCL queries and compiled exact tests.
+    """A scene's bounds and obstacles for the compiled exact tests.
 
     Parameters
     ----------
     scene : sds_ompl.scene.Scene
+        Its :attr:`~sds_ompl.scene.Scene.geometry` provides the packed obstacles.
     margin : float
         Safety margin: a point closer than this to an obstacle collides.
     """
@@ -38,15 +35,8 @@ class CollisionWorld:
         self.scene = scene
         self.margin = float(margin)
         self.low, self.high = np.asarray(scene.low, dtype=float), np.asarray(scene.high, dtype=float)
-        self.world = pack_world(scene.obstacles, self.margin)
+        self.world = scene.geometry.collision_world(self.margin)
         self.bounds = np.concatenate([self.low, self.high])
-        self.objects, self.owners = fcl_objects(scene.obstacles)
-        self.manager = fcl.DynamicAABBTreeCollisionManager()
-        if self.objects:
-            self.manager.registerObjects(self.objects)
-        self.manager.setup()
-        self._point = fcl.CollisionObject(fcl.Sphere(0.0), fcl.Transform())  # FCL's point
-        self._clearance = ClearanceWorld(scene.obstacles)
 
     def point_valid(self, point):
         """bool: inside the bounds and not within the margin of any obstacle."""
@@ -69,23 +59,15 @@ class CollisionWorld:
     def point_clearance(self, point):
         """float: exact signed distance to the nearest obstacle surface, negative inside (penetration depth).
 
-        Closed form (:class:`sds_ompl.clearance.ClearanceWorld`), not FCL's ``distance``: FCL's ``Convex``
-        distance is wrong outside slanted faces and its cylinder distance is off by up to 1e-3; the tests
-        hold the closed form against FCL where FCL is right.
+        Closed form (:class:`sds_ompl.geometry.clearance.ClearanceWorld`), not FCL's ``distance``: FCL's
+        ``Convex`` distance is wrong outside slanted faces and its cylinder distance is off by up to 7e-4;
+        the tests hold the closed form against FCL where FCL is right.
         """
-        if not len(self._clearance.kinds):
+        world = self.scene.geometry.clearance
+        if not len(world.kinds):
             return float("inf")
-        distances, _ = self._clearance.signed_distance(np.asarray(point, dtype=float)[None, :])
+        distances, _ = world.signed_distance(np.asarray(point, dtype=float)[None, :])
         return float(distances.min())
-
-    def point_collides_fcl(self, point):
-        """bool: FCL's own collision answer for a point (no margin), for cross-checks."""
-        if not self.objects:
-            return False
-        self._point.setTranslation(np.asarray(point, dtype=float))
-        data = fcl.CollisionData(request=fcl.CollisionRequest())
-        self.manager.collide(self._point, data, fcl.defaultCollisionCallback)
-        return bool(data.result.is_collision)
 
 
 class SceneValidityChecker(ob.StateValidityChecker):

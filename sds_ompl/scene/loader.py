@@ -8,6 +8,7 @@ the file and the field.
 import json
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 from importlib import resources
 from pathlib import Path
 
@@ -15,10 +16,13 @@ import numpy as np
 import yaml
 from jsonschema import Draft202012Validator
 
-from .errors import SceneError
-from .meshes import convex_pieces, load_mesh_file
-from .shapes import Box, ConvexPolytope, Cylinder, MeshObstacle, Sphere, quaternion_to_matrix
-from .tolerances import TOL
+from ..core.energy import EnergyParams, ObstacleEnergy
+from ..core.tolerances import TOL
+from ..errors import SceneError
+from ..geometry.meshes import convex_pieces, load_mesh_file
+from ..geometry.shapes import Box, ConvexPolytope, Cylinder, MeshObstacle, Sphere
+from ..geometry.transforms import quaternion_to_matrix
+from ..geometry.world import ObstacleGeometry
 
 __all__ = ["Scene", "scene_schema", "load_scene", "scene_from_dict"]
 
@@ -27,7 +31,7 @@ _IDENTITY = (1.0, 0.0, 0.0, 0.0)
 
 def scene_schema():
     """dict: the JSON Schema every scene file is validated against."""
-    text = resources.files("sds_ompl").joinpath("schemas/scene.schema.json").read_text()
+    text = resources.files(__package__).joinpath("scene.schema.json").read_text()
     return json.loads(text)
 
 
@@ -46,11 +50,12 @@ class Scene:
         Workspace bounds.
     start, goal : (3,) float
     obstacles : tuple
-        :mod:`sds_ompl.shapes` objects.
+        :mod:`sds_ompl.geometry.shapes` objects.
     energy_overrides : dict
-        The scene's ``energy`` section, for :class:`sds_ompl.energy.EnergyParams`.
+        The scene's ``energy`` section, for :class:`sds_ompl.core.energy.EnergyParams`.
     source : str
         The file it came from, for messages.
+    description : str
     """
 
     name: str
@@ -63,6 +68,25 @@ class Scene:
     energy_overrides: dict = field(default_factory=dict)
     source: str = "<scene>"
     description: str = ""
+
+    @cached_property
+    def geometry(self) -> ObstacleGeometry:
+        """ObstacleGeometry: every layout of the obstacles, each built once on first use."""
+        return ObstacleGeometry(self.obstacles)
+
+    @property
+    def length_scale(self) -> float:
+        """float: scene units per energy model unit (the ``energy:`` section's, default 1)."""
+        return float(self.energy_overrides.get("length_scale", 1.0))
+
+    def energy_params(self, **overrides) -> EnergyParams:
+        """EnergyParams: the defaults, then the scene's ``energy:`` section, then ``overrides`` (``None`` ignored)."""
+        return EnergyParams.from_overrides(self.energy_overrides, **overrides)
+
+    def energy(self, params: EnergyParams | None = None) -> ObstacleEnergy:
+        """ObstacleEnergy: the paper's network of this scene, with ``params`` or :meth:`energy_params`."""
+        params = params or self.energy_params()
+        return ObstacleEnergy(self.geometry.energy_obstacles(params.length_scale), params)
 
     def summary(self):
         """str: a one-line description for ``sds-ompl scene check``."""

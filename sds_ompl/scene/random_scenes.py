@@ -3,7 +3,8 @@
 import numpy as np
 import yaml
 
-from .scene import scene_from_dict
+from ..files import write_text_atomic
+from .loader import scene_from_dict
 
 __all__ = ["random_scene_document", "write_random_scene"]
 
@@ -35,7 +36,7 @@ def random_scene_document(seed, obstacles=12, name=None, size=10.0, max_tries=10
     start, goal = [0.5, 0.5, 0.5], [size - 0.5, size - 0.5, size - 0.5]
     document = {
         "name": name or f"random_{obstacles}_{seed}",
-        "description": f"{obstacles} random obstacles, seed {seed} (sds_ompl.random_scenes)",
+        "description": f"{obstacles} random obstacles, seed {seed} (sds_ompl.scene.random_scenes)",
         "units": "m",
         "bounds": {"low": [0.0, 0.0, 0.0], "high": [size] * 3},
         "start": start,
@@ -72,7 +73,5 @@ def random_scene_document(seed, obstacles=12, name=None, size=10.0, max_tries=10
 def write_random_scene(path, seed, obstacles=12, name=None):
     """Write :func:`random_scene_document` as YAML; returns the document."""
     document = random_scene_document(seed, obstacles, name)
-    from .files import write_text_atomic
-
     write_text_atomic(path, yaml.safe_dump(document, sort_keys=False, default_flow_style=None))
     return document

@@ -1,0 +1,84 @@
+"""OMPL's benchmark log with this package's per-run columns, and the Planner Arena database built from it."""
+
+import contextlib
+import io
+import math
+from pathlib import Path
+
+from ompl import tools as ot
+
+from ..files import write_text_atomic
+
+__all__ = ["LOG_COLUMNS", "add_columns_to_log", "write_database"]
+
+#: Extra per-run columns added to OMPL's log (and so to the Planner Arena database), with OMPL's types.
+LOG_COLUMNS = {
+    "iterations": "INTEGER",
+    "min_clearance": "REAL",
+    "collision_free": "BOOLEAN",
+    "total_energy": "REAL",
+    "collision_energy": "REAL",
+    "path_energy": "REAL",
+    "simplified_min_clearance": "REAL",
+}
+
+
+def add_columns_to_log(log, measured):
+    """Add this package's per-run columns to an OMPL benchmark log, in place (atomically).
+
+    OMPL's post-run event gets a copy of the run's properties, so extra
+    properties cannot reach the log through it; the saved log is rewritten
+    instead, which is what ``readBenchmarkLog`` then puts into the database.
+
+    Parameters
+    ----------
+    log : Path
+    measured : dict
+        Planner name (without ``geometric_``) -> list of per-run dicts.
+    """
+    lines = Path(log).read_text().splitlines()
+    output, index, planner = [], 0, None
+    while index < len(lines):
+        line = lines[index]
+        if line.startswith("geometric_") and index + 1 < len(lines) and lines[index + 1].endswith("common properties"):
+            planner = line.removeprefix("geometric_")
+        if planner is not None and line.endswith("properties for each run"):
+            count = int(line.split()[0])
+            output.append(f"{count + len(LOG_COLUMNS)} properties for each run")
+            output.extend(lines[index + 1 : index + 1 + count])
+            output.extend(f"{name} {kind}" for name, kind in LOG_COLUMNS.items())
+            index += 1 + count
+            runs_line = lines[index]
+            run_count = int(runs_line.split()[0])
+            output.append(runs_line)
+            for run in range(run_count):
+                values = measured.get(planner, [])
+                extra = values[run] if run < len(values) else {}
+                cells = []
+                for name, kind in LOG_COLUMNS.items():
+                    value = extra.get(name)
+                    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+                        cells.append("")
+                    elif kind == "BOOLEAN":
+                        cells.append(str(int(bool(value))))
+                    else:
+                        cells.append(repr(float(value)) if kind == "REAL" else str(int(value)))
+                output.append(lines[index + 1 + run].rstrip() + " " + "; ".join(cells) + "; ")
+            index += 1 + run_count
+            planner = None
+            continue
+        output.append(line)
+        index += 1
+    write_text_atomic(log, "\n".join(output) + "\n")
+
+
+def write_database(out_dir):
+    """Build ``benchmark.db`` (Planner Arena's SQLite database) from ``out_dir/logs/*.log``, atomically."""
+    logs = sorted((out_dir / "logs").glob("*.log"))
+    database = out_dir / "benchmark.db"
+    temporary = out_dir / ".benchmark.db.tmp"
+    temporary.unlink(missing_ok=True)
+    if logs:
+        with contextlib.redirect_stdout(io.StringIO()):  # readBenchmarkLog prints a line per file
+            ot.readBenchmarkLog(str(temporary), [str(log) for log in logs], False)
+        temporary.replace(database)

@@ -1,0 +1,71 @@
+"""The one flattening of obstacles into convex primitives, and its packings for each consumer.
+
+Every consumer of a scene's geometry (the energy network, the exact
+validity tests, the clearance kernels, FCL, the plots) wants convex pieces;
+a mesh obstacle is the one shape that is not convex, so it stands for its
+pieces.  :func:`flatten_obstacles` is the only place that knows this.
+"""
+
+from typing import NamedTuple
+
+import numpy as np
+
+from ..core.energy import PackedObstacles, pack_obstacles
+from .shapes import Box, ConvexPolytope, Cylinder, Sphere
+
+__all__ = ["Primitive", "flatten_obstacles", "pack_energy_obstacles"]
+
+
+class Primitive(NamedTuple):
+    """One convex piece of a scene obstacle.
+
+    Attributes
+    ----------
+    owner : int
+        Index of the scene obstacle it belongs to (a mesh owns all its pieces).
+    shape : Box, Sphere, Cylinder or ConvexPolytope
+    """
+
+    owner: int
+    shape: Box | Sphere | Cylinder | ConvexPolytope
+
+
+def flatten_obstacles(obstacles) -> tuple[Primitive, ...]:
+    """Scene obstacles as convex primitives, in scene order; a mesh contributes its convex pieces.
+
+    Parameters
+    ----------
+    obstacles : sequence of sds_ompl.geometry.shapes objects
+
+    Returns
+    -------
+    primitives : tuple of Primitive
+    """
+    primitives = []
+    for owner, obstacle in enumerate(obstacles):
+        pieces = obstacle.pieces if obstacle.kind == "mesh" else (obstacle,)
+        primitives.extend(Primitive(owner, piece) for piece in pieces)
+    return tuple(primitives)
+
+
+def pack_energy_obstacles(primitives, length_scale=1.0) -> PackedObstacles:
+    """The energy network's :class:`~sds_ompl.core.energy.PackedObstacles` of primitives (model units).
+
+    Boxes and convex pieces are polytopes of their faces (eq. 2); spheres and
+    cylinders keep their own neurons (eq. 4 and the cylinder reading).
+
+    Parameters
+    ----------
+    primitives : sequence of Primitive
+    length_scale : float
+        Scene units per model unit.
+    """
+    polytopes, spheres, cylinders = [], [], []
+    for _, shape in primitives:
+        if shape.kind == "sphere":
+            spheres.append([*shape.center, shape.radius])
+        elif shape.kind == "cylinder":
+            cylinders.append([*shape.base, *shape.axis, shape.radius, shape.height])
+        else:
+            polytopes.append(shape.half_spaces())
+    return pack_obstacles(polytopes, np.array(spheres).reshape(-1, 4), np.array(cylinders).reshape(-1, 8), length_scale)

@@ -1,0 +1,71 @@
+"""Everything derived from a set of obstacles, built once and handed to every consumer.
+
+A planning query needs the same obstacles in four layouts: the energy
+network's packed arrays, the exact validity tests' world array, the
+clearance kernels' world, and (for cross-checks) FCL objects.  Each is built
+here on first use from the one flattening
+(:func:`~sds_ompl.geometry.primitives.flatten_obstacles`) and kept, so a
+query builds each layout once however many planners and measurements use it.
+"""
+
+from functools import cached_property
+
+from ..core.energy import PackedObstacles
+from .clearance import ClearanceWorld
+from .intersection import pack_world
+from .primitives import flatten_obstacles, pack_energy_obstacles
+
+__all__ = ["ObstacleGeometry"]
+
+
+class ObstacleGeometry:
+    """The layouts of one set of obstacles.
+
+    Parameters
+    ----------
+    obstacles : sequence of sds_ompl.geometry.shapes objects
+        In scene units.
+
+    Attributes
+    ----------
+    obstacles : tuple
+    primitives : tuple of Primitive
+        The convex pieces, each with the index of its obstacle.
+    """
+
+    def __init__(self, obstacles):
+        self.obstacles = tuple(obstacles)
+        self.primitives = flatten_obstacles(self.obstacles)
+        self._energy = {}
+        self._worlds = {}
+        self._fcl = {}
+
+    def energy_obstacles(self, length_scale: float = 1.0) -> PackedObstacles:
+        """PackedObstacles: the energy network's arrays in model units ``p / length_scale``."""
+        key = float(length_scale)
+        if key not in self._energy:
+            self._energy[key] = pack_energy_obstacles(self.primitives, key)
+        return self._energy[key]
+
+    def collision_world(self, margin: float = 0.0):
+        """(w,) float: the exact validity tests' world array, obstacles inflated by ``margin``."""
+        key = float(margin)
+        if key not in self._worlds:
+            self._worlds[key] = pack_world(self.primitives, key)
+        return self._worlds[key]
+
+    @cached_property
+    def clearance(self) -> ClearanceWorld:
+        """ClearanceWorld: the signed-distance kernels' world."""
+        return ClearanceWorld(self.primitives)
+
+    def fcl_objects(self, pieces_as: str = "convex"):
+        """FCL collision objects and their owners (see :func:`sds_ompl.geometry.fcl_check.fcl_objects`).
+
+        FCL is imported here, on first use, so the rest of the geometry loads without it.
+        """
+        if pieces_as not in self._fcl:
+            from .fcl_check import fcl_objects
+
+            self._fcl[pieces_as] = fcl_objects(self.primitives, pieces_as)
+        return self._fcl[pieces_as]

@@ -1,0 +1,35 @@
+"""OMPL adapters: the only place that touches ``ompl.base.Planner``.
+
+* :mod:`~sds_ompl.planners.problem`: state space, conversions, ``scene_setup``, segment checks;
+* :mod:`~sds_ompl.planners.validity`: the exact validity checker and motion validator;
+* :mod:`~sds_ompl.planners.base`: what the Python planners share (no exception escapes into OMPL);
+* :mod:`~sds_ompl.planners.sds`: SDS; :mod:`~sds_ompl.planners.irrt`: IRRT;
+* :mod:`~sds_ompl.planners.registry`: planner names and how to build them.
+"""
+
+from .base import PythonPlanner
+from .irrt import IRRT
+from .problem import array_to_path, invalid_segments, path_to_array, scene_setup, scene_space, set_state
+from .registry import PLANNERS, PlannerSpec, make_planner, planner_names
+from .sds import SDS, clearance_energy
+from .validity import CollisionWorld, SceneMotionValidator, SceneValidityChecker
+
+__all__ = [
+    "PythonPlanner",
+    "IRRT",
+    "SDS",
+    "clearance_energy",
+    "array_to_path",
+    "invalid_segments",
+    "path_to_array",
+    "scene_setup",
+    "scene_space",
+    "set_state",
+    "PLANNERS",
+    "PlannerSpec",
+    "make_planner",
+    "planner_names",
+    "CollisionWorld",
+    "SceneMotionValidator",
+    "SceneValidityChecker",
+]

@@ -1,0 +1,107 @@
+"""OMPL problems from scenes: the state space, state and path conversions, setup and segment checks."""
+
+import numpy as np
+from ompl import base as ob
+from ompl import geometric as og
+
+from .validity import CollisionWorld, SceneMotionValidator, SceneValidityChecker
+
+__all__ = [
+    "scene_space",
+    "scene_setup",
+    "set_state",
+    "path_to_array",
+    "array_to_path",
+    "invalid_segments",
+    "segments_valid_function",
+]
+
+
+def scene_space(scene):
+    """ompl.base.RealVectorStateSpace: the scene's bounded 3D workspace."""
+    space = ob.RealVectorStateSpace(3)
+    bounds = ob.RealVectorBounds(3)
+    for axis in range(3):
+        bounds.setLow(axis, float(scene.low[axis]))
+        bounds.setHigh(axis, float(scene.high[axis]))
+    space.setBounds(bounds)
+    return space
+
+
+def set_state(state, point):
+    """Write a point's coordinates into an OMPL real-vector state; returns the state."""
+    for axis, value in enumerate(point):
+        state[axis] = float(value)
+    return state
+
+
+def scene_setup(scene, margin=0.0):
+    """A ``SimpleSetup`` for a scene, with its exact validity checker and motion validator, start and goal.
+
+    Parameters
+    ----------
+    scene : sds_ompl.scene.Scene
+    margin : float
+        Safety margin of the validity checker.
+
+    Returns
+    -------
+    setup : ompl.geometric.SimpleSetup
+    checker : SceneValidityChecker
+        Its ``motion_validator`` attribute holds the :class:`SceneMotionValidator`.
+        Keep a reference to it: the Python objects must outlive the setup.
+    """
+    space = scene_space(scene)
+    setup = og.SimpleSetup(space)
+    si = setup.getSpaceInformation()
+    world = CollisionWorld(scene, margin)
+    checker = SceneValidityChecker(si, world)
+    checker.motion_validator = SceneMotionValidator(si, world)
+    setup.setStateValidityChecker(checker)
+    si.setMotionValidator(checker.motion_validator)
+    start, goal = space.allocState(), space.allocState()
+    setup.setStartAndGoalStates(set_state(start, scene.start), set_state(goal, scene.goal))
+    return setup, checker
+
+
+def path_to_array(path):
+    """(m, 3) float: the states of an ``og.PathGeometric``."""
+    return np.array([[state[0], state[1], state[2]] for state in path.getStates()], dtype=float).reshape(-1, 3)
+
+
+def array_to_path(si, points):
+    """og.PathGeometric through ``points`` (m, 3)."""
+    path = og.PathGeometric(si)
+    state = si.allocState()  # append() copies the state, so one scratch state serves every waypoint
+    for point in np.asarray(points, dtype=float).tolist():
+        path.append(set_state(state, point))
+    return path
+
+
+def segments_valid_function(si):
+    """``(m, 3) float -> (m - 1,) bool``: which segments of a polyline the space information accepts.
+
+    A segment counts as valid when both its states are valid and the motion
+    validator accepts the motion (so an invalid start or goal fails too).
+    An exact :class:`SceneMotionValidator` is asked for all segments in one
+    compiled call; any other validator is asked segment by segment.
+    """
+    validator = si.getMotionValidator()
+    if isinstance(validator, SceneMotionValidator):
+        return validator.segments_valid
+    first, second = si.allocState(), si.allocState()
+
+    def segments_valid(points):
+        valid = np.empty(max(len(points) - 1, 0), dtype=bool)
+        for i in range(len(points) - 1):
+            set_state(first, points[i])
+            set_state(second, points[i + 1])
+            valid[i] = si.isValid(first) and si.isValid(second) and si.checkMotion(first, second)
+        return valid
+
+    return segments_valid
+
+
+def invalid_segments(si, points):
+    """list of int: segments of a polyline ``(m, 3)`` that :func:`segments_valid_function` rejects."""
+    return [int(i) for i in np.flatnonzero(~segments_valid_function(si)(points))]
