@@ -18,8 +18,8 @@ import numpy as np
 from ompl import base as ob
 from ompl import geometric as og
 
-from sds_ompl.planners import scene_setup, scene_space
 from sds_ompl.bench.query import quiet_ompl, timed_solves, warm_up
+from sds_ompl.planners import scene_setup, scene_space
 from sds_ompl.scene import load_scene
 
 REPO = Path(__file__).resolve().parents[1]
@@ -42,7 +42,7 @@ class PlainAnalyticChecker(ob.StateValidityChecker):
         for (cx, cy, cz), r in self.spheres:
             if (x - cx) ** 2 + (y - cy) ** 2 + (z - cz) ** 2 <= r * r:
                 return False
-        for (bx, by, bz), r, h in self.cylinders:
+        for (bx, by, bz), r, h in self.cylinders:  # noqa: SIM110 - the plain loops of a typical user checker
             if bz <= z <= bz + h and math.hypot(x - bx, y - by) <= r:
                 return False
         return True

@@ -4,7 +4,7 @@ Section 3.1's single cuboid, 100 nodes, from the straight line (13.180 in the
 paper).  For each scheme (fixed step 0.1 and 0.01, variable step, path node
 reduction) it reports iterations, final total energy, the median solve time
 inside ``SimpleSetup.solve`` (warm-up excluded), whether the path avoids the
-obstacle (by the FCL validity checker and exact motion validator), its
+obstacle (by the exact validity checker and motion validator), its
 clearance, and Table 1's iterations to half the initial energy.  The
 paper's own values sit beside each.  Two energy calibrations are run, both of
 which give the straight line 13.180: the default T = 0.2, w_c = 0.25, and
@@ -29,12 +29,11 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from sds_ompl.core.energy import EnergyParams, ObstacleEnergy
+from sds_ompl.bench.query import measure_run, quiet_ompl, seed_ompl, status_name, timed_solves, warm_up
+from sds_ompl.core.energy import EnergyParams
 from sds_ompl.core.paths import path_length, straight_line
-from sds_ompl.geometry.clearance import path_clearance
 from sds_ompl.planners import SDS, path_to_array, scene_setup
 from sds_ompl.planners.irrt import IRRT
-from sds_ompl.bench.query import quiet_ompl, seed_ompl, timed_solves, planner_iterations, warm_up
 from sds_ompl.planners.registry import make_planner
 from sds_ompl.scene import load_scene
 
@@ -144,12 +143,12 @@ def table3_row(scene, name, paper_name, runs, time_limit):
     def record(run, status):
         if run == 0:
             return  # warm-up
-        iterations.append(planner_iterations(planner, si))
-        exact.append(setup.haveExactSolutionPath())
+        measured = measure_run(scene, setup, planner)
+        iterations.append(measured["iterations"])
+        exact.append(status_name(status) == "exact" and "status" not in measured)
         if exact[-1]:
-            path = path_to_array(setup.getSolutionPath())
-            clearances.append(path_clearance(scene, path).min_clearance)
-            lengths.append(path_length(path))
+            clearances.append(measured["min_clearance"])
+            lengths.append(measured["path_length"])
 
     times = timed_solves(setup, runs, time_limit, before_each=reseed, after_each=record)
     paper = PAPER_TABLE3.get(paper_name) if paper_name else None

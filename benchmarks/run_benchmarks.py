@@ -11,7 +11,9 @@ import sys
 from pathlib import Path
 
 import paper_tables
-from sds_ompl.cli import build_parser, main as cli_main
+
+from sds_ompl.cli import build_parser
+from sds_ompl.cli import main as cli_main
 
 
 def main(argv=None):

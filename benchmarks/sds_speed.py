@@ -23,14 +23,14 @@ import numpy as np
 import pandas as pd
 from ompl import geometric as og
 
-from sds_ompl.core.energy import EnergyParams
-from sds_ompl.geometry.world import ObstacleGeometry
-from sds_ompl.core.paths import straight_line
-from sds_ompl.planners import SDS, scene_setup
 from sds_ompl.bench.query import quiet_ompl, timed_solves, warm_up
-from sds_ompl.scene import load_scene
+from sds_ompl.core.energy import EnergyParams
+from sds_ompl.core.paths import straight_line
 from sds_ompl.core.search import SearchOptions, six_direction_search
 from sds_ompl.geometry.shapes import Box
+from sds_ompl.geometry.world import ObstacleGeometry
+from sds_ompl.planners import SDS, scene_setup
+from sds_ompl.scene import load_scene
 
 REPO = Path(__file__).resolve().parents[1]
 SCHEMES = {

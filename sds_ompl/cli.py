@@ -86,7 +86,7 @@ def _cmd_energy(args):
 
 
 def _cmd_plan(args):
-    from .bench.query import plan, quiet_ompl  # OMPL loads only for the commands that plan
+    from .bench.query import plan, quiet_ompl  # noqa: PLC0415 - OMPL loads only for the commands that need it
 
     [args.planner] = _planner_names(args.planner, "--planner", single=True)
     scene = load_scene(args.scene)
@@ -99,7 +99,9 @@ def _cmd_plan(args):
             "node_reduction": True if args.node_reduction else None,
         }
     elif args.variable_step or args.node_reduction or args.step is not None:
-        raise InputError(args.scene, "", f"--step, --variable-step and --node-reduction are SDS options, not {args.planner}'s")
+        raise InputError(
+            args.scene, "", f"--step, --variable-step and --node-reduction are SDS options, not {args.planner}'s"
+        )
     report = plan(scene, args.planner, time_limit=args.time_limit, seed=args.seed, **sds_options)
     if args.out is not None:
         try:
@@ -118,7 +120,7 @@ def _cmd_plan(args):
 
 
 def _cmd_clearance(args):
-    from .geometry.clearance import path_clearance
+    from .geometry.clearance import path_clearance  # noqa: PLC0415 - numba kernels load only when needed
 
     scene = load_scene(args.scene)
     points = read_points_csv(args.path)
@@ -126,7 +128,8 @@ def _cmd_clearance(args):
     if args.json:
         print(json.dumps(report))
     else:
-        verdict = "collision-free" if report["collision_free"] else f"in collision, {report['max_penetration']:.6g} deep"
+        depth = report["max_penetration"]
+        verdict = "collision-free" if report["collision_free"] else f"in collision, {depth:.6g} deep"
         print(
             f"{args.path}: {verdict}; min clearance {report['min_clearance']:.6g} {scene.units} on segment "
             f"{report['segment']} (obstacles[{report['obstacle']}])"
@@ -135,7 +138,7 @@ def _cmd_clearance(args):
 
 
 def _cmd_scene_random(args):
-    from .scene.random_scenes import write_random_scene
+    from .scene.random_scenes import write_random_scene  # noqa: PLC0415 - only this command writes scenes
 
     try:
         write_random_scene(args.out, args.seed, args.obstacles, args.name)
@@ -147,7 +150,7 @@ def _cmd_scene_random(args):
 
 def _planner_names(text, option, single=False):
     """The registry names in a comma-separated option; bad names are an input error naming the option."""
-    from .planners.registry import PLANNERS
+    from .planners.registry import PLANNERS  # noqa: PLC0415 - OMPL loads only for the commands that need it
 
     names = [name.strip() for name in text.split(",") if name.strip()]
     unknown = [name for name in names if name not in PLANNERS]
@@ -160,8 +163,8 @@ def _planner_names(text, option, single=False):
 
 
 def _cmd_bench(args):
-    from .bench.harness import DEFAULT_PLANNERS, Campaign, run_campaign
-    from .bench.query import quiet_ompl
+    from .bench.harness import DEFAULT_PLANNERS, Campaign, run_campaign  # noqa: PLC0415 - as for plan
+    from .bench.query import quiet_ompl  # noqa: PLC0415 - as for plan
 
     args.planners = DEFAULT_PLANNERS if args.planners is None else _planner_names(args.planners, "--planners")
     scenes = args.scenes or [str(path) for path in default_bench_scenes()]
@@ -231,7 +234,8 @@ def build_parser():
                       help="SDS step in scene units (default 0.1 times the scene's length_scale)")
     plan.add_argument("--variable-step", action="store_true", help="SDS: variable step, eq. (9)")
     plan.add_argument("--node-reduction", action="store_true", help="SDS: path node reduction, Algorithm 1")
-    plan.add_argument("--nodes", type=_number(int, 3, label="--nodes"), default=None, help="SDS path nodes (default 100)")
+    plan.add_argument("--nodes", type=_number(int, 3, label="--nodes"), default=None,
+                      help="SDS path nodes (default: the scene's, else 100)")
     plan.add_argument("--time-limit", type=_number(float, 0, strict=True, label="--time-limit"), default=5.0,
                       help="seconds (default 5)")
     plan.add_argument("--seed", type=_number(int, 0, label="--seed"), default=None, help="OMPL random seed")
@@ -248,12 +252,14 @@ def build_parser():
     bench = commands.add_parser("bench", help="benchmark planners on scenes through ompl.tools.Benchmark")
     bench.add_argument("scenes", nargs="*", metavar="SCENE", help="scene files (default: scenes/paper_*.yaml)")
     bench.add_argument("--planners", default=None,
-                       help="comma-separated registry names (default sds,sds-var,sds-reduce,sds-0.01,rrt,rrtconnect,irrt)")
+                       help="comma-separated registry names "
+                            "(default sds,sds-var,sds-reduce,sds-0.01,rrt,rrtconnect,irrt)")
     bench.add_argument("--runs", type=_number(int, 1, label="--runs"), default=20, help="runs per planner (default 20)")
     bench.add_argument("--time-limit", type=_number(float, 0, strict=True, label="--time-limit"), default=10.0,
                        help="seconds per run (default 10)")
     bench.add_argument("--seed", type=_number(int, 0, label="--seed"), default=1, help="OMPL seed (default 1)")
-    bench.add_argument("--out", type=Path, default=Path("results"), metavar="DIR", help="output folder (default results)")
+    bench.add_argument("--out", type=Path, default=Path("results"), metavar="DIR",
+                       help="output folder (default results)")
     bench.add_argument("--simplify", action=argparse.BooleanOptionalAction, default=True,
                        help="also report each path after OMPL's PathSimplifier (default on)")
     bench.add_argument("--jobs", type=_number(int, 1, label="--jobs"), default=1, help="scenes in parallel processes")

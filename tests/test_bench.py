@@ -5,14 +5,12 @@ import sqlite3
 import numpy as np
 import pandas as pd
 import pytest
+from conftest import SCENES
 
-from sds_ompl.planners import registry
 from sds_ompl.bench import RUN_COLUMNS, Campaign, add_columns_to_log, run_campaign, summarise
 from sds_ompl.geometry.clearance import path_clearance
-from sds_ompl.planners import SDS
+from sds_ompl.planners import SDS, registry
 from sds_ompl.scene import load_scene
-
-from conftest import SCENES
 
 SMALL = dict(
     scenes=[str(SCENES / "paper_single_cuboid.yaml"), str(SCENES / "paper_multi_obstacle.yaml")],

@@ -4,10 +4,9 @@ import json
 
 import numpy as np
 import pytest
+from conftest import SCENES
 
 from sds_ompl.cli import main
-
-from conftest import SCENES
 
 
 def test_energy_json_reports_the_papers_13_18(capsys):

@@ -4,18 +4,17 @@ import math
 
 import numpy as np
 import pytest
+from conftest import SCENES
 from hypothesis import given
 from hypothesis import strategies as st
 
-from sds_ompl.geometry.clearance import ClearanceWorld, path_clearance
-from sds_ompl.geometry.fcl_check import fcl_path_clearance, fcl_points_collide
-from sds_ompl.planners.validity import CollisionWorld
-from sds_ompl.planners import scene_setup
-from sds_ompl.scene import load_scene, scene_from_dict
-from sds_ompl.geometry.transforms import quaternion_to_matrix
 from sds_ompl.core.tolerances import TOL
-
-from conftest import SCENES
+from sds_ompl.geometry.clearance import path_clearance
+from sds_ompl.geometry.fcl_check import fcl_path_clearance, fcl_points_collide
+from sds_ompl.geometry.transforms import quaternion_to_matrix
+from sds_ompl.planners import scene_setup
+from sds_ompl.planners.validity import CollisionWorld
+from sds_ompl.scene import load_scene, scene_from_dict
 
 ANALYTIC = TOL.analytic_distance  # closed-form kernels: 1e-6
 ITERATIVE = TOL.fcl_distance  # FCL's GJK on cylinders: 1e-3

@@ -2,15 +2,14 @@
 
 import numpy as np
 import pytest
+from conftest import SCENES
 from ompl import base as ob
 
-from sds_ompl.geometry.clearance import path_clearance
 from sds_ompl.core.irrt import IRRTSettings, sample_target
-from sds_ompl.planners.irrt import IRRT
+from sds_ompl.geometry.clearance import path_clearance
 from sds_ompl.planners import path_to_array, scene_setup
+from sds_ompl.planners.irrt import IRRT
 from sds_ompl.scene import load_scene
-
-from conftest import SCENES
 
 
 def solve(scene_name, seconds=10.0, **options):

@@ -3,16 +3,14 @@
 
 import numpy as np
 import pytest
+from conftest import SCENES
 from ompl import base as ob
 from ompl import geometric as og
 from ompl import tools as ot
 
 from sds_ompl.geometry.fcl_check import fcl_points_collide
-from sds_ompl.planners.validity import CollisionWorld
 from sds_ompl.planners import SDS, array_to_path, path_to_array, scene_setup
 from sds_ompl.scene import load_scene, scene_from_dict
-
-from conftest import SCENES
 
 EXACT = ob.PlannerStatus.EXACT_SOLUTION
 APPROXIMATE = ob.PlannerStatus.APPROXIMATE_SOLUTION
@@ -61,7 +59,7 @@ def test_sds_solves_paper_scenes_exactly(paper_scene, options):
 
 
 def test_plain_scheme_is_approximate_when_its_path_collides():
-    # Fixed step 0.1 without refinement converges with nodes inside the cuboid (REFERENCE.md: 0.35 deep).
+    # Fixed step 0.1 without refinement converges with nodes inside the cuboid (0.35 deep with the default calibration, see the README).
     scene = load_scene(SCENES / "paper_single_cuboid.yaml")
     setup, planner, status, _ = solve(scene, refinements=0)
     assert status.getStatus() == APPROXIMATE
@@ -209,6 +207,6 @@ def test_readme_planner_example_runs():
     example = re.search(r"## SDS as an OMPL planner\n\n```python\n(.*?)```", readme, re.S).group(1)
     example = example.replace('"scenes/', f'"{SCENES}/')
     namespace = {}
-    exec(compile(example, "README.md", "exec"), namespace)  # noqa: S102 - the README's own example
+    exec(compile(example, "README.md", "exec"), namespace)
     assert namespace["status"].getStatus() == EXACT
     assert namespace["path"].shape == (100, 3)

@@ -1,13 +1,12 @@
 """Every registered planner on the shared checker; exact means collision-free by the clearance module."""
 
 import pytest
+from conftest import SCENES
 
 from sds_ompl.bench.query import plan
-from sds_ompl.planners.registry import PLANNERS, make_planner, planner_names
 from sds_ompl.planners import SDS, scene_setup
+from sds_ompl.planners.registry import PLANNERS, make_planner, planner_names
 from sds_ompl.scene import load_scene
-
-from conftest import SCENES
 
 
 @pytest.fixture(scope="module")

@@ -8,14 +8,12 @@ import textwrap
 
 import numpy as np
 import pytest
-
-from sds_ompl.core.energy import ObstacleEnergy
-from sds_ompl.errors import SceneError
-from sds_ompl.core.paths import straight_line
-from sds_ompl.scene import load_scene, scene_from_dict, scene_schema
-from sds_ompl.geometry.shapes import Box
-
 from conftest import SCENES
+
+from sds_ompl.core.paths import straight_line
+from sds_ompl.errors import SceneError
+from sds_ompl.geometry.shapes import Box
+from sds_ompl.scene import load_scene, scene_from_dict, scene_schema
 
 SHIPPED = sorted(SCENES.glob("*.yaml"))
 MESH_SCENES = [path for path in SHIPPED if path.name.startswith("mesh_")]

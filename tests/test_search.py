@@ -2,11 +2,10 @@
 
 import numpy as np
 import pytest
+from conftest import SCENES
 
 from sds_ompl.core.energy import EnergyParams, ObstacleEnergy, pack_obstacles
-from sds_ompl.geometry.world import ObstacleGeometry
 from sds_ompl.core.paths import straight_line
-from sds_ompl.scene import load_scene
 from sds_ompl.core.search import (
     SIX_DIRECTIONS,
     SearchOptions,
@@ -16,8 +15,8 @@ from sds_ompl.core.search import (
     variable_step,
 )
 from sds_ompl.geometry.shapes import Box, Sphere
-
-from conftest import SCENES
+from sds_ompl.geometry.world import ObstacleGeometry
+from sds_ompl.scene import load_scene
 
 SCHEMES = {
     "fixed": SearchOptions(step=0.1),

@@ -211,7 +211,9 @@ def summarise(runs):
         row = {
             "scene": scene, "planner": planner, "runs": len(group),
             "success_rate": float(group["exact"].astype(bool).mean()),
-            "exact_collision_free_rate": float((group["exact"].astype(bool) & group["collision_free"].fillna(False).astype(bool)).mean()),
+            "exact_collision_free_rate": float(
+                (group["exact"].astype(bool) & group["collision_free"].fillna(False).astype(bool)).mean()
+            ),
             "crashes": int((group["status"] == "crash").sum()),
         }
         for column in ("time_s", "iterations", "path_length", "min_clearance"):
@@ -269,7 +271,7 @@ def run_scene(scene, campaign, out_dir, progress=None, seed=None):
                 save_to = out_dir / "paths" / scene.name / name / f"{index}.csv"
                 save_to.parent.mkdir(parents=True, exist_ok=True)
                 write_points_csv(save_to, values["path"])
-        except Exception as error:  # noqa: BLE001 - a failed measurement is one bad row, not a lost campaign
+        except Exception as error:
             values = {"status": "crash", "error": f"{type(error).__name__}: {error}"}
         measured[name].append(values)
         run_index[name] = index + 1
@@ -300,7 +302,10 @@ def run_scene(scene, campaign, out_dir, progress=None, seed=None):
 def _write_tables(out_dir, scene_order=()):
     order = {name: index for index, name in enumerate(scene_order)}
     parts = sorted((out_dir / "parts").glob("*.csv"), key=lambda part: (order.get(part.stem, len(order)), part.stem))
-    runs = pd.concat([pd.read_csv(part) for part in parts], ignore_index=True) if parts else pd.DataFrame(columns=list(RUN_COLUMNS))
+    if parts:
+        runs = pd.concat([pd.read_csv(part) for part in parts], ignore_index=True)
+    else:
+        runs = pd.DataFrame(columns=list(RUN_COLUMNS))
     runs = runs[list(RUN_COLUMNS)]
     write_text_atomic(out_dir / "runs.csv", runs.to_csv(index=False))
     summary = summarise(runs) if len(runs) else pd.DataFrame()
@@ -391,11 +396,11 @@ def run_campaign(campaign, out_dir, resume=False, jobs=1, show_progress=True, pl
     runs, summary = _write_tables(out_dir, order)
     write_database(out_dir)
     if plots and len(runs):
-        from .plots import write_plots  # matplotlib loads only when plots are written
+        from .plots import write_plots  # noqa: PLC0415 - matplotlib loads only when plots are written
 
         try:
             write_plots(runs, scenes, out_dir)
-        except Exception as error:  # noqa: BLE001 - the tables are written; a plot failure must not hide them
+        except Exception as error:
             log(f"plots: not written ({type(error).__name__}: {error})")
     return runs, summary
 
@@ -410,7 +415,8 @@ def _run_scene_in_own_process(scene, index, campaign, out_dir):
     """One scene in a fresh spawned process; a crash of that process is this scene's alone."""
     context = multiprocessing.get_context("spawn")  # OMPL and numba are not fork-safe
     with ProcessPoolExecutor(max_workers=1, mp_context=context) as pool:
-        return pool.submit(_worker, str(Path(scene.source)), asdict(campaign), str(out_dir), campaign.seed + index).result()
+        job = pool.submit(_worker, str(Path(scene.source)), asdict(campaign), str(out_dir), campaign.seed + index)
+        return job.result()
 
 
 def _run_parallel(pending, campaign, out_dir, jobs, bar, config, log, started, scene_order):
@@ -425,8 +431,9 @@ def _run_parallel(pending, campaign, out_dir, jobs, bar, config, log, started, s
             index, scene = futures[future]
             try:
                 name, rows = future.result()
-            except Exception as error:  # noqa: BLE001 - a dead worker is one failed scene
-                log(f"{scene.name}: the worker failed ({type(error).__name__}: {error}); its runs are recorded as crashes")
+            except Exception as error:
+                log(f"{scene.name}: the worker failed ({type(error).__name__}: {error}); "
+                    "its runs are recorded as crashes")
                 name, rows = scene.name, _crash_rows(scene.name, campaign, campaign.seed + index)
             if bar is not None:
                 bar.update(len(campaign.planners) * campaign.runs)

@@ -12,7 +12,7 @@ __all__ = ["write_plots"]
 
 
 def _box_plot(runs, column, label, target, log_scale=False):
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # noqa: PLC0415 - after write_plots chose the Agg backend
 
     scenes = list(dict.fromkeys(runs["scene"]))
     figure, axes = plt.subplots(1, len(scenes), figsize=(4.5 * len(scenes), 4.2), squeeze=False)
@@ -67,7 +67,7 @@ def _primitive_outline(axis, obstacle):
 
 
 def _scene_view(scene, out_dir, target):
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # noqa: PLC0415 - after write_plots chose the Agg backend
 
     figure = plt.figure(figsize=(6.5, 5.5))
     axis = figure.add_subplot(projection="3d")
@@ -103,7 +103,7 @@ def write_plots(runs, scenes, out_dir):
     -------
     written : list of Path
     """
-    import matplotlib
+    import matplotlib  # noqa: PLC0415 - matplotlib loads only when plots are written
 
     matplotlib.use("Agg")
     folder = Path(out_dir) / "plots"

@@ -72,7 +72,7 @@ def seed_ompl(seed):
     if _PROCESS_SEED is None:
         ou.RNG.setSeed(seed)
         _PROCESS_SEED = seed
-    elif _PROCESS_SEED != seed:
+    elif seed != _PROCESS_SEED:
         raise ValueError(f"OMPL was seeded with {_PROCESS_SEED} in this process; it cannot be reseeded with {seed}")
     return _PROCESS_SEED
 
@@ -92,7 +92,8 @@ def warm_up(scene, checker):
     """Load the compiled kernels (from numba's disk cache, or compile them) before anything is timed."""
     params = scene.energy_params(nodes=5)
     line = straight_line(scene.start, scene.goal, 5)
-    six_direction_search(line, scene.geometry.energy_obstacles(params.length_scale), params, SearchOptions(max_iterations=2))
+    packed = scene.geometry.energy_obstacles(params.length_scale)
+    six_direction_search(line, packed, params, SearchOptions(max_iterations=2))
     checker.world.point_valid(scene.start)
     checker.world.segment_valid(scene.start, scene.goal)
     checker.world.segments_valid(line)

@@ -10,6 +10,7 @@ and the decomposition settings.  They are looked up first beside the mesh
 loading a scene never adds files to the user's mesh folders.
 """
 
+import contextlib
 import hashlib
 import os
 from pathlib import Path
@@ -49,7 +50,7 @@ def load_mesh_file(path):
     ValueError
         When trimesh cannot read a mesh with faces from it.
     """
-    import trimesh
+    import trimesh  # noqa: PLC0415 - trimesh loads only for scenes with meshes
 
     path = Path(path)
     with open(path, "rb") as stream:  # raises a clear OSError for missing files
@@ -108,7 +109,7 @@ def _write_cache(cache_file, key, pieces):
 def _decompose(mesh):
     if mesh.is_convex:
         return [np.asarray(mesh.vertices, dtype=float)]
-    import coacd
+    import coacd  # noqa: PLC0415 - CoACD loads only when a mesh is not in the cache
 
     coacd.set_log_level("error")
     parts = coacd.run_coacd(
@@ -145,10 +146,8 @@ def convex_pieces(path, mesh, use_cache=True):
         if pieces is not None:
             return pieces
     pieces = _decompose(mesh)
-    try:
+    with contextlib.suppress(OSError):  # a read-only home only costs the decomposition next time
         _write_cache(in_user_cache, key, pieces)
-    except OSError:
-        pass  # a read-only home only costs the decomposition next time
     return pieces
 
 

@@ -65,7 +65,7 @@ class ObstacleGeometry:
         FCL is imported here, on first use, so the rest of the geometry loads without it.
         """
         if pieces_as not in self._fcl:
-            from .fcl_check import fcl_objects
+            from .fcl_check import fcl_objects  # noqa: PLC0415 - FCL loads only for cross-checks
 
             self._fcl[pieces_as] = fcl_objects(self.primitives, pieces_as)
         return self._fcl[pieces_as]

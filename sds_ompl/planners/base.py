@@ -27,7 +27,7 @@ class PythonPlanner(ob.Planner):
         self.last_error = None
         try:
             return self.plan(ptc)
-        except Exception as error:  # noqa: BLE001 - any failure is one failed run, not a lost campaign
+        except Exception as error:
             self.last_error = f"{type(error).__name__}: {error}"
             ou.OMPL_ERROR(f"{self.getName()} crashed: {self.last_error}\n{traceback.format_exc()}")
             return ob.PlannerStatus(ob.PlannerStatus.CRASH)

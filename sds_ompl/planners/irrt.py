@@ -41,7 +41,8 @@ class IRRT(PythonPlanner):
                  screen_radius=None, parent_radius=None, seed=None, name="IRRT"):
         super().__init__(si, name)
         # Validated now (with a placeholder range when it depends on the bounds), not at the first solve.
-        IRRTSettings(1.0 if range is None else range, goal_bias, subtarget_bias, subtarget_spread, screen_radius, parent_radius)
+        placeholder = 1.0 if range is None else range
+        IRRTSettings(placeholder, goal_bias, subtarget_bias, subtarget_spread, screen_radius, parent_radius)
         self.range = range
         self.goal_bias, self.subtarget_bias, self.subtarget_spread = goal_bias, subtarget_bias, subtarget_spread
         self.screen_radius, self.parent_radius = screen_radius, parent_radius

@@ -43,9 +43,11 @@ class PlannerSpec:
 
 
 _SDS_SPECS = [
-    PlannerSpec("sds", "sds", sds_options={}, description="SDS, fixed step 0.1, halving the step while the path collides"),
+    PlannerSpec("sds", "sds", sds_options={},
+                description="SDS, fixed step 0.1, halving the step while the path collides"),
     PlannerSpec("sds-0.1", "sds", sds_options={"refinements": 0}, description="paper scheme: fixed step 0.1"),
-    PlannerSpec("sds-0.01", "sds", sds_options={"model_step": 0.01, "refinements": 0}, description="paper scheme: fixed step 0.01"),
+    PlannerSpec("sds-0.01", "sds", sds_options={"model_step": 0.01, "refinements": 0},
+                description="paper scheme: fixed step 0.01"),
     PlannerSpec("sds-var", "sds", sds_options={"variable_step": True, "refinements": 0},
                 description="paper scheme: variable step, eq. (9), delta_0 = 0.1"),
     PlannerSpec("sds-reduce", "sds", sds_options={"node_reduction": True, "refinements": 0},

@@ -161,7 +161,9 @@ class SDS(PythonPlanner):
     max_iterations = property(
         lambda self: self._options.max_iterations, lambda self, v: self._replace_options(max_iterations=int(v))
     )
-    tolerance = property(lambda self: self._options.tolerance, lambda self, v: self._replace_options(tolerance=float(v)))
+    tolerance = property(
+        lambda self: self._options.tolerance, lambda self, v: self._replace_options(tolerance=float(v))
+    )
     step_floor = property(lambda self: self._options.step_floor, lambda self, v: self._replace_options(step_floor=v))
     nodes = property(lambda self: self._params.nodes, lambda self, v: self._replace_params(nodes=int(v)))
     temperature = property(

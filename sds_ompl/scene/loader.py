@@ -97,7 +97,7 @@ class Scene:
         pieces = sum(len(o.pieces) for o in self.obstacles if o.kind == "mesh")
         if pieces:
             listed += f" ({pieces} convex mesh pieces)"
-        extent = "x".join(f"{h - l:g}" for l, h in zip(self.low, self.high))
+        extent = "x".join(f"{high - low:g}" for low, high in zip(self.low, self.high))
         return (
             f"{self.source}: ok: {self.name}, units {self.units}, bounds {extent}, "
             f"{len(self.obstacles)} obstacles: {listed}"
@@ -231,7 +231,10 @@ def scene_from_dict(data, source="<scene>", base_dir=".", use_mesh_cache=True):
     low = np.array(data["bounds"]["low"], dtype=float)
     high = np.array(data["bounds"]["high"], dtype=float)
     if np.any(high <= low):
-        raise SceneError(source, "bounds.high", f"must be > bounds.low on every axis, got low {data['bounds']['low']}, high {data['bounds']['high']}")
+        bounds = data["bounds"]
+        raise SceneError(
+            source, "bounds.high", f"must be > bounds.low on every axis, got low {bounds['low']}, high {bounds['high']}"
+        )
     obstacles = tuple(
         _build_obstacle(spec, base_dir, source, f"obstacles[{index}]", use_mesh_cache)
         for index, spec in enumerate(data["obstacles"])
