@@ -19,6 +19,20 @@ def test_energy_json_reports_the_papers_13_18(capsys):
     assert report["total_energy"] == pytest.approx(report["path_energy"] + 0.25 * report["collision_energy"])
 
 
+def test_plan_reports_the_initial_energy_that_energy_gives_for_the_scenes_own_parameters(tmp_path, capsys):
+    scene = tmp_path / "own_energy.yaml"
+    scene.write_text(
+        (SCENES / "paper_single_cuboid.yaml").read_text() + "energy: {temperature: 0.35, collision_weight: 0.6}\n"
+    )
+    assert main(["energy", str(scene), "--json"]) == 0
+    energy = json.loads(capsys.readouterr().out)
+    assert (energy["temperature"], energy["collision_weight"]) == (0.35, 0.6)
+    assert main(["plan", str(scene), "--json"]) == 0
+    planned = json.loads(capsys.readouterr().out)
+    assert planned["initial_energy"] == pytest.approx(energy["total_energy"], rel=1e-12)
+    assert energy["total_energy"] != pytest.approx(13.18, abs=0.5)  # not the default calibration's
+
+
 def test_energy_nodes_option_changes_the_path_energy(capsys):
     assert main(["energy", str(SCENES / "paper_single_cuboid.yaml"), "--json", "--nodes", "11"]) == 0
     report = json.loads(capsys.readouterr().out)

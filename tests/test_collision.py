@@ -82,16 +82,22 @@ def test_fcl_agrees_outside(case):
     assert measured == pytest.approx(expected, abs=tolerance)
 
 
-def test_fcl_convex_shape_distance_is_wrong_and_is_not_used():
+def test_slanted_face_distance_is_right_whatever_fcl_convex_says(record_property):
     import fcl
 
+    # (1, 1, 1) faces the slanted face x + y + z = 1 of the unit corner tetrahedron: (3 - 1) / sqrt(3) away.
+    true_distance = 2 / math.sqrt(3)
+    point = [[1, 1, 1], [1, 1, 1]]
+    assert path_clearance(scene_with(TETRAHEDRON), point).min_clearance == pytest.approx(true_distance, abs=1e-12)
+    # FCL's triangle mesh of the same hull (what the cross-check uses) agrees.
+    assert fcl_path_clearance(scene_with(TETRAHEDRON), point).min_clearance == pytest.approx(true_distance, abs=ANALYTIC)
+    # python-fcl 0.7's Convex answers sqrt(2), a vertex distance, which is why the package does not use it for
+    # distances; recorded (pytest's junit properties), not required to stay wrong.
     tetrahedron = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], dtype=float)
     faces = np.array([3, 0, 2, 1, 3, 0, 1, 3, 3, 0, 3, 2, 3, 1, 2, 3])
     convex = fcl.CollisionObject(fcl.Convex(tetrahedron, 4, faces), fcl.Transform())
-    point = fcl.CollisionObject(fcl.Sphere(0.0), fcl.Transform(np.array([1.0, 1.0, 1.0])))
-    distance = fcl.distance(convex, point, fcl.DistanceRequest(), fcl.DistanceResult())
-    assert distance == pytest.approx(math.sqrt(2))  # a vertex distance; the true value is below
-    assert path_clearance(scene_with(TETRAHEDRON), [[1, 1, 1], [1, 1, 1]]).min_clearance == pytest.approx(2 / math.sqrt(3))
+    probe = fcl.CollisionObject(fcl.Sphere(0.0), fcl.Transform(np.array([1.0, 1.0, 1.0])))
+    record_property("fcl_convex_distance", fcl.distance(convex, probe, fcl.DistanceRequest(), fcl.DistanceResult()))
 
 
 def test_segment_cutting_a_box_corner_collides_though_its_ends_are_clear():

@@ -197,16 +197,3 @@ def test_array_path_round_trip():
     setup, _ = scene_setup(scene)
     points = np.random.default_rng(7).uniform(0, 10, (12, 3))
     np.testing.assert_array_equal(path_to_array(array_to_path(setup.getSpaceInformation(), points)), points)
-
-
-def test_readme_planner_example_runs():
-    import re
-    from pathlib import Path
-
-    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
-    example = re.search(r"## SDS as an OMPL planner\n\n```python\n(.*?)```", readme, re.S).group(1)
-    example = example.replace('"scenes/', f'"{SCENES}/')
-    namespace = {}
-    exec(compile(example, "README.md", "exec"), namespace)
-    assert namespace["status"].getStatus() == EXACT
-    assert namespace["path"].shape == (100, 3)

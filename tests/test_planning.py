@@ -1,9 +1,11 @@
 """Every registered planner on the shared checker; exact means collision-free by the clearance module."""
 
+import numpy as np
 import pytest
 from conftest import SCENES
 
 from sds_ompl.bench.query import plan
+from sds_ompl.core.paths import straight_line
 from sds_ompl.planners import SDS, scene_setup
 from sds_ompl.planners.registry import PLANNERS, make_planner, planner_names
 from sds_ompl.scene import load_scene
@@ -14,14 +16,24 @@ def multi():
     return load_scene(SCENES / "paper_multi_obstacle.yaml")
 
 
+#: The paper's plain fixed-step schemes converge with nodes inside the cuboid on this scene (README, Table 3):
+#: deterministic, so they are approximate every time; every other planner solves this open scene in 0.3 s.
+ENDS_IN_COLLISION = {"sds-0.1", "sds-reduce"}
+
+
 @pytest.mark.parametrize("name", planner_names())
 def test_every_planner_uses_the_shared_checker_and_exact_means_collision_free(multi, name):
     report = plan(multi, name, time_limit=0.3)
-    assert report["status"] in ("exact", "approximate", "failed")
-    if report["status"] == "exact":
-        assert report["collision_free"] is True
-        assert report["min_clearance"] > 0
     assert report["checker"] == "SceneValidityChecker" and report["motion_validator"] == "SceneMotionValidator"
+    path = np.array(report["path"])
+    np.testing.assert_allclose(path[0], multi.start)
+    np.testing.assert_allclose(path[-1], multi.goal)
+    if name in ENDS_IN_COLLISION:
+        assert report["status"] == "approximate"
+        assert report["collision_free"] is False and report["min_clearance"] < 0
+    else:
+        assert report["status"] == "exact"
+        assert report["collision_free"] is True and report["min_clearance"] > 0
 
 
 def test_registry_names_the_paper_schemes(multi):
@@ -36,8 +48,26 @@ def test_registry_names_the_paper_schemes(multi):
 def test_sds_step_scales_with_the_scene_length_scale():
     scene = load_scene(SCENES / "paper_rv2f_cylinder.yaml")  # length_scale 20 (mm per model unit)
     setup, _ = scene_setup(scene)
-    assert make_planner("sds", setup.getSpaceInformation(), scene).step == pytest.approx(2.0)
-    assert make_planner("sds", setup.getSpaceInformation(), scene, step=5.0).step == pytest.approx(5.0)
+    si = setup.getSpaceInformation()
+    assert make_planner("sds", si, scene).step == pytest.approx(2.0)
+    assert make_planner("sds-0.01", si, scene).step == pytest.approx(0.2)
+    assert make_planner("sds", si, scene, step=5.0).step == pytest.approx(5.0)
+    # The class scales its own step, so the README's SDS(si, scene) plans with the step `sds-ompl plan` uses.
+    assert SDS(si, scene).step == pytest.approx(2.0)
+
+
+def test_sds_minimises_the_scenes_own_energy(tmp_path):
+    text = (SCENES / "paper_single_cuboid.yaml").read_text()
+    (tmp_path / "warm.yaml").write_text(text + "energy: {temperature: 0.3, collision_weight: 0.5, nodes: 60}\n")
+    scene = load_scene(tmp_path / "warm.yaml")
+    setup, _ = scene_setup(scene)
+    planner = SDS(setup.getSpaceInformation(), scene)
+    params = planner.energy_params
+    assert (params.temperature, params.collision_weight, params.nodes) == (0.3, 0.5, 60)
+    report = plan(scene, "sds")
+    line = scene.energy().evaluate(straight_line(scene.start, scene.goal, 60))
+    assert report["initial_energy"] == pytest.approx(line.total_energy, rel=1e-12)
+    assert report["nodes"] == 60
 
 
 def test_seed_is_set_once_per_process():

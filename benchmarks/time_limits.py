@@ -1,0 +1,66 @@
+"""How promptly the package's Python planners return when their termination condition fires.
+
+For SDS (step 0.001, so that it never converges first) and IRRT on the
+single-cuboid scene, each limit gets ``--repeats`` solves with
+``ob.timedPlannerTerminationCondition(limit)`` after a warm-up; the script
+prints the median and largest wall time of ``SimpleSetup.solve`` and how far
+past the limit they are.  SDS polls the condition every 64 sweeps, IRRT once
+per sample.  Timings live here, not in the tests.
+"""
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from ompl import base as ob
+
+from sds_ompl.bench.query import quiet_ompl, warm_up
+from sds_ompl.planners import IRRT, SDS, scene_setup
+from sds_ompl.scene import load_scene
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def overshoot(make_planner, scene, limit, repeats):
+    """(median, max) seconds of ``solve`` under a ``limit``-second termination condition."""
+    setup, checker = scene_setup(scene)
+    setup.setPlanner(make_planner(setup.getSpaceInformation()))
+    setup.setup()
+    warm_up(scene, checker)
+    times = []
+    for run in range(repeats + 1):
+        setup.clear()
+        started = time.perf_counter()
+        setup.solve(ob.timedPlannerTerminationCondition(limit))
+        if run:  # run 0 warms up
+            times.append(time.perf_counter() - started)
+    return float(np.median(times)), float(np.max(times))
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=21, help="timed solves per limit (default 21)")
+    args = parser.parse_args(argv)
+    quiet_ompl()
+    scene = load_scene(REPO / "scenes" / "paper_single_cuboid.yaml")
+    planners = {
+        "sds (step 0.001)": lambda si: SDS(si, scene, step=0.001, max_iterations=10**7),
+        "irrt": lambda si: IRRT(si, seed=1, goal_bias=0.0, subtarget_bias=0.0),
+    }
+    print(f"{'planner':<18} {'limit ms':>9} {'median ms':>10} {'max ms':>8} {'median over':>12}")
+    for name, make_planner in planners.items():
+        for limit in (0.0005, 0.001, 0.002, 0.02):
+            median, largest = overshoot(make_planner, scene, limit, args.repeats)
+            print(f"{name:<18} {1e3 * limit:>9.1f} {1e3 * median:>10.3f} {1e3 * largest:>8.3f} "
+                  f"{1e3 * (median - limit):>+11.3f}")
+    return 0
+
+
+if __name__ == "__main__":
+    status = main()
+    sys.stdout.flush()
+    import os
+
+    os._exit(status)  # skip the interpreter teardown, whose nanobind "leaked" lines would bury the output

@@ -1,0 +1,37 @@
+"""Every Python example in the README runs as written, from the repository root, in a fresh process."""
+
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+README = (REPO / "README.md").read_text()
+EXAMPLES = re.findall(r"```python\n(.*?)```", README, re.S)
+
+
+def test_the_readme_has_python_examples():
+    assert len(EXAMPLES) >= 1
+
+
+@pytest.mark.parametrize("example", EXAMPLES, ids=lambda text: text.splitlines()[0][:40])
+def test_readme_python_example_runs_as_written(example):
+    # The example's last expression statements are printed, so a failure shows what it computed.
+    result = subprocess.run(
+        [sys.executable, "-c", example], cwd=REPO, capture_output=True, text=True, timeout=300
+    )
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert "Traceback" not in result.stderr
+
+
+def test_readme_sds_example_gives_an_exact_100_node_path():
+    example = next(text for text in EXAMPLES if "SDS(" in text)
+    program = example + (
+        "\nassert status.getStatus() == ob.PlannerStatus.EXACT_SOLUTION, status"
+        "\nassert path.shape == (100, 3), path.shape"
+        "\nassert (path[0] == scene.start).all() and (path[-1] == scene.goal).all()"
+    )
+    result = subprocess.run([sys.executable, "-c", program], cwd=REPO, capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stderr[-3000:]
