@@ -8,7 +8,9 @@ import argparse
 import json
 import os
 import sys
+from collections.abc import Sequence
 from pathlib import Path
+from typing import NoReturn
 
 from .core.paths import straight_line
 from .errors import InputError, SceneError
@@ -194,7 +196,7 @@ def _cmd_bench(args):
     return 0
 
 
-def default_bench_scenes():
+def default_bench_scenes() -> list[Path]:
     """list of Path: the paper's scenes, from the repository's or the working folder's ``scenes/``."""
     for folder in (Path(__file__).resolve().parents[1] / "scenes", Path("scenes")):
         found = sorted(folder.glob("paper_*.yaml"))
@@ -203,7 +205,7 @@ def default_bench_scenes():
     raise InputError("scenes/", "", "no paper_*.yaml scenes found; name the scene files to benchmark")
 
 
-def build_parser():
+def build_parser() -> argparse.ArgumentParser:
     """argparse.ArgumentParser: the whole command line."""
     parser = argparse.ArgumentParser(prog="sds-ompl", description=__doc__.splitlines()[0])
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
@@ -269,7 +271,7 @@ def build_parser():
     return parser
 
 
-def main(argv=None):
+def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status."""
     args = build_parser().parse_args(argv)
     try:
@@ -281,7 +283,7 @@ def main(argv=None):
         return 0
 
 
-def console_main():
+def console_main() -> NoReturn:
     """Entry point of the ``sds-ompl`` script.
 
     Ends the process without the interpreter's teardown, after flushing:

@@ -1,5 +1,7 @@
 """Exceptions that carry enough context to tell a user what to fix."""
 
+import os
+
 __all__ = ["InputError", "SceneError"]
 
 
@@ -17,7 +19,7 @@ class InputError(ValueError):
         What is wrong, in words.
     """
 
-    def __init__(self, source, field, message):
+    def __init__(self, source: str | os.PathLike[str], field: str, message: str) -> None:
         self.source = str(source)
         self.field = field
         self.message = message

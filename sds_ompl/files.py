@@ -5,6 +5,7 @@ import io
 import math
 import os
 import tempfile
+from collections.abc import Iterable
 from pathlib import Path
 
 from .errors import InputError
@@ -12,7 +13,7 @@ from .errors import InputError
 __all__ = ["write_text_atomic", "write_points_csv", "read_points_csv"]
 
 
-def write_text_atomic(path, text):
+def write_text_atomic(path: str | os.PathLike[str], text: str) -> None:
     """Write ``text`` to ``path`` through a temporary file in the same folder and a rename.
 
     Raises
@@ -31,7 +32,7 @@ def write_text_atomic(path, text):
         raise
 
 
-def write_points_csv(path, points):
+def write_points_csv(path: str | os.PathLike[str], points: Iterable[Iterable[float]]) -> None:
     """Write waypoints ``(m, 3)`` as CSV with header ``x,y,z``, atomically."""
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
@@ -40,7 +41,7 @@ def write_points_csv(path, points):
     write_text_atomic(path, buffer.getvalue())
 
 
-def read_points_csv(path):
+def read_points_csv(path: str | os.PathLike[str]) -> list[tuple[float, ...]]:
     """Read waypoints from a CSV file with header ``x,y,z`` (as ``--out`` writes them).
 
     Returns

@@ -20,11 +20,14 @@ rebuilt from the parts, so a crash loses at most the scene in progress and
 import json
 import math
 import multiprocessing
+import os
 import sys
 import time
+from collections.abc import Callable, Mapping
 from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor, as_completed
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
+from typing import Any
 
 import pandas as pd
 from ompl import tools as ot
@@ -34,7 +37,7 @@ from ..files import write_points_csv, write_text_atomic
 from ..planners.irrt import IRRT
 from ..planners.problem import scene_setup
 from ..planners.registry import PLANNERS, make_planner
-from ..scene import load_scene
+from ..scene import Scene, load_scene
 from .ompl_log import add_columns_to_log, write_database
 from .query import STATUS_NAMES, measure_run, quiet_ompl, seed_ompl, warm_up
 
@@ -51,7 +54,7 @@ __all__ = [
 #: ``runs.csv`` columns, in order, with their units.  Lengths and clearances are in the scene's units;
 #: times in seconds; energies are the paper's (dimensionless); ``iterations`` is the sweep count for SDS
 #: and the number of tree (or roadmap) vertices for every other planner.
-RUN_COLUMNS = {
+RUN_COLUMNS: dict[str, str] = {
     "scene": "scene name",
     "planner": "registry name",
     "run": "run index from 0",
@@ -75,7 +78,7 @@ RUN_COLUMNS = {
     "simplified_min_clearance": "exact minimum clearance of the simplified path",
 }
 
-DEFAULT_PLANNERS = ["sds", "sds-var", "sds-reduce", "sds-0.01", "rrt", "rrtconnect", "irrt"]
+DEFAULT_PLANNERS: list[str] = ["sds", "sds-var", "sds-reduce", "sds-0.01", "rrt", "rrtconnect", "irrt"]
 
 @dataclass(frozen=True)
 class Campaign:
@@ -99,8 +102,8 @@ class Campaign:
         Write every run's path as CSV.
     """
 
-    scenes: list
-    planners: list = field(default_factory=lambda: list(DEFAULT_PLANNERS))
+    scenes: list[str]
+    planners: list[str] = field(default_factory=lambda: list(DEFAULT_PLANNERS))
     runs: int = 20
     time_limit: float = 10.0
     seed: int = 1
@@ -118,7 +121,7 @@ class Campaign:
         if not self.time_limit > 0:
             raise ValueError(f"time_limit must be > 0, got {self.time_limit}")
 
-    def scene_config(self):
+    def scene_config(self) -> dict[str, Any]:
         """dict: the settings that make a finished scene reusable by ``resume``."""
         return {"planners": list(self.planners), "runs": self.runs, "time_limit": self.time_limit,
                 "seed": self.seed, "simplify": self.simplify, "save_paths": self.save_paths}
@@ -128,7 +131,14 @@ def _number(value):
     return None if value is None or (isinstance(value, float) and math.isnan(value)) else value
 
 
-def result_row(scene, planner, run, seed, ompl_run, measured):
+def result_row(
+    scene: str,
+    planner: str,
+    run: int,
+    seed: int,
+    ompl_run: Mapping[str, Any],
+    measured: Mapping[str, Any],
+) -> dict[str, Any]:
     """One row of ``runs.csv``: the single definition of a benchmark result.
 
     Parameters
@@ -191,7 +201,7 @@ def _quantiles(column):
     return tuple(float(values.quantile(q)) for q in (0.25, 0.5, 0.75))
 
 
-def summarise(runs):
+def summarise(runs: pd.DataFrame) -> pd.DataFrame:
     """Per scene and planner: runs, success rates, and quartiles of time, iterations, length and clearance.
 
     Parameters
@@ -223,7 +233,13 @@ def summarise(runs):
     return pd.DataFrame(rows)
 
 
-def run_scene(scene, campaign, out_dir, progress=None, seed=None):
+def run_scene(
+    scene: Scene,
+    campaign: Campaign,
+    out_dir: Path,
+    progress: Callable[[], Any] | None = None,
+    seed: int | None = None,
+) -> list[dict[str, Any]]:
     """Benchmark every planner of a campaign on one scene.
 
     Parameters
@@ -346,7 +362,15 @@ def _crash_rows(scene_name, campaign, seed):
     ]
 
 
-def run_campaign(campaign, out_dir, resume=False, jobs=1, show_progress=True, plots=True, log=print):
+def run_campaign(
+    campaign: Campaign,
+    out_dir: str | os.PathLike[str],
+    resume: bool = False,
+    jobs: int = 1,
+    show_progress: bool = True,
+    plots: bool = True,
+    log: Callable[[str], Any] = print,
+) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Run a campaign and write every output (see the module text).
 
     Parameters

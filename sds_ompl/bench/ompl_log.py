@@ -3,7 +3,10 @@
 import contextlib
 import io
 import math
+import os
+from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 from ompl import tools as ot
 
@@ -12,7 +15,7 @@ from ..files import write_text_atomic
 __all__ = ["LOG_COLUMNS", "add_columns_to_log", "write_database"]
 
 #: Extra per-run columns added to OMPL's log (and so to the Planner Arena database), with OMPL's types.
-LOG_COLUMNS = {
+LOG_COLUMNS: dict[str, str] = {
     "iterations": "INTEGER",
     "min_clearance": "REAL",
     "collision_free": "BOOLEAN",
@@ -23,7 +26,7 @@ LOG_COLUMNS = {
 }
 
 
-def add_columns_to_log(log, measured):
+def add_columns_to_log(log: str | os.PathLike[str], measured: Mapping[str, Sequence[Mapping[str, Any]]]) -> None:
     """Add this package's per-run columns to an OMPL benchmark log, in place (atomically).
 
     OMPL's post-run event gets a copy of the run's properties, so extra
@@ -72,7 +75,7 @@ def add_columns_to_log(log, measured):
     write_text_atomic(log, "\n".join(output) + "\n")
 
 
-def write_database(out_dir):
+def write_database(out_dir: Path) -> None:
     """Build ``benchmark.db`` (Planner Arena's SQLite database) from ``out_dir/logs/*.log``, atomically."""
     logs = sorted((out_dir / "logs").glob("*.log"))
     database = out_dir / "benchmark.db"

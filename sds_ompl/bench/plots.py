@@ -1,12 +1,18 @@
 """PNG plots of a benchmark campaign (matplotlib, no display needed)."""
 
+import os
+from collections.abc import Iterable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
 
 from ..core.tolerances import TOL
 from ..geometry.primitives import flatten_obstacles
+
+if TYPE_CHECKING:
+    from ..scene.loader import Scene
 
 __all__ = ["write_plots"]
 
@@ -88,7 +94,7 @@ def _scene_view(scene, out_dir, target):
     plt.close(figure)
 
 
-def write_plots(runs, scenes, out_dir):
+def write_plots(runs: pd.DataFrame, scenes: "Iterable[Scene]", out_dir: str | os.PathLike[str]) -> list[Path]:
     """Box plots of time and minimum clearance per planner and scene, and a 3D view per scene.
 
     Parameters

@@ -2,12 +2,15 @@
 benchmark scripts share."""
 
 import time
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from ompl import base as ob
 from ompl import geometric as og
 from ompl import util as ou
 
+from ..core.energy import EnergyParams
 from ..core.paths import path_length, resample_path, straight_line
 from ..core.search import SearchOptions, six_direction_search
 from ..geometry.clearance import path_clearance
@@ -15,6 +18,10 @@ from ..planners.irrt import IRRT
 from ..planners.problem import path_to_array, scene_setup
 from ..planners.registry import make_planner
 from ..planners.sds import SDS
+from ..planners.validity import SceneValidityChecker
+
+if TYPE_CHECKING:
+    from ..scene.loader import Scene
 
 __all__ = [
     "STATUS_NAMES",
@@ -31,13 +38,13 @@ __all__ = [
 _PROCESS_SEED = None
 
 #: The one status vocabulary: OMPL's ``PlannerStatus`` codes by name.
-STATUS_NAMES = {
+STATUS_NAMES: dict[int, str] = {
     0: "unknown", 1: "invalid_start", 2: "invalid_goal", 3: "unrecognized_goal_type", 4: "timeout",
     5: "approximate", 6: "exact", 7: "crash", 8: "abort", 9: "infeasible",
 }
 
 
-def status_name(status) -> str:
+def status_name(status: ob.PlannerStatus | int) -> str:
     """str: the name of an ``ompl.base.PlannerStatus`` (or of its integer code) in :data:`STATUS_NAMES`."""
     if isinstance(status, ob.PlannerStatus):
         status = status.getStatus()
@@ -45,12 +52,12 @@ def status_name(status) -> str:
     return STATUS_NAMES.get(int(code), "unknown")
 
 
-def quiet_ompl():
+def quiet_ompl() -> None:
     """Keep OMPL's informational log off stdout (machine-readable output goes there)."""
     ou.setLogLevel(ou.LOG_WARN)
 
 
-def seed_ompl(seed):
+def seed_ompl(seed: int) -> int:
     """Seed OMPL's random numbers, once per process.
 
     OMPL takes a global seed only before its first random number; later
@@ -77,7 +84,7 @@ def seed_ompl(seed):
     return _PROCESS_SEED
 
 
-def planner_iterations(planner, si):
+def planner_iterations(planner: ob.Planner, si: ob.SpaceInformation) -> int | None:
     """int or None: sweeps of SDS's last run; tree (or roadmap) vertices of any other planner's."""
     if isinstance(planner, SDS):
         return planner.iterations
@@ -88,7 +95,7 @@ def planner_iterations(planner, si):
     return data.numVertices()
 
 
-def warm_up(scene, checker):
+def warm_up(scene: "Scene", checker: SceneValidityChecker) -> None:
     """Load the compiled kernels (from numba's disk cache, or compile them) before anything is timed."""
     params = scene.energy_params(nodes=5)
     line = straight_line(scene.start, scene.goal, 5)
@@ -100,7 +107,13 @@ def warm_up(scene, checker):
     path_clearance(scene, line[:2])
 
 
-def timed_solves(setup, repeats, time_limit=10.0, before_each=None, after_each=None):
+def timed_solves(
+    setup: og.SimpleSetup,
+    repeats: int,
+    time_limit: float = 10.0,
+    before_each: Callable[[int], Any] | None = None,
+    after_each: Callable[[int, ob.PlannerStatus], Any] | None = None,
+) -> list[float]:
     """Seconds of ``repeats`` calls of ``SimpleSetup.solve`` after one warm-up call that is not counted.
 
     Each call is preceded by ``setup.clear()`` and uses the thread-free
@@ -136,7 +149,13 @@ def timed_solves(setup, repeats, time_limit=10.0, before_each=None, after_each=N
     return times
 
 
-def measure_run(scene, setup, planner, params=None, simplify=False):
+def measure_run(
+    scene: "Scene",
+    setup: og.SimpleSetup,
+    planner: ob.Planner,
+    params: EnergyParams | None = None,
+    simplify: bool = False,
+) -> dict[str, Any]:
     """What is measured after one run of a planner on a scene: the one definition for plan, bench and tables.
 
     Parameters
@@ -189,7 +208,13 @@ def measure_run(scene, setup, planner, params=None, simplify=False):
     return measured
 
 
-def plan(scene, planner_name="sds", time_limit=5.0, seed=None, **sds_options):
+def plan(
+    scene: "Scene",
+    planner_name: str = "sds",
+    time_limit: float = 5.0,
+    seed: int | None = None,
+    **sds_options: Any,
+) -> dict[str, Any]:
     """Plan once on a scene.
 
     Parameters

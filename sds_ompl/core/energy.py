@@ -22,12 +22,13 @@ arrays (:class:`PackedObstacles`), built from scene shapes by
 """
 
 import math
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, fields, replace
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numba
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from .paths import check_points
 
@@ -90,7 +91,7 @@ class EnergyParams:
                 raise ValueError(f"invalid energy parameter {name} = {value!r}")
 
     @classmethod
-    def from_overrides(cls, section: Mapping | None = None, **overrides) -> "EnergyParams":
+    def from_overrides(cls, section: Mapping[str, Any] | None = None, **overrides: Any) -> "EnergyParams":
         """Defaults, then ``section`` (a scene's ``energy:`` mapping), then ``overrides``.
 
         ``overrides`` whose value is ``None`` are ignored, so options that
@@ -125,12 +126,17 @@ class PackedObstacles(NamedTuple):
     cylinders: np.ndarray
 
     @property
-    def obstacle_count(self):
+    def obstacle_count(self) -> int:
         """int: number of energy obstacles ``n`` of eq. (6)."""
         return len(self.plane_offsets) - 1 + len(self.spheres) + len(self.cylinders)
 
 
-def pack_obstacles(polytopes=(), spheres=(), cylinders=(), length_scale=1.0) -> PackedObstacles:
+def pack_obstacles(
+    polytopes: Iterable[ArrayLike] = (),
+    spheres: ArrayLike = (),
+    cylinders: ArrayLike = (),
+    length_scale: float = 1.0,
+) -> PackedObstacles:
     """Pack obstacle parameters given in scene units into :class:`PackedObstacles` (model units).
 
     Parameters
@@ -159,7 +165,7 @@ def pack_obstacles(polytopes=(), spheres=(), cylinders=(), length_scale=1.0) -> 
     return PackedObstacles(planes, offsets, spheres, cylinders)
 
 
-def sigmoid(x):
+def sigmoid(x: ArrayLike) -> NDArray[np.float64]:
     """Logistic function ``1 / (1 + exp(-x))``, elementwise, without overflow for large ``|x|``.
 
     ``exp(-|x|)`` never overflows, and dividing it by ``1 + exp(-|x|)`` for
@@ -170,7 +176,7 @@ def sigmoid(x):
     return np.where(x >= 0.0, 1.0 / (1.0 + decay), decay / (1.0 + decay))
 
 
-def face_neurons(points, planes, temperature):
+def face_neurons(points: NDArray[np.float64], planes: NDArray[np.float64], temperature: float) -> NDArray[np.float64]:
     """First hidden layer of convex obstacles, eq. (3).
 
     Parameters
@@ -186,7 +192,7 @@ def face_neurons(points, planes, temperature):
     return sigmoid((points @ planes[:, :3].T + planes[:, 3]) / temperature)
 
 
-def sphere_neurons(points, spheres, exponent):
+def sphere_neurons(points: NDArray[np.float64], spheres: NDArray[np.float64], exponent: float) -> NDArray[np.float64]:
     """First hidden layer of spheres, eq. (4): ``r**e - |p - c|**2``.
 
     Returns
@@ -197,7 +203,9 @@ def sphere_neurons(points, spheres, exponent):
     return spheres[:, 3] ** exponent - squared
 
 
-def cylinder_neurons(points, cylinders, temperature):
+def cylinder_neurons(
+    points: NDArray[np.float64], cylinders: NDArray[np.float64], temperature: float
+) -> NDArray[np.float64]:
     """First hidden layer of cylinders: radial, base-cap and top-cap neurons.
 
     The paper gives no cylinder model; a radial neuron ``sigmoid((r - rho)/T)``
@@ -216,7 +224,7 @@ def cylinder_neurons(points, cylinders, temperature):
     return sigmoid(np.stack([radius - rho, axial, height - axial], axis=2) / temperature)
 
 
-def obstacle_output(neuron_sum, neuron_count, temperature):
+def obstacle_output(neuron_sum: ArrayLike, neuron_count: ArrayLike, temperature: float) -> NDArray[np.float64]:
     """Second hidden layer, eq. (5): ``sigmoid((sum u - (k - 0.5)) / T)``."""
     return sigmoid((neuron_sum - (np.asarray(neuron_count) - 0.5)) / temperature)
 
@@ -239,7 +247,7 @@ class PathEnergy(NamedTuple):
     total_energy: float
 
 
-def path_energy(path):
+def path_energy(path: ArrayLike) -> float:
     """Eq. (7): sum of squared segment lengths, ``L``.
 
     Parameters
@@ -264,12 +272,12 @@ class ObstacleEnergy:
     params : EnergyParams
     """
 
-    def __init__(self, packed: PackedObstacles, params: EnergyParams = EnergyParams()):
+    def __init__(self, packed: PackedObstacles, params: EnergyParams = EnergyParams()) -> None:
         self.packed = packed
         self.params = params
         self._face_counts = np.diff(packed.plane_offsets)
 
-    def obstacle_energies(self, points):
+    def obstacle_energies(self, points: ArrayLike) -> NDArray[np.float64]:
         """Energy of each obstacle at each point, eq. (5).
 
         Parameters
@@ -301,7 +309,7 @@ class ObstacleEnergy:
             return np.zeros((len(model_points), 0))
         return np.concatenate(columns, axis=1)
 
-    def collision_energy(self, points):
+    def collision_energy(self, points: ArrayLike) -> NDArray[np.float64]:
         """Eq. (6): ``q_i``, the energy of each point summed over obstacles.
 
         Parameters
@@ -314,7 +322,7 @@ class ObstacleEnergy:
         """
         return self.obstacle_energies(points).sum(axis=1)
 
-    def evaluate(self, path):
+    def evaluate(self, path: ArrayLike) -> PathEnergy:
         """Path, collision and total energy of a path.
 
         Parameters

@@ -30,6 +30,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 __all__ = ["IRRTSettings", "IRRTTree", "irrt_search", "sample_target", "euclidean_distances"]
 
@@ -109,7 +110,7 @@ class IRRTTree:
     screened: int = 0
     reparented: int = 0
 
-    def branch(self, node: int) -> np.ndarray:
+    def branch(self, node: int) -> NDArray[np.float64]:
         """(j, d) float: the tree path from the root to ``node``."""
         points = []
         while node >= 0:
@@ -118,12 +119,21 @@ class IRRTTree:
         return np.array(points[::-1])
 
 
-def euclidean_distances(points, point):
+def euclidean_distances(points: NDArray[np.float64], point: NDArray[np.float64]) -> NDArray[np.float64]:
     """(k,) float: distances from each of ``points`` (k, d) to ``point`` (d,)."""
     return np.linalg.norm(points - point, axis=1)
 
 
-def sample_target(positions, goal, low, high, settings, rng, sample_uniform, distances=euclidean_distances):
+def sample_target(
+    positions: NDArray[np.float64],
+    goal: NDArray[np.float64],
+    low: ArrayLike,
+    high: ArrayLike,
+    settings: IRRTSettings,
+    rng: np.random.Generator,
+    sample_uniform: Callable[[np.random.Generator], NDArray[np.float64]],
+    distances: Callable[[NDArray[np.float64], NDArray[np.float64]], NDArray[np.float64]] = euclidean_distances,
+) -> NDArray[np.float64]:
     """Rule 1: the goal, a sub-target ahead of the vertex nearest the goal, or a uniform sample.
 
     Parameters
@@ -154,16 +164,16 @@ def sample_target(positions, goal, low, high, settings, rng, sample_uniform, dis
 
 
 def irrt_search(
-    start,
-    goal,
-    low,
-    high,
+    start: ArrayLike,
+    goal: ArrayLike,
+    low: ArrayLike,
+    high: ArrayLike,
     settings: IRRTSettings,
-    motion_valid: Callable,
-    should_stop: Callable,
+    motion_valid: Callable[[NDArray[np.float64], NDArray[np.float64]], bool],
+    should_stop: Callable[[], bool],
     rng: np.random.Generator,
-    sample_uniform: Callable | None = None,
-    distances: Callable = euclidean_distances,
+    sample_uniform: Callable[[np.random.Generator], NDArray[np.float64]] | None = None,
+    distances: Callable[[NDArray[np.float64], NDArray[np.float64]], NDArray[np.float64]] = euclidean_distances,
 ) -> IRRTTree:
     """Grow an IRRT tree from ``start`` until it reaches ``goal`` or ``should_stop()``.
 

@@ -1,11 +1,12 @@
 """Polylines as arrays: the input check, the paper's straight line, resampling and length."""
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 __all__ = ["check_points", "straight_line", "resample_path", "path_length"]
 
 
-def check_points(points, dimension=3):
+def check_points(points: ArrayLike, dimension: int = 3) -> NDArray[np.float64]:
     """Return ``points`` as a float array of shape ``(n, dimension)``.
 
     Parameters
@@ -31,7 +32,7 @@ def check_points(points, dimension=3):
     return points
 
 
-def straight_line(start, goal, nodes):
+def straight_line(start: ArrayLike, goal: ArrayLike, nodes: int) -> NDArray[np.float64]:
     """The paper's initial path: ``nodes`` evenly spaced points (Section 2.2).
 
     Parameters
@@ -50,7 +51,7 @@ def straight_line(start, goal, nodes):
     return (1.0 - fractions) * np.asarray(start, dtype=float) + fractions * np.asarray(goal, dtype=float)
 
 
-def resample_path(path, nodes):
+def resample_path(path: ArrayLike, nodes: int) -> NDArray[np.float64]:
     """Resample a polyline to ``nodes`` points evenly spaced along its length.
 
     Parameters
@@ -76,7 +77,7 @@ def resample_path(path, nodes):
     return np.column_stack([np.interp(targets, arc, path[:, axis]) for axis in range(path.shape[1])])
 
 
-def path_length(path):
+def path_length(path: ArrayLike) -> float:
     """float: Euclidean length of a polyline ``(m, d)``."""
     path = np.atleast_2d(np.asarray(path, dtype=float))
     return float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum())

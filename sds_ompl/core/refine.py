@@ -12,8 +12,9 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
-from .energy import EnergyParams
+from .energy import EnergyParams, PackedObstacles
 from .search import SearchOptions, SearchResult, six_direction_search
 
 __all__ = ["RefinedSearch", "search_with_refinement"]
@@ -31,8 +32,8 @@ class RefinedSearch:
         Segments of the last path that ``segments_valid`` rejected.
     """
 
-    results: list
-    invalid_segments: list
+    results: list[SearchResult]
+    invalid_segments: list[int]
 
     @property
     def last(self) -> SearchResult:
@@ -50,13 +51,13 @@ def _invalid(segments_valid, path):
 
 
 def search_with_refinement(
-    initial_path,
-    energy,
+    initial_path: ArrayLike,
+    energy: PackedObstacles | Callable[[NDArray[np.float64]], ArrayLike],
     params: EnergyParams,
     options: SearchOptions,
-    segments_valid: Callable,
+    segments_valid: Callable[[NDArray[np.float64]], ArrayLike],
     refinements: int,
-    should_stop: Callable | None = None,
+    should_stop: Callable[[], bool] | None = None,
 ) -> RefinedSearch:
     """Six-direction search, then up to ``refinements`` searches with half the step while the path collides.
 

@@ -15,11 +15,13 @@ checker's ``clearance()``).
 """
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
 import numba
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from .energy import EnergyParams, PackedObstacles, cylinder_radial_neuron, sigmoid_scalar, sphere_output
 from .paths import check_points, resample_path
@@ -35,7 +37,7 @@ __all__ = [
 ]
 
 #: The six unit moves of eq. (8) (j = 1..4, k = 2..4 give +-x, +-y, +-z).
-SIX_DIRECTIONS = np.array(
+SIX_DIRECTIONS: NDArray[np.float64] = np.array(
     [[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]], dtype=float
 )
 
@@ -83,7 +85,7 @@ class SearchOptions:
             raise ValueError("; ".join(problems))
 
     @property
-    def floor(self):
+    def floor(self) -> float:
         """float: the variable step's floor in scene units."""
         return self.step_floor if self.step_floor is not None else self.step / 10
 
@@ -127,11 +129,11 @@ class SearchResult:
     phase_starts: tuple = field(default_factory=tuple)
 
     @property
-    def final_energy(self):
+    def final_energy(self) -> float:
         """float: ``E`` of the final path."""
         return float(self.total_energy[-1])
 
-    def iterations_to_fraction(self, fraction=0.5):
+    def iterations_to_fraction(self, fraction: float = 0.5) -> tuple[int, float] | tuple[None, None]:
         """First sweep of the last phase whose ``E`` is at most ``fraction`` of the initial ``E`` (Table 1).
 
         Returns
@@ -148,7 +150,7 @@ class SearchResult:
         return int(earlier + below[0]), float(self.total_energy[start + below[0]])
 
 
-def variable_step(node_energies, step0, floor):
+def variable_step(node_energies: ArrayLike, step0: float, floor: float) -> float:
     """Eq. (9): ``delta_p = ||Q||_inf * delta_0``, not below ``floor``.
 
     Parameters
@@ -164,7 +166,7 @@ def variable_step(node_energies, step0, floor):
     return max(float(np.max(np.abs(node_energies), initial=0.0)) * step0, floor)
 
 
-def supplement_nodes(path, nodes):
+def supplement_nodes(path: ArrayLike, nodes: int) -> NDArray[np.float64]:
     """Algorithm 1: double the nodes of a path by inserting midpoints.
 
     Odd output nodes are the input nodes, even ones the midpoints of
@@ -524,7 +526,11 @@ _PAPER_PARAMS = EnergyParams()
 _DEFAULT_OPTIONS = SearchOptions()
 
 
-def evaluate_path(path, energy, params=_PAPER_PARAMS):
+def evaluate_path(
+    path: ArrayLike,
+    energy: PackedObstacles | Callable[[NDArray[np.float64]], ArrayLike],
+    params: EnergyParams = _PAPER_PARAMS,
+) -> tuple[float, float, float]:
     """``(L, C, E)`` of a path with either engine's energy (see :func:`six_direction_search`).
 
     Returns
@@ -543,7 +549,13 @@ def evaluate_path(path, energy, params=_PAPER_PARAMS):
     return length_energy, collision, length_energy + params.collision_weight * collision
 
 
-def six_direction_search(initial_path, energy, params=_PAPER_PARAMS, options=_DEFAULT_OPTIONS, should_stop=None):
+def six_direction_search(
+    initial_path: ArrayLike,
+    energy: PackedObstacles | Callable[[NDArray[np.float64]], ArrayLike],
+    params: EnergyParams = _PAPER_PARAMS,
+    options: SearchOptions = _DEFAULT_OPTIONS,
+    should_stop: Callable[[], bool] | None = None,
+) -> SearchResult:
     """Minimise ``E = L + w_c * C`` over a path by six-direction search.
 
     Parameters

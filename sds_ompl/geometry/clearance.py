@@ -20,14 +20,18 @@ exact (boxes, spheres, convex pieces as FCL triangle meshes) and
 """
 
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass
+from typing import Any
 
 import numba
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from ..core.paths import check_points
 from ..core.tolerances import TOL
-from .primitives import flatten_obstacles
+from .primitives import Primitive, flatten_obstacles
+from .shapes import Box, ConvexPolytope, Cylinder, MeshObstacle, Sphere
 
 __all__ = [
     "PathClearance",
@@ -73,7 +77,7 @@ class PathClearance:
     max_penetration: float
     segment_clearance: np.ndarray
 
-    def as_dict(self):
+    def as_dict(self) -> dict[str, Any]:
         """dict: the JSON fields of ``sds-ompl clearance``."""
         return {
             "min_clearance": float(self.min_clearance),
@@ -102,7 +106,7 @@ class ClearanceWorld:
         Faces and hull triangles of the polytopes.
     """
 
-    def __init__(self, primitives):
+    def __init__(self, primitives: Iterable[Primitive]) -> None:
         kinds, parameters, owners = [], [], []
         planes, plane_offsets, triangles, triangle_offsets = [], [0], [], [0]
         for owner, shape in primitives:
@@ -136,21 +140,28 @@ class ClearanceWorld:
         self.triangle_offsets = np.array(triangle_offsets, dtype=np.int64)
 
     @classmethod
-    def from_obstacles(cls, obstacles):
+    def from_obstacles(
+        cls, obstacles: Iterable[Box | Sphere | Cylinder | ConvexPolytope | MeshObstacle]
+    ) -> "ClearanceWorld":
         """Build from scene obstacles (meshes become their pieces)."""
         return cls(flatten_obstacles(obstacles))
 
     @property
-    def polytope_mask(self):
+    def polytope_mask(self) -> NDArray[np.bool_]:
         """(k,) bool: the primitives that are convex polytopes (boxes excluded: they are closed form)."""
         return self.kinds == _POLYTOPE
 
     @property
-    def arrays(self):
+    def arrays(
+        self,
+    ) -> tuple[
+        NDArray[np.int64], NDArray[np.float64], NDArray[np.float64],
+        NDArray[np.int64], NDArray[np.float64], NDArray[np.int64],
+    ]:
         """The arrays the compiled kernels take, in their order."""
         return self.kinds, self.parameters, self.planes, self.plane_offsets, self.triangles, self.triangle_offsets
 
-    def signed_distance(self, points):
+    def signed_distance(self, points: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """Signed distance of each point to each primitive.
 
         Parameters
@@ -390,7 +401,13 @@ def _path_sdf(path, kinds, parameters, planes, plane_offsets, triangles, triangl
             parameters_t[s, j] = t
 
 
-def clearance_from_distances(path, distances, parameters_t, nearest, owners):
+def clearance_from_distances(
+    path: NDArray[np.float64],
+    distances: NDArray[np.float64],
+    parameters_t: NDArray[np.float64] | None,
+    nearest: NDArray[np.float64] | None,
+    owners: NDArray[np.int64],
+) -> PathClearance:
     """The :class:`PathClearance` of per-segment, per-primitive distances.
 
     Parameters
@@ -426,7 +443,7 @@ def clearance_from_distances(path, distances, parameters_t, nearest, owners):
     )
 
 
-def path_clearance(scene_or_world, path):
+def path_clearance(scene_or_world, path: ArrayLike) -> PathClearance:
     """Exact clearance of a polyline against a scene's obstacles.
 
     Parameters

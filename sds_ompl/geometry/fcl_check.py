@@ -10,17 +10,21 @@ a capsule is the translation that separates all of it, not the deepest point
 of the segment.
 """
 
+from collections.abc import Iterable
+
 import fcl
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from ..core.paths import check_points
 from ..core.tolerances import TOL
-from .clearance import clearance_from_distances
+from .clearance import PathClearance, clearance_from_distances
+from .primitives import Primitive
 from .transforms import quaternion_to_matrix
 
 __all__ = ["fcl_objects", "fcl_path_clearance", "fcl_points_collide", "segment_capsule"]
 
-def segment_capsule(start, end):
+def segment_capsule(start: ArrayLike, end: ArrayLike) -> fcl.CollisionObject:
     """fcl.CollisionObject: a zero-radius capsule along a segment (FCL's capsules run along +z)."""
     start, end = np.asarray(start, dtype=float), np.asarray(end, dtype=float)
     direction = end - start
@@ -51,7 +55,9 @@ def _fcl_piece(piece, pieces_as):
     return fcl.Convex(points, len(triangles), faces)
 
 
-def fcl_objects(primitives, pieces_as="convex"):
+def fcl_objects(
+    primitives: Iterable[Primitive], pieces_as: str = "convex"
+) -> tuple[list[fcl.CollisionObject], list[int]]:
     """FCL collision objects of convex primitives.
 
     Parameters
@@ -86,7 +92,7 @@ def fcl_objects(primitives, pieces_as="convex"):
     return objects, owners
 
 
-def fcl_path_clearance(scene, path):
+def fcl_path_clearance(scene, path: ArrayLike) -> PathClearance:
     """Clearance of a path by FCL alone: each segment as a zero-radius capsule.
 
     Outside distances come straight from FCL (boxes and spheres as FCL
@@ -135,7 +141,7 @@ def fcl_path_clearance(scene, path):
     return clearance
 
 
-def fcl_points_collide(geometry, points):
+def fcl_points_collide(geometry, points: ArrayLike) -> NDArray[np.bool_]:
     """FCL's own collision answer for each point (no margin), for cross-checks of the exact tests.
 
     Parameters

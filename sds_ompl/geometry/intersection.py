@@ -16,11 +16,17 @@ the margin test is conservative (never calls a point within the margin free).
 """
 
 import math
+from collections.abc import Iterable
+from typing import TYPE_CHECKING
 
 import numba
 import numpy as np
+from numpy.typing import NDArray
 
 from ..core.tolerances import TOL
+
+if TYPE_CHECKING:
+    from .primitives import Primitive
 
 __all__ = [
     "CONTACT_DEPTH",
@@ -38,7 +44,7 @@ __all__ = [
 CONTACT_DEPTH = -TOL.contact
 
 
-def pack_world(primitives, margin=0.0):
+def pack_world(primitives: "Iterable[Primitive]", margin: float = 0.0) -> NDArray[np.float64]:
     """Pack convex primitives (scene units) into a world array.
 
     Parameters

@@ -14,8 +14,13 @@ import contextlib
 import hashlib
 import os
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import NDArray
+
+if TYPE_CHECKING:
+    import trimesh
 
 __all__ = [
     "DECOMPOSITION_THRESHOLD",
@@ -31,7 +36,7 @@ _DECOMPOSITION_SEED = 0
 _CACHE_FORMAT = 1
 
 
-def load_mesh_file(path):
+def load_mesh_file(path: str | os.PathLike[str]) -> "trimesh.Trimesh":
     """Load a triangle mesh (STL, OBJ, PLY, GLB, ...) through trimesh.
 
     Parameters
@@ -64,7 +69,7 @@ def load_mesh_file(path):
     return mesh
 
 
-def user_cache_dir():
+def user_cache_dir() -> Path:
     """Path: the per-user cache folder for decompositions."""
     configured = os.environ.get("SDS_OMPL_CACHE")
     if configured:
@@ -120,7 +125,9 @@ def _decompose(mesh):
     return [np.asarray(vertices, dtype=float) for vertices, _ in parts]
 
 
-def convex_pieces(path, mesh, use_cache=True):
+def convex_pieces(
+    path: str | os.PathLike[str], mesh: "trimesh.Trimesh", use_cache: bool = True
+) -> list[NDArray[np.float64]]:
     """Vertices of the convex pieces of a mesh, in the mesh file's own frame.
 
     Parameters
@@ -151,7 +158,7 @@ def convex_pieces(path, mesh, use_cache=True):
     return pieces
 
 
-def write_cache_beside(path):
+def write_cache_beside(path: str | os.PathLike[str]) -> Path:
     """Decompose a mesh file and store its pieces beside it, to ship with it.
 
     Parameters

@@ -6,12 +6,13 @@ a mesh obstacle is the one shape that is not convex, so it stands for its
 pieces.  :func:`flatten_obstacles` is the only place that knows this.
 """
 
+from collections.abc import Iterable
 from typing import NamedTuple
 
 import numpy as np
 
 from ..core.energy import PackedObstacles, pack_obstacles
-from .shapes import Box, ConvexPolytope, Cylinder, Sphere
+from .shapes import Box, ConvexPolytope, Cylinder, MeshObstacle, Sphere
 
 __all__ = ["Primitive", "flatten_obstacles", "pack_energy_obstacles"]
 
@@ -30,7 +31,9 @@ class Primitive(NamedTuple):
     shape: Box | Sphere | Cylinder | ConvexPolytope
 
 
-def flatten_obstacles(obstacles) -> tuple[Primitive, ...]:
+def flatten_obstacles(
+    obstacles: Iterable[Box | Sphere | Cylinder | ConvexPolytope | MeshObstacle],
+) -> tuple[Primitive, ...]:
     """Scene obstacles as convex primitives, in scene order; a mesh contributes its convex pieces.
 
     Parameters
@@ -48,7 +51,7 @@ def flatten_obstacles(obstacles) -> tuple[Primitive, ...]:
     return tuple(primitives)
 
 
-def pack_energy_obstacles(primitives, length_scale=1.0) -> PackedObstacles:
+def pack_energy_obstacles(primitives: Iterable[Primitive], length_scale: float = 1.0) -> PackedObstacles:
     """The energy network's :class:`~sds_ompl.core.energy.PackedObstacles` of primitives (model units).
 
     Boxes and convex pieces are polytopes of their faces (eq. 2); spheres and

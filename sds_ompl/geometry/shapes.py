@@ -13,6 +13,7 @@ turns obstacles into convex primitives.
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 from scipy.spatial import ConvexHull, QhullError
 
 from ..core.paths import check_points
@@ -52,11 +53,11 @@ class Box:
     kind = "box"
 
     @property
-    def matrix(self):
+    def matrix(self) -> NDArray[np.float64]:
         """(3, 3) float: ``box2scene`` rotation matrix."""
         return quaternion_to_matrix(self.rotation)
 
-    def half_spaces(self):
+    def half_spaces(self) -> NDArray[np.float64]:
         """Faces as inward half-spaces, eq. (2).
 
         Returns
@@ -74,12 +75,12 @@ class Box:
             rows.append([*(-axis), half + offset])
         return np.array(rows)
 
-    def vertices(self):
+    def vertices(self) -> NDArray[np.float64]:
         """(8, 3) float: corners in scene coordinates."""
         signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
         return self.center + (signs * 0.5 * self.size) @ self.matrix.T
 
-    def contains(self, points, margin=0.0):
+    def contains(self, points: ArrayLike, margin: float = 0.0) -> NDArray[np.bool_]:
         """(n,) bool: points deeper than ``margin`` inside the box."""
         return _inside_half_spaces(self.half_spaces(), check_points(points), margin)
 
@@ -98,7 +99,7 @@ class Sphere:
     radius: float
     kind = "sphere"
 
-    def contains(self, points, margin=0.0):
+    def contains(self, points: ArrayLike, margin: float = 0.0) -> NDArray[np.bool_]:
         """(n,) bool: points deeper than ``margin`` inside the ball."""
         distance = np.linalg.norm(check_points(points) - self.center, axis=1)
         return distance < self.radius - margin - TOL.containment
@@ -125,16 +126,16 @@ class Cylinder:
     kind = "cylinder"
 
     @property
-    def axis(self):
+    def axis(self) -> NDArray[np.float64]:
         """(3,) float: unit axis from the base disc to the top disc."""
         return quaternion_to_matrix(self.rotation)[:, 2]
 
     @property
-    def center(self):
+    def center(self) -> NDArray[np.float64]:
         """(3,) float: midpoint of the axis (FCL's cylinder origin)."""
         return self.base + 0.5 * self.height * self.axis
 
-    def axial_radial(self, points):
+    def axial_radial(self, points: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """Axial height above the base and distance from the axis.
 
         Returns
@@ -147,7 +148,7 @@ class Cylinder:
         radial = np.linalg.norm(offset - axial[:, None] * self.axis, axis=1)
         return axial, radial
 
-    def contains(self, points, margin=0.0):
+    def contains(self, points: ArrayLike, margin: float = 0.0) -> NDArray[np.bool_]:
         """(n,) bool: points deeper than ``margin`` inside the cylinder."""
         axial, radial = self.axial_radial(points)
         depth = np.minimum(np.minimum(axial, self.height - axial), self.radius - radial)
@@ -175,26 +176,26 @@ class ConvexPolytope:
         object.__setattr__(self, "_hull", hull)
 
     @property
-    def hull_points(self):
+    def hull_points(self) -> NDArray[np.float64]:
         """(m, 3) float: :attr:`vertices` as the hull indexes them (:attr:`hull_triangles` index this)."""
         return self._hull.points
 
     @property
-    def hull_vertices(self):
+    def hull_vertices(self) -> NDArray[np.float64]:
         """(h, 3) float: the vertices on the hull."""
         return self._hull.points[self._hull.vertices]
 
     @property
-    def hull_triangles(self):
+    def hull_triangles(self) -> NDArray[np.intc]:
         """(t, 3) int: outward-wound triangles indexing :attr:`hull_points`."""
         return self._hull.simplices
 
     @property
-    def hull_corners(self):
+    def hull_corners(self) -> NDArray[np.float64]:
         """(t, 3, 3) float: the corners of each hull triangle."""
         return self._hull.points[self._hull.simplices]
 
-    def half_spaces(self):
+    def half_spaces(self) -> NDArray[np.float64]:
         """Hull facets as inward half-spaces, eq. (2).
 
         Coplanar triangles of the hull are merged so that each face of the
@@ -213,7 +214,7 @@ class ConvexPolytope:
                 unique.append(row)
         return np.array(unique)
 
-    def contains(self, points, margin=0.0):
+    def contains(self, points: ArrayLike, margin: float = 0.0) -> NDArray[np.bool_]:
         """(n,) bool: points deeper than ``margin`` inside the hull."""
         return _inside_half_spaces(self.half_spaces(), check_points(points), margin)
 
@@ -235,10 +236,10 @@ class MeshObstacle:
 
     file: str
     mesh: object
-    pieces: tuple
+    pieces: tuple[ConvexPolytope, ...]
     kind = "mesh"
 
-    def contains(self, points, margin=0.0):
+    def contains(self, points: ArrayLike, margin: float = 0.0) -> NDArray[np.bool_]:
         """(n,) bool: points deeper than ``margin`` inside any convex piece."""
         points = check_points(points)
         inside = np.zeros(len(points), dtype=bool)

@@ -1,11 +1,12 @@
 """Rotations as the scene files write them: unit quaternions ``(w, x, y, z)``, the convention of FCL."""
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 __all__ = ["quaternion_to_matrix"]
 
 
-def quaternion_to_matrix(quaternion):
+def quaternion_to_matrix(quaternion: ArrayLike) -> NDArray[np.float64]:
     """Rotation matrix of a unit quaternion.
 
     Parameters

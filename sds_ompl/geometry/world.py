@@ -8,12 +8,21 @@ here on first use from the one flattening
 query builds each layout once however many planners and measurements use it.
 """
 
+from collections.abc import Iterable
 from functools import cached_property
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numpy.typing import NDArray
 
 from ..core.energy import PackedObstacles
 from .clearance import ClearanceWorld
 from .intersection import pack_world
 from .primitives import flatten_obstacles, pack_energy_obstacles
+from .shapes import Box, ConvexPolytope, Cylinder, MeshObstacle, Sphere
+
+if TYPE_CHECKING:
+    import fcl
 
 __all__ = ["ObstacleGeometry"]
 
@@ -33,7 +42,7 @@ class ObstacleGeometry:
         The convex pieces, each with the index of its obstacle.
     """
 
-    def __init__(self, obstacles):
+    def __init__(self, obstacles: Iterable[Box | Sphere | Cylinder | ConvexPolytope | MeshObstacle]) -> None:
         self.obstacles = tuple(obstacles)
         self.primitives = flatten_obstacles(self.obstacles)
         self._energy = {}
@@ -47,7 +56,7 @@ class ObstacleGeometry:
             self._energy[key] = pack_energy_obstacles(self.primitives, key)
         return self._energy[key]
 
-    def collision_world(self, margin: float = 0.0):
+    def collision_world(self, margin: float = 0.0) -> NDArray[np.float64]:
         """(w,) float: the exact validity tests' world array, obstacles inflated by ``margin``."""
         key = float(margin)
         if key not in self._worlds:
@@ -59,7 +68,7 @@ class ObstacleGeometry:
         """ClearanceWorld: the signed-distance kernels' world."""
         return ClearanceWorld(self.primitives)
 
-    def fcl_objects(self, pieces_as: str = "convex"):
+    def fcl_objects(self, pieces_as: str = "convex") -> "tuple[list[fcl.CollisionObject], list[int]]":
         """FCL collision objects and their owners (see :func:`sds_ompl.geometry.fcl_check.fcl_objects`).
 
         FCL is imported here, on first use, so the rest of the geometry loads without it.

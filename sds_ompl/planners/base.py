@@ -18,11 +18,11 @@ class PythonPlanner(ob.Planner):
     run.  Subclasses implement :meth:`plan`.
     """
 
-    def __init__(self, si, name):
+    def __init__(self, si: ob.SpaceInformation, name: str):
         super().__init__(si, name)
         self.last_error = None
 
-    def solve(self, ptc):
+    def solve(self, ptc: ob.PlannerTerminationCondition) -> ob.PlannerStatus:
         """Run :meth:`plan`; an exception becomes ``PlannerStatus.CRASH``."""
         self.last_error = None
         try:
@@ -32,7 +32,7 @@ class PythonPlanner(ob.Planner):
             ou.OMPL_ERROR(f"{self.getName()} crashed: {self.last_error}\n{traceback.format_exc()}")
             return ob.PlannerStatus(ob.PlannerStatus.CRASH)
 
-    def plan(self, ptc):
+    def plan(self, ptc: ob.PlannerTerminationCondition) -> ob.PlannerStatus:
         """The planner's own solve; returns an ``ompl.base.PlannerStatus``."""
         raise NotImplementedError
 

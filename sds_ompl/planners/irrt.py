@@ -8,7 +8,10 @@ source's values are unknown): ``range`` is 5 % of the workspace diagonal
 ``parent_radius`` 2 ``range``.
 """
 
+from collections.abc import Sequence
+
 import numpy as np
+from numpy.typing import NDArray
 from ompl import base as ob
 
 from ..core.irrt import IRRTSettings, irrt_search
@@ -37,8 +40,19 @@ class IRRT(PythonPlanner):
     name : str
     """
 
-    def __init__(self, si, *, range=None, goal_bias=0.05, subtarget_bias=0.3, subtarget_spread=0.5,
-                 screen_radius=None, parent_radius=None, seed=None, name="IRRT"):
+    def __init__(
+        self,
+        si: ob.SpaceInformation,
+        *,
+        range: float | None = None,
+        goal_bias: float = 0.05,
+        subtarget_bias: float = 0.3,
+        subtarget_spread: float = 0.5,
+        screen_radius: float | None = None,
+        parent_radius: float | None = None,
+        seed: int | Sequence[int] | None = None,
+        name: str = "IRRT",
+    ) -> None:
         super().__init__(si, name)
         # Validated now (with a placeholder range when it depends on the bounds), not at the first solve.
         placeholder = 1.0 if range is None else range
@@ -50,32 +64,32 @@ class IRRT(PythonPlanner):
         self.tree = None
 
     @property
-    def seed(self):
+    def seed(self) -> int | Sequence[int] | None:
         """int, sequence of int or None: the seed the random generator last started from."""
         return self._seed
 
     @seed.setter
-    def seed(self, value):
+    def seed(self, value: int | Sequence[int] | None) -> None:
         self._seed = value
         self._rng = np.random.default_rng(value)
 
-    def clear(self):
+    def clear(self) -> None:
         """Drop the tree (OMPL's Benchmark calls this before every run)."""
         super().clear()
         self.tree = None
 
     @property
-    def vertices(self):
+    def vertices(self) -> int:
         """int: tree vertices of the last run (the benchmark's ``iterations`` for tree planners)."""
         return 0 if self.tree is None else len(self.tree.positions)
 
-    def settings(self, low, high):
+    def settings(self, low: NDArray[np.float64], high: NDArray[np.float64]) -> IRRTSettings:
         """IRRTSettings: the parameters in force for bounds ``low``, ``high``."""
         step = self.range if self.range is not None else 0.05 * float(np.linalg.norm(high - low))
         return IRRTSettings(step, self.goal_bias, self.subtarget_bias, self.subtarget_spread,
                             self.screen_radius, self.parent_radius)
 
-    def plan(self, ptc):
+    def plan(self, ptc: ob.PlannerTerminationCondition) -> ob.PlannerStatus:
         si = self.getSpaceInformation()
         pdef = self.getProblemDefinition()
         start, goal_point, failure = self.query()

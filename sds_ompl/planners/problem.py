@@ -1,6 +1,9 @@
 """OMPL problems from scenes: the state space, state and path conversions, setup and segment checks."""
 
+from collections.abc import Callable
+
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 from ompl import base as ob
 from ompl import geometric as og
 
@@ -17,7 +20,7 @@ __all__ = [
 ]
 
 
-def scene_space(scene):
+def scene_space(scene) -> ob.RealVectorStateSpace:
     """ompl.base.RealVectorStateSpace: the scene's bounded 3D workspace."""
     space = ob.RealVectorStateSpace(3)
     bounds = ob.RealVectorBounds(3)
@@ -28,14 +31,14 @@ def scene_space(scene):
     return space
 
 
-def set_state(state, point):
+def set_state(state, point: ArrayLike):
     """Write a point's coordinates into an OMPL real-vector state; returns the state."""
     for axis, value in enumerate(point):
         state[axis] = float(value)
     return state
 
 
-def scene_setup(scene, margin=0.0):
+def scene_setup(scene, margin: float = 0.0) -> tuple[og.SimpleSetup, SceneValidityChecker]:
     """A ``SimpleSetup`` for a scene, with its exact validity checker and motion validator, start and goal.
 
     Parameters
@@ -64,12 +67,12 @@ def scene_setup(scene, margin=0.0):
     return setup, checker
 
 
-def path_to_array(path):
+def path_to_array(path: og.PathGeometric) -> NDArray[np.float64]:
     """(m, 3) float: the states of an ``og.PathGeometric``."""
     return np.array([[state[0], state[1], state[2]] for state in path.getStates()], dtype=float).reshape(-1, 3)
 
 
-def array_to_path(si, points):
+def array_to_path(si: ob.SpaceInformation, points: ArrayLike) -> og.PathGeometric:
     """og.PathGeometric through ``points`` (m, 3)."""
     path = og.PathGeometric(si)
     state = si.allocState()  # append() copies the state, so one scratch state serves every waypoint
@@ -78,7 +81,7 @@ def array_to_path(si, points):
     return path
 
 
-def segments_valid_function(si):
+def segments_valid_function(si: ob.SpaceInformation) -> Callable[[ArrayLike], NDArray[np.bool_]]:
     """``(m, 3) float -> (m - 1,) bool``: which segments of a polyline the space information accepts.
 
     A segment counts as valid when both its states are valid and the motion
@@ -102,6 +105,6 @@ def segments_valid_function(si):
     return segments_valid
 
 
-def invalid_segments(si, points):
+def invalid_segments(si: ob.SpaceInformation, points: ArrayLike) -> list[int]:
     """list of int: segments of a polyline ``(m, 3)`` that :func:`segments_valid_function` rejects."""
     return [int(i) for i in np.flatnonzero(~segments_valid_function(si)(points))]

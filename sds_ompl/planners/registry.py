@@ -7,11 +7,16 @@ named by its lower-case class name.
 """
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
 
+from ompl import base as ob
 from ompl import geometric as og
 
 from .irrt import IRRT
 from .sds import SDS
+
+if TYPE_CHECKING:
+    from ..scene.loader import Scene
 
 __all__ = ["PlannerSpec", "PLANNERS", "planner_names", "make_planner"]
 
@@ -37,7 +42,7 @@ class PlannerSpec:
     name: str
     kind: str
     ompl_class: str = ""
-    sds_options: dict = field(default_factory=dict)
+    sds_options: dict[str, Any] = field(default_factory=dict)
     description: str = ""
     benchmark_failure: str = ""
 
@@ -58,7 +63,7 @@ _OMPL_CLASSES = [
     "RRT", "RRTConnect", "RRTstar", "InformedRRTstar", "SORRTstar", "BITstar", "AORRTC", "PRM", "PRMstar",
     "FMT", "BFMT", "KPIECE1", "BKPIECE1", "LBKPIECE1",
 ]
-PLANNERS = {spec.name: spec for spec in _SDS_SPECS}
+PLANNERS: dict[str, PlannerSpec] = {spec.name: spec for spec in _SDS_SPECS}
 #: Found by running each planner three times in ompl.tools.Benchmark on the multi-obstacle scene.
 _BENCHMARK_FAILURES = {
     "AORRTC": "it crashes the process (segmentation fault) inside ompl.tools.Benchmark in the OMPL 2.0.1 "
@@ -71,12 +76,12 @@ PLANNERS.update(
 )
 
 
-def planner_names():
+def planner_names() -> list[str]:
     """list of str: every registered name."""
     return list(PLANNERS)
 
 
-def make_planner(name, si, scene, **sds_overrides):
+def make_planner(name: str, si: ob.SpaceInformation, scene: "Scene", **sds_overrides: Any) -> ob.Planner:
     """Build a registered planner.
 
     Parameters

@@ -6,9 +6,11 @@ condition and the space information's segment checks, and reports an exact
 solution only when every segment of the result passes the motion validator.
 """
 
+from collections.abc import Callable
 from dataclasses import replace
 
 import numpy as np
+from numpy.typing import NDArray
 from ompl import base as ob
 
 from ..core.energy import EnergyParams, PackedObstacles, sigmoid
@@ -25,7 +27,7 @@ __all__ = ["SDS", "clearance_energy", "PAPER_STEP"]
 PAPER_STEP = 0.1
 
 
-def clearance_energy(si, temperature):
+def clearance_energy(si: ob.SpaceInformation, temperature: float) -> Callable[[NDArray[np.float64]], NDArray]:
     """Collision energy from a validity checker's ``clearance()``, for pipelines without a scene.
 
     ``q(p) = sigmoid(-clearance(p) / T)``: 1/2 on an obstacle surface, towards 1
@@ -174,23 +176,23 @@ class SDS(PythonPlanner):
     )
 
     @property
-    def energy_params(self):
+    def energy_params(self) -> EnergyParams:
         """EnergyParams: the energy this planner minimises."""
         return self._params
 
     @property
-    def search_options(self):
+    def search_options(self) -> SearchOptions:
         """SearchOptions: how the search runs."""
         return self._options
 
     @property
-    def uses_scene_energy(self):
+    def uses_scene_energy(self) -> bool:
         """bool: True for the paper's obstacle network, False for the clearance fallback."""
         return self._obstacles is not None
 
     # -- the planner interface ------------------------------------------------------------------------------
 
-    def setup(self):
+    def setup(self) -> None:
         """Configure: pack the energy network (no search happens here)."""
         super().setup()
         self._pack()
@@ -205,14 +207,14 @@ class SDS(PythonPlanner):
         geometry = getattr(obstacles, "geometry", None) or ObstacleGeometry(obstacles)
         self._packed = geometry.energy_obstacles(self._params.length_scale)
 
-    def clear(self):
+    def clear(self) -> None:
         """Forget the last run (OMPL's Benchmark calls this before every run)."""
         super().clear()  # without it the planner input states are spent after the first run
         self.last_result = None
         self.last_results = []
         self.last_invalid_segments = []
 
-    def plan(self, ptc):
+    def plan(self, ptc: ob.PlannerTerminationCondition) -> ob.PlannerStatus:
         """Search from the straight line (or the seed path) until converged or ``ptc`` fires.
 
         Returns
@@ -267,28 +269,28 @@ class SDS(PythonPlanner):
         }
 
     @property
-    def iterations(self):
+    def iterations(self) -> int | None:
         """int or None: sweeps of the last run, refinements included."""
         return sum(result.iterations for result in self.last_results) if self.last_results else None
 
     @property
-    def refinements_used(self):
+    def refinements_used(self) -> int | None:
         """int or None: how many times the last run halved its step."""
         return len(self.last_results) - 1 if self.last_results else None
 
     @property
-    def initial_energy(self):
+    def initial_energy(self) -> float | None:
         """float or None: total energy of the last run's initial path."""
         return self.last_results[0].initial_energy if self.last_results else None
 
     @property
-    def energy_history(self):
+    def energy_history(self) -> NDArray[np.float64] | None:
         """(k,) float or None: total energy after each sweep of the last run (refinements appended)."""
         if not self.last_results:
             return None
         return np.concatenate([self.last_results[0].total_energy] + [r.total_energy[1:] for r in self.last_results[1:]])
 
     @property
-    def final_energy(self):
+    def final_energy(self) -> float | None:
         """float or None: total energy of the last run's final path."""
         return None if self.last_result is None else self.last_result.final_energy

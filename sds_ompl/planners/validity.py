@@ -9,11 +9,18 @@ queries.  The motion validator is exact over the whole segment rather than
 sampled at a resolution.  A state is a point robot.
 """
 
+from collections.abc import Iterable
+from typing import TYPE_CHECKING, Any
+
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 from ompl import base as ob
 
 from ..core.paths import check_points
 from ..geometry.intersection import CONTACT_DEPTH, point_free, segment_free, segments_hit_world
+
+if TYPE_CHECKING:
+    from ..scene.loader import Scene
 
 __all__ = ["CollisionWorld", "SceneValidityChecker", "SceneMotionValidator"]
 
@@ -29,7 +36,7 @@ class CollisionWorld:
         Safety margin: a point closer than this to an obstacle collides.
     """
 
-    def __init__(self, scene, margin=0.0):
+    def __init__(self, scene: "Scene", margin: float = 0.0) -> None:
         if not margin >= 0:
             raise ValueError(f"margin must be >= 0, got {margin}")
         self.scene = scene
@@ -38,17 +45,17 @@ class CollisionWorld:
         self.world = scene.geometry.collision_world(self.margin)
         self.bounds = np.concatenate([self.low, self.high])
 
-    def point_valid(self, point):
+    def point_valid(self, point: Iterable[float]) -> bool:
         """bool: inside the bounds and not within the margin of any obstacle."""
         x, y, z = point
         return point_free(self.world, self.bounds, x, y, z, CONTACT_DEPTH)
 
-    def segment_valid(self, start, end):
+    def segment_valid(self, start: Iterable[float], end: Iterable[float]) -> bool:
         """bool: both ends in bounds (so the whole segment is) and no point of it within the margin."""
         (x0, y0, z0), (x1, y1, z1) = start, end
         return segment_free(self.world, self.bounds, x0, y0, z0, x1, y1, z1, CONTACT_DEPTH)
 
-    def segments_valid(self, path):
+    def segments_valid(self, path: ArrayLike) -> NDArray[np.bool_]:
         """(m - 1,) bool: :meth:`segment_valid` of each segment of a polyline ``path`` (m, 3)."""
         path = np.ascontiguousarray(check_points(path))
         hits = np.empty(max(len(path) - 1, 0), dtype=np.bool_)
@@ -56,7 +63,7 @@ class CollisionWorld:
         inside = np.all((path >= self.low) & (path <= self.high), axis=1)
         return ~hits & inside[:-1] & inside[1:]
 
-    def point_clearance(self, point):
+    def point_clearance(self, point: ArrayLike) -> float:
         """float: exact signed distance to the nearest obstacle surface, negative inside (penetration depth).
 
         Closed form (:class:`sds_ompl.geometry.clearance.ClearanceWorld`), not FCL's ``distance``: FCL's
@@ -80,17 +87,17 @@ class SceneValidityChecker(ob.StateValidityChecker):
     world : CollisionWorld
     """
 
-    def __init__(self, si, world):
+    def __init__(self, si: ob.SpaceInformation, world: CollisionWorld) -> None:
         super().__init__(si)
         self.world = world
         self._arrays = (world.world, world.bounds)
 
-    def isValid(self, state):
+    def isValid(self, state: "ob.State") -> bool:
         # Called thousands of times per plan: one compiled call, no intermediate objects.
         world, bounds = self._arrays
         return point_free(world, bounds, state[0], state[1], state[2], CONTACT_DEPTH)
 
-    def clearance(self, state):
+    def clearance(self, state: "ob.State") -> float:
         """Exact signed distance to the nearest obstacle (negative inside), less the margin."""
         return self.world.point_clearance((state[0], state[1], state[2])) - self.world.margin
 
@@ -108,16 +115,16 @@ class SceneMotionValidator(ob.MotionValidator):
     world : CollisionWorld
     """
 
-    def __init__(self, si, world):
+    def __init__(self, si: ob.SpaceInformation, world: CollisionWorld) -> None:
         super().__init__(si)
         self.world = world
         self._arrays = (world.world, world.bounds)
 
-    def segments_valid(self, path):
+    def segments_valid(self, path: ArrayLike) -> NDArray[np.bool_]:
         """(m - 1,) bool: every segment of a polyline ``path`` (m, 3) at once, as :meth:`checkMotion` would."""
         return self.world.segments_valid(path)
 
-    def checkMotion(self, first, second, *last_valid):
+    def checkMotion(self, first: "ob.State", second: "ob.State", *last_valid: Any) -> bool:
         # The (s1, s2, lastValid) overload is not reachable from Python in this binding; the planners
         # shipped with the harness call the two-state form.
         world, bounds = self._arrays

@@ -7,10 +7,12 @@ the file and the field.
 
 import json
 import math
+import os
 from dataclasses import dataclass, field
 from functools import cached_property
 from importlib import resources
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import yaml
@@ -29,7 +31,7 @@ __all__ = ["Scene", "scene_schema", "load_scene", "scene_from_dict"]
 _IDENTITY = (1.0, 0.0, 0.0, 0.0)
 
 
-def scene_schema():
+def scene_schema() -> dict[str, Any]:
     """dict: the JSON Schema every scene file is validated against."""
     text = resources.files(__package__).joinpath("scene.schema.json").read_text()
     return json.loads(text)
@@ -64,8 +66,8 @@ class Scene:
     high: np.ndarray
     start: np.ndarray
     goal: np.ndarray
-    obstacles: tuple = ()
-    energy_overrides: dict = field(default_factory=dict)
+    obstacles: tuple[Box | Sphere | Cylinder | ConvexPolytope | MeshObstacle, ...] = ()
+    energy_overrides: dict[str, Any] = field(default_factory=dict)
     source: str = "<scene>"
     description: str = ""
 
@@ -79,7 +81,7 @@ class Scene:
         """float: scene units per energy model unit (the ``energy:`` section's, default 1)."""
         return float(self.energy_overrides.get("length_scale", 1.0))
 
-    def energy_params(self, **overrides) -> EnergyParams:
+    def energy_params(self, **overrides: Any) -> EnergyParams:
         """EnergyParams: the defaults, then the scene's ``energy:`` section, then ``overrides`` (``None`` ignored)."""
         return EnergyParams.from_overrides(self.energy_overrides, **overrides)
 
@@ -88,7 +90,7 @@ class Scene:
         params = params or self.energy_params()
         return ObstacleEnergy(self.geometry.energy_obstacles(params.length_scale), params)
 
-    def summary(self):
+    def summary(self) -> str:
         """str: a one-line description for ``sds-ompl scene check``."""
         counts = {}
         for obstacle in self.obstacles:
@@ -204,7 +206,12 @@ def _build_obstacle(spec, base_dir, source, field_name, use_mesh_cache):
     return _build_mesh(spec, base_dir, source, field_name, use_mesh_cache)
 
 
-def scene_from_dict(data, source="<scene>", base_dir=".", use_mesh_cache=True):
+def scene_from_dict(
+    data: dict[str, Any],
+    source: str | os.PathLike[str] = "<scene>",
+    base_dir: str | os.PathLike[str] = ".",
+    use_mesh_cache: bool = True,
+) -> Scene:
     """Validate a parsed scene document and build its obstacles.
 
     Parameters
@@ -261,7 +268,7 @@ def scene_from_dict(data, source="<scene>", base_dir=".", use_mesh_cache=True):
     return scene
 
 
-def load_scene(path, use_mesh_cache=True):
+def load_scene(path: str | os.PathLike[str], use_mesh_cache: bool = True) -> Scene:
     """Read, validate and build a scene file.
 
     Parameters

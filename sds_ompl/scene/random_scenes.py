@@ -1,5 +1,8 @@
 """Seeded cluttered scenes beyond the paper: boxes, spheres and cylinders in the paper's [0, 10]^3 workspace."""
 
+import os
+from typing import Any
+
 import numpy as np
 import yaml
 
@@ -9,7 +12,9 @@ from .loader import scene_from_dict
 __all__ = ["random_scene_document", "write_random_scene"]
 
 
-def random_scene_document(seed, obstacles=12, name=None, size=10.0, max_tries=1000):
+def random_scene_document(
+    seed: int, obstacles: int = 12, name: str | None = None, size: float = 10.0, max_tries: int = 1000
+) -> dict[str, Any]:
     """A valid scene document (dict) with ``obstacles`` random obstacles.
 
     Start and goal are opposite corners, 0.5 inside the bounds; obstacles are
@@ -70,7 +75,9 @@ def random_scene_document(seed, obstacles=12, name=None, size=10.0, max_tries=10
     return document
 
 
-def write_random_scene(path, seed, obstacles=12, name=None):
+def write_random_scene(
+    path: str | os.PathLike[str], seed: int, obstacles: int = 12, name: str | None = None
+) -> dict[str, Any]:
     """Write :func:`random_scene_document` as YAML; returns the document."""
     document = random_scene_document(seed, obstacles, name)
     write_text_atomic(path, yaml.safe_dump(document, sort_keys=False, default_flow_style=None))
