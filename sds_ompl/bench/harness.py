@@ -80,6 +80,7 @@ RUN_COLUMNS: dict[str, str] = {
 
 DEFAULT_PLANNERS: list[str] = ["sds", "sds-var", "sds-reduce", "sds-0.01", "rrt", "rrtconnect", "irrt"]
 
+
 @dataclass(frozen=True)
 class Campaign:
     """What a benchmark campaign runs.
