@@ -1,5 +1,7 @@
 """The SDS core on hand-checkable cases, both engines."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from conftest import SCENES
@@ -121,10 +123,42 @@ def test_compiled_and_plain_engines_agree(multi, scheme):
     scene, model = multi
     line = straight_line(scene.start, scene.goal, 100)
     compiled = six_direction_search(line, model.packed, model.params, SCHEMES[scheme])
-    plain = six_direction_search(line, model.collision_energy, model.params, SCHEMES[scheme])
+    sequential = replace(SCHEMES[scheme], node_order="sequential")
+    plain = six_direction_search(line, model.collision_energy, model.params, sequential)
     assert compiled.iterations == plain.iterations
     np.testing.assert_allclose(compiled.path, plain.path, atol=1e-9)
     np.testing.assert_allclose(compiled.total_energy, plain.total_energy, rtol=1e-10)
+
+
+@pytest.mark.parametrize("scheme", ["fixed", "variable"])
+def test_red_black_order_never_raises_the_energy_and_reaches_a_comparable_minimum(multi, scheme):
+    scene, model = multi
+    line = straight_line(scene.start, scene.goal, 100)
+    options = replace(SCHEMES[scheme], node_order="red-black")
+    red_black = six_direction_search(line, model.collision_energy, model.params, options)
+    sequential = six_direction_search(line, model.packed, model.params, SCHEMES[scheme])
+    assert red_black.status == "converged"
+    assert np.all(np.diff(red_black.total_energy) <= 1e-12)
+    assert red_black.final_energy == pytest.approx(model.evaluate(red_black.path).total_energy, rel=1e-10)
+    assert red_black.final_energy == pytest.approx(sequential.final_energy, rel=0.1)
+    # the same network, evaluated vectorised, drives the red-black order when asked for with PackedObstacles
+    packed = six_direction_search(line, model.packed, model.params, options)
+    np.testing.assert_allclose(packed.path, red_black.path, atol=1e-9)
+
+
+@pytest.mark.parametrize("order", ["sequential", "red-black"])
+def test_moves_never_leave_the_bounds(multi, order):
+    # Along the floor z = 0 through the cuboid [3, 6] x [2, 4] x [0, 7]: unbounded, nodes dive below the floor.
+    scene, model = multi
+    low, high = np.zeros(3), np.full(3, 10.0)
+    line = straight_line([0.0, 3.0, 0.0], [10.0, 3.0, 0.0], 40)
+    energy = model.packed if order == "sequential" else model.collision_energy
+    options = SearchOptions(step=0.1, node_order=order)
+    unbounded = six_direction_search(line, energy, model.params, options)
+    assert unbounded.path[:, 2].min() < 0
+    bounded = six_direction_search(line, energy, model.params, options, bounds=(low, high))
+    assert np.all(bounded.path >= low) and np.all(bounded.path <= high)
+    assert bounded.final_energy <= bounded.initial_energy
 
 
 def test_length_scale_gives_the_same_search_in_mm():

@@ -108,22 +108,27 @@ class PackedObstacles(NamedTuple):
 
     Attributes
     ----------
-    planes : (P, 4) float
+    planes : (P, n + 1) float
         Rows ``[w_x, w_y, w_z, sigma]`` of every convex obstacle, one obstacle
-        after another.
+        after another (in ``n`` dimensions, ``n`` normal components).
     plane_offsets : (J + 1,) int64
         Obstacle ``j`` owns ``planes[plane_offsets[j]:plane_offsets[j + 1]]``.
-    spheres : (S, 4) float
+    spheres : (S, n + 1) float
         Rows ``[c_x, c_y, c_z, r]``.
     cylinders : (C, 8) float
         Rows ``[b_x, b_y, b_z, a_x, a_y, a_z, r, h]``: base centre, unit axis,
-        radius, height.
+        radius, height (3-D only).
     """
 
     planes: np.ndarray
     plane_offsets: np.ndarray
     spheres: np.ndarray
     cylinders: np.ndarray
+
+    @property
+    def dimension(self) -> int:
+        """int: the dimension ``n`` of the points the obstacles live among."""
+        return int(self.planes.shape[1] - 1)
 
     @property
     def obstacle_count(self) -> int:
@@ -136,31 +141,37 @@ def pack_obstacles(
     spheres: ArrayLike = (),
     cylinders: ArrayLike = (),
     length_scale: float = 1.0,
+    dimension: int = 3,
 ) -> PackedObstacles:
     """Pack obstacle parameters given in scene units into :class:`PackedObstacles` (model units).
 
     Parameters
     ----------
-    polytopes : sequence of (k_j, 4) float
+    polytopes : sequence of (k_j, n + 1) float
         Each convex obstacle's inward half-spaces ``[w_x, w_y, w_z, sigma]``
         with unit normals (eq. 2).
-    spheres : (S, 4) float
+    spheres : (S, n + 1) float
         Rows ``[c_x, c_y, c_z, r]``.
     cylinders : (C, 8) float
-        Rows ``[b_x, b_y, b_z, a_x, a_y, a_z, r, h]``.
+        Rows ``[b_x, b_y, b_z, a_x, a_y, a_z, r, h]`` (3-D only).
     length_scale : float
         Scene units per model unit.
+    dimension : int
+        ``n``, the dimension of the points.
 
     Returns
     -------
     packed : PackedObstacles
     """
-    polytopes = [np.asarray(planes, dtype=float).reshape(-1, 4) for planes in polytopes]
-    planes = np.concatenate(polytopes) if polytopes else np.zeros((0, 4))
-    planes[:, 3] /= length_scale  # normals are unit, so only the offset scales
+    width = dimension + 1
+    polytopes = [np.asarray(planes, dtype=float).reshape(-1, width) for planes in polytopes]
+    planes = np.concatenate(polytopes) if polytopes else np.zeros((0, width))
+    planes[:, -1] /= length_scale  # normals are unit, so only the offset scales
     offsets = np.concatenate([[0], np.cumsum([len(p) for p in polytopes])]).astype(np.int64)
-    spheres = np.array(spheres, dtype=float).reshape(-1, 4) / length_scale
+    spheres = np.array(spheres, dtype=float).reshape(-1, width) / length_scale
     cylinders = np.array(cylinders, dtype=float).reshape(-1, 8)
+    if len(cylinders) and dimension != 3:
+        raise ValueError(f"cylinders are 3-D obstacles; these obstacles are {dimension}-D")
     cylinders[:, [0, 1, 2, 6, 7]] /= length_scale
     return PackedObstacles(planes, offsets, spheres, cylinders)
 
@@ -181,15 +192,15 @@ def face_neurons(points: NDArray[np.float64], planes: NDArray[np.float64], tempe
 
     Parameters
     ----------
-    points : (n, 3) float
-    planes : (P, 4) float
+    points : (m, n) float
+    planes : (P, n + 1) float
     temperature : float
 
     Returns
     -------
-    u : (n, P) float
+    u : (m, P) float
     """
-    return sigmoid((points @ planes[:, :3].T + planes[:, 3]) / temperature)
+    return sigmoid((points @ planes[:, :-1].T + planes[:, -1]) / temperature)
 
 
 def sphere_neurons(points: NDArray[np.float64], spheres: NDArray[np.float64], exponent: float) -> NDArray[np.float64]:
@@ -199,8 +210,8 @@ def sphere_neurons(points: NDArray[np.float64], spheres: NDArray[np.float64], ex
     -------
     u : (n, S) float
     """
-    squared = ((points[:, None, :] - spheres[None, :, :3]) ** 2).sum(axis=2)
-    return spheres[:, 3] ** exponent - squared
+    squared = ((points[:, None, :] - spheres[None, :, :-1]) ** 2).sum(axis=2)
+    return spheres[:, -1] ** exponent - squared
 
 
 def cylinder_neurons(
@@ -252,13 +263,13 @@ def path_energy(path: ArrayLike) -> float:
 
     Parameters
     ----------
-    path : (m, 3) float
+    path : (m, n) float
 
     Returns
     -------
     L : float
     """
-    path = check_points(path)
+    path = check_points(path, dimension=None)
     return float((np.diff(path, axis=0) ** 2).sum())
 
 
@@ -292,7 +303,7 @@ class ObstacleEnergy:
             of :class:`PackedObstacles`).
         """
         params, packed = self.params, self.packed
-        model_points = check_points(points) / params.length_scale
+        model_points = check_points(points, packed.dimension) / params.length_scale
         T = params.temperature
         columns = []
         if len(self._face_counts):
@@ -334,7 +345,7 @@ class ObstacleEnergy:
         -------
         energy : PathEnergy
         """
-        path = check_points(path)
+        path = check_points(path, self.packed.dimension)
         L = path_energy(path / self.params.length_scale)
         C = float(self.collision_energy(path).sum())
         return PathEnergy(L, C, L + self.params.collision_weight * C)

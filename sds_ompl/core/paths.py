@@ -12,8 +12,8 @@ def check_points(points: ArrayLike, dimension: int = 3) -> NDArray[np.float64]:
     Parameters
     ----------
     points : (n, d) or (d,) float
-    dimension : int
-        Expected number of coordinates ``d``.
+    dimension : int or None
+        Expected number of coordinates ``d``; ``None`` accepts any ``d >= 1``.
 
     Returns
     -------
@@ -27,8 +27,9 @@ def check_points(points: ArrayLike, dimension: int = 3) -> NDArray[np.float64]:
     points = np.asarray(points, dtype=float)
     if points.ndim == 1:
         points = points[None, :]
-    if points.ndim != 2 or points.shape[1] != dimension:
-        raise ValueError(f"points must have shape (n, {dimension}), got {points.shape}")
+    expected = points.shape[-1] if dimension is None else dimension
+    if points.ndim != 2 or points.shape[1] != expected or expected < 1:
+        raise ValueError(f"points must have shape (n, {'d' if dimension is None else dimension}), got {points.shape}")
     return points
 
 

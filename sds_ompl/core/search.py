@@ -15,6 +15,7 @@ checker's ``clearance()``).
 """
 
 import math
+import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import NamedTuple
@@ -23,7 +24,7 @@ import numba
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .energy import EnergyParams, PackedObstacles, cylinder_radial_neuron, sigmoid_scalar, sphere_output
+from .energy import EnergyParams, ObstacleEnergy, PackedObstacles, cylinder_radial_neuron, sigmoid_scalar, sphere_output
 from .paths import check_points, resample_path
 
 __all__ = [
@@ -36,10 +37,26 @@ __all__ = [
     "six_direction_search",
 ]
 
+
+
+def axis_directions(dimension: int) -> NDArray[np.float64]:
+    """The ``2 n`` unit moves of eq. (8) generalised to ``n`` dimensions: ``+e_0, -e_0, +e_1, -e_1, ...``.
+
+    Returns
+    -------
+    directions : (2 n, n) float
+    """
+    if not dimension >= 1:
+        raise ValueError(f"dimension must be >= 1, got {dimension}")
+    directions = np.zeros((2 * dimension, dimension))
+    directions[0::2] = np.eye(dimension)
+    directions[1::2] = -np.eye(dimension)
+    return directions
+
+
 #: The six unit moves of eq. (8) (j = 1..4, k = 2..4 give +-x, +-y, +-z).
-SIX_DIRECTIONS: NDArray[np.float64] = np.array(
-    [[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]], dtype=float
-)
+SIX_DIRECTIONS: NDArray[np.float64] = axis_directions(3)
+
 
 @dataclass(frozen=True)
 class SearchOptions:
@@ -62,6 +79,13 @@ class SearchOptions:
         Upper bound on sweeps (both phases together with node reduction).
     tolerance : float
         The search has converged when a sweep lowers ``E`` by no more than this.
+    node_order : {None, "sequential", "red-black"}
+        The order nodes move in within a sweep.  ``"sequential"`` is the
+        paper's node after node; ``"red-black"`` moves every other node at
+        once (an exact Gauss-Seidel step too, since those nodes share no
+        segment), which lets a vectorised collision energy evaluate half
+        the path in one call.  ``None``: sequential for the compiled network,
+        red-black for a callable energy.
     """
 
     step: float = 0.1
@@ -70,6 +94,7 @@ class SearchOptions:
     node_reduction: bool = False
     max_iterations: int = 10_000
     tolerance: float = 1e-9
+    node_order: str | None = None
 
     def __post_init__(self):
         problems = []
@@ -81,6 +106,8 @@ class SearchOptions:
             problems.append(f"max_iterations must be >= 1, got {self.max_iterations}")
         if not self.tolerance >= 0:
             problems.append(f"tolerance must be >= 0, got {self.tolerance}")
+        if self.node_order not in (None, "sequential", "red-black"):
+            problems.append(f"node_order must be None, 'sequential' or 'red-black', got {self.node_order!r}")
         if problems:
             raise ValueError("; ".join(problems))
 
@@ -187,11 +214,11 @@ def supplement_nodes(path: ArrayLike, nodes: int) -> NDArray[np.float64]:
     -------
     supplemented : (nodes, 3) float
     """
-    path = check_points(path)
+    path = check_points(path, dimension=None)
     n = len(path)
     if nodes not in (2 * n - 1, 2 * n):
         raise ValueError(f"Algorithm 1 turns {n} nodes into {2 * n - 1} (or {2 * n}), not {nodes}")
-    doubled = np.empty((2 * n - 1, 3))
+    doubled = np.empty((2 * n - 1, path.shape[1]))
     doubled[0::2] = path
     doubled[1::2] = 0.5 * (path[:-1] + path[1:])
     if nodes == 2 * n - 1:
@@ -242,6 +269,8 @@ class _Sweep(NamedTuple):
     variable: bool
     tolerance: float
     weight: float
+    low: np.ndarray  # (3,): a move that leaves the bounds is not a candidate
+    high: np.ndarray
 
 
 class _HistoryRows(NamedTuple):
@@ -355,9 +384,13 @@ def _run_sweeps(nodes, network, sweep, history, previous_step, first, max_sweeps
             best_q = 0.0
             for d in range(6):
                 delta = step if d % 2 == 0 else -step
-                cx = x + delta if d // 2 == 0 else x
-                cy = y + delta if d // 2 == 1 else y
-                cz = z + delta if d // 2 == 2 else z
+                axis = d // 2
+                moved_to = path[i, axis] + delta
+                if moved_to < sweep.low[axis] or moved_to > sweep.high[axis]:
+                    continue
+                cx = x + delta if axis == 0 else x
+                cy = y + delta if axis == 1 else y
+                cz = z + delta if axis == 2 else z
                 segments = _segment_energy(cx, cy, cz, path, i)
                 if segments >= best:
                     continue  # q >= 0, so this move cannot win: skip the network
@@ -423,7 +456,8 @@ class _History:
         self.rows += 1
 
 
-_SWEEP_CHUNK = 64  # sweeps between termination checks: well under 1 ms of work on the paper's scenes
+_POLL_SECONDS = 2e-4  # work between termination checks: a solve(t) returns well within t + 1 ms
+_LARGEST_CHUNK = 64
 
 
 def _network(packed, params):
@@ -452,40 +486,72 @@ def _initial_nodes(model_path, network):
     return nodes
 
 
-def _phase_compiled(path, packed, params, options, budget, history, should_stop):
+def _phase_compiled(path, packed, params, options, budget, history, should_stop, bounds):
     scale = params.length_scale
     network = _network(packed, params)
     nodes = _initial_nodes(np.ascontiguousarray(path / scale), network)
     step0, floor = options.step / scale, options.floor / scale
-    sweep = _Sweep(step0, floor, bool(options.variable_step), float(options.tolerance), float(params.collision_weight))
+    low, high = bounds if bounds is not None else (np.full(3, -np.inf), np.full(3, np.inf))
+    sweep = _Sweep(
+        step0, floor, bool(options.variable_step), float(options.tolerance), float(params.collision_weight),
+        np.asarray(low, dtype=float) / scale, np.asarray(high, dtype=float) / scale,
+    )
     first_step = max(nodes.node_q.max(initial=0.0) * step0, floor) if options.variable_step else step0
     history.start(_path_energy(nodes.path), nodes.node_q.sum(), sweep.weight, first_step)
     step = first_step
     sweeps, status = 0, "max_iterations"
+    chunk, seconds_per_sweep = 1, None  # the first chunk measures what a sweep costs on this problem
     while sweeps < budget:
         if should_stop is not None and should_stop():
             status = "terminated"
             break
-        chunk = min(_SWEEP_CHUNK, budget - sweeps)
+        chunk = min(chunk, budget - sweeps)
+        started = time.perf_counter()
         done, converged, step = _run_sweeps(nodes, network, sweep, history.rows_of, step, history.rows, chunk)
+        elapsed = time.perf_counter() - started
         sweeps += done
         history.rows += done
         if converged:
             status = "converged"
             break
+        if done:
+            latest = elapsed / done
+            seconds_per_sweep = latest if seconds_per_sweep is None else max(latest, 0.5 * seconds_per_sweep)
+            chunk = int(min(_LARGEST_CHUNK, max(1, _POLL_SECONDS // seconds_per_sweep)))
     return nodes.path * scale, sweeps, status
 
 
 # --- plain engine over a collision-energy callable ------------------------------------------------------------
 
 
-def _phase_callable(path, collision_fn, params, options, budget, history, should_stop):
+def _segment_energies(candidates, before, after, scale):
+    """Eq. (7)'s two terms of each candidate position between its neighbours, in model units."""
+    return (((candidates - before) ** 2).sum(axis=-1) + ((after - candidates) ** 2).sum(axis=-1)) / (scale * scale)
+
+
+def _phase_callable(path, collision_fn, params, options, budget, history, should_stop, bounds):
+    """Sweeps over any vectorised ``collision_fn`` (scene coordinates), in n dimensions.
+
+    Red-black order (the default for callables) moves the odd interior nodes
+    together, then the even ones: nodes of one colour share no segment, so
+    each colour is one exact Gauss-Seidel step and one ``collision_fn`` call
+    on all its candidates.  Sequential order visits node after node like the
+    compiled engine, whose twin it is (the tests compare the two).
+    """
     path = np.array(path, dtype=float)
-    weight = params.collision_weight
+    dimension = path.shape[1]
+    directions = axis_directions(dimension)
+    low, high = bounds if bounds is not None else (np.full(dimension, -np.inf), np.full(dimension, np.inf))
+    scale, weight = params.length_scale, params.collision_weight
     node_q = np.asarray(collision_fn(path), dtype=float)
     first_step = variable_step(node_q, options.step, options.floor) if options.variable_step else options.step
-    history.start(float((np.diff(path, axis=0) ** 2).sum()), float(node_q.sum()), weight, first_step)
+    history.start(float((np.diff(path, axis=0) ** 2).sum()) / scale**2, float(node_q.sum()), weight, first_step / scale)
     energy = history.total[history.rows - 1]
+    if options.node_order == "sequential":
+        groups = [np.array([i]) for i in range(1, len(path) - 1)]
+    else:
+        groups = [np.arange(1, len(path) - 1, 2), np.arange(2, len(path) - 1, 2)]
+    groups = [group for group in groups if len(group)]
     sweeps, status = 0, "max_iterations"
     while sweeps < budget:
         if should_stop is not None and should_stop():
@@ -493,25 +559,29 @@ def _phase_callable(path, collision_fn, params, options, budget, history, should
             break
         step = variable_step(node_q, options.step, options.floor) if options.variable_step else options.step
         moved = 0
-        for i in range(1, len(path) - 1):
-            candidates = path[i] + step * SIX_DIRECTIONS
-            candidate_q = np.asarray(collision_fn(candidates), dtype=float)
-            neighbours = ((candidates - path[i - 1]) ** 2).sum(axis=1) + ((path[i + 1] - candidates) ** 2).sum(axis=1)
-            local = neighbours + weight * candidate_q
-            current = ((path[i] - path[i - 1]) ** 2).sum() + ((path[i + 1] - path[i]) ** 2).sum() + weight * node_q[i]
-            best = int(np.argmin(local))  # first of equals, the compiled engine's tie rule
-            if local[best] < current:
-                path[i], node_q[i] = candidates[best], candidate_q[best]
-                moved += 1
+        for nodes in groups:
+            candidates = path[nodes, None, :] + step * directions[None, :, :]  # (k, 2n, n)
+            inside = np.all((candidates >= low) & (candidates <= high), axis=2)
+            candidate_q = np.asarray(collision_fn(candidates.reshape(-1, dimension)), dtype=float)
+            candidate_q = candidate_q.reshape(len(nodes), len(directions))
+            before, after = path[nodes - 1, None, :], path[nodes + 1, None, :]
+            local = np.where(inside, _segment_energies(candidates, before, after, scale) + weight * candidate_q, np.inf)
+            current = _segment_energies(path[nodes], path[nodes - 1], path[nodes + 1], scale) + weight * node_q[nodes]
+            best = np.argmin(local, axis=1)  # first of equals, the compiled engine's tie rule
+            rows = np.arange(len(nodes))
+            better = local[rows, best] < current
+            path[nodes[better]] = candidates[rows[better], best[better]]
+            node_q[nodes[better]] = candidate_q[rows[better], best[better]]
+            moved += int(better.sum())
         if moved == 0:
             status = "converged"
             break
-        length_energy = float((np.diff(path, axis=0) ** 2).sum())
+        length_energy = float((np.diff(path, axis=0) ** 2).sum()) / scale**2
         collision = float(node_q.sum())
         new_energy = length_energy + weight * collision
         row = history.rows
         history.total[row], history.path[row], history.collision[row], history.step[row] = (
-            new_energy, length_energy, collision, step,
+            new_energy, length_energy, collision, step / scale,
         )
         history.rows += 1
         sweeps += 1
@@ -526,6 +596,20 @@ _PAPER_PARAMS = EnergyParams()
 _DEFAULT_OPTIONS = SearchOptions()
 
 
+def _engine(energy, params, options, dimension):
+    """The phase runner for an energy: the compiled sweep for the paper's 3-D network in sequential order,
+    else the vectorised sweep over a callable (the network's own vectorised form, for other cases)."""
+    if isinstance(energy, PackedObstacles):
+        if energy.dimension != dimension:
+            raise ValueError(f"the obstacles are {energy.dimension}-D but the path is {dimension}-D")
+        if dimension == 3 and options.node_order in (None, "sequential"):
+            return _phase_compiled, energy
+        return _phase_callable, ObstacleEnergy(energy, params).collision_energy
+    if not callable(energy):
+        raise TypeError("energy must be PackedObstacles or a callable (k, n) -> (k,)")
+    return _phase_callable, energy
+
+
 def evaluate_path(
     path: ArrayLike,
     energy: PackedObstacles | Callable[[NDArray[np.float64]], ArrayLike],
@@ -537,14 +621,14 @@ def evaluate_path(
     -------
     path_energy, collision_energy, total_energy : float
     """
-    path = check_points(path)
-    if isinstance(energy, PackedObstacles):
+    path = check_points(path, dimension=None)
+    run_phase, energy = _engine(energy, params, SearchOptions(node_order="sequential"), path.shape[1])
+    if run_phase is _phase_compiled:
         model_path = np.ascontiguousarray(path / params.length_scale)
         node_q = _initial_nodes(model_path, _network(energy, params)).node_q
-        length_energy = _path_energy(model_path)
     else:
         node_q = np.asarray(energy(path), dtype=float)
-        length_energy = float((np.diff(path, axis=0) ** 2).sum())
+    length_energy = float((np.diff(path, axis=0) ** 2).sum()) / params.length_scale**2
     collision = float(node_q.sum())
     return length_energy, collision, length_energy + params.collision_weight * collision
 
@@ -555,38 +639,45 @@ def six_direction_search(
     params: EnergyParams = _PAPER_PARAMS,
     options: SearchOptions = _DEFAULT_OPTIONS,
     should_stop: Callable[[], bool] | None = None,
+    bounds: tuple[ArrayLike, ArrayLike] | None = None,
 ) -> SearchResult:
     """Minimise ``E = L + w_c * C`` over a path by six-direction search.
 
     Parameters
     ----------
-    initial_path : (m, 3) float
+    initial_path : (m, n) float
         Start and goal are its first and last rows and never move.  It is
         resampled to ``params.nodes`` evenly spaced nodes unless it has that
-        many already (pass the straight line for the paper's setting).
+        many already (pass the straight line for the paper's setting).  The
+        ``2 n`` axis moves of :func:`axis_directions` generalise eq. (8).
     energy : PackedObstacles or callable
-        The paper's obstacle network (compiled engine), or a function
-        ``(k, 3) float -> (k,) float`` giving collision energies in scene
-        coordinates (plain engine; ``params.length_scale`` is not applied).
+        The paper's obstacle network (compiled engine in 3-D with sequential
+        order, its vectorised form otherwise), or a function
+        ``(k, n) float -> (k,) float`` giving the collision energy ``q`` of
+        points in scene coordinates.  Either way ``L`` is taken in model
+        units (``p / params.length_scale``), so both minimise the same ``E``.
     params : EnergyParams
         ``T``, ``w_c``, node count, sphere exponent and length scale.
     options : SearchOptions
     should_stop : callable or None
-        Checked between sweeps; returning True ends the search
-        (``status == "terminated"``), for OMPL's termination conditions.
+        Checked between chunks of sweeps (about every 0.2 ms of work);
+        returning True ends the search (``status == "terminated"``), for
+        OMPL's termination conditions.
+    bounds : (low, high) or None
+        Each (n,) float: a move that would leave them is not a candidate, so
+        the path stays inside (if it starts inside).
 
     Returns
     -------
     result : SearchResult
     """
-    path = check_points(initial_path)
+    path = check_points(initial_path, dimension=None)
     nodes = params.nodes
     if len(path) != nodes:
         path = resample_path(path, nodes)
-    compiled = isinstance(energy, PackedObstacles)
-    if not compiled and not callable(energy):
-        raise TypeError("energy must be PackedObstacles or a callable (k, 3) -> (k,)")
-    run_phase = _phase_compiled if compiled else _phase_callable
+    if bounds is not None:
+        bounds = tuple(np.asarray(side, dtype=float).reshape(path.shape[1]) for side in bounds)
+    run_phase, phase_energy = _engine(energy, params, options, path.shape[1])
     # With node reduction the first phase starts on fewer nodes, so the full-count start is evaluated here.
     initial_energy = evaluate_path(path, energy, params)[2] if options.node_reduction else None
     history = _History(options.max_iterations + 2)
@@ -595,14 +686,14 @@ def six_direction_search(
     if options.node_reduction:
         phase_starts.append(history.rows)
         reduced, sweeps, status = run_phase(
-            resample_path(path, (nodes + 1) // 2), energy, params, options, budget, history, should_stop
+            resample_path(path, (nodes + 1) // 2), phase_energy, params, options, budget, history, should_stop, bounds
         )
         phases.append(sweeps)
         budget -= sweeps
         path = supplement_nodes(reduced, nodes)
     if status == "converged" and budget > 0:
         phase_starts.append(history.rows)
-        path, sweeps, status = run_phase(path, energy, params, options, budget, history, should_stop)
+        path, sweeps, status = run_phase(path, phase_energy, params, options, budget, history, should_stop, bounds)
         phases.append(sweeps)
     elif status == "converged":
         status = "max_iterations"
