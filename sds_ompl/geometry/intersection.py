@@ -17,7 +17,7 @@ the margin test is conservative (never calls a point within the margin free).
 
 import math
 from collections.abc import Iterable
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NamedTuple
 
 import numba
 import numpy as np
@@ -36,6 +36,11 @@ __all__ = [
     "segments_hit_world",
     "point_free",
     "segment_free",
+    "WorldND",
+    "pack_world_nd",
+    "point_inside_nd",
+    "segment_hits_nd",
+    "segments_hit_nd",
 ]
 
 
@@ -224,3 +229,121 @@ def segment_free(world, bounds, x0, y0, z0, x1, y1, z1, depth):
     if not (_in_box(bounds, x0, y0, z0) and _in_box(bounds, x1, y1, z1)):
         return False
     return not segment_hits_world(world, x0, y0, z0, x1, y1, z1, depth)
+
+
+# --- any dimension: axis-aligned boxes (as polytopes) and balls -------------------------------------------
+
+
+class WorldND(NamedTuple):
+    """Convex polytopes and balls in ``n`` dimensions, for the compiled tests below (scene units).
+
+    Attributes
+    ----------
+    planes : (P, n + 1) float
+        Inward half-spaces ``[w, sigma]`` (``w . p + sigma >= 0`` inside), already moved out by the margin.
+    offsets : (J + 1,) int64
+        Polytope ``j`` owns ``planes[offsets[j]:offsets[j + 1]]``.
+    balls : (S, n + 1) float
+        Rows ``[c, r]``, radii grown by the margin.
+    """
+
+    planes: np.ndarray
+    offsets: np.ndarray
+    balls: np.ndarray
+
+
+def pack_world_nd(primitives, dimension: int, margin: float = 0.0) -> WorldND:
+    """Pack primitives of any dimension (boxes, convex polytopes, spheres) into a :class:`WorldND`.
+
+    Raises
+    ------
+    ValueError
+        For a shape with no ``n``-D form here (cylinders and meshes are 3-D).
+    """
+    polytopes, balls = [], []
+    for owner, shape in primitives:
+        if shape.kind == "sphere":
+            balls.append([*shape.center, shape.radius + margin])
+        elif shape.kind in ("box", "convex"):
+            planes = shape.half_spaces().copy()
+            planes[:, -1] += margin
+            polytopes.append(planes)
+        else:
+            raise ValueError(f"obstacle {owner} is a {shape.kind}, which has no {dimension}-D form")
+    width = dimension + 1
+    planes = np.ascontiguousarray(np.concatenate(polytopes) if polytopes else np.zeros((0, width)))
+    offsets = np.concatenate([[0], np.cumsum([len(p) for p in polytopes])]).astype(np.int64)
+    return WorldND(planes, offsets, np.ascontiguousarray(np.array(balls, dtype=float).reshape(-1, width)))
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def point_inside_nd(planes, offsets, balls, point, depth):
+    """True when ``point`` (n,) is deeper than ``depth`` inside a polytope or ball."""
+    n = point.shape[0]
+    for j in range(offsets.shape[0] - 1):
+        inside = True
+        for k in range(offsets[j], offsets[j + 1]):
+            signed = planes[k, n]
+            for axis in range(n):
+                signed += planes[k, axis] * point[axis]
+            if signed <= depth:
+                inside = False
+                break
+        if inside:
+            return True
+    for j in range(balls.shape[0]):
+        squared = 0.0
+        for axis in range(n):
+            squared += (point[axis] - balls[j, axis]) ** 2
+        if balls[j, n] - math.sqrt(squared) > depth:
+            return True
+    return False
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def segment_hits_nd(planes, offsets, balls, a, b, depth):
+    """True when some point of the segment ``a``-``b`` is deeper than ``depth`` inside an obstacle (exact)."""
+    n = a.shape[0]
+    for j in range(offsets.shape[0] - 1):
+        low, high = 0.0, 1.0
+        for k in range(offsets[j], offsets[j + 1]):
+            s0 = planes[k, n] - depth
+            rate = 0.0
+            for axis in range(n):
+                s0 += planes[k, axis] * a[axis]
+                rate += planes[k, axis] * (b[axis] - a[axis])
+            if rate == 0.0:
+                if s0 <= 0.0:
+                    low, high = 1.0, 0.0
+                    break
+            elif rate > 0.0:
+                low = max(low, -s0 / rate)
+            else:
+                high = min(high, -s0 / rate)
+            if low >= high:
+                break
+        if low < high:
+            return True
+    for j in range(balls.shape[0]):
+        radius = balls[j, n] - depth
+        if radius <= 0.0:
+            continue
+        length2, along = 0.0, 0.0
+        for axis in range(n):
+            u = b[axis] - a[axis]
+            length2 += u * u
+            along += (balls[j, axis] - a[axis]) * u
+        t = min(1.0, max(0.0, along / length2)) if length2 > 0.0 else 0.0
+        squared = 0.0
+        for axis in range(n):
+            squared += (a[axis] + t * (b[axis] - a[axis]) - balls[j, axis]) ** 2
+        if squared < radius * radius:
+            return True
+    return False
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def segments_hit_nd(planes, offsets, balls, path, depth, out):
+    """:func:`segment_hits_nd` for every segment of ``path`` (m, n); writes ``out`` (m - 1,) bool."""
+    for i in range(path.shape[0] - 1):
+        out[i] = segment_hits_nd(planes, offsets, balls, path[i], path[i + 1], depth)

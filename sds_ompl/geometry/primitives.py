@@ -14,7 +14,7 @@ import numpy as np
 from ..core.energy import PackedObstacles, pack_obstacles
 from .shapes import Box, ConvexPolytope, Cylinder, MeshObstacle, Sphere
 
-__all__ = ["Primitive", "flatten_obstacles", "pack_energy_obstacles"]
+__all__ = ["Primitive", "flatten_obstacles", "obstacle_dimension", "pack_energy_obstacles"]
 
 
 class Primitive(NamedTuple):
@@ -51,6 +51,20 @@ def flatten_obstacles(
     return tuple(primitives)
 
 
+def obstacle_dimension(obstacles, default: int = 3) -> int:
+    """int: the one dimension of a set of obstacles (``default`` for none).
+
+    Raises
+    ------
+    ValueError
+        When the obstacles mix dimensions.
+    """
+    dimensions = {int(obstacle.dimension) for obstacle in obstacles}
+    if len(dimensions) > 1:
+        raise ValueError(f"the obstacles mix dimensions {sorted(dimensions)}")
+    return dimensions.pop() if dimensions else default
+
+
 def pack_energy_obstacles(primitives: Iterable[Primitive], length_scale: float = 1.0) -> PackedObstacles:
     """The energy network's :class:`~sds_ompl.core.energy.PackedObstacles` of primitives (model units).
 
@@ -71,4 +85,6 @@ def pack_energy_obstacles(primitives: Iterable[Primitive], length_scale: float =
             cylinders.append([*shape.base, *shape.axis, shape.radius, shape.height])
         else:
             polytopes.append(shape.half_spaces())
-    return pack_obstacles(polytopes, np.array(spheres).reshape(-1, 4), np.array(cylinders).reshape(-1, 8), length_scale)
+    dimension = obstacle_dimension([shape for _, shape in primitives])
+    spheres = np.array(spheres).reshape(-1, dimension + 1)
+    return pack_obstacles(polytopes, spheres, np.array(cylinders).reshape(-1, 8), length_scale, dimension)

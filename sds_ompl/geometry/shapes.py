@@ -10,6 +10,7 @@ A mesh is the one non-convex shape: it carries its convex pieces, and
 turns obstacles into convex primitives.
 """
 
+import itertools
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -30,39 +31,59 @@ __all__ = [
 
 
 def _inside_half_spaces(half_spaces, points, margin):
-    signed = points @ half_spaces[:, :3].T + half_spaces[:, 3]
+    signed = points @ half_spaces[:, :-1].T + half_spaces[:, -1]
     return np.all(signed > margin + TOL.containment, axis=1)
+
+
+_IDENTITY_QUATERNION = (1.0, 0.0, 0.0, 0.0)
 
 
 @dataclass(frozen=True)
 class Box:
-    """An oriented cuboid.
+    """An oriented cuboid in 3-D, or an axis-aligned box in any dimension.
 
     Attributes
     ----------
-    center : (3,) float
-    size : (3,) float
+    center : (n,) float
+    size : (n,) float
         Full side lengths along the box's own axes.
     rotation : (4,) float
-        ``box2scene`` quaternion ``(w, x, y, z)``.
+        ``box2scene`` quaternion ``(w, x, y, z)``; 3-D only (other dimensions
+        take the identity, the default).
     """
 
     center: np.ndarray
     size: np.ndarray
-    rotation: np.ndarray = field(default_factory=lambda: np.array([1.0, 0.0, 0.0, 0.0]))
+    rotation: np.ndarray = field(default_factory=lambda: np.array(_IDENTITY_QUATERNION))
     kind = "box"
+
+    def __post_init__(self):
+        center, size = np.asarray(self.center, dtype=float), np.asarray(self.size, dtype=float)
+        if center.ndim != 1 or center.shape != size.shape or len(center) < 1:
+            raise ValueError(f"a box needs a center and a size of one length n >= 1, got {center.shape}, {size.shape}")
+        if not np.all(size > 0):
+            raise ValueError(f"a box's size must be > 0 on every axis, got {size.tolist()}")
+        if len(center) != 3 and not np.allclose(self.rotation, _IDENTITY_QUATERNION):
+            raise ValueError(f"a {len(center)}-D box is axis-aligned: rotations are for 3-D boxes only")
+        object.__setattr__(self, "center", center)
+        object.__setattr__(self, "size", size)
+
+    @property
+    def dimension(self) -> int:
+        """int: the dimension ``n`` of the box."""
+        return len(self.center)
 
     @property
     def matrix(self) -> NDArray[np.float64]:
-        """(3, 3) float: ``box2scene`` rotation matrix."""
-        return quaternion_to_matrix(self.rotation)
+        """(n, n) float: ``box2scene`` rotation matrix (the identity outside 3-D)."""
+        return quaternion_to_matrix(self.rotation) if self.dimension == 3 else np.eye(self.dimension)
 
     def half_spaces(self) -> NDArray[np.float64]:
         """Faces as inward half-spaces, eq. (2).
 
         Returns
         -------
-        half_spaces : (6, 4) float
+        half_spaces : (2 n, n + 1) float
             Rows ``[w_x, w_y, w_z, sigma]`` ordered ``-x, +x, -y, +y, -z, +z``
             faces, so an axis-aligned box reproduces the paper's Figure 2
             coefficients row by row.
@@ -76,22 +97,22 @@ class Box:
         return np.array(rows)
 
     def vertices(self) -> NDArray[np.float64]:
-        """(8, 3) float: corners in scene coordinates."""
-        signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
+        """(2 ** n, n) float: corners in scene coordinates."""
+        signs = np.array(list(itertools.product((-1, 1), repeat=self.dimension)), dtype=float)
         return self.center + (signs * 0.5 * self.size) @ self.matrix.T
 
     def contains(self, points: ArrayLike, margin: float = 0.0) -> NDArray[np.bool_]:
-        """(n,) bool: points deeper than ``margin`` inside the box."""
-        return _inside_half_spaces(self.half_spaces(), check_points(points), margin)
+        """(m,) bool: points deeper than ``margin`` inside the box."""
+        return _inside_half_spaces(self.half_spaces(), check_points(points, self.dimension), margin)
 
 
 @dataclass(frozen=True)
 class Sphere:
-    """A ball.
+    """A ball, in any dimension.
 
     Attributes
     ----------
-    center : (3,) float
+    center : (n,) float
     radius : float
     """
 
@@ -99,9 +120,22 @@ class Sphere:
     radius: float
     kind = "sphere"
 
+    def __post_init__(self):
+        center = np.asarray(self.center, dtype=float)
+        if center.ndim != 1 or len(center) < 1:
+            raise ValueError(f"a sphere's center must be a point (n,), got shape {center.shape}")
+        if not self.radius > 0:
+            raise ValueError(f"a sphere's radius must be > 0, got {self.radius}")
+        object.__setattr__(self, "center", center)
+
+    @property
+    def dimension(self) -> int:
+        """int: the dimension ``n`` of the ball."""
+        return len(self.center)
+
     def contains(self, points: ArrayLike, margin: float = 0.0) -> NDArray[np.bool_]:
-        """(n,) bool: points deeper than ``margin`` inside the ball."""
-        distance = np.linalg.norm(check_points(points) - self.center, axis=1)
+        """(m,) bool: points deeper than ``margin`` inside the ball."""
+        distance = np.linalg.norm(check_points(points, self.dimension) - self.center, axis=1)
         return distance < self.radius - margin - TOL.containment
 
 
@@ -124,6 +158,7 @@ class Cylinder:
     height: float
     rotation: np.ndarray = field(default_factory=lambda: np.array([1.0, 0.0, 0.0, 0.0]))
     kind = "cylinder"
+    dimension = 3
 
     @property
     def axis(self) -> NDArray[np.float64]:
@@ -167,6 +202,7 @@ class ConvexPolytope:
 
     vertices: np.ndarray
     kind = "convex"
+    dimension = 3
 
     def __post_init__(self):
         try:
@@ -238,6 +274,7 @@ class MeshObstacle:
     mesh: object
     pieces: tuple[ConvexPolytope, ...]
     kind = "mesh"
+    dimension = 3
 
     def contains(self, points: ArrayLike, margin: float = 0.0) -> NDArray[np.bool_]:
         """(n,) bool: points deeper than ``margin`` inside any convex piece."""

@@ -17,8 +17,8 @@ from numpy.typing import NDArray
 
 from ..core.energy import PackedObstacles
 from .clearance import ClearanceWorld
-from .intersection import pack_world
-from .primitives import flatten_obstacles, pack_energy_obstacles
+from .intersection import WorldND, pack_world, pack_world_nd
+from .primitives import flatten_obstacles, obstacle_dimension, pack_energy_obstacles
 from .shapes import Box, ConvexPolytope, Cylinder, MeshObstacle, Sphere
 
 if TYPE_CHECKING:
@@ -35,16 +35,26 @@ class ObstacleGeometry:
     obstacles : sequence of sds_ompl.geometry.shapes objects
         In scene units.
 
+    dimension : int or None
+        The obstacles' dimension; ``None`` reads it from the obstacles (3 when there are none).
+
     Attributes
     ----------
     obstacles : tuple
     primitives : tuple of Primitive
         The convex pieces, each with the index of its obstacle.
+    dimension : int
     """
 
-    def __init__(self, obstacles: Iterable[Box | Sphere | Cylinder | ConvexPolytope | MeshObstacle]) -> None:
+    def __init__(
+        self, obstacles: Iterable[Box | Sphere | Cylinder | ConvexPolytope | MeshObstacle], dimension: int | None = None
+    ) -> None:
         self.obstacles = tuple(obstacles)
         self.primitives = flatten_obstacles(self.obstacles)
+        found = obstacle_dimension(self.obstacles, default=dimension or 3)
+        if dimension is not None and found != dimension:
+            raise ValueError(f"the obstacles are {found}-D, not {dimension}-D")
+        self.dimension = found
         self._energy = {}
         self._worlds = {}
         self._fcl = {}
@@ -55,6 +65,32 @@ class ObstacleGeometry:
         if key not in self._energy:
             self._energy[key] = pack_energy_obstacles(self.primitives, key)
         return self._energy[key]
+
+    def world_nd(self, margin: float = 0.0) -> WorldND:
+        """WorldND: boxes and spheres (of any dimension) for the ``n``-D exact tests, inflated by ``margin``."""
+        key = ("nd", float(margin))
+        if key not in self._worlds:
+            self._worlds[key] = pack_world_nd(self.primitives, self.dimension, float(margin))
+        return self._worlds[key]
+
+    def signed_distances(self, points) -> NDArray[np.float64]:
+        """(m, k) float: exact signed distance of each point to each primitive, negative inside.
+
+        In 3-D every shape (:attr:`clearance`'s closed forms); in other
+        dimensions boxes (axis-aligned) and spheres.
+        """
+        if self.dimension == 3:
+            return self.clearance.signed_distance(points)[0]
+        points = np.atleast_2d(np.asarray(points, dtype=float))
+        columns = []
+        for _, shape in self.primitives:
+            if shape.kind == "sphere":
+                columns.append(np.linalg.norm(points - shape.center, axis=1) - shape.radius)
+            else:  # an axis-aligned box: |max(q, 0)| outside, max_i q_i inside
+                excess = np.abs(points - shape.center) - 0.5 * shape.size
+                outside = np.linalg.norm(np.maximum(excess, 0.0), axis=1)
+                columns.append(outside + np.minimum(excess.max(axis=1), 0.0))
+        return np.column_stack(columns) if columns else np.zeros((len(points), 0))
 
     def collision_world(self, margin: float = 0.0) -> NDArray[np.float64]:
         """(w,) float: the exact validity tests' world array, obstacles inflated by ``margin``."""

@@ -7,7 +7,7 @@ from numpy.typing import ArrayLike, NDArray
 from ompl import base as ob
 from ompl import geometric as og
 
-from .validity import CollisionWorld, SceneMotionValidator, SceneValidityChecker
+from .validity import CollisionWorld, ExactMotionValidator, SceneMotionValidator, SceneValidityChecker
 
 __all__ = [
     "scene_space",
@@ -67,13 +67,17 @@ def scene_setup(scene, margin: float = 0.0) -> tuple[og.SimpleSetup, SceneValidi
     return setup, checker
 
 
-def path_to_array(path: og.PathGeometric) -> NDArray[np.float64]:
-    """(m, 3) float: the states of an ``og.PathGeometric``."""
-    return np.array([[state[0], state[1], state[2]] for state in path.getStates()], dtype=float).reshape(-1, 3)
+def path_to_array(path: og.PathGeometric, dimension: int = 3) -> NDArray[np.float64]:
+    """(m, n) float: the states of an ``og.PathGeometric`` over an ``n``-D real vector space (3 for a scene).
+
+    The binding's path does not expose its space, so ``n`` is given (``si.getStateDimension()``).
+    """
+    axes = range(dimension)
+    return np.array([[state[axis] for axis in axes] for state in path.getStates()], dtype=float).reshape(-1, dimension)
 
 
 def array_to_path(si: ob.SpaceInformation, points: ArrayLike) -> og.PathGeometric:
-    """og.PathGeometric through ``points`` (m, 3)."""
+    """og.PathGeometric through ``points`` (m, n)."""
     path = og.PathGeometric(si)
     state = si.allocState()  # append() copies the state, so one scratch state serves every waypoint
     for point in np.asarray(points, dtype=float).tolist():
@@ -86,11 +90,11 @@ def segments_valid_function(si: ob.SpaceInformation) -> Callable[[ArrayLike], ND
 
     A segment counts as valid when both its states are valid and the motion
     validator accepts the motion (so an invalid start or goal fails too).
-    An exact :class:`SceneMotionValidator` is asked for all segments in one
+    An :class:`ExactMotionValidator` is asked for all segments in one
     compiled call; any other validator is asked segment by segment.
     """
     validator = si.getMotionValidator()
-    if isinstance(validator, SceneMotionValidator):
+    if isinstance(validator, ExactMotionValidator):
         return validator.segments_valid
     first, second = si.allocState(), si.allocState()
 
