@@ -94,11 +94,17 @@ def test_plan_json_fields_and_schemes(extra, tmp_path):
         assert isinstance(report[key], kind), key
     assert report["status"] in ("exact", "approximate")
     assert report["initial_energy"] == pytest.approx(13.18, abs=0.01)
-    assert report["nodes"] == len(report["path"]) == 100
+    assert report["nodes"] == len(report["path"])
+    assert report["collision_free"] is True  # an approximate solution is the search's valid prefix
+    if report["status"] == "exact":
+        assert report["returned"] == "search" and report["nodes"] == 100
+        np.testing.assert_allclose(report["path"][-1], [10, 10, 10])
+    else:
+        assert report["returned"] == "prefix" and 2 <= report["nodes"] < 100
     assert all(len(point) == 3 for point in report["path"])
     lines = out.read_text().splitlines()
     assert lines[0] == "x,y,z"
-    assert len(lines) == 101
+    assert len(lines) == report["nodes"] + 1
     assert "leaked" not in result.stderr
 
 

@@ -58,14 +58,21 @@ def test_sds_solves_paper_scenes_exactly(paper_scene, options):
     assert planner.iterations >= 1
 
 
-def test_plain_scheme_is_approximate_when_its_path_collides():
+def test_plain_scheme_that_collides_returns_its_valid_prefix_as_approximate():
     # Fixed step 0.1 without refinement converges with nodes inside the cuboid (0.35 deep with the default calibration, see the README).
     scene = load_scene(SCENES / "paper_single_cuboid.yaml")
     setup, planner, status, _ = solve(scene, refinements=0)
     assert status.getStatus() == APPROXIMATE
     assert not setup.haveExactSolutionPath()
-    assert planner.last_invalid_segments
-    assert not densely_collision_free(scene, path_to_array(setup.getSolutionPath()))
+    first_invalid = planner.last_invalid_segments[0]
+    searched = planner.last_result.path
+    assert not densely_collision_free(scene, searched)  # the full search stays on the planner, collisions and all
+    returned = path_to_array(setup.getSolutionPath())
+    np.testing.assert_array_equal(returned, searched[: first_invalid + 1])
+    assert densely_collision_free(scene, returned)
+    assert planner.last_returned == "prefix"
+    difference = setup.getProblemDefinition().getSolutionDifference()
+    assert difference == pytest.approx(np.linalg.norm(returned[-1] - scene.goal))
 
 
 def wall_scene():
@@ -76,13 +83,16 @@ def wall_scene():
     })
 
 
-def test_energy_minimum_in_collision_gives_approximate_not_exact():
+def test_energy_minimum_in_collision_gives_a_valid_approximate_prefix_not_exact():
     scene = wall_scene()
     setup, planner, status, _ = solve(scene)
     assert status.getStatus() == APPROXIMATE
     assert not setup.haveExactSolutionPath()
-    assert setup.haveSolutionPath()
-    assert not densely_collision_free(scene, path_to_array(setup.getSolutionPath()))
+    path = path_to_array(setup.getSolutionPath())
+    np.testing.assert_array_equal(path[0], scene.start)
+    assert densely_collision_free(scene, path)
+    assert path[:, 0].max() < 4.0  # short of the wall
+    assert not densely_collision_free(scene, planner.last_result.path)
 
 
 def test_a_termination_condition_that_fires_ends_the_search():

@@ -17,7 +17,8 @@ def multi():
 
 
 #: The paper's plain fixed-step schemes converge with nodes inside the cuboid on this scene (README, Table 3):
-#: deterministic, so they are approximate every time; every other planner solves this open scene in 0.3 s.
+#: deterministic, so they return the valid prefix of their path, approximate, every time; every other planner
+#: solves this open scene in 0.3 s.
 ENDS_IN_COLLISION = {"sds-0.1", "sds-reduce"}
 
 
@@ -27,11 +28,12 @@ def test_every_planner_uses_the_shared_checker_and_exact_means_collision_free(mu
     assert report["checker"] == "SceneValidityChecker" and report["motion_validator"] == "SceneMotionValidator"
     path = np.array(report["path"])
     np.testing.assert_allclose(path[0], multi.start)
-    np.testing.assert_allclose(path[-1], multi.goal)
+    assert report["collision_free"] is True and report["min_clearance"] > 0  # exact or approximate: followable
     if name in ENDS_IN_COLLISION:
-        assert report["status"] == "approximate"
-        assert report["collision_free"] is False and report["min_clearance"] < 0
+        assert report["status"] == "approximate" and report["returned"] == "prefix"
+        assert np.linalg.norm(path[-1] - multi.goal) > 1.0
     else:
+        np.testing.assert_allclose(path[-1], multi.goal)
         assert report["status"] == "exact"
         assert report["collision_free"] is True and report["min_clearance"] > 0
 

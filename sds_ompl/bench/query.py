@@ -234,8 +234,11 @@ def plan(
     report : dict
         ``status`` (a name of :data:`STATUS_NAMES`), ``planner``, ``scene``,
         ``units``, ``time_s``, the fields of :func:`measure_run` (the path as
-        a list, ``final_energy`` for its ``total_energy``), ``checker`` and
-        ``motion_validator``.
+        a list), ``final_energy`` (SDS: its search's final energy, even when
+        it returned only the valid prefix; otherwise the path's
+        ``total_energy``), ``returned`` (SDS: ``search``, ``prefix``,
+        ``seed``, ``start`` or ``none``, see :attr:`sds_ompl.SDS.last_returned`;
+        otherwise ``path`` or ``none``), ``checker`` and ``motion_validator``.
     """
     if seed is not None:
         seed_ompl(seed)
@@ -250,6 +253,11 @@ def plan(
     elapsed = time.perf_counter() - started
     measured = measure_run(scene, setup, planner)
     path = measured.get("path", np.zeros((0, 3)))
+    final_energy = measured.get("total_energy")
+    returned = "path" if len(path) else "none"
+    if isinstance(planner, SDS) and planner.last_result is not None:
+        # the search's own energies, whichever path was returned (its valid prefix when it collides)
+        final_energy, returned = planner.final_energy, planner.last_returned
     return {
         "status": measured.get("status") or status_name(status),
         "planner": planner_name,
@@ -258,7 +266,8 @@ def plan(
         "time_s": elapsed,
         "iterations": None if measured["iterations"] is None else int(measured["iterations"]),
         "initial_energy": float(measured["initial_energy"]),
-        "final_energy": measured.get("total_energy"),
+        "final_energy": final_energy,
+        "returned": returned,
         "path_length": measured.get("path_length", 0.0),
         "nodes": int(len(path)),
         "min_clearance": measured.get("min_clearance"),

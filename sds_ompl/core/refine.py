@@ -58,12 +58,13 @@ def search_with_refinement(
     segments_valid: Callable[[NDArray[np.float64]], ArrayLike],
     refinements: int,
     should_stop: Callable[[], bool] | None = None,
+    bounds: tuple[ArrayLike, ArrayLike] | None = None,
 ) -> RefinedSearch:
     """Six-direction search, then up to ``refinements`` searches with half the step while the path collides.
 
     Parameters
     ----------
-    initial_path : (m, 3) float
+    initial_path : (m, n) float
     energy : PackedObstacles or callable
         As for :func:`~sds_ompl.core.search.six_direction_search`.
     params : EnergyParams
@@ -72,17 +73,19 @@ def search_with_refinement(
         node reduction (the path already has its full node count) and gets
         what is left of ``max_iterations``.
     segments_valid : callable
-        ``(m, 3) float -> (m - 1,) bool``: which segments of a path are free.
+        ``(m, n) float -> (m - 1,) bool``: which segments of a path are free.
     refinements : int
         0 gives the plain scheme.
     should_stop : callable or None
         Checked between sweeps and before each refinement.
+    bounds : (low, high) or None
+        The search's bounds (see :func:`~sds_ompl.core.search.six_direction_search`).
 
     Returns
     -------
     refined : RefinedSearch
     """
-    result = six_direction_search(initial_path, energy, params, options, should_stop=should_stop)
+    result = six_direction_search(initial_path, energy, params, options, should_stop=should_stop, bounds=bounds)
     results = [result]
     invalid = _invalid(segments_valid, result.path)
     for _ in range(refinements):
@@ -92,7 +95,7 @@ def search_with_refinement(
         if budget < 1:
             break
         options = replace(options, step=options.step / 2, node_reduction=False, max_iterations=budget)
-        result = six_direction_search(result.path, energy, params, options, should_stop=should_stop)
+        result = six_direction_search(result.path, energy, params, options, should_stop=should_stop, bounds=bounds)
         results.append(result)
         invalid = _invalid(segments_valid, result.path)
     return RefinedSearch(results, invalid)

@@ -27,7 +27,7 @@ class IRRT(PythonPlanner):
     Parameters
     ----------
     si : ompl.base.SpaceInformation
-        Over a 3D ``RealVectorStateSpace``.
+        Over a ``RealVectorStateSpace`` of any dimension (refused otherwise, here).
     range : float or None
         Extension step; ``None`` is 5 % of the workspace diagonal.
     goal_bias, subtarget_bias, subtarget_spread : float
@@ -92,9 +92,10 @@ class IRRT(PythonPlanner):
     def plan(self, ptc: ob.PlannerTerminationCondition) -> ob.PlannerStatus:
         si = self.getSpaceInformation()
         pdef = self.getProblemDefinition()
-        start, goal_point, failure = self.query()
+        query, failure = self.query()
         if failure is not None:
             return failure
+        start, goal_point = query.start, query.goals[0]  # the nearest goal state
         bounds = si.getStateSpace().getBounds()
         low, high = np.array(bounds.low), np.array(bounds.high)
         first, second = si.allocState(), si.allocState()

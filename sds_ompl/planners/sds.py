@@ -1,53 +1,83 @@
 """SDS as an ``ompl.base.Planner``: a thin adapter over the OMPL-free core.
 
-The planner reads the start and goal from the problem definition, runs
+The planner reads the start and goals from the problem definition, runs
 :func:`sds_ompl.core.refine.search_with_refinement` with OMPL's termination
-condition and the space information's segment checks, and reports an exact
-solution only when every segment of the result passes the motion validator.
+condition and the space information's segment checks, and returns only a
+path that can be followed: the whole path as an exact solution when every
+segment passes the motion validator and its end satisfies the goal, else
+the valid part from the start up to the first invalid segment as an
+approximate solution (OMPL's meaning: valid, short of the goal), else no
+solution.  The full search result stays on the planner for inspection.
 """
 
+import warnings
 from collections.abc import Callable
 from dataclasses import replace
+from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 from ompl import base as ob
 
-from ..core.energy import EnergyParams, PackedObstacles, sigmoid
-from ..core.paths import straight_line
+from ..core.energy import EnergyParams, ObstacleEnergy, PackedObstacles, sigmoid
+from ..core.paths import resample_path, straight_line
 from ..core.refine import search_with_refinement
 from ..core.search import SearchOptions
 from ..geometry.world import ObstacleGeometry
 from .base import PythonPlanner
-from .problem import array_to_path, segments_valid_function, set_state
+from .problem import array_to_path, path_to_array, segments_valid_function, set_state
+from .validity import space_bounds
 
-__all__ = ["SDS", "clearance_energy", "PAPER_STEP"]
+__all__ = ["SDS", "SDSWarning", "clearance_energy", "PAPER_STEP", "PAPER_WORKSPACE"]
 
 #: The paper's step ``delta`` (Section 3.1), in energy model units: 0.1 in its 10-unit workspace.
 PAPER_STEP = 0.1
+#: The paper's workspace is 10 model units wide; without a scene, ``length_scale`` maps the largest extent
+#: of the space's bounds onto it, so that ``T = 0.2`` and the step 0.1 keep their meaning in any problem.
+PAPER_WORKSPACE = 10.0
 
 
-def clearance_energy(si: ob.SpaceInformation, temperature: float) -> Callable[[NDArray[np.float64]], NDArray]:
-    """Collision energy from a validity checker's ``clearance()``, for pipelines without a scene.
+class SDSWarning(UserWarning):
+    """SDS was set up in a way that makes it ineffective (the message says why and how to fix it)."""
 
-    ``q(p) = sigmoid(-clearance(p) / T)``: 1/2 on an obstacle surface, towards 1
-    inside (negative clearance), towards 0 away from obstacles, like one
-    face neuron of eq. (3).  With OMPL's default ``clearance()``, which
-    returns 0 everywhere, the energy is flat and SDS keeps its initial path.
+
+def clearance_energy(
+    clearance: Callable[[NDArray[np.float64]], ArrayLike], temperature: float, length_scale: float = 1.0
+) -> Callable[[NDArray[np.float64]], NDArray[np.float64]]:
+    """Collision energy from signed distances, for pipelines without the paper's obstacle network.
+
+    ``q(p) = sigmoid(-(d(p) / length_scale) / T)``: 1/2 on an obstacle surface,
+    towards 1 inside (negative distance), towards 0 away from obstacles,
+    like one face neuron of eq. (3).
+
+    Parameters
+    ----------
+    clearance : callable
+        ``(k, n) float -> (k,) float``: signed distance to the nearest obstacle, negative inside.
+    temperature : float
+    length_scale : float
 
     Returns
     -------
     collision_fn : callable
-        ``(k, 3) float -> (k,) float``.
+        ``(k, n) float -> (k,) float``.
     """
-    checker = si.getStateValidityChecker()
-    state = si.allocState()
 
     def collision_fn(points):
-        distances = np.array([checker.clearance(set_state(state, point)) for point in points], dtype=float)
-        return sigmoid(-distances / temperature)
+        return sigmoid(-np.asarray(clearance(points), dtype=float) / (length_scale * temperature))
 
     return collision_fn
+
+
+def _checker_clearance(si):
+    """``(k, n) -> (k,)``: the validity checker's ``clearance()`` point by point (slow: a Python call each)."""
+    checker = si.getStateValidityChecker()
+    state = si.allocState()
+    return lambda points: np.array([checker.clearance(set_state(state, point)) for point in points], dtype=float)
+
+
+def _overrides_clearance(checker) -> bool:
+    return type(checker).clearance is not ob.StateValidityChecker.clearance
 
 
 class SDS(PythonPlanner):
@@ -56,21 +86,37 @@ class SDS(PythonPlanner):
     Parameters
     ----------
     si : ompl.base.SpaceInformation
-        Over a 3D ``RealVectorStateSpace``.
+        Over an ``n``-D ``RealVectorStateSpace`` (any ``n >= 1``; the paper's
+        case is 3): the six moves of eq. (8) become the ``2 n`` coordinate
+        moves.  Any other space is refused here with a ``ValueError``.
     obstacles : sds_ompl.scene.Scene, sequence of shapes, PackedObstacles or None
         The obstacles of the paper's energy network.  A scene also supplies
         its ``energy:`` section, so SDS minimises the energy the benchmark
-        scores.  ``PackedObstacles`` must be in model units already.
-        ``None`` builds the energy from the validity checker's
-        ``clearance()`` (see :func:`clearance_energy`), which is slower and
-        only as good as that clearance.
+        scores.  Shapes: any of this package's in 3-D, axis-aligned boxes and
+        spheres in other dimensions.  ``PackedObstacles`` must be in model
+        units already.
+    clearance_fn : callable or None
+        Without ``obstacles``: a vectorised ``(k, n) float -> (k,) float``
+        signed distance to the nearest obstacle (negative inside), turned into
+        a collision energy by :func:`clearance_energy`.  With neither, the
+        validity checker's ``clearance()`` is used point by point (slow, and
+        useless with OMPL's default ``clearance()``, which returns 0: SDS then
+        warns with an :class:`SDSWarning`).
+    seed_planner : ompl.base.Planner or None
+        SDS as a refiner: this planner runs first (same problem, same
+        termination condition); its valid path is resampled to ``nodes`` and
+        SDS lowers its energy.  The refined path is returned only if it is
+        valid and of no higher energy, else the seed's path: never a worse or
+        invalid path than the seed.  Without a seed solution SDS plans from
+        the straight line as usual.
     step : float or None
         ``delta`` of eq. (8), or ``delta_0`` of eq. (9), in state-space units.
         ``None`` is ``model_step`` times the energy's ``length_scale``.
     model_step : float
         The step in energy model units, used when ``step`` is ``None``: the
-        paper's 0.1 by default, which is 0.1 on the paper's scenes and 2 mm
-        on the arm scene (``length_scale: 20``).
+        paper's 0.1, which is 0.1 on the paper's scenes, 2 mm on the arm
+        scene (``length_scale: 20``) and 1 % of the largest extent of the
+        bounds without a scene.
     nodes : int or None
         Path nodes (start and goal included).
     temperature, collision_weight : float or None
@@ -83,7 +129,7 @@ class SDS(PythonPlanner):
         Sweep limit.
     tolerance : float
         Converged when a sweep lowers the total energy by no more than this.
-    seed_path : (m, 3) float or None
+    seed_path : (m, n) float or None
         Initial path instead of the straight start-goal line; resampled to
         ``nodes`` and its end points replaced by the problem's start and goal.
     step_floor : float or None
@@ -95,7 +141,9 @@ class SDS(PythonPlanner):
         termination condition allows.  0 gives the paper's plain scheme.
     sphere_exponent : {2, 3} or None
     length_scale : float or None
-        See :class:`sds_ompl.core.energy.EnergyParams`.
+        State units per energy model unit (see :class:`~sds_ompl.core.energy.EnergyParams`).
+        ``None``: the scene's, else the largest extent of the bounds over
+        :data:`PAPER_WORKSPACE` (1 on the paper's 10-unit scenes).
     name : str
 
     Energy parameters left at ``None`` come from the scene's ``energy:``
@@ -103,46 +151,97 @@ class SDS(PythonPlanner):
     :class:`~sds_ompl.core.energy.EnergyParams`' defaults (the paper's
     calibration).
 
+    Goals: ``GoalState``; ``GoalStates``, planned to one goal state after
+    another, nearest to the start first (by the space's distance), until one
+    gives an exact solution or the termination condition fires (the best
+    answer is returned); any ``GoalSampleableRegion``, from up to
+    :data:`~sds_ompl.planners.base.GOAL_SAMPLE_TRIES` valid samples, the same
+    way.  A start that already satisfies the goal is a one-state exact
+    solution.
+
     Attributes
     ----------
     last_result : sds_ompl.core.search.SearchResult or None
-        The last search (the last refinement's, if any); reset by ``clear()``.
+        The last search (the last refinement's, if any), including its full
+        path even when it collides; reset by ``clear()``.
     last_results : list of SearchResult
         Every search of the last run, the plain scheme first.
     last_invalid_segments : list of int
-        Segments of the last path that the motion validator rejected.
+        Segments of the searched path that the motion validator rejected.
+    last_returned : str or None
+        Which path the last run returned: ``"search"`` (the whole searched
+        path, exact), ``"prefix"`` (its valid part, approximate), ``"seed"``
+        (the seed planner's path), ``"start"`` (start satisfies the goal) or
+        ``"none"``.
     run_log : list of dict
         One summary per ``solve()``, kept across ``clear()`` so that the runs
         of an ``ompl.tools.Benchmark`` can be read afterwards.
     """
 
     def __init__(
-        self, si, obstacles=None, *, step=None, model_step=PAPER_STEP, nodes=None, temperature=None,
-        collision_weight=None, variable_step=False, node_reduction=False, max_iterations=10_000, tolerance=1e-9,
-        seed_path=None, step_floor=None, refinements=4, sphere_exponent=None, length_scale=None, name="SDS",
-    ):
+        self, si: ob.SpaceInformation, obstacles: Any = None, *, clearance_fn: Callable | None = None,
+        seed_planner: ob.Planner | None = None, step: float | None = None, model_step: float = PAPER_STEP,
+        nodes: int | None = None, temperature: float | None = None, collision_weight: float | None = None,
+        variable_step: bool = False, node_reduction: bool = False, max_iterations: int = 10_000,
+        tolerance: float = 1e-9, seed_path: ArrayLike | None = None, step_floor: float | None = None,
+        refinements: int = 4, sphere_exponent: int | None = None, length_scale: float | None = None,
+        name: str = "SDS",
+    ) -> None:
         super().__init__(si, name)
+        if obstacles is not None and clearance_fn is not None:
+            raise ValueError("give SDS either obstacles or a clearance_fn, not both")
+        if clearance_fn is not None and not callable(clearance_fn):
+            raise TypeError(f"clearance_fn must be callable (k, n) -> (k,), got {type(clearance_fn).__name__}")
+        if not model_step > 0:
+            raise ValueError(f"model_step must be > 0, got {model_step}")
         section = getattr(obstacles, "energy_overrides", None)
+        if length_scale is None and section is None:
+            length_scale = self._bounds_scale(si)
         # Validates every value now rather than at the first solve.
         self._params = EnergyParams.from_overrides(
             section, temperature=temperature, collision_weight=collision_weight, nodes=nodes,
             sphere_exponent=sphere_exponent, length_scale=length_scale,
         )
-        if step is None:
-            if not model_step > 0:
-                raise ValueError(f"model_step must be > 0, got {model_step}")
-            step = model_step * self._params.length_scale
+        self._model_step = float(model_step)
+        step = self._model_step * self._params.length_scale if step is None else step
         self._options = SearchOptions(step, variable_step, step_floor, node_reduction, max_iterations, tolerance)
         if not (isinstance(refinements, (int, np.integer)) and refinements >= 0):
             raise ValueError(f"refinements must be an integer >= 0, got {refinements!r}")
         self.refinements = int(refinements)
         self._obstacles = obstacles
+        self._clearance_fn = clearance_fn
+        self._check_obstacle_dimension()
+        self.seed_planner = seed_planner
         self._packed = None
+        self._warned = False
         self.seed_path = seed_path
+        self.run_log = []
+        self._forget()
+
+    @staticmethod
+    def _bounds_scale(si):
+        low, high = space_bounds(si)
+        extent = float(np.max(high - low)) if len(low) else 0.0
+        return extent / PAPER_WORKSPACE if np.isfinite(extent) and extent > 0 else 1.0
+
+    def _check_obstacle_dimension(self):
+        obstacles = self._obstacles
+        if obstacles is None:
+            return
+        if isinstance(obstacles, PackedObstacles):
+            dimension = obstacles.dimension
+        else:
+            dimension = getattr(getattr(obstacles, "geometry", None), "dimension", None)
+            if dimension is None:
+                dimension = ObstacleGeometry(obstacles, self.dimension).dimension
+        if dimension != self.dimension:
+            raise ValueError(f"the obstacles are {dimension}-D but the state space is {self.dimension}-D")
+
+    def _forget(self):
         self.last_result = None
         self.last_results = []
         self.last_invalid_segments = []
-        self.run_log = []
+        self.last_returned = None
 
     # -- parameters, named as OMPL planners name theirs ------------------------------------------------------
 
@@ -186,71 +285,187 @@ class SDS(PythonPlanner):
         return self._options
 
     @property
+    def energy_source(self) -> str:
+        """str: ``"obstacles"`` (the paper's network), ``"clearance_fn"`` or ``"checker"`` (its ``clearance()``)."""
+        if self._obstacles is not None:
+            return "obstacles"
+        return "clearance_fn" if self._clearance_fn is not None else "checker"
+
+    @property
     def uses_scene_energy(self) -> bool:
-        """bool: True for the paper's obstacle network, False for the clearance fallback."""
+        """bool: True for the paper's obstacle network."""
         return self._obstacles is not None
+
+    def settings(self) -> dict[str, Any]:
+        """dict: every setting that shapes a run, by name (the wheel does not bind OMPL's ``params()``)."""
+        params, options = self._params, self._options
+        return {
+            "step": options.step, "nodes": params.nodes, "temperature": params.temperature,
+            "collision_weight": params.collision_weight, "length_scale": params.length_scale,
+            "sphere_exponent": params.sphere_exponent, "variable_step": options.variable_step,
+            "node_reduction": options.node_reduction, "step_floor": options.floor, "max_iterations":
+            options.max_iterations, "tolerance": options.tolerance, "refinements": self.refinements,
+            "energy": self.energy_source,
+            "seed_planner": None if self.seed_planner is None else self.seed_planner.getName(),
+        }
 
     # -- the planner interface ------------------------------------------------------------------------------
 
     def setup(self) -> None:
-        """Configure: pack the energy network (no search happens here)."""
+        """Configure: pack the energy network and set up the seed planner (no search happens here)."""
         super().setup()
-        self._pack()
+        self._energy()
+        if self.seed_planner is not None:
+            self.seed_planner.setup()
 
-    def _pack(self):
-        if self._obstacles is None or self._packed is not None:
-            return
-        obstacles = self._obstacles
-        if isinstance(obstacles, PackedObstacles):
-            self._packed = obstacles
-            return
-        geometry = getattr(obstacles, "geometry", None) or ObstacleGeometry(obstacles)
-        self._packed = geometry.energy_obstacles(self._params.length_scale)
+    def _energy(self):
+        """The search's energy: packed obstacles, or a vectorised collision-energy callable."""
+        params = self._params
+        if self._obstacles is not None:
+            if self._packed is None:
+                obstacles = self._obstacles
+                if isinstance(obstacles, PackedObstacles):
+                    self._packed = obstacles
+                else:
+                    geometry = getattr(obstacles, "geometry", None) or ObstacleGeometry(obstacles, self.dimension)
+                    self._packed = geometry.energy_obstacles(params.length_scale)
+            return self._packed
+        if self._clearance_fn is not None:
+            return clearance_energy(self._clearance_fn, params.temperature, params.length_scale)
+        si = self.getSpaceInformation()
+        if not self._warned and not _overrides_clearance(si.getStateValidityChecker()):
+            self._warned = True
+            warnings.warn(
+                SDSWarning(
+                    f"{self.getName()} has no obstacle energy: the validity checker does not override clearance(), "
+                    "so the energy is flat and SDS returns the straight line unchanged. Fix it in one of three "
+                    "ways: pass the obstacles (SDS(si, obstacles=[Box(...), Sphere(...)])), pass a vectorised "
+                    "clearance_fn(points) -> signed distances, or give the checker a clearance(state) method."
+                ),
+                stacklevel=2,
+            )
+        return clearance_energy(_checker_clearance(si), params.temperature, params.length_scale)
 
     def clear(self) -> None:
         """Forget the last run (OMPL's Benchmark calls this before every run)."""
         super().clear()  # without it the planner input states are spent after the first run
-        self.last_result = None
-        self.last_results = []
-        self.last_invalid_segments = []
+        self._forget()
+        if self.seed_planner is not None:
+            self.seed_planner.clear()
 
     def plan(self, ptc: ob.PlannerTerminationCondition) -> ob.PlannerStatus:
-        """Search from the straight line (or the seed path) until converged or ``ptc`` fires.
+        """Search from the straight line (or the seed path) to each goal until exact or ``ptc`` fires.
 
         Returns
         -------
         status : ompl.base.PlannerStatus
-            ``EXACT_SOLUTION`` when every segment passes the motion validator,
-            ``APPROXIMATE_SOLUTION`` (with the path) when some do not,
-            ``INVALID_START``, ``INVALID_GOAL`` or ``UNRECOGNIZED_GOAL_TYPE`` otherwise.
+            ``EXACT_SOLUTION`` when every segment passes the motion validator
+            and the path ends in the goal; ``APPROXIMATE_SOLUTION`` with the
+            valid prefix of the path; ``TIMEOUT`` (the termination condition
+            fired) or ``ABORT`` (the search converged) without any valid
+            prefix; ``INVALID_START``, ``INVALID_GOAL`` or
+            ``UNRECOGNIZED_GOAL_TYPE`` without a query.
         """
-        self._pack()
-        si = self.getSpaceInformation()
-        pdef = self.getProblemDefinition()
-        start, target, failure = self.query()
+        self._forget()
+        query, failure = self.query()
         if failure is not None:
             return failure
+        if self.goal_satisfied(query.start):
+            self.last_returned = "start"
+            return self._add(np.array([query.start]), exact=True)
+        should_stop = lambda: bool(ptc())  # noqa: E731
+        seed = self._seed_path(query, ptc) if self.seed_planner is not None else None
+        if seed is not None:
+            return self._refine_seed(seed, should_stop)
+        best = None
+        for goal in query.goals:
+            if best is not None and should_stop():
+                break
+            answer = self._search_to(query.start, goal, should_stop)
+            if best is None or answer[0] < best[0]:
+                best = answer
+            if answer[0] == 0.0:  # exact
+                break
+        difference, path, exact, results, invalid = best
+        self.last_results, self.last_result, self.last_invalid_segments = results, results[-1], invalid
+        self.run_log.append(self._run_summary())
+        if path is None:
+            self.last_returned = "none"
+            status = ob.PlannerStatus.TIMEOUT if should_stop() else ob.PlannerStatus.ABORT
+            return ob.PlannerStatus(status)
+        self.last_returned = "search" if exact else "prefix"
+        return self._add(path, exact=exact, difference=difference)
+
+    def _search_to(self, start, goal, should_stop):
+        """(difference, followable path or None, exact, results, invalid segments) of one search to ``goal``."""
+        si = self.getSpaceInformation()
         if self.seed_path is not None:
             initial = np.array(self.seed_path, dtype=float)
-            initial[0], initial[-1] = start, target
+            initial[0], initial[-1] = start, goal
         else:
-            initial = straight_line(start, target, self._params.nodes)
-        energy = self._packed if self._packed is not None else clearance_energy(si, self._params.temperature)
+            initial = straight_line(start, goal, self._params.nodes)
         refined = search_with_refinement(
-            initial, energy, self._params, self._options, segments_valid_function(si), self.refinements,
-            should_stop=lambda: bool(ptc()),
+            initial, self._energy(), self._params, self._options, segments_valid_function(si), self.refinements,
+            should_stop=should_stop, bounds=space_bounds(si),
         )
-        result, invalid = refined.last, refined.invalid_segments
-        self.last_result = result
-        self.last_results = refined.results
-        self.last_invalid_segments = invalid
+        path, invalid = refined.last.path, refined.invalid_segments
+        if not invalid and self.goal_satisfied(path[-1]):
+            return 0.0, path, True, refined.results, invalid
+        first_invalid = invalid[0] if invalid else len(path) - 1
+        if first_invalid == 0:
+            return np.inf, None, False, refined.results, invalid
+        prefix = path[: first_invalid + 1]
+        return self.goal_difference(prefix[-1]), prefix, False, refined.results, invalid
+
+    def _seed_path(self, query, ptc):
+        """The seed planner's exact path on the same start and goal, or None."""
+        si = self.getSpaceInformation()
+        seed_pdef = ob.ProblemDefinition(si)
+        seed_pdef.addStartState(query.start_state)
+        seed_pdef.setGoal(self.getProblemDefinition().getGoal())
+        self.seed_planner.clear()
+        self.seed_planner.setProblemDefinition(seed_pdef)
+        self.seed_planner.setup()
+        self._seed_pdef = seed_pdef  # the seed planner refers to it: keep it alive with the planner
+        status = self.seed_planner.solve(ptc)
+        if status.getStatus() != ob.PlannerStatus.EXACT_SOLUTION or not seed_pdef.hasExactSolution():
+            return None
+        path = path_to_array(seed_pdef.getSolutionPath(), self.dimension)
+        valid = segments_valid_function(si)(path)
+        return path if len(path) >= 2 and valid.all() else None
+
+    def _refine_seed(self, seed, should_stop):
+        """Lower the seed path's energy; return the refined path only if valid and no higher in energy."""
+        si = self.getSpaceInformation()
+        energy, params = self._energy(), self._params
+        initial = resample_path(seed, params.nodes)
+        refined = search_with_refinement(
+            initial, energy, params, self._options, segments_valid_function(si), self.refinements,
+            should_stop=should_stop, bounds=space_bounds(si),
+        )
+        self.last_results, self.last_result = refined.results, refined.last
+        self.last_invalid_segments = refined.invalid_segments
+        seed_energy = self._path_energy(energy, seed)
+        refined_energy = self._path_energy(energy, refined.last.path)
+        valid = not refined.invalid_segments and self.goal_satisfied(refined.last.path[-1])
+        keep = valid and refined_energy <= seed_energy
         self.run_log.append(self._run_summary())
-        path = array_to_path(si, result.path)
-        if invalid:
-            pdef.addSolutionPath(path, True, float(len(invalid)), self.getName())
-            return ob.PlannerStatus(ob.PlannerStatus.APPROXIMATE_SOLUTION)
-        pdef.addSolutionPath(path, False, 0.0, self.getName())
-        return ob.PlannerStatus(ob.PlannerStatus.EXACT_SOLUTION)
+        self.last_returned = "search" if keep else "seed"
+        return self._add(refined.last.path if keep else seed, exact=True)
+
+    def _path_energy(self, energy, path):
+        """E of a path resampled to the node count, with the search's own energy."""
+        params = self._params
+        nodes = resample_path(path, params.nodes)
+        if isinstance(energy, PackedObstacles):
+            return ObstacleEnergy(energy, params).evaluate(nodes).total_energy
+        length = float((np.diff(nodes, axis=0) ** 2).sum()) / params.length_scale**2
+        return length + params.collision_weight * float(np.sum(energy(nodes)))
+
+    def _add(self, points, exact, difference=0.0):
+        path = array_to_path(self.getSpaceInformation(), points)
+        self.getProblemDefinition().addSolutionPath(path, not exact, float(difference), self.getName())
+        return ob.PlannerStatus(ob.PlannerStatus.EXACT_SOLUTION if exact else ob.PlannerStatus.APPROXIMATE_SOLUTION)
 
     # -- what the last run did ------------------------------------------------------------------------------
 
@@ -292,5 +507,6 @@ class SDS(PythonPlanner):
 
     @property
     def final_energy(self) -> float | None:
-        """float or None: total energy of the last run's final path."""
+        """float or None: total energy of the last run's final path (the searched path, valid or not)."""
         return None if self.last_result is None else self.last_result.final_energy
+
