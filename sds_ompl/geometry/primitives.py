@@ -65,7 +65,9 @@ def obstacle_dimension(obstacles, default: int = 3) -> int:
     return dimensions.pop() if dimensions else default
 
 
-def pack_energy_obstacles(primitives: Iterable[Primitive], length_scale: float = 1.0) -> PackedObstacles:
+def pack_energy_obstacles(
+    primitives: Iterable[Primitive], length_scale: float = 1.0, dimension: int | None = None
+) -> PackedObstacles:
     """The energy network's :class:`~sds_ompl.core.energy.PackedObstacles` of primitives (model units).
 
     Boxes and convex pieces are polytopes of their faces (eq. 2); spheres and
@@ -76,6 +78,8 @@ def pack_energy_obstacles(primitives: Iterable[Primitive], length_scale: float =
     primitives : sequence of Primitive
     length_scale : float
         Scene units per model unit.
+    dimension : int or None
+        The points' dimension when there are no primitives to read it from (default 3).
     """
     polytopes, spheres, cylinders = [], [], []
     for _, shape in primitives:
@@ -85,6 +89,6 @@ def pack_energy_obstacles(primitives: Iterable[Primitive], length_scale: float =
             cylinders.append([*shape.base, *shape.axis, shape.radius, shape.height])
         else:
             polytopes.append(shape.half_spaces())
-    dimension = obstacle_dimension([shape for _, shape in primitives])
+    dimension = obstacle_dimension([shape for _, shape in primitives], default=dimension or 3)
     spheres = np.array(spheres).reshape(-1, dimension + 1)
     return pack_obstacles(polytopes, spheres, np.array(cylinders).reshape(-1, 8), length_scale, dimension)

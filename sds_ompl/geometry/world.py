@@ -63,7 +63,7 @@ class ObstacleGeometry:
         """PackedObstacles: the energy network's arrays in model units ``p / length_scale``."""
         key = float(length_scale)
         if key not in self._energy:
-            self._energy[key] = pack_energy_obstacles(self.primitives, key)
+            self._energy[key] = pack_energy_obstacles(self.primitives, key, self.dimension)
         return self._energy[key]
 
     def world_nd(self, margin: float = 0.0) -> WorldND:

@@ -28,9 +28,9 @@ class PlannerSpec:
     Attributes
     ----------
     name : str
-    kind : {"sds", "irrt", "ompl"}
+    kind : {"sds", "sds-refiner", "irrt", "ompl"}
     ompl_class : str
-        The ``ompl.geometric`` class, for ``kind == "ompl"``.
+        The ``ompl.geometric`` class, for ``kind == "ompl"`` (the planner) and ``"sds-refiner"`` (its seed).
     sds_options : dict
         Keyword arguments of :class:`sds_ompl.planners.SDS` (a ``model_step``
         is in energy model units: SDS scales it by the energy's length scale).
@@ -74,6 +74,15 @@ PLANNERS.update(
                                benchmark_failure=_BENCHMARK_FAILURES.get(name, ""))
      for name in _OMPL_CLASSES if hasattr(og, name)}
 )
+# SDS as a refiner of every OMPL planner's path: sds-rrtconnect, sds-rrt, ...  (An asymptotically optimal seed
+# planner such as RRT* plans until the termination condition fires, so its refiner does too.)  AORRTC is left
+# out: as a seed it crashes the process in the OMPL 2.0.1 wheel.
+PLANNERS.update(
+    {f"sds-{name.lower()}": PlannerSpec(
+        f"sds-{name.lower()}", "sds-refiner", ompl_class=name,
+        description=f"SDS refining OMPL {name}'s path (returned only if valid and of no higher energy)")
+     for name in _OMPL_CLASSES if hasattr(og, name) and name != "AORRTC"}
+)
 
 
 def planner_names() -> list[str]:
@@ -110,5 +119,7 @@ def make_planner(name: str, si: ob.SpaceInformation, scene: "Scene", **sds_overr
     if spec.kind == "irrt":
         return IRRT(si, name=spec.name)
     options = dict(spec.sds_options)
+    if spec.kind == "sds-refiner":
+        options["seed_planner"] = getattr(og, spec.ompl_class)(si)
     options.update({key: value for key, value in sds_overrides.items() if value is not None})
     return SDS(si, scene, name=spec.name, **options)

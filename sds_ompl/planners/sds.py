@@ -212,6 +212,7 @@ class SDS(PythonPlanner):
         self._clearance_fn = clearance_fn
         self._check_obstacle_dimension()
         self.seed_planner = seed_planner
+        self._seed_ready = False
         self._packed = None
         self._warned = False
         self.seed_path = seed_path
@@ -242,6 +243,7 @@ class SDS(PythonPlanner):
         self.last_results = []
         self.last_invalid_segments = []
         self.last_returned = None
+        self.last_path = None
 
     # -- parameters, named as OMPL planners name theirs ------------------------------------------------------
 
@@ -312,11 +314,9 @@ class SDS(PythonPlanner):
     # -- the planner interface ------------------------------------------------------------------------------
 
     def setup(self) -> None:
-        """Configure: pack the energy network and set up the seed planner (no search happens here)."""
+        """Configure: pack the energy network (no search happens here)."""
         super().setup()
         self._energy()
-        if self.seed_planner is not None:
-            self.seed_planner.setup()
 
     def _energy(self):
         """The search's energy: packed obstacles, or a vectorised collision-energy callable."""
@@ -425,7 +425,9 @@ class SDS(PythonPlanner):
         seed_pdef.setGoal(self.getProblemDefinition().getGoal())
         self.seed_planner.clear()
         self.seed_planner.setProblemDefinition(seed_pdef)
-        self.seed_planner.setup()
+        if not self._seed_ready:  # OMPL warns when a planner is set up twice; clear() keeps its setup
+            self.seed_planner.setup()
+            self._seed_ready = True
         self._seed_pdef = seed_pdef  # the seed planner refers to it: keep it alive with the planner
         status = self.seed_planner.solve(ptc)
         if status.getStatus() != ob.PlannerStatus.EXACT_SOLUTION or not seed_pdef.hasExactSolution():
@@ -462,7 +464,35 @@ class SDS(PythonPlanner):
         length = float((np.diff(nodes, axis=0) ** 2).sum()) / params.length_scale**2
         return length + params.collision_weight * float(np.sum(energy(nodes)))
 
+    def planner_data(self, data: ob.PlannerData) -> ob.PlannerData:
+        """Fill ``data`` with the returned path as a chain of vertices and edges, start and goal marked.
+
+        OMPL's ``getPlannerData`` is not overridden: in the OMPL 2.0.1 wheel a
+        Python override aborts the process when ``ompl.tools.Benchmark`` calls
+        it (tested), so C++ callers see OMPL's empty default and Python callers
+        call this instead.  Returns ``data``.
+        """
+        points = self.last_path
+        if points is None:
+            return data
+        si = self.getSpaceInformation()
+        states = [set_state(si.allocState(), point) for point in points]
+        self._planner_data_states = states  # the vertices refer to these states: keep them alive
+        indices = []
+        for position, state in enumerate(states):
+            vertex = ob.PlannerDataVertex(state)
+            if position == 0:
+                indices.append(data.addStartVertex(vertex))
+            elif position == len(states) - 1 and self.last_returned != "prefix":
+                indices.append(data.addGoalVertex(vertex))
+            else:
+                indices.append(data.addVertex(vertex))
+        for first, second in zip(indices[:-1], indices[1:]):
+            data.addEdge(first, second)
+        return data
+
     def _add(self, points, exact, difference=0.0):
+        self.last_path = np.asarray(points, dtype=float)
         path = array_to_path(self.getSpaceInformation(), points)
         self.getProblemDefinition().addSolutionPath(path, not exact, float(difference), self.getName())
         return ob.PlannerStatus(ob.PlannerStatus.EXACT_SOLUTION if exact else ob.PlannerStatus.APPROXIMATE_SOLUTION)
