@@ -23,6 +23,10 @@ __all__ = [
     "SDS",
     "IRRT",
     "scene_setup",
+    "ExactValidityChecker",
+    "ExactMotionValidator",
+    "Box",
+    "Sphere",
 ]
 __version__ = "0.1.0"
 
@@ -37,6 +41,10 @@ _HOMES = {
     "SDS": "sds_ompl.planners.sds",
     "IRRT": "sds_ompl.planners.irrt",
     "scene_setup": "sds_ompl.planners.problem",
+    "ExactValidityChecker": "sds_ompl.planners.validity",
+    "ExactMotionValidator": "sds_ompl.planners.validity",
+    "Box": "sds_ompl.geometry.shapes",
+    "Sphere": "sds_ompl.geometry.shapes",
 }
 
 

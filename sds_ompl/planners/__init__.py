@@ -11,13 +11,20 @@ from .base import PythonPlanner
 from .irrt import IRRT
 from .problem import array_to_path, invalid_segments, path_to_array, scene_setup, scene_space, set_state
 from .registry import PLANNERS, PlannerSpec, make_planner, planner_names
-from .sds import SDS, clearance_energy
-from .validity import CollisionWorld, SceneMotionValidator, SceneValidityChecker
+from .sds import SDS, SDSWarning, clearance_energy
+from .validity import (
+    CollisionWorld,
+    ExactMotionValidator,
+    ExactValidityChecker,
+    SceneMotionValidator,
+    SceneValidityChecker,
+)
 
 __all__ = [
     "PythonPlanner",
     "IRRT",
     "SDS",
+    "SDSWarning",
     "clearance_energy",
     "array_to_path",
     "invalid_segments",
@@ -30,6 +37,8 @@ __all__ = [
     "make_planner",
     "planner_names",
     "CollisionWorld",
+    "ExactMotionValidator",
+    "ExactValidityChecker",
     "SceneMotionValidator",
     "SceneValidityChecker",
 ]

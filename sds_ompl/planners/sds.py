@@ -23,6 +23,7 @@ from ..core.energy import EnergyParams, ObstacleEnergy, PackedObstacles, sigmoid
 from ..core.paths import resample_path, straight_line
 from ..core.refine import search_with_refinement
 from ..core.search import SearchOptions
+from ..geometry.primitives import obstacle_dimension
 from ..geometry.world import ObstacleGeometry
 from .base import PythonPlanner
 from .problem import array_to_path, path_to_array, segments_valid_function, set_state
@@ -168,6 +169,10 @@ class SDS(PythonPlanner):
         Every search of the last run, the plain scheme first.
     last_invalid_segments : list of int
         Segments of the searched path that the motion validator rejected.
+    last_seed_path : (m, n) float or None
+        The seed planner's valid path of the last run.
+    last_path : (m, n) float or None
+        The path the last run returned.
     last_returned : str or None
         Which path the last run returned: ``"search"`` (the whole searched
         path, exact), ``"prefix"`` (its valid part, approximate), ``"seed"``
@@ -234,7 +239,7 @@ class SDS(PythonPlanner):
         else:
             dimension = getattr(getattr(obstacles, "geometry", None), "dimension", None)
             if dimension is None:
-                dimension = ObstacleGeometry(obstacles, self.dimension).dimension
+                dimension = obstacle_dimension(obstacles, default=self.dimension)
         if dimension != self.dimension:
             raise ValueError(f"the obstacles are {dimension}-D but the state space is {self.dimension}-D")
 
@@ -244,6 +249,7 @@ class SDS(PythonPlanner):
         self.last_invalid_segments = []
         self.last_returned = None
         self.last_path = None
+        self.last_seed_path = None
 
     # -- parameters, named as OMPL planners name theirs ------------------------------------------------------
 
@@ -433,8 +439,10 @@ class SDS(PythonPlanner):
         if status.getStatus() != ob.PlannerStatus.EXACT_SOLUTION or not seed_pdef.hasExactSolution():
             return None
         path = path_to_array(seed_pdef.getSolutionPath(), self.dimension)
-        valid = segments_valid_function(si)(path)
-        return path if len(path) >= 2 and valid.all() else None
+        if len(path) < 2 or not segments_valid_function(si)(path).all():
+            return None
+        self.last_seed_path = path
+        return path
 
     def _refine_seed(self, seed, should_stop):
         """Lower the seed path's energy; return the refined path only if valid and no higher in energy."""
@@ -447,17 +455,17 @@ class SDS(PythonPlanner):
         )
         self.last_results, self.last_result = refined.results, refined.last
         self.last_invalid_segments = refined.invalid_segments
-        seed_energy = self._path_energy(energy, seed)
-        refined_energy = self._path_energy(energy, refined.last.path)
+        seed_energy = self.path_energy(seed)
+        refined_energy = self.path_energy(refined.last.path)
         valid = not refined.invalid_segments and self.goal_satisfied(refined.last.path[-1])
         keep = valid and refined_energy <= seed_energy
         self.run_log.append(self._run_summary())
         self.last_returned = "search" if keep else "seed"
         return self._add(refined.last.path if keep else seed, exact=True)
 
-    def _path_energy(self, energy, path):
-        """E of a path resampled to the node count, with the search's own energy."""
-        params = self._params
+    def path_energy(self, path: ArrayLike) -> float:
+        """float: ``E`` of a path resampled to ``nodes``, with the energy this planner minimises."""
+        energy, params = self._energy(), self._params
         nodes = resample_path(path, params.nodes)
         if isinstance(energy, PackedObstacles):
             return ObstacleEnergy(energy, params).evaluate(nodes).total_energy
