@@ -7,7 +7,9 @@ validator (``sds_ompl.planners.scene_setup``), it runs four planners:
 * ``rrtconnect``: OMPL's RRT-Connect, its raw path;
 * ``rrtconnect+simplify``: RRT-Connect followed by OMPL's ``PathSimplifier.simplify(path, 1.0)`` on a copy of
   the solution path (the simplification's time is part of the row's time);
-* ``sds-rrtconnect``: SDS refining RRT-Connect's path (the seed planner's time is part of SDS's solve);
+* ``sds-rrtconnect``: SDS refining RRT-Connect's path, shortcut first by OMPL's simplifier (the default; the
+  seed planner's and the simplifier's time are part of SDS's solve);
+* ``sds-rrtconnect, raw seed``: the same refining RRT-Connect's raw path (``simplify_seed=False``);
 * ``sds``: plain SDS from the straight line, for reference.
 
 Each planner gets ``--runs`` runs per scene (default 5) after one warm-up run that is not counted, in a
@@ -46,12 +48,13 @@ from sds_ompl.scene import load_scene
 
 REPO = Path(__file__).resolve().parents[1]
 
-#: Row name -> (registry name, simplify after the solve).
+#: Row name -> (registry name, simplify after the solve, SDS options).
 PLANNERS = {
-    "rrtconnect": ("rrtconnect", False),
-    "rrtconnect+simplify": ("rrtconnect", True),
-    "sds-rrtconnect": ("sds-rrtconnect", False),
-    "sds": ("sds", False),
+    "rrtconnect": ("rrtconnect", False, {}),
+    "rrtconnect+simplify": ("rrtconnect", True, {}),
+    "sds-rrtconnect": ("sds-rrtconnect", False, {}),
+    "sds-rrtconnect, raw seed": ("sds-rrtconnect", False, {"simplify_seed": False}),
+    "sds": ("sds", False, {}),
 }
 SIMPLIFY_SECONDS = 1.0
 
@@ -64,10 +67,10 @@ def scene_files():
 
 def run_planner(scene, row_name, runs, time_limit):
     """The measured runs of one planner on one scene (a warm-up run first, not counted)."""
-    registry_name, simplify = PLANNERS[row_name]
+    registry_name, simplify, options = PLANNERS[row_name]
     setup, checker = scene_setup(scene)
     si = setup.getSpaceInformation()
-    planner = make_planner(registry_name, si, scene)
+    planner = make_planner(registry_name, si, scene, **options)
     setup.setPlanner(planner)
     setup.setup()
     warm_up(scene, checker)

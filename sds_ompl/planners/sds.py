@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from ompl import base as ob
+from ompl import geometric as og
 
 from ..core.energy import EnergyParams, ObstacleEnergy, PackedObstacles, sigmoid
 from ..core.paths import resample_path, straight_line
@@ -110,6 +111,10 @@ class SDS(PythonPlanner):
         valid and of no higher energy, else the seed's path: never a worse or
         invalid path than the seed.  Without a seed solution SDS plans from
         the straight line as usual.
+    simplify_seed : bool
+        Shortcut the seed's path with OMPL's ``PathSimplifier`` (within the
+        termination condition) before refining it: SDS then starts from a
+        short path and mostly buys clearance.
     step : float or None
         ``delta`` of eq. (8), or ``delta_0`` of eq. (9), in state-space units.
         ``None`` is ``model_step`` times the energy's ``length_scale``.
@@ -185,7 +190,8 @@ class SDS(PythonPlanner):
 
     def __init__(
         self, si: ob.SpaceInformation, obstacles: Any = None, *, clearance_fn: Callable | None = None,
-        seed_planner: ob.Planner | None = None, step: float | None = None, model_step: float = PAPER_STEP,
+        seed_planner: ob.Planner | None = None, simplify_seed: bool = True, step: float | None = None,
+        model_step: float = PAPER_STEP,
         nodes: int | None = None, temperature: float | None = None, collision_weight: float | None = None,
         variable_step: bool = False, node_reduction: bool = False, max_iterations: int = 10_000,
         tolerance: float = 1e-9, seed_path: ArrayLike | None = None, step_floor: float | None = None,
@@ -217,6 +223,7 @@ class SDS(PythonPlanner):
         self._clearance_fn = clearance_fn
         self._check_obstacle_dimension()
         self.seed_planner = seed_planner
+        self.simplify_seed = bool(simplify_seed)
         self._seed_ready = False
         self._packed = None
         self._warned = False
@@ -438,7 +445,11 @@ class SDS(PythonPlanner):
         status = self.seed_planner.solve(ptc)
         if status.getStatus() != ob.PlannerStatus.EXACT_SOLUTION or not seed_pdef.hasExactSolution():
             return None
-        path = path_to_array(seed_pdef.getSolutionPath(), self.dimension)
+        solution = seed_pdef.getSolutionPath()
+        if self.simplify_seed:
+            solution = og.PathGeometric(solution)
+            og.PathSimplifier(si).simplify(solution, ptc)
+        path = path_to_array(solution, self.dimension)
         if len(path) < 2 or not segments_valid_function(si)(path).all():
             return None
         self.last_seed_path = path
