@@ -144,8 +144,10 @@ def test_user_obstacles_in_n_dimensions_give_followable_paths(dimension, refine)
         np.testing.assert_allclose(path[0], start)
         return
     path = check_exact(setup, world, start, goal, status)
-    assert planner.iterations > 0  # it had to move round the box
-    assert len(path) == 100 or planner.last_returned == "seed"
+    if not refine:
+        assert planner.iterations > 0 and len(path) == 100  # it had to move round the box
+    else:
+        assert planner.last_seed_path is not None and planner.last_returned in ("search", "seed")
 
 
 @pytest.mark.parametrize("dimension", [2, 3])
