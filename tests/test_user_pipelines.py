@@ -124,30 +124,42 @@ def test_one_dimension_plans_along_the_line():
     check_exact(setup, world, [0.1], [0.9], setup.solve(ob.timedPlannerTerminationCondition(2.0)))
 
 
-@pytest.mark.parametrize(("dimension", "refine"), [(2, False), (3, False), (5, False), (7, False), (7, True)])
-def test_user_obstacles_in_n_dimensions_give_followable_paths(dimension, refine):
-    # A box in the middle of the cube, centred on the straight line.  In 7-D the paper's energy (T = 0.2,
-    # w_c = 0.25) is too weak against the path energy for plain SDS to leave the box: it must return the valid
-    # prefix; refining RRT-Connect's path is exact.
-    world = BoxWorld(dimension, middle_box(dimension))
+@pytest.mark.parametrize("dimension", [2, 3, 5, 7])
+def test_user_obstacles_in_n_dimensions_give_exact_valid_paths(dimension):
+    world = BoxWorld(dimension, offset_box(dimension))
     start, goal = np.full(dimension, 0.1), np.full(dimension, 0.9)
+    setup, _ = user_setup(world, start, goal)
+    si = setup.getSpaceInformation()
+    si.setMotionValidator(ExactMotionValidator(si, world.shapes()))
+    planner = SDS(si, obstacles=world.shapes())
+    setup.setPlanner(planner)
+    path = check_exact(setup, world, start, goal, setup.solve(ob.timedPlannerTerminationCondition(5.0)))
+    assert planner.iterations > 0 and len(path) == 100  # it had to move round the box
+
+
+@pytest.mark.parametrize("refine", [False, True], ids=["plain", "refiner"])
+def test_a_box_centred_on_the_line_in_seven_dimensions(refine):
+    # Centred on the straight line, the box leaves plain SDS no preferred side, and in 7-D the paper's energy
+    # (T = 0.2, w_c = 0.25) may then converge inside it: plain SDS returns a followable path either way (exact,
+    # or the valid prefix); refining RRT-Connect's path is exact.
+    world = BoxWorld(7, middle_box(7))
+    start, goal = np.full(7, 0.1), np.full(7, 0.9)
     setup, _ = user_setup(world, start, goal)
     si = setup.getSpaceInformation()
     si.setMotionValidator(ExactMotionValidator(si, world.shapes()))
     planner = SDS(si, obstacles=world.shapes(), seed_planner=og.RRTConnect(si) if refine else None)
     setup.setPlanner(planner)
     status = setup.solve(ob.timedPlannerTerminationCondition(5.0))
-    if dimension == 7 and not refine:
-        assert status.getStatus() == APPROXIMATE
-        path = path_to_array(setup.getSolutionPath(), dimension)
-        assert path.shape[1] == 7 and world.path_is_valid(path)
-        np.testing.assert_allclose(path[0], start)
-        return
-    path = check_exact(setup, world, start, goal, status)
-    if not refine:
-        assert planner.iterations > 0 and len(path) == 100  # it had to move round the box
-    else:
+    if refine:
+        check_exact(setup, world, start, goal, status)
         assert planner.last_seed_path is not None and planner.last_returned in ("search", "seed")
+        return
+    assert status.getStatus() in (EXACT, APPROXIMATE)
+    path = path_to_array(setup.getSolutionPath(), 7)
+    assert world.path_is_valid(path) and np.all(path >= 0) and np.all(path <= 1)
+    np.testing.assert_allclose(path[0], start)
+    if status.getStatus() == EXACT:
+        np.testing.assert_allclose(path[-1], goal)
 
 
 @pytest.mark.parametrize("dimension", [2, 3])

@@ -524,11 +524,6 @@ def _phase_compiled(path, packed, params, options, budget, history, should_stop,
 # --- plain engine over a collision-energy callable ------------------------------------------------------------
 
 
-def _segment_energies(candidates, before, after, scale):
-    """Eq. (7)'s two terms of each candidate position between its neighbours, in model units."""
-    return (((candidates - before) ** 2).sum(axis=-1) + ((after - candidates) ** 2).sum(axis=-1)) / (scale * scale)
-
-
 def _phase_callable(path, collision_fn, params, options, budget, history, should_stop, bounds):
     """Sweeps over any vectorised ``collision_fn`` (scene coordinates), in n dimensions.
 
@@ -536,10 +531,12 @@ def _phase_callable(path, collision_fn, params, options, budget, history, should
     together, then the even ones: nodes of one colour share no segment, so
     each colour is one exact Gauss-Seidel step and one ``collision_fn`` call
     on all its candidates.  Sequential order visits node after node like the
-    compiled engine, whose twin it is (the tests compare the two).
+    compiled engine, whose twin it is (the tests compare the two).  As in the
+    compiled engine, a node whose neighbourhood is unchanged since it last
+    found no move is not evaluated again until the step changes.
     """
     path = np.array(path, dtype=float)
-    dimension = path.shape[1]
+    count, dimension = path.shape
     directions = axis_directions(dimension)
     low, high = bounds if bounds is not None else (np.full(dimension, -np.inf), np.full(dimension, np.inf))
     scale, weight = params.length_scale, params.collision_weight
@@ -547,32 +544,46 @@ def _phase_callable(path, collision_fn, params, options, budget, history, should
     first_step = variable_step(node_q, options.step, options.floor) if options.variable_step else options.step
     history.start(float((np.diff(path, axis=0) ** 2).sum()) / scale**2, float(node_q.sum()), weight, first_step / scale)
     energy = history.total[history.rows - 1]
-    if options.node_order == "sequential":
-        groups = [np.array([i]) for i in range(1, len(path) - 1)]
-    else:
-        groups = [np.arange(1, len(path) - 1, 2), np.arange(2, len(path) - 1, 2)]
-    groups = [group for group in groups if len(group)]
-    sweeps, status = 0, "max_iterations"
+    interior = np.arange(1, count - 1)
+    colours = [interior[i:i + 1] for i in range(len(interior))] if options.node_order == "sequential" else [
+        interior[0::2], interior[1::2]]
+    colours = [colour for colour in colours if len(colour)]
+    dirty = np.ones(count, dtype=bool)
+    sweeps, status, step = 0, "max_iterations", None
     while sweeps < budget:
         if should_stop is not None and should_stop():
             status = "terminated"
             break
-        step = variable_step(node_q, options.step, options.floor) if options.variable_step else options.step
+        new_step = variable_step(node_q, options.step, options.floor) if options.variable_step else options.step
+        if new_step != step:
+            step, dirty[:] = new_step, True
+            moves = step * directions  # (2n, n)
+            square = 2.0 * step * step
         moved = 0
-        for nodes in groups:
-            candidates = path[nodes, None, :] + step * directions[None, :, :]  # (k, 2n, n)
-            inside = np.all((candidates >= low) & (candidates <= high), axis=2)
+        for colour in colours:
+            nodes = colour[dirty[colour]]
+            if not len(nodes):
+                continue
+            point = path[nodes]
+            # The two segments' energy change for the move s * step * e_j: 2 s step (2p - a - b)_j + 2 step^2.
+            bend = 2.0 * step * (2.0 * point - path[nodes - 1] - path[nodes + 1])
+            change = np.empty((len(nodes), 2 * dimension))
+            change[:, 0::2], change[:, 1::2] = square + bend, square - bend
+            allowed = np.empty_like(change, dtype=bool)
+            allowed[:, 0::2], allowed[:, 1::2] = point + step <= high, point - step >= low
+            candidates = point[:, None, :] + moves[None, :, :]
             candidate_q = np.asarray(collision_fn(candidates.reshape(-1, dimension)), dtype=float)
-            candidate_q = candidate_q.reshape(len(nodes), len(directions))
-            before, after = path[nodes - 1, None, :], path[nodes + 1, None, :]
-            local = np.where(inside, _segment_energies(candidates, before, after, scale) + weight * candidate_q, np.inf)
-            current = _segment_energies(path[nodes], path[nodes - 1], path[nodes + 1], scale) + weight * node_q[nodes]
-            best = np.argmin(local, axis=1)  # first of equals, the compiled engine's tie rule
+            candidate_q = candidate_q.reshape(len(nodes), 2 * dimension)
+            gain = np.where(allowed, change / (scale * scale) + weight * (candidate_q - node_q[nodes, None]), np.inf)
+            best = np.argmin(gain, axis=1)  # first of equals, the compiled engine's tie rule
             rows = np.arange(len(nodes))
-            better = local[rows, best] < current
-            path[nodes[better]] = candidates[rows[better], best[better]]
-            node_q[nodes[better]] = candidate_q[rows[better], best[better]]
-            moved += int(better.sum())
+            better = gain[rows, best] < 0.0
+            dirty[nodes[~better]] = False
+            winners = nodes[better]
+            path[winners] = candidates[rows[better], best[better]]
+            node_q[winners] = candidate_q[rows[better], best[better]]
+            dirty[winners - 1] = dirty[winners + 1] = dirty[winners] = True
+            moved += len(winners)
         if moved == 0:
             status = "converged"
             break

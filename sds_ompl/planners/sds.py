@@ -150,6 +150,10 @@ class SDS(PythonPlanner):
         State units per energy model unit (see :class:`~sds_ompl.core.energy.EnergyParams`).
         ``None``: the scene's, else the largest extent of the bounds over
         :data:`PAPER_WORKSPACE` (1 on the paper's 10-unit scenes).
+    node_order : {None, "sequential", "red-black"}
+        See :class:`~sds_ompl.core.search.SearchOptions`: ``None`` is the
+        paper's sequential order with the compiled network (3-D obstacles),
+        red-black with any vectorised energy.
     name : str
 
     Energy parameters left at ``None`` come from the scene's ``energy:``
@@ -196,7 +200,7 @@ class SDS(PythonPlanner):
         variable_step: bool = False, node_reduction: bool = False, max_iterations: int = 10_000,
         tolerance: float = 1e-9, seed_path: ArrayLike | None = None, step_floor: float | None = None,
         refinements: int = 4, sphere_exponent: int | None = None, length_scale: float | None = None,
-        name: str = "SDS",
+        node_order: str | None = None, name: str = "SDS",
     ) -> None:
         super().__init__(si, name)
         if obstacles is not None and clearance_fn is not None:
@@ -215,7 +219,9 @@ class SDS(PythonPlanner):
         )
         self._model_step = float(model_step)
         step = self._model_step * self._params.length_scale if step is None else step
-        self._options = SearchOptions(step, variable_step, step_floor, node_reduction, max_iterations, tolerance)
+        self._options = SearchOptions(
+            step, variable_step, step_floor, node_reduction, max_iterations, tolerance, node_order
+        )
         if not (isinstance(refinements, (int, np.integer)) and refinements >= 0):
             raise ValueError(f"refinements must be an integer >= 0, got {refinements!r}")
         self.refinements = int(refinements)
