@@ -7,9 +7,10 @@ validator (``sds_ompl.planners.scene_setup``), it runs four planners:
 * ``rrtconnect``: OMPL's RRT-Connect, its raw path;
 * ``rrtconnect+simplify``: RRT-Connect followed by OMPL's ``PathSimplifier.simplify(path, 1.0)`` on a copy of
   the solution path (the simplification's time is part of the row's time);
-* ``sds-rrtconnect``: SDS refining RRT-Connect's path, shortcut first by OMPL's simplifier (the default; the
-  seed planner's and the simplifier's time are part of SDS's solve);
-* ``sds-rrtconnect, raw seed``: the same refining RRT-Connect's raw path (``simplify_seed=False``);
+* ``sds-rrtconnect``: SDS refining RRT-Connect's raw path (the default; the seed planner's time is part of
+  SDS's solve);
+* ``sds-rrtconnect, simplified seed``: the same with the seed shortcut first by OMPL's simplifier
+  (``simplify_seed=True``; the simplifier's time is part of the solve);
 * ``sds``: plain SDS from the straight line, for reference.
 
 Each planner gets ``--runs`` runs per scene (default 5) after one warm-up run that is not counted, in a
@@ -53,7 +54,7 @@ PLANNERS = {
     "rrtconnect": ("rrtconnect", False, {}),
     "rrtconnect+simplify": ("rrtconnect", True, {}),
     "sds-rrtconnect": ("sds-rrtconnect", False, {}),
-    "sds-rrtconnect, raw seed": ("sds-rrtconnect", False, {"simplify_seed": False}),
+    "sds-rrtconnect, simplified seed": ("sds-rrtconnect", False, {"simplify_seed": True}),
     "sds": ("sds", False, {}),
 }
 SIMPLIFY_SECONDS = 1.0

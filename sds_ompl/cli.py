@@ -116,7 +116,8 @@ def _cmd_plan(args):
         print(
             f"{scene.name}: {report['planner']}: {report['status']} in {report['time_s'] * 1e3:.2f} ms, "
             f"{report['iterations']} iterations, {report['nodes']} waypoints, length {report['path_length']:.4f} "
-            f"{scene.units}, energy {report['initial_energy']:.4f} -> {report['final_energy'] or float('nan'):.4f}"
+            f"{scene.units}, energy {report['initial_energy']:.4f} -> "
+            f"{'-' if report['final_energy'] is None else format(report['final_energy'], '.4f')}"
         )
     return 0 if report["status"] in ("exact", "approximate") else 1
 

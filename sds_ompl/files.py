@@ -24,6 +24,11 @@ def write_text_atomic(path: str | os.PathLike[str], text: str) -> None:
     path = Path(path)
     handle, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
+        # mkstemp makes the file private (0600); a result file gets the mode any new file gets (0644 under
+        # the usual umask 022), so that colleagues can read shared results.
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(handle, 0o666 & ~umask)
         with os.fdopen(handle, "w", newline="") as stream:
             stream.write(text)
         os.replace(temporary, path)

@@ -218,3 +218,16 @@ def test_clearance_bad_csv_exits_2(text, field, message, tmp_path, capsys):
     error = capsys.readouterr().err
     assert f"{path}: {field + ': ' if field else ''}{message}" in error
     assert "Traceback" not in error
+
+
+def test_written_files_honour_the_umask(tmp_path):
+    import os
+
+    from sds_ompl.files import write_points_csv
+
+    previous = os.umask(0o022)
+    try:
+        write_points_csv(tmp_path / "path.csv", [[0, 0, 0], [1, 1, 1]])
+    finally:
+        os.umask(previous)
+    assert (tmp_path / "path.csv").stat().st_mode & 0o777 == 0o644

@@ -152,7 +152,7 @@ def test_a_box_centred_on_the_line_in_seven_dimensions(refine):
     status = setup.solve(ob.timedPlannerTerminationCondition(5.0))
     if refine:
         check_exact(setup, world, start, goal, status)
-        assert planner.last_seed_path is not None and planner.last_returned in ("search", "seed")
+        assert planner.last_seed_path is not None and planner.last_returned in ("refined", "seed")
         return
     assert status.getStatus() in (EXACT, APPROXIMATE)
     path = path_to_array(setup.getSolutionPath(), 7)

@@ -234,11 +234,14 @@ def plan(
     report : dict
         ``status`` (a name of :data:`STATUS_NAMES`), ``planner``, ``scene``,
         ``units``, ``time_s``, the fields of :func:`measure_run` (the path as
-        a list), ``final_energy`` (SDS: its search's final energy, even when
-        it returned only the valid prefix; otherwise the path's
-        ``total_energy``), ``returned`` (SDS: ``search``, ``prefix``,
-        ``seed``, ``start`` or ``none``, see :attr:`sds_ompl.SDS.last_returned`;
-        otherwise ``path`` or ``none``), ``checker`` and ``motion_validator``.
+        a list), ``initial_energy`` and ``final_energy`` (SDS: its search's
+        first and last energy, even when it returned only the valid prefix;
+        the search starts from the straight line, or from the seed planner's
+        path for a refiner; otherwise the straight line's energy and the
+        path's ``total_energy``), ``returned`` (SDS: ``search``, ``prefix``,
+        ``refined``, ``seed``, ``start`` or ``none``, see
+        :attr:`sds_ompl.SDS.last_returned`; otherwise ``path`` or ``none``),
+        ``checker`` and ``motion_validator``.
     """
     if seed is not None:
         seed_ompl(seed)
@@ -253,11 +256,13 @@ def plan(
     elapsed = time.perf_counter() - started
     measured = measure_run(scene, setup, planner)
     path = measured.get("path", np.zeros((0, 3)))
-    final_energy = measured.get("total_energy")
+    initial_energy, final_energy = measured["initial_energy"], measured.get("total_energy")
     returned = "path" if len(path) else "none"
     if isinstance(planner, SDS) and planner.last_result is not None:
-        # the search's own energies, whichever path was returned (its valid prefix when it collides)
-        final_energy, returned = planner.final_energy, planner.last_returned
+        # the search's own energies, whichever path was returned (its valid prefix when it collides), from the
+        # path it started from (the seed planner's for a refiner)
+        initial_energy, final_energy = planner.initial_energy, planner.final_energy
+        returned = planner.last_returned
     return {
         "status": measured.get("status") or status_name(status),
         "planner": planner_name,
@@ -265,7 +270,7 @@ def plan(
         "units": scene.units,
         "time_s": elapsed,
         "iterations": None if measured["iterations"] is None else int(measured["iterations"]),
-        "initial_energy": float(measured["initial_energy"]),
+        "initial_energy": float(initial_energy),
         "final_energy": final_energy,
         "returned": returned,
         "path_length": measured.get("path_length", 0.0),

@@ -66,7 +66,13 @@ def clearance_energy(
     """
 
     def collision_fn(points):
-        return sigmoid(-np.asarray(clearance(points), dtype=float) / (length_scale * temperature))
+        distances = np.asarray(clearance(points), dtype=float)
+        if distances.shape != (len(points),):
+            raise ValueError(
+                f"clearance_fn must return one signed distance per point, shape ({len(points)},) for points of "
+                f"shape {np.shape(points)}; it returned shape {distances.shape}"
+            )
+        return sigmoid(-distances / (length_scale * temperature))
 
     return collision_fn
 
@@ -113,8 +119,9 @@ class SDS(PythonPlanner):
         the straight line as usual.
     simplify_seed : bool
         Shortcut the seed's path with OMPL's ``PathSimplifier`` (within the
-        termination condition) before refining it: SDS then starts from a
-        short path and mostly buys clearance.
+        termination condition) before refining it.  Off by default: a
+        shortcut path usually already sits in a local minimum of the energy
+        (it hugs the obstacles' edges), so SDS then seldom moves it.
     step : float or None
         ``delta`` of eq. (8), or ``delta_0`` of eq. (9), in state-space units.
         ``None`` is ``model_step`` times the energy's ``length_scale``.
@@ -184,8 +191,10 @@ class SDS(PythonPlanner):
         The path the last run returned.
     last_returned : str or None
         Which path the last run returned: ``"search"`` (the whole searched
-        path, exact), ``"prefix"`` (its valid part, approximate), ``"seed"``
-        (the seed planner's path), ``"start"`` (start satisfies the goal) or
+        path, exact), ``"prefix"`` (its valid part, approximate), ``"refined"``
+        (the seed planner's path with its energy lowered), ``"seed"`` (the
+        seed planner's path as it came, when refining did not give a valid
+        path of no higher energy), ``"start"`` (start satisfies the goal) or
         ``"none"``.
     run_log : list of dict
         One summary per ``solve()``, kept across ``clear()`` so that the runs
@@ -194,7 +203,7 @@ class SDS(PythonPlanner):
 
     def __init__(
         self, si: ob.SpaceInformation, obstacles: Any = None, *, clearance_fn: Callable | None = None,
-        seed_planner: ob.Planner | None = None, simplify_seed: bool = True, step: float | None = None,
+        seed_planner: ob.Planner | None = None, simplify_seed: bool = False, step: float | None = None,
         model_step: float = PAPER_STEP,
         nodes: int | None = None, temperature: float | None = None, collision_weight: float | None = None,
         variable_step: bool = False, node_reduction: bool = False, max_iterations: int = 10_000,
@@ -477,7 +486,7 @@ class SDS(PythonPlanner):
         valid = not refined.invalid_segments and self.goal_satisfied(refined.last.path[-1])
         keep = valid and refined_energy <= seed_energy
         self.run_log.append(self._run_summary())
-        self.last_returned = "search" if keep else "seed"
+        self.last_returned = "refined" if keep else "seed"
         return self._add(refined.last.path if keep else seed, exact=True)
 
     def path_energy(self, path: ArrayLike) -> float:
