@@ -14,7 +14,7 @@ from typing import NoReturn
 
 from .core.paths import straight_line
 from .errors import InputError, SceneError
-from .files import read_points_csv, write_points_csv
+from .files import read_points_csv, write_points_csv, write_text_atomic
 from .scene import load_scene
 
 __all__ = ["main", "build_parser"]
@@ -105,6 +105,11 @@ def _cmd_plan(args):
             args.scene, "", f"--step, --variable-step and --node-reduction are SDS options, not {args.planner}'s"
         )
     report = plan(scene, args.planner, time_limit=args.time_limit, seed=args.seed, **sds_options)
+    if args.check_arm:
+        if not report["path"]:
+            report["arm"] = None
+        else:
+            report["arm"] = _arm_check(scene, report["path"], args.scene).as_dict()
     if args.out is not None:
         try:
             write_points_csv(args.out, report["path"])
@@ -120,6 +125,73 @@ def _cmd_plan(args):
             f"{'-' if report['final_energy'] is None else format(report['final_energy'], '.4f')}"
         )
     return 0 if report["status"] in ("exact", "approximate") else 1
+
+
+def _arm_check(scene, points, source):
+    from .robots.check import check_scene_path  # noqa: PLC0415 - the arm loads only for the arm commands
+
+    if scene.robot is None:
+        raise InputError(source, "robot", "the scene has no robot block (robot: {model: rv2f, ...})")
+    return check_scene_path(scene, points)
+
+
+def _cmd_arm_check(args):
+    scene = load_scene(args.scene)
+    check = _arm_check(scene, read_points_csv(args.path), args.scene)
+    if args.trajectory is not None:
+        try:
+            write_text_atomic(args.trajectory, check.trajectory_csv())
+        except OSError as error:
+            raise InputError(args.trajectory, "", f"cannot write the trajectory: {error.strerror or error}") from None
+    report = {"scene": scene.name, "path": str(args.path), "arm": check.as_dict()}
+    if args.json:
+        print(json.dumps(report))
+    else:
+        verdict = "feasible" if check.feasible else f"not feasible: {check.reason}"
+        print(f"{args.path}: {verdict}; min link clearance {check.min_link_clearance:.2f} mm, "
+              f"max joint step {check.max_joint_step_rad:.4f} rad, traversal {check.traversal_time_s:.3f} s")
+    return 0 if check.feasible else 3
+
+
+def _cmd_arm_fk(args):
+    import numpy as np  # noqa: PLC0415 - as for the arm commands
+
+    from .robots import RV2F  # noqa: PLC0415 - the arm loads only for the arm commands
+
+    q = np.radians(args.q) if args.degrees else np.array(args.q, dtype=float)
+    pose = RV2F().fk(q)
+    report = {"q": q.tolist(), "position_mm": pose[:3, 3].tolist(), "rotation": pose[:3, :3].tolist(),
+              "within_limits": bool(RV2F().within_limits(q))}
+    print(json.dumps(report) if args.json else
+          f"flange at {np.round(pose[:3, 3], 3).tolist()} mm; rotation {np.round(pose[:3, :3], 6).tolist()}")
+    return 0
+
+
+def _cmd_arm_ik(args):
+    import numpy as np  # noqa: PLC0415 - as for the arm commands
+
+    from .geometry.transforms import quaternion_to_matrix  # noqa: PLC0415 - as for the arm commands
+    from .robots import POINTING_DOWN, RV2F  # noqa: PLC0415 - the arm loads only for the arm commands
+
+    if args.quaternion is None:
+        rotation = POINTING_DOWN
+    else:
+        if abs(np.linalg.norm(args.quaternion) - 1.0) > 1e-6:
+            raise InputError("--quaternion", "", f"must be a unit quaternion (w, x, y, z), got {args.quaternion}")
+        rotation = quaternion_to_matrix(args.quaternion)
+    pose = np.eye(4)
+    pose[:3, :3], pose[:3, 3] = rotation, np.array(args.position) - rotation @ np.array(args.tool)
+    solutions = RV2F().ik(pose)
+    if not solutions:
+        reachable = bool(RV2F().ik(pose, within_limits=False))
+        why = "no solution inside the joint ranges" if reachable else "out of the arm's reach"
+        raise InputError("position", "", f"{list(args.position)} mm with that orientation: {why}")
+    if args.json:
+        print(json.dumps({"position_mm": list(args.position), "solutions": [q.tolist() for q in solutions]}))
+    else:
+        for q in solutions:
+            print(" ".join(f"{angle:+.6f}" for angle in (np.degrees(q) if args.degrees else q)))
+    return 0
 
 
 def _cmd_clearance(args):
@@ -244,6 +316,8 @@ def build_parser() -> argparse.ArgumentParser:
     plan.add_argument("--seed", type=_number(int, 0, label="--seed"), default=None, help="OMPL random seed")
     plan.add_argument("--out", default=None, metavar="PATH.csv", help="write the waypoints as CSV (x,y,z)")
     plan.add_argument("--json", action="store_true", help="print one JSON object")
+    plan.add_argument("--check-arm", action="store_true",
+                      help="check that the scene's robot can follow the path (adds an arm object)")
     plan.set_defaults(handler=_cmd_plan)
 
     clearance = commands.add_parser("clearance", help="exact clearance of a path (CSV x,y,z) in a scene")
@@ -251,6 +325,29 @@ def build_parser() -> argparse.ArgumentParser:
     clearance.add_argument("path", metavar="PATH.csv")
     clearance.add_argument("--json", action="store_true", help="print one JSON object")
     clearance.set_defaults(handler=_cmd_clearance)
+
+    arm = commands.add_parser("arm", help="the RV-2F-D arm: check a tool path, forward and inverse kinematics")
+    arm_commands = arm.add_subparsers(dest="arm_command", required=True, metavar="SUBCOMMAND")
+    arm_check = arm_commands.add_parser("check", help="can the scene's robot follow a tool path (CSV x,y,z, mm)?")
+    arm_check.add_argument("scene", metavar="SCENE")
+    arm_check.add_argument("path", metavar="PATH.csv")
+    arm_check.add_argument("--trajectory", default=None, metavar="OUT.csv", help="write t,q1..q6 (s, rad)")
+    arm_check.add_argument("--json", action="store_true", help="print one JSON object")
+    arm_check.set_defaults(handler=_cmd_arm_check)
+    arm_fk = arm_commands.add_parser("fk", help="flange pose of six joint angles")
+    arm_fk.add_argument("q", nargs=6, type=_number(float, label="joint angle"), metavar="Q")
+    arm_fk.add_argument("--degrees", action="store_true", help="angles in degrees (default radians)")
+    arm_fk.add_argument("--json", action="store_true", help="print one JSON object")
+    arm_fk.set_defaults(handler=_cmd_arm_fk)
+    arm_ik = arm_commands.add_parser("ik", help="every joint solution for a tool position (mm), inside the ranges")
+    arm_ik.add_argument("position", nargs=3, type=_number(float, label="coordinate"), metavar="X")
+    arm_ik.add_argument("--quaternion", nargs=4, type=_number(float, label="quaternion"), default=None,
+                        metavar="W", help="tool2base orientation (default: pointing down)")
+    arm_ik.add_argument("--tool", nargs=3, type=_number(float, label="tool"), default=[0.0, 0.0, 0.0],
+                        metavar="T", help="tool point in the flange frame, mm (default the flange)")
+    arm_ik.add_argument("--degrees", action="store_true", help="print degrees (default radians)")
+    arm_ik.add_argument("--json", action="store_true", help="print one JSON object")
+    arm_ik.set_defaults(handler=_cmd_arm_ik)
 
     bench = commands.add_parser("bench", help="benchmark planners on scenes through ompl.tools.Benchmark")
     bench.add_argument("scenes", nargs="*", metavar="SCENE", help="scene files (default: scenes/paper_*.yaml)")

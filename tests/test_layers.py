@@ -17,8 +17,9 @@ ALLOWED = {
     "geometry": {"core", "geometry"},
     "scene": {"core", "geometry", "scene", "errors", "files"},
     "planners": {"core", "geometry", "scene", "planners"},
-    "bench": {"core", "geometry", "scene", "planners", "bench", "errors", "files"},
-    "cli": {"core", "geometry", "scene", "planners", "bench", "errors", "files"},
+    "robots": {"core", "geometry", "scene", "planners", "robots"},
+    "bench": {"core", "geometry", "scene", "planners", "robots", "bench", "errors", "files"},
+    "cli": {"core", "geometry", "scene", "planners", "robots", "bench", "errors", "files"},
     "__init__": {"core", "geometry", "scene", "planners", "errors"},
 }
 #: Third-party packages each part must not import, at any depth of the module (late imports included).
@@ -26,6 +27,7 @@ FORBIDDEN = {
     "core": {"ompl", "fcl", "trimesh", "scipy", "coacd", "pandas", "matplotlib", "yaml", "jsonschema"},
     "geometry": {"ompl"},
     "scene": {"ompl", "fcl"},
+    "robots": {"fcl"},
 }
 
 

@@ -38,6 +38,7 @@ __all__ = [
     "ClearanceWorld",
     "path_clearance",
     "clearance_from_distances",
+    "segment_distances",
 ]
 
 _GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
@@ -471,3 +472,38 @@ def path_clearance(scene_or_world, path: ArrayLike) -> PathClearance:
     nearest = np.empty((segments, primitives, 3))
     _path_sdf(path, *world.arrays, distances, parameters_t, nearest)
     return clearance_from_distances(path, distances, parameters_t, nearest, world.owners)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _segments_sdf(starts, ends, kinds, parameters, planes, plane_offsets, triangles, triangle_offsets, out):
+    scratch = np.empty(3)
+    for s in range(starts.shape[0]):
+        best = np.inf
+        for j in range(kinds.shape[0]):
+            distance, _ = _segment_min_sdf(
+                starts[s], ends[s], kinds[j], parameters[j], planes, plane_offsets, triangles, triangle_offsets,
+                scratch,
+            )
+            best = min(best, distance)
+        out[s] = best
+
+
+def segment_distances(world: ClearanceWorld, starts: ArrayLike, ends: ArrayLike) -> NDArray[np.float64]:
+    """Exact minimum signed distance from each of many separate segments to the nearest obstacle.
+
+    Parameters
+    ----------
+    world : ClearanceWorld
+    starts, ends : (k, 3) float
+        The segments' end points.
+
+    Returns
+    -------
+    distances : (k,) float
+        Negative where a segment penetrates (the deepest penetration); ``inf`` without obstacles.
+    """
+    starts = np.ascontiguousarray(check_points(starts))
+    ends = np.ascontiguousarray(check_points(ends))
+    out = np.empty(len(starts))
+    _segments_sdf(starts, ends, *world.arrays, out)
+    return out

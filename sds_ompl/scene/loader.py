@@ -58,6 +58,9 @@ class Scene:
     source : str
         The file it came from, for messages.
     description : str
+    robot : dict or None
+        The ``robot`` block: ``model``, ``tool`` (3,) mm, ``orientation`` (3, 3) ``tool2base`` and
+        ``link_radii`` (or None), see :mod:`sds_ompl.robots`.
     """
 
     name: str
@@ -70,6 +73,7 @@ class Scene:
     energy_overrides: dict[str, Any] = field(default_factory=dict)
     source: str = "<scene>"
     description: str = ""
+    robot: dict | None = None
 
     @cached_property
     def geometry(self) -> ObstacleGeometry:
@@ -206,6 +210,25 @@ def _build_obstacle(spec, base_dir, source, field_name, use_mesh_cache):
     return _build_mesh(spec, base_dir, source, field_name, use_mesh_cache)
 
 
+def _robot_block(block, units, source):
+    """The scene's ``robot`` block with its defaults filled in and its orientation as a matrix."""
+    if block is None:
+        return None
+    if units != "mm":
+        raise SceneError(source, "robot", f"the arm models are in mm; this scene is in {units}")
+    orientation = block.get("orientation", "down")
+    if orientation == "down":
+        matrix = np.array([[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, -1.0]])
+    else:
+        matrix = quaternion_to_matrix(_quaternion(orientation, source, "robot.orientation"))
+    return {
+        "model": block["model"],
+        "tool": np.array(block.get("tool", (0.0, 0.0, 0.0)), dtype=float),
+        "orientation": matrix,
+        "link_radii": None if "link_radii" not in block else np.array(block["link_radii"], dtype=float),
+    }
+
+
 def scene_from_dict(
     data: dict[str, Any],
     source: str | os.PathLike[str] = "<scene>",
@@ -257,6 +280,7 @@ def scene_from_dict(
         energy_overrides=dict(data.get("energy", {})),
         source=str(source),
         description=data.get("description", ""),
+        robot=_robot_block(data.get("robot"), data["units"], source),
     )
     for label in ("start", "goal"):
         point = getattr(scene, label)

@@ -1,0 +1,241 @@
+"""Can the arm follow a tool path?  Inverse kinematics along it, joint ranges, joint steps, link clearance, time.
+
+The path is the tool point's path in the robot's base frame (mm).  It is sampled every ``resolution`` mm;
+at each sample the flange must hold the tool point there with a fixed orientation.  One IK branch is chosen
+at the start (the solution nearest the zero pose, or nearest ``start_q``) and followed: each sample takes the
+solution nearest the previous joint angles, so a branch flip shows as a large joint step, which fails the
+check.  Every link capsule is measured against every obstacle with the exact closed-form distances of
+:mod:`sds_ompl.geometry.clearance` (the tests hold them against FCL's capsule distances).  The traversal time
+is the shortest that keeps every joint at or under its maximum speed between samples.
+"""
+
+import csv
+import io
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..core.paths import check_points
+from ..geometry.clearance import segment_distances
+from ..geometry.world import ObstacleGeometry
+from .rv2f import POINTING_DOWN, RV2F
+
+__all__ = [
+    "ArmCheck", "check_path", "check_scene_path", "robot_for_scene", "densify", "link_clearances", "MAX_JOINT_STEP",
+    "ROBOTS",
+]
+
+#: Largest joint change (rad) between neighbouring samples that counts as following one branch.
+MAX_JOINT_STEP = 0.2
+
+
+@dataclass
+class ArmCheck:
+    """The result of :func:`check_path`.
+
+    Attributes
+    ----------
+    feasible : bool
+        Reachable, inside the ranges, no branch flip and no link collision along the whole path.
+    reachable : bool
+        Every sample has an IK solution (ranges aside).
+    within_limits : bool
+        Every sample has one inside the joint ranges.
+    max_joint_step_rad : float
+        Largest change of any joint between neighbouring samples.
+    min_link_clearance : float
+        Smallest distance (mm) between any link capsule and any obstacle (negative: penetration).
+    link_collision : bool
+    traversal_time_s : float
+        Shortest time that keeps every joint at or under its maximum speed.
+    first_failure_at : float or None
+        Arc length (mm) along the path of the first failing sample.
+    reason : str
+        Why it is not feasible (empty when it is).
+    arc, points, joints, times : arrays
+        Per sample: arc length (k,), tool point (k, 3), joint angles (k, 6), time (k,); samples after a
+        reach or range failure are left out.
+    """
+
+    feasible: bool
+    reachable: bool
+    within_limits: bool
+    max_joint_step_rad: float
+    min_link_clearance: float
+    link_collision: bool
+    traversal_time_s: float
+    first_failure_at: float | None
+    reason: str
+    arc: NDArray[np.float64] = field(repr=False)
+    points: NDArray[np.float64] = field(repr=False)
+    joints: NDArray[np.float64] = field(repr=False)
+    times: NDArray[np.float64] = field(repr=False)
+
+    def as_dict(self) -> dict:
+        """dict: the JSON fields (the ``arm`` object of ``sds-ompl plan --check-arm --json``)."""
+        return {
+            "feasible": bool(self.feasible), "reachable": bool(self.reachable),
+            "within_limits": bool(self.within_limits), "max_joint_step_rad": float(self.max_joint_step_rad),
+            "min_link_clearance": float(self.min_link_clearance), "link_collision": bool(self.link_collision),
+            "traversal_time_s": float(self.traversal_time_s),
+            "first_failure_at": None if self.first_failure_at is None else float(self.first_failure_at),
+            "reason": self.reason, "samples": int(len(self.arc)),
+        }
+
+    def trajectory_csv(self) -> str:
+        """str: the joint trajectory as CSV with header ``t,q1,...,q6`` (s, rad)."""
+        buffer = io.StringIO()
+        writer = csv.writer(buffer, lineterminator="\n")
+        writer.writerow(["t", "q1", "q2", "q3", "q4", "q5", "q6"])
+        writer.writerows([[repr(float(t)), *map(repr, map(float, q))] for t, q in zip(self.times, self.joints)])
+        return buffer.getvalue()
+
+
+def densify(path: ArrayLike, resolution: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Samples of a polyline at most ``resolution`` apart, every waypoint included.
+
+    Returns
+    -------
+    points : (k, 3) float
+    arc : (k,) float
+        Arc length of each sample from the start.
+    """
+    path = check_points(path)
+    if not resolution > 0:
+        raise ValueError(f"resolution must be > 0, got {resolution}")
+    points, arc, travelled = [path[0]], [0.0], 0.0
+    for first, second in zip(path[:-1], path[1:]):
+        length = float(np.linalg.norm(second - first))
+        count = max(1, int(np.ceil(length / resolution)))
+        for step in range(1, count + 1):
+            points.append(first + (second - first) * step / count)
+            arc.append(travelled + length * step / count)
+        travelled += length
+    return np.array(points), np.array(arc)
+
+
+def _obstacle_world(scene_or_obstacles):
+    geometry = getattr(scene_or_obstacles, "geometry", None)
+    if geometry is None:
+        geometry = scene_or_obstacles if isinstance(scene_or_obstacles, ObstacleGeometry) else ObstacleGeometry(
+            scene_or_obstacles)
+    return geometry.clearance
+
+
+def link_clearances(robot: RV2F, world, q: ArrayLike) -> NDArray[np.float64]:
+    """(..., 5) float: distance (mm) from each link capsule to the nearest obstacle, for joint angles ``q``."""
+    segments = robot.link_segments(q)
+    flat = segments.reshape(-1, 2, 3)
+    distances = segment_distances(world, flat[:, 0], flat[:, 1]).reshape(segments.shape[:-2])
+    return distances - robot.link_radii
+
+
+def check_path(
+    robot: RV2F,
+    scene_or_obstacles,
+    path: ArrayLike,
+    orientation: ArrayLike = POINTING_DOWN,
+    tool: ArrayLike = (0.0, 0.0, 0.0),
+    resolution: float = 2.0,
+    max_joint_step: float = MAX_JOINT_STEP,
+    start_q: ArrayLike | None = None,
+) -> ArmCheck:
+    """Check that ``robot`` can follow a tool path among a scene's obstacles (see the module text).
+
+    Parameters
+    ----------
+    robot : RV2F
+    scene_or_obstacles : Scene, ObstacleGeometry or sequence of shapes
+        In the robot's base frame, mm.
+    path : (m, 3) float
+        The tool point's waypoints (mm).
+    orientation : (3, 3) float
+        ``tool2base`` rotation held along the path (default: pointing down).
+    tool : (3,) float
+        The tool point in the flange frame (mm); the flange itself by default.
+    resolution : float
+        Largest distance (mm) between samples.
+    max_joint_step : float
+        Largest joint change (rad) between samples before it counts as a branch flip.
+    start_q : (6,) float or None
+        Joint angles to start nearest to; default the zero pose.
+
+    Returns
+    -------
+    check : ArmCheck
+    """
+    orientation, tool = np.asarray(orientation, dtype=float), np.asarray(tool, dtype=float)
+    points, arc = densify(path, resolution)
+    world = _obstacle_world(scene_or_obstacles)
+    reference = np.zeros(6) if start_q is None else np.asarray(start_q, dtype=float)
+    joints, reason, failure, reachable, within = [], "", None, True, True
+    max_step = 0.0
+    for index, point in enumerate(points):
+        pose = np.eye(4)
+        pose[:3, :3], pose[:3, 3] = orientation, point - orientation @ tool
+        solutions = robot.ik(pose)
+        if not solutions:
+            if robot.ik(pose, within_limits=False):
+                within, reason = False, f"no inverse kinematics solution inside the joint ranges at {point.round(3)}"
+            else:
+                reachable, within = False, False
+                reason = f"the tool point {point.round(3).tolist()} is out of the arm's reach"
+            failure = float(arc[index])
+            break
+        previous = joints[-1] if joints else reference
+        steps = [np.max(np.abs(solution - previous)) for solution in solutions]
+        chosen = solutions[int(np.argmin(steps))]
+        if joints:
+            step = float(np.max(np.abs(chosen - previous)))
+            max_step = max(max_step, step)
+            if step > max_joint_step and failure is None:
+                joint = int(np.argmax(np.abs(chosen - previous)))
+                reason = (f"J{joint + 1} jumps {step:.3f} rad between neighbouring samples (a branch flip) "
+                          f"at arc length {arc[index]:.1f}")
+                failure = float(arc[index])
+        joints.append(chosen)
+    joints = np.array(joints).reshape(-1, 6)
+    kept = len(joints)
+    clearances = link_clearances(robot, world, joints) if kept else np.zeros((0, 5))
+    per_sample = clearances.min(axis=1) if clearances.size else np.full(kept, np.inf)
+    min_clearance = float(per_sample.min()) if kept else float("nan")
+    colliding = np.flatnonzero(per_sample <= 0.0)
+    if len(colliding):
+        first = int(colliding[0])
+        if failure is None or arc[first] < failure:
+            link = robot.link_names[int(np.argmin(clearances[first]))]
+            reason = f"the {link} collides with an obstacle ({per_sample[first]:.2f} mm) at arc length {arc[first]:.1f}"
+            failure = float(arc[first])
+    steps = np.abs(np.diff(joints, axis=0)) / robot.max_speed if kept > 1 else np.zeros((0, 6))
+    times = np.concatenate([[0.0], np.cumsum(steps.max(axis=1))]) if kept else np.zeros(0)
+    return ArmCheck(
+        feasible=failure is None, reachable=reachable, within_limits=within, max_joint_step_rad=max_step,
+        min_link_clearance=min_clearance, link_collision=bool(len(colliding)),
+        traversal_time_s=float(times[-1]) if kept else float("nan"), first_failure_at=failure, reason=reason,
+        arc=arc[:kept], points=points[:kept], joints=joints, times=times,
+    )
+
+
+ROBOTS = {"rv2f": RV2F}
+
+
+def robot_for_scene(scene) -> RV2F:
+    """The arm a scene's ``robot`` block names (with its link radii).
+
+    Raises
+    ------
+    ValueError
+        When the scene has no robot block.
+    """
+    block = getattr(scene, "robot", None)
+    if block is None:
+        raise ValueError(f"{scene.source}: the scene has no robot block")
+    return ROBOTS[block["model"]](link_radii=block.get("link_radii"))
+
+
+def check_scene_path(scene, path: ArrayLike, resolution: float = 2.0) -> ArmCheck:
+    """:func:`check_path` with the arm, tool and orientation of a scene's ``robot`` block."""
+    robot = robot_for_scene(scene)
+    block = scene.robot
+    return check_path(robot, scene, path, orientation=block["orientation"], tool=block["tool"], resolution=resolution)

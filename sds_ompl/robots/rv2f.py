@@ -1,0 +1,265 @@
+"""The Mitsubishi RV-2F-D arm as data: joint chain, ranges, speeds, link capsules; forward and inverse kinematics.
+
+The joint chain, ranges and maximum speeds are the maker's ROS 2 description (``rv2fr_macro.xacro``): every
+joint origin has zero rotation, the zero pose points the arm straight up, and lengths are in millimetres:
+
+======  ===========================  ====  ===============  ===============
+joint   origin from the previous     axis  range (deg)      max speed (deg/s)
+======  ===========================  ====  ===============  ===============
+J1      (0, 0, 0)                    z     -240 .. 240      300
+J2      (0, 0, 295)                  y     -120 .. 120      150
+J3      (0, 0, 230)                  y     0 .. 160         300
+J4      (-50, 0, 0)                  z     -200 .. 200      450
+J5      (0, 0, 270)                  y     -120 .. 120      450
+J6      (0, 0, 70), the flange       z     -360 .. 360      720
+======  ===========================  ====  ===============  ===============
+
+J4, J5 and J6 meet in the J5 origin (a spherical wrist), so the inverse kinematics is closed form: the wrist
+centre fixes J1 (two shoulder branches) and J2, J3 (two elbow branches); the wrist's rotation is a z-y-z
+Euler triple (two wrist branches); J1, J4 and J6 have ranges wider than a turn, so each branch can appear
+once more shifted by a full turn.
+
+The link capsules are this package's estimate of the arm's outline, not the maker's CAD: radius 60 mm
+round the base column, 45 mm along the upper arm (J2 to J3), 40 mm across the elbow (J3 to J4) and 35 mm
+along the forearm (J4 to J5), 30 mm over the wrist (J5 to the flange).  They are a parameter
+(``link_radii``), so a user with the real dimensions can set them.
+"""
+
+from dataclasses import dataclass
+from importlib import resources
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = ["Joint", "RV2F", "POINTING_DOWN", "rotation_y", "rotation_z"]
+
+#: The flange pointing straight down: its z axis along the base's -z (a half turn about the base x axis).
+POINTING_DOWN = np.array([[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, -1.0]])
+
+
+@dataclass(frozen=True)
+class Joint:
+    """One revolute joint of the chain.
+
+    Attributes
+    ----------
+    name : str
+    origin : (3,) float
+        From the previous joint's frame (mm), no rotation.
+    axis : {"y", "z"}
+    lower, upper : float
+        Range (rad).
+    max_speed : float
+        rad/s.
+    """
+
+    name: str
+    origin: tuple
+    axis: str
+    lower: float
+    upper: float
+    max_speed: float
+
+
+def _degrees(*values):
+    return tuple(float(np.radians(value)) for value in values)
+
+
+_JOINTS = (
+    Joint("J1", (0.0, 0.0, 0.0), "z", *_degrees(-240, 240, 300)),
+    Joint("J2", (0.0, 0.0, 295.0), "y", *_degrees(-120, 120, 150)),
+    Joint("J3", (0.0, 0.0, 230.0), "y", *_degrees(0, 160, 300)),
+    Joint("J4", (-50.0, 0.0, 0.0), "z", *_degrees(-200, 200, 450)),
+    Joint("J5", (0.0, 0.0, 270.0), "y", *_degrees(-120, 120, 450)),
+    Joint("J6", (0.0, 0.0, 70.0), "z", *_degrees(-360, 360, 720)),
+)
+
+#: Capsules of the links, each ``(name, k, start, end)`` with the axis end points in joint k's frame (J1 .. J6
+#: are 1 .. 6): the base column, upper arm, elbow, forearm and wrist, each from its joint to the next.
+_LINKS = (
+    ("base", 1, (0.0, 0.0, 0.0), (0.0, 0.0, 295.0)),
+    ("upper_arm", 2, (0.0, 0.0, 0.0), (0.0, 0.0, 230.0)),
+    ("elbow", 3, (0.0, 0.0, 0.0), (-50.0, 0.0, 0.0)),
+    ("forearm", 4, (0.0, 0.0, 0.0), (0.0, 0.0, 270.0)),
+    ("wrist", 5, (0.0, 0.0, 0.0), (0.0, 0.0, 70.0)),
+)
+_LINK_RADII = (60.0, 45.0, 40.0, 35.0, 30.0)
+
+
+def rotation_z(angles: ArrayLike) -> NDArray[np.float64]:
+    """(..., 3, 3) float: rotations about z by ``angles`` (rad)."""
+    angles = np.asarray(angles, dtype=float)
+    c, s = np.cos(angles), np.sin(angles)
+    zero, one = np.zeros_like(angles), np.ones_like(angles)
+    return np.stack([np.stack([c, -s, zero], -1), np.stack([s, c, zero], -1), np.stack([zero, zero, one], -1)], -2)
+
+
+def rotation_y(angles: ArrayLike) -> NDArray[np.float64]:
+    """(..., 3, 3) float: rotations about y by ``angles`` (rad)."""
+    angles = np.asarray(angles, dtype=float)
+    c, s = np.cos(angles), np.sin(angles)
+    zero, one = np.zeros_like(angles), np.ones_like(angles)
+    return np.stack([np.stack([c, zero, s], -1), np.stack([zero, one, zero], -1), np.stack([-s, zero, c], -1)], -2)
+
+
+_ROTATIONS = {"y": rotation_y, "z": rotation_z}
+
+
+class RV2F:
+    """The RV-2F-D arm (see the module text for the data and where it comes from).
+
+    Parameters
+    ----------
+    link_radii : sequence of 5 float or None
+        Capsule radii (mm) of the base column, upper arm, elbow, forearm and wrist.
+
+    Attributes
+    ----------
+    joints : tuple of Joint
+    lower, upper, max_speed : (6,) float
+    """
+
+    name = "rv2f"
+
+    def __init__(self, link_radii: ArrayLike | None = None) -> None:
+        self.joints = _JOINTS
+        self.lower = np.array([joint.lower for joint in _JOINTS])
+        self.upper = np.array([joint.upper for joint in _JOINTS])
+        self.max_speed = np.array([joint.max_speed for joint in _JOINTS])
+        radii = np.array(_LINK_RADII if link_radii is None else link_radii, dtype=float)
+        if radii.shape != (len(_LINKS),) or not np.all(radii > 0):
+            raise ValueError(f"link_radii must be {len(_LINKS)} positive radii (mm), got {radii.tolist()}")
+        self.link_radii = radii
+        self.link_names = tuple(name for name, *_ in _LINKS)
+
+    # -- kinematics --------------------------------------------------------------------------------------
+
+    def link_frames(self, q: ArrayLike) -> NDArray[np.float64]:
+        """Joint frames in the base frame.
+
+        Parameters
+        ----------
+        q : (..., 6) float
+            Joint angles (rad).
+
+        Returns
+        -------
+        frames : (..., 6, 4, 4) float
+            ``joint2base`` of J1 .. J6 (J6's frame is the flange), each after its own rotation.
+        """
+        q = np.asarray(q, dtype=float)
+        if q.shape[-1] != 6:
+            raise ValueError(f"q must have 6 joint angles in its last axis, got shape {q.shape}")
+        frame = np.broadcast_to(np.eye(4), (*q.shape[:-1], 4, 4)).copy()
+        frames = []
+        for index, joint in enumerate(self.joints):
+            step = np.broadcast_to(np.eye(4), frame.shape).copy()
+            step[..., :3, :3] = _ROTATIONS[joint.axis](q[..., index])
+            step[..., :3, 3] = joint.origin
+            frame = frame @ step
+            frames.append(frame)
+        return np.stack(frames, axis=-3)
+
+    def fk(self, q: ArrayLike) -> NDArray[np.float64]:
+        """(..., 4, 4) float: ``flange2base`` for joint angles ``q`` (..., 6) (rad); lengths in mm."""
+        return self.link_frames(q)[..., -1, :, :]
+
+    def within_limits(self, q: ArrayLike, tolerance: float = 1e-9) -> NDArray[np.bool_]:
+        """(...,) bool: every joint angle inside its range (rad)."""
+        q = np.asarray(q, dtype=float)
+        return np.all((q >= self.lower - tolerance) & (q <= self.upper + tolerance), axis=-1)
+
+    def ik(self, pose: ArrayLike, within_limits: bool = True) -> list:
+        """Every closed-form solution for a flange pose.
+
+        Parameters
+        ----------
+        pose : (4, 4) float
+            ``flange2base`` (mm).
+        within_limits : bool
+            Keep only solutions inside the joint ranges (with each branch's full-turn copies that fit).
+
+        Returns
+        -------
+        solutions : list of (6,) float
+            Empty when the pose is out of reach.
+        """
+        pose = np.asarray(pose, dtype=float)
+        rotation, position = pose[:3, :3], pose[:3, 3]
+        wrist = position - self.joints[5].origin[2] * rotation[:, 2]
+        shoulder_height = self.joints[1].origin[2]
+        upper, (offset, _, forearm) = self.joints[2].origin[2], np.add(self.joints[3].origin, self.joints[4].origin)
+        reach = np.hypot(offset, forearm)
+        phi = np.arctan2(-offset, forearm)  # u_z = -offset sin q3 + forearm cos q3 = reach cos(q3 - phi)
+        radial = np.hypot(wrist[0], wrist[1])
+        base_angle = np.arctan2(wrist[1], wrist[0]) if radial > 1e-12 else 0.0
+        solutions = []
+        for q1, x in ((base_angle, radial), (base_angle + np.pi, -radial)):
+            dx, dz = x, wrist[2] - shoulder_height
+            cosine = (dx * dx + dz * dz - upper * upper - reach * reach) / (2.0 * upper * reach)
+            if abs(cosine) > 1.0 + 1e-12:
+                continue
+            spread = np.arccos(np.clip(cosine, -1.0, 1.0))
+            for q3 in {phi + spread, phi - spread}:
+                ux = offset * np.cos(q3) + forearm * np.sin(q3)
+                uz = -offset * np.sin(q3) + forearm * np.cos(q3)
+                q2 = np.arctan2(dx, dz) - np.arctan2(ux, upper + uz)
+                arm = rotation_z(q1) @ rotation_y(q2 + q3)
+                for q4, q5, q6 in _zyz(arm.T @ rotation):
+                    solutions.append(_wrap(np.array([q1, q2, q3, q4, q5, q6])))
+        if within_limits:
+            solutions = [copy for solution in solutions for copy in self._turn_copies(solution)]
+        return _unique(solutions)
+
+    def _turn_copies(self, q):
+        """``q`` and its copies shifted by full turns on each joint, all inside the ranges."""
+        options = []
+        for index, angle in enumerate(q):
+            shifts = [angle + turn * 2 * np.pi for turn in (-2, -1, 0, 1, 2)]
+            options.append([a for a in shifts if self.lower[index] - 1e-9 <= a <= self.upper[index] + 1e-9])
+        copies = [np.zeros(0)]
+        for choices in options:
+            copies = [np.append(copy, choice) for copy in copies for choice in choices]
+        return copies
+
+    # -- geometry ----------------------------------------------------------------------------------------
+
+    def link_segments(self, q: ArrayLike) -> NDArray[np.float64]:
+        """(..., 5, 2, 3) float: each link capsule's axis end points in the base frame (mm)."""
+        frames = self.link_frames(q)
+        segments = []
+        for _, joint, start, end in _LINKS:
+            pose = frames[..., joint - 1, :, :]
+            ends = np.stack([np.asarray(start), np.asarray(end)])  # (2, 3)
+            segments.append(np.einsum("...ij,kj->...ki", pose[..., :3, :3], ends) + pose[..., None, :3, 3])
+        return np.stack(segments, axis=-3)
+
+    @staticmethod
+    def urdf() -> str:
+        """str: the arm as a URDF document (``sds_ompl/robots/rv2f.urdf``), for ROS tools."""
+        return resources.files(__package__).joinpath("rv2f.urdf").read_text()
+
+
+def _zyz(rotation):
+    """The two (q4, q5, q6) with ``Rz(q4) Ry(q5) Rz(q6) = rotation`` (one, with q4 = 0, at the singularity)."""
+    sine = np.hypot(rotation[0, 2], rotation[1, 2])
+    if sine < 1e-9:  # q5 = 0 or pi: only q4 + q6 (or q4 - q6) is fixed
+        if rotation[2, 2] > 0:
+            return [(0.0, 0.0, np.arctan2(rotation[1, 0], rotation[0, 0]))]
+        return [(0.0, np.pi, np.arctan2(-rotation[1, 0], -rotation[0, 0]))]
+    q5 = np.arctan2(sine, rotation[2, 2])
+    first = (np.arctan2(rotation[1, 2], rotation[0, 2]), q5, np.arctan2(rotation[2, 1], -rotation[2, 0]))
+    second = (np.arctan2(-rotation[1, 2], -rotation[0, 2]), -q5, np.arctan2(-rotation[2, 1], rotation[2, 0]))
+    return [first, second]
+
+
+def _wrap(q):
+    return (q + np.pi) % (2 * np.pi) - np.pi
+
+
+def _unique(solutions, tolerance=1e-9):
+    kept = []
+    for solution in solutions:
+        if not any(np.max(np.abs(solution - other)) < tolerance for other in kept):
+            kept.append(solution)
+    return kept

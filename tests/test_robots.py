@@ -1,0 +1,218 @@
+"""The RV-2F-D model: kinematics by hand and by pinocchio from the URDF, IK round trips, the path check."""
+
+import json
+import math
+import xml.etree.ElementTree as ElementTree
+
+import fcl
+import numpy as np
+import pytest
+from conftest import SCENES
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from sds_ompl.robots import POINTING_DOWN, RV2F, check_path, check_scene_path, link_clearances
+from sds_ompl.scene import load_scene
+
+ROBOT = RV2F()
+
+
+def chain_by_hand(q):
+    """The maker's chain written out: translate to each joint's origin, rotate about its axis."""
+
+    def rotation(axis, angle):
+        c, s = math.cos(angle), math.sin(angle)
+        return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]]) if axis == "z" else np.array([[c, 0, s], [0, 1, 0],
+                                                                                        [-s, 0, c]])
+
+    origins = [(0, 0, 0), (0, 0, 295), (0, 0, 230), (-50, 0, 0), (0, 0, 270), (0, 0, 70)]
+    axes = "zyyzyz"
+    pose = np.eye(4)
+    for origin, axis, angle in zip(origins, axes, q):
+        step = np.eye(4)
+        step[:3, :3], step[:3, 3] = rotation(axis, angle), origin
+        pose = pose @ step
+    return pose
+
+
+def test_zero_pose_points_straight_up():
+    pose = ROBOT.fk(np.zeros(6))
+    np.testing.assert_allclose(pose[:3, 3], [-50.0, 0.0, 865.0])  # 295 + 230 + 270 + 70 up, 50 back
+    np.testing.assert_allclose(pose[:3, :3], np.eye(3), atol=1e-15)
+
+
+def test_j2_at_90_degrees_lays_the_arm_forward():
+    # J2 tips everything above it forward: the upper arm (230) along +x; the forearm's (-50, 270 + 70)
+    # becomes (+340, +50).
+    pose = ROBOT.fk([0, math.pi / 2, 0, 0, 0, 0])
+    np.testing.assert_allclose(pose[:3, 3], [570.0, 0.0, 345.0], atol=1e-12)
+    np.testing.assert_allclose(pose[:3, 2], [1.0, 0.0, 0.0], atol=1e-15)
+
+
+def random_configurations(count, seed):
+    return np.random.default_rng(seed).uniform(ROBOT.lower, ROBOT.upper, (count, 6))
+
+
+def test_fk_is_the_chain_and_vectorised():
+    q = random_configurations(50, 3)
+    poses = ROBOT.fk(q)
+    assert poses.shape == (50, 4, 4)
+    for angles, pose in zip(q, poses):
+        np.testing.assert_allclose(pose, chain_by_hand(angles), atol=1e-9)
+
+
+def test_fk_agrees_with_pinocchio_from_the_urdf():
+    pinocchio = pytest.importorskip("pinocchio")
+    model = pinocchio.buildModelFromXML(ROBOT.urdf())
+    data = model.createData()
+    assert model.nq == 6
+    for q in random_configurations(200, 5):
+        pinocchio.forwardKinematics(model, data, q)
+        flange = data.oMi[6]
+        pose = ROBOT.fk(q)
+        np.testing.assert_allclose(flange.rotation, pose[:3, :3], atol=1e-12)
+        np.testing.assert_allclose(1000.0 * flange.translation, pose[:3, 3], atol=1e-9)  # URDF in metres
+
+
+def test_the_urdf_holds_the_models_ranges_speeds_and_origins():
+    root = ElementTree.fromstring(ROBOT.urdf())
+    joints = root.findall("joint")
+    assert [joint.get("name") for joint in joints] == [f"J{k}" for k in range(1, 7)]
+    for joint, model in zip(joints, ROBOT.joints):
+        limit = joint.find("limit")
+        assert float(limit.get("lower")) == pytest.approx(model.lower)
+        assert float(limit.get("upper")) == pytest.approx(model.upper)
+        assert float(limit.get("velocity")) == pytest.approx(model.max_speed)
+        origin = [1000.0 * float(value) for value in joint.find("origin").get("xyz").split()]
+        np.testing.assert_allclose(origin, model.origin)
+        axis = [float(value) for value in joint.find("axis").get("xyz").split()]
+        assert axis == ([0, 0, 1] if model.axis == "z" else [0, 1, 0])
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.floats(0.0, 1.0), min_size=6, max_size=6))
+def test_ik_of_fk_contains_q(fractions):
+    q = ROBOT.lower + np.array(fractions) * (ROBOT.upper - ROBOT.lower)
+    pose = ROBOT.fk(q)
+    solutions = ROBOT.ik(pose)
+    if abs(math.sin(q[4])) < 1e-6:
+        # A wrist singularity: J4 and J6 are aligned and only their sum is fixed; the solution keeps J1-J3, J5.
+        assert any(np.max(np.abs(solution[[0, 1, 2, 4]] - q[[0, 1, 2, 4]])) < 1e-6 for solution in solutions)
+    else:
+        assert any(np.max(np.abs(solution - q)) < 1e-6 for solution in solutions)
+    for solution in solutions:
+        assert ROBOT.within_limits(solution)
+        np.testing.assert_allclose(ROBOT.fk(solution), pose, atol=1e-6)
+
+
+def test_out_of_reach_has_no_solution_and_the_command_says_so():
+    from sds_ompl.cli import main
+
+    pose = np.eye(4)
+    pose[:3, :3], pose[:3, 3] = POINTING_DOWN, [900.0, 0.0, 300.0]  # the wrist reaches 505 mm from J2
+    assert ROBOT.ik(pose) == [] and ROBOT.ik(pose, within_limits=False) == []
+    assert main(["arm", "ik", "900", "0", "300"]) == 2
+
+
+def test_within_limits():
+    assert ROBOT.within_limits(np.zeros(6))
+    assert not ROBOT.within_limits([0, 0, -0.1, 0, 0, 0])  # J3 starts at 0
+    assert ROBOT.within_limits(np.radians([240, 120, 160, 200, 120, 360]))
+
+
+# --- the Section 4 scene ----------------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def arm_scene():
+    return load_scene(SCENES / "paper_rv2f_cylinder.yaml")
+
+
+def test_link_clearance_agrees_with_fcl_capsules(arm_scene):
+    cylinder = arm_scene.obstacles[0]
+    obstacle = fcl.CollisionObject(fcl.Cylinder(cylinder.radius, cylinder.height),
+                                   fcl.Transform(np.asarray(cylinder.center)))
+    for q in random_configurations(40, 9):
+        ours = link_clearances(ROBOT, arm_scene.geometry.clearance, q)
+        for (start, end), radius, value in zip(ROBOT.link_segments(q), ROBOT.link_radii, ours):
+            axis = end - start
+            length = float(np.linalg.norm(axis))
+            z = axis / length
+            v = np.cross([0.0, 0.0, 1.0], z)
+            skew = np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
+            rotation = np.eye(3) + skew + skew @ skew / (1.0 + z[2]) if z[2] > -1 + 1e-9 else np.diag([1, -1, -1])
+            capsule = fcl.CollisionObject(fcl.Capsule(radius, length), fcl.Transform(rotation, (start + end) / 2))
+            distance = fcl.distance(capsule, obstacle, fcl.DistanceRequest(), fcl.DistanceResult())
+            if distance > 0:
+                assert value == pytest.approx(distance, abs=0.05)  # FCL's GJK on cylinders: about 1e-3 relative
+            else:
+                assert value <= 0.05
+
+
+def test_the_sds_path_passes_the_check(arm_scene):
+    from sds_ompl.bench.query import plan
+
+    report = plan(arm_scene, "sds")
+    check = check_scene_path(arm_scene, report["path"])
+    assert check.feasible, check.reason
+    assert check.min_link_clearance > 0 and check.traversal_time_s > 0
+    assert check.max_joint_step_rad < 0.2
+    tool = arm_scene.robot["tool"]
+    for q, point in zip(check.joints, check.points):  # the flange holds the tool point, pointing down
+        pose = ROBOT.fk(q)
+        np.testing.assert_allclose(pose[:3, :3], POINTING_DOWN, atol=1e-9)
+        np.testing.assert_allclose(pose[:3, 3] + pose[:3, :3] @ tool, point, atol=1e-6)
+    speeds = np.abs(np.diff(check.joints, axis=0)) / np.diff(check.times)[:, None]
+    assert np.all(speeds <= ROBOT.max_speed * (1 + 1e-9))  # the shortest time keeps every joint at its limit
+
+
+def test_a_straight_path_through_the_cylinder_fails_with_its_arc_length(arm_scene):
+    check = check_scene_path(arm_scene, [[150, -50, 170], [350, 150, 170]])  # through the cylinder's middle
+    assert not check.feasible and check.link_collision
+    assert 0 < check.first_failure_at < 283
+    assert "collides" in check.reason
+
+
+def test_a_goal_800_mm_away_is_unreachable(arm_scene):
+    check = check_scene_path(arm_scene, [[150, -50, 170], [150, -850, 170]])
+    assert not check.feasible and not check.reachable
+    assert check.first_failure_at is not None
+
+
+def test_a_path_over_the_base_axis_forces_a_branch_flip_and_says_so():
+    # The wrist centre crosses the J1 axis at arc length 100; the branch followed so far leans back past it
+    # until it leaves the ranges, and J1 must then turn half a turn between two samples.
+    check = check_path(ROBOT, [], [[100.0, 0.0, 400.0], [-100.0, 0.0, 400.0]], tool=(0, 0, 0))
+    assert not check.feasible
+    assert check.max_joint_step_rad == pytest.approx(math.pi, abs=0.1)
+    assert "J1 jumps" in check.reason and 100.0 <= check.first_failure_at <= 150.0
+
+
+def test_arm_check_command_writes_the_trajectory(tmp_path, arm_scene):
+    from sds_ompl.cli import main
+
+    path = tmp_path / "path.csv"
+    path.write_text("x,y,z\n150,-50,170\n150,-50,260\n350,150,370\n")
+    trajectory = tmp_path / "trajectory.csv"
+    status = main(["arm", "check", str(SCENES / "paper_rv2f_cylinder.yaml"), str(path), "--trajectory",
+                   str(trajectory), "--json"])
+    lines = trajectory.read_text().splitlines()
+    assert lines[0] == "t,q1,q2,q3,q4,q5,q6" and len(lines) > 100
+    assert status in (0, 3)
+
+
+def test_plan_check_arm_json(capsys):
+    from sds_ompl.cli import main
+
+    assert main(["plan", str(SCENES / "paper_rv2f_cylinder.yaml"), "--check-arm", "--json"]) == 0
+    arm = json.loads(capsys.readouterr().out)["arm"]
+    assert arm["feasible"] is True and arm["min_link_clearance"] > 0 and arm["traversal_time_s"] > 0
+    assert {"reachable", "within_limits", "max_joint_step_rad", "link_collision", "first_failure_at"} <= set(arm)
+
+
+def test_a_robot_block_naming_an_unknown_model_is_refused(tmp_path):
+    from sds_ompl.cli import main
+
+    text = (SCENES / "paper_rv2f_cylinder.yaml").read_text().replace("model: rv2f", "model: ur5")
+    (tmp_path / "bad.yaml").write_text(text)
+    assert main(["scene", "check", str(tmp_path / "bad.yaml")]) == 2
