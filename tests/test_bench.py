@@ -143,11 +143,11 @@ def test_log_rewriting_adds_columns(tmp_path):
     )
     add_columns_to_log(log, {"sds": [{"iterations": 5, "min_clearance": 0.25, "collision_free": True}, {}]})
     text = log.read_text().splitlines()
-    assert text[3] == "9 properties for each run"
-    assert "min_clearance REAL" in text
+    assert text[3] == "11 properties for each run"
+    assert "min_clearance REAL" in text and "arm_feasible BOOLEAN" in text
     runs_at = text.index("2 runs")
-    assert text[runs_at + 1] == "0.1; 1; 5; 0.25; 1; ; ; ; ; "
-    assert text[runs_at + 2] == "0.2; 0; ; ; ; ; ; ; ; "
+    assert text[runs_at + 1] == "0.1; 1; 5; 0.25; 1; ; ; ; ; ; ; "
+    assert text[runs_at + 2] == "0.2; 0; ; ; ; ; ; ; ; ; ; "
 
 
 def test_summarise_counts_collision_free_exact_runs():

@@ -216,3 +216,14 @@ def test_a_robot_block_naming_an_unknown_model_is_refused(tmp_path):
     text = (SCENES / "paper_rv2f_cylinder.yaml").read_text().replace("model: rv2f", "model: ur5")
     (tmp_path / "bad.yaml").write_text(text)
     assert main(["scene", "check", str(tmp_path / "bad.yaml")]) == 2
+
+
+def test_benchmark_rows_carry_the_arm_check(tmp_path):
+    from sds_ompl.bench import Campaign, run_campaign
+
+    campaign = Campaign(scenes=[str(SCENES / "paper_rv2f_cylinder.yaml"), str(SCENES / "paper_single_cuboid.yaml")],
+                        planners=["sds", "rrtconnect"], runs=1, time_limit=2.0, simplify=False)
+    runs, _ = run_campaign(campaign, tmp_path, show_progress=False, plots=False, log=lambda line: None)
+    arm = runs[runs["scene"] == "paper_rv2f_cylinder"]
+    assert arm["arm_feasible"].astype(bool).all() and (arm["arm_min_clearance"] > 0).all()
+    assert runs[runs["scene"] == "paper_single_cuboid"]["arm_feasible"].isna().all()  # no robot block

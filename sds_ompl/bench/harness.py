@@ -76,6 +76,8 @@ RUN_COLUMNS: dict[str, str] = {
     "nodes": "waypoints of the returned path",
     "simplified_length": "length after OMPL's PathSimplifier (empty without simplification)",
     "simplified_min_clearance": "exact minimum clearance of the simplified path",
+    "arm_feasible": "the scene's robot can follow the path (sds_ompl.robots; empty without a robot block)",
+    "arm_min_clearance": "smallest distance between the robot's links and the obstacles along the path, mm",
 }
 
 DEFAULT_PLANNERS: list[str] = ["sds", "sds-var", "sds-reduce", "sds-0.01", "rrt", "rrtconnect", "irrt"]
@@ -191,6 +193,8 @@ def result_row(
         "nodes": measured.get("nodes"),
         "simplified_length": measured.get("simplified_length"),
         "simplified_min_clearance": measured.get("simplified_min_clearance"),
+        "arm_feasible": measured.get("arm_feasible"),
+        "arm_min_clearance": measured.get("arm_min_clearance"),
     }
     return {key: _number(row[key]) for key in RUN_COLUMNS}
 

@@ -23,6 +23,8 @@ LOG_COLUMNS: dict[str, str] = {
     "collision_energy": "REAL",
     "path_energy": "REAL",
     "simplified_min_clearance": "REAL",
+    "arm_feasible": "BOOLEAN",
+    "arm_min_clearance": "REAL",
 }
 
 

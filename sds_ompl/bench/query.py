@@ -19,6 +19,7 @@ from ..planners.problem import path_to_array, scene_setup
 from ..planners.registry import make_planner
 from ..planners.sds import SDS
 from ..planners.validity import SceneValidityChecker
+from ..robots.check import check_scene_path
 
 if TYPE_CHECKING:
     from ..scene.loader import Scene
@@ -179,7 +180,9 @@ def measure_run(
         (the straight line's), ``total_energy``, ``collision_energy`` and
         ``path_energy`` (of the path resampled to the energy's node count,
         so that every planner's path is scored alike), and with
-        ``simplify`` ``simplified_length`` and ``simplified_min_clearance``.
+        ``simplify`` ``simplified_length`` and ``simplified_min_clearance``;
+        for a scene with a robot block, ``arm_feasible`` and ``arm_min_clearance``
+        (:func:`sds_ompl.robots.check_scene_path`).
     """
     si = setup.getSpaceInformation()
     measured = {"iterations": planner_iterations(planner, si)}
@@ -199,6 +202,9 @@ def measure_run(
         min_clearance=float(clearance.min_clearance), collision_free=bool(clearance.collision_free),
         total_energy=energy.total_energy, collision_energy=energy.collision_energy, path_energy=energy.path_energy,
     )
+    if scene.robot is not None:
+        arm = check_scene_path(scene, path)
+        measured.update(arm_feasible=bool(arm.feasible), arm_min_clearance=float(arm.min_link_clearance))
     if simplify:
         simplified = og.PathGeometric(setup.getSolutionPath())
         og.PathSimplifier(si).simplify(simplified, 1.0)

@@ -25,6 +25,7 @@ along the forearm (J4 to J5), 30 mm over the wrist (J5 to the flange).  They are
 (``link_radii``), so a user with the real dimensions can set them.
 """
 
+import itertools
 from dataclasses import dataclass
 from importlib import resources
 
@@ -32,6 +33,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 __all__ = ["Joint", "RV2F", "POINTING_DOWN", "rotation_y", "rotation_z"]
+
+_TURN = 2 * np.pi
 
 #: The flange pointing straight down: its z axis along the base's -z (a half turn about the base x axis).
 POINTING_DOWN = np.array([[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, -1.0]])
@@ -126,6 +129,7 @@ class RV2F:
         self.lower = np.array([joint.lower for joint in _JOINTS])
         self.upper = np.array([joint.upper for joint in _JOINTS])
         self.max_speed = np.array([joint.max_speed for joint in _JOINTS])
+        self._bounds = ((self.lower - 1e-9).tolist(), (self.upper + 1e-9).tolist())
         radii = np.array(_LINK_RADII if link_radii is None else link_radii, dtype=float)
         if radii.shape != (len(_LINKS),) or not np.all(radii > 0):
             raise ValueError(f"link_radii must be {len(_LINKS)} positive radii (mm), got {radii.tolist()}")
@@ -204,7 +208,7 @@ class RV2F:
                 ux = offset * np.cos(q3) + forearm * np.sin(q3)
                 uz = -offset * np.sin(q3) + forearm * np.cos(q3)
                 q2 = np.arctan2(dx, dz) - np.arctan2(ux, upper + uz)
-                arm = rotation_z(q1) @ rotation_y(q2 + q3)
+                arm = _rz(q1) @ _ry(q2 + q3)
                 for q4, q5, q6 in _zyz(arm.T @ rotation):
                     solutions.append(_wrap(np.array([q1, q2, q3, q4, q5, q6])))
         if within_limits:
@@ -213,14 +217,13 @@ class RV2F:
 
     def _turn_copies(self, q):
         """``q`` and its copies shifted by full turns on each joint, all inside the ranges."""
-        options = []
-        for index, angle in enumerate(q):
-            shifts = [angle + turn * 2 * np.pi for turn in (-2, -1, 0, 1, 2)]
-            options.append([a for a in shifts if self.lower[index] - 1e-9 <= a <= self.upper[index] + 1e-9])
-        copies = [np.zeros(0)]
-        for choices in options:
-            copies = [np.append(copy, choice) for copy in copies for choice in choices]
-        return copies
+        choices = []
+        for angle, low, high in zip(q.tolist(), self._bounds[0], self._bounds[1]):
+            options = [angle + turns * _TURN for turns in (-2, -1, 0, 1, 2) if low <= angle + turns * _TURN <= high]
+            if not options:
+                return []
+            choices.append(options)
+        return [np.array(copy) for copy in itertools.product(*choices)]
 
     # -- geometry ----------------------------------------------------------------------------------------
 
@@ -238,6 +241,16 @@ class RV2F:
     def urdf() -> str:
         """str: the arm as a URDF document (``sds_ompl/robots/rv2f.urdf``), for ROS tools."""
         return resources.files(__package__).joinpath("rv2f.urdf").read_text()
+
+
+def _rz(angle):
+    c, s = np.cos(angle), np.sin(angle)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def _ry(angle):
+    c, s = np.cos(angle), np.sin(angle)
+    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
 
 
 def _zyz(rotation):
