@@ -1,0 +1,102 @@
+"""Planning in the RV-2F-D's joint space on the Section 4 scene: SDS (12 coordinate moves), SDS refining
+RRT-Connect, and RRT-Connect, each from an IK solution of the start to one of the goal.
+
+The joint space is the six joint ranges (rad); a configuration is valid when every link capsule clears the
+cylinder (``sds_ompl.robots.joint_space``).  The start configuration is the IK solution nearest the zero
+pose, the goal the one nearest the start, both with the scene's tool and orientation.  Each planner gets
+``--runs`` solves (thread-free ``timedPlannerTerminationCondition``, ``--time-limit`` s) after a warm-up;
+the script prints the share of exact solutions, the median solve time, the median joint-path length (rad)
+and the median smallest link clearance along the path, checked at 0.01 rad steps (mm).
+"""
+
+import argparse
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from ompl import base as ob
+from ompl import geometric as og
+
+from sds_ompl.bench.query import quiet_ompl, seed_ompl
+from sds_ompl.planners import SDS, path_to_array
+from sds_ompl.robots import robot_for_scene
+from sds_ompl.robots.check import link_clearances
+from sds_ompl.robots.joint_space import arm_clearance_fn, joint_path_length, joint_space_setup
+from sds_ompl.scene import load_scene
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def configuration(robot, scene, point, near):
+    pose = np.eye(4)
+    rotation = scene.robot["orientation"]
+    pose[:3, :3], pose[:3, 3] = rotation, np.asarray(point) - rotation @ scene.robot["tool"]
+    solutions = robot.ik(pose)
+    return min(solutions, key=lambda q: np.max(np.abs(q - near)))
+
+
+def dense_clearance(robot, world, path, step=0.01):
+    samples = [path[0]]
+    for first, second in zip(path[:-1], path[1:]):
+        count = max(1, int(np.ceil(np.max(np.abs(second - first)) / step)))
+        samples.extend(first + (second - first) * k / count for k in range(1, count + 1))
+    return float(link_clearances(robot, world, np.array(samples)).min())
+
+
+def median(values):
+    return float(np.median(values)) if values else float("nan")
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--runs", type=int, default=11, help="solves per planner after a warm-up (default 11)")
+    parser.add_argument("--time-limit", type=float, default=5.0, help="seconds per solve (default 5)")
+    parser.add_argument("--seed", type=int, default=1, help="OMPL's seed (default 1)")
+    args = parser.parse_args(argv)
+    quiet_ompl()
+    seed_ompl(args.seed)
+    scene = load_scene(REPO / "scenes" / "paper_rv2f_cylinder.yaml")
+    robot = robot_for_scene(scene)
+    start_q = configuration(robot, scene, scene.start, np.zeros(6))
+    goal_q = configuration(robot, scene, scene.goal, start_q)
+    world = scene.geometry.clearance
+    print(f"start q (deg) {np.degrees(start_q).round(1).tolist()}\ngoal q (deg)  {np.degrees(goal_q).round(1).tolist()}")
+    planners = {
+        "sds (12 moves)": lambda si: SDS(si, clearance_fn=arm_clearance_fn(robot, world)),
+        "sds-rrtconnect": lambda si: SDS(si, clearance_fn=arm_clearance_fn(robot, world), seed_planner=og.RRTConnect(si)),
+        "rrtconnect": lambda si: og.RRTConnect(si),
+    }
+    print("\n| planner | exact | time ms, median | joint path (rad), median | min link clearance (mm), median |")
+    print("|---|---|---|---|---|")
+    for name, build in planners.items():
+        setup, checker = joint_space_setup(robot, scene, start_q, goal_q)
+        si = setup.getSpaceInformation()
+        planner = build(si)
+        setup.setPlanner(planner)
+        setup.setup()
+        times, lengths, clearances, exact = [], [], [], 0
+        for run in range(args.runs + 1):
+            setup.clear()
+            started = time.perf_counter()
+            status = setup.solve(ob.timedPlannerTerminationCondition(args.time_limit))
+            elapsed = time.perf_counter() - started
+            if run == 0:
+                continue  # warm-up
+            times.append(elapsed)
+            if status.getStatus() == ob.PlannerStatus.EXACT_SOLUTION:
+                exact += 1
+                path = path_to_array(setup.getSolutionPath(), 6)
+                lengths.append(joint_path_length(path))
+                clearances.append(dense_clearance(robot, world, path))
+        print(f"| {name} | {exact}/{args.runs} | {1e3 * median(times):.1f} | {median(lengths):.3f} | "
+              f"{median(clearances):.1f} |")
+    return 0
+
+
+if __name__ == "__main__":
+    status = main()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(status)  # skip the interpreter teardown, whose nanobind "leaked" lines would bury the output
