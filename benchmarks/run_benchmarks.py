@@ -3,13 +3,15 @@
 The script form of ``sds-ompl bench`` (same options; with no arguments: every
 ``scenes/paper_*.yaml``, planners sds, sds-var, sds-reduce, sds-0.01, rrt,
 rrtconnect, irrt, 20 runs each, into ``results/``), followed by
-``paper_tables.py`` (Tables 1-3 beside the paper, and figures) into the same
-folder unless ``--no-paper-tables`` is given.
+``paper_tables.py`` (Tables 1-3 beside the paper, and figures) and
+``arm_section4.py`` (the RV-2F-D on the Section 4 scene: which tool paths the arm can follow, its picture,
+animation and MELFA-BASIC program) into the same folder unless ``--no-paper-tables`` is given.
 """
 
 import sys
 from pathlib import Path
 
+import arm_section4
 import paper_tables
 
 from sds_ompl.cli import build_parser
@@ -24,9 +26,12 @@ def main(argv=None):
     if status or not tables:
         return status
     options = build_parser().parse_args(["bench", *argv])
-    return paper_tables.main(
+    status = paper_tables.main(
         ["--out", str(options.out), "--plots", str(Path(options.out) / "plots"), "--seed", str(options.seed)]
     )
+    if status:
+        return status
+    return arm_section4.main(["--out", str(options.out), "--seed", str(options.seed)])
 
 
 if __name__ == "__main__":

@@ -266,3 +266,25 @@ def test_sds_plans_in_the_joint_space():
     samples = np.concatenate([np.linspace(a, b, 20) for a, b in zip(path[:-1], path[1:])])
     assert ROBOT.within_limits(samples).all()
     assert link_clearances(ROBOT, scene.geometry.clearance, samples).min() > 0
+
+
+def test_melfa_program_and_pictures_of_a_checked_path(tmp_path, arm_scene):
+    from sds_ompl.bench.query import plan
+    from sds_ompl.robots.melfa import melfa_program, rotation_to_abc
+    from sds_ompl.robots.pictures import animate_arm, draw_arm_poses
+
+    check = check_scene_path(arm_scene, plan(arm_scene, "sds")["path"])
+    program = melfa_program(ROBOT, check, tool=arm_scene.robot["tool"], every=10).splitlines()
+    assert "TOOL (+0.000,+0.000,+100.000,+0.000,+0.000,+0.000)" in program and "MOV J1" in program
+    positions = [line for line in program if line.startswith("P")]
+    moves = [line for line in program if line.startswith("MVS P")]
+    assert len(positions) == len(moves) >= 3 and program[program.index("END") - 1] == moves[-1]
+    assert positions[-1].startswith(f"P{len(positions)} = (+350.000,+150.000,+370.000,")
+    speed = int(next(line for line in program if line.startswith("SPD ")).split()[1])
+    assert speed <= check.arc[-1] / check.traversal_time_s  # no faster than the joints allow
+    assert rotation_to_abc(POINTING_DOWN) == pytest.approx((180.0, 0.0, 0.0), abs=1e-9)
+    with pytest.raises(ValueError, match="not feasible"):
+        melfa_program(ROBOT, check_path(ROBOT, arm_scene, [[150, -50, 170], [350, 150, 170]]))
+    png = draw_arm_poses(ROBOT, arm_scene, check, tmp_path / "arm.png")
+    gif = animate_arm(ROBOT, arm_scene, check, tmp_path / "arm.gif", frames=4)
+    assert png.read_bytes()[:4] == b"\x89PNG" and gif.read_bytes()[:3] == b"GIF"

@@ -1,0 +1,113 @@
+"""The paper's Section 4 reproduced: which planners' tool paths the RV-2F-D can follow round the cylinder.
+
+On ``scenes/paper_rv2f_cylinder.yaml`` every planner plans the tool path (the SDS schemes once, as they are
+deterministic; IRRT, RRT and RRT-Connect ``--runs`` times, RRT-Connect also after OMPL's simplification),
+and ``sds_ompl.robots.check_scene_path`` checks each path on the arm with the scene's robot block (a 100 mm
+tool pointing down) and, for comparison, with the tool point at the flange.  It prints, per planner, the
+share of paths the arm can follow, the median smallest link clearance (mm) and the median traversal time
+(s), and writes into ``--out``: ``arm_section4.csv``, ``plots/paper_rv2f_cylinder_arm.png`` (the arm at six
+poses along the SDS path), ``plots/paper_rv2f_cylinder_arm.gif`` (the arm following it),
+``paper_rv2f_cylinder_sds.prg`` (the SDS path as MELFA-BASIC, generated and checked here, not run on a
+controller) and ``paper_rv2f_cylinder_sds_trajectory.csv`` (``t,q1..q6``).
+"""
+
+import argparse
+import os
+import sys
+from pathlib import Path
+
+import pandas as pd
+from ompl import base as ob
+from ompl import geometric as og
+
+from sds_ompl.bench.query import quiet_ompl, seed_ompl, status_name, warm_up
+from sds_ompl.files import write_text_atomic
+from sds_ompl.planners import make_planner, path_to_array, scene_setup
+from sds_ompl.robots import check_path, check_scene_path, robot_for_scene
+from sds_ompl.robots.melfa import melfa_program
+from sds_ompl.robots.pictures import animate_arm, draw_arm_poses
+from sds_ompl.scene import load_scene
+
+REPO = Path(__file__).resolve().parents[1]
+DETERMINISTIC = ["sds", "sds-0.1", "sds-0.01", "sds-var", "sds-reduce"]
+RANDOM = ["irrt", "rrt", "rrtconnect", "rrtconnect+simplify", "sds-rrtconnect"]
+
+
+def tool_paths(scene, name, runs):
+    """The exact tool paths of ``runs`` solves of a planner (``rrtconnect+simplify``: simplified)."""
+    registry_name = "rrtconnect" if name == "rrtconnect+simplify" else name
+    setup, checker = scene_setup(scene)
+    si = setup.getSpaceInformation()
+    planner = make_planner(registry_name, si, scene)
+    setup.setPlanner(planner)
+    setup.setup()
+    warm_up(scene, checker)
+    paths = []
+    for run in range(runs):
+        setup.clear()
+        if hasattr(planner, "seed") and registry_name == "irrt":
+            planner.seed = [2024, run]
+        status = setup.solve(ob.timedPlannerTerminationCondition(10.0))
+        if status_name(status) != "exact":
+            paths.append(None)
+            continue
+        path = og.PathGeometric(setup.getSolutionPath())
+        if name == "rrtconnect+simplify":
+            og.PathSimplifier(si).simplify(path, 1.0)
+        paths.append(path_to_array(path))
+    return paths
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--runs", type=int, default=10, help="runs of each random planner (default 10)")
+    parser.add_argument("--seed", type=int, default=1, help="OMPL's seed (default 1)")
+    parser.add_argument("--out", type=Path, default=Path("results"), help="output folder (default results)")
+    args = parser.parse_args(argv)
+    quiet_ompl()
+    seed_ompl(args.seed)
+    scene = load_scene(REPO / "scenes" / "paper_rv2f_cylinder.yaml")
+    robot = robot_for_scene(scene)
+    rows = []
+    for name in DETERMINISTIC + RANDOM:
+        for run, path in enumerate(tool_paths(scene, name, 1 if name in DETERMINISTIC else args.runs)):
+            row = {"planner": name, "run": run, "exact": path is not None}
+            if path is not None:
+                check = check_scene_path(scene, path)
+                at_flange = check_path(robot, scene, path, orientation=scene.robot["orientation"])
+                row.update(feasible=check.feasible, min_link_clearance=check.min_link_clearance,
+                           traversal_time_s=check.traversal_time_s, reason=check.reason,
+                           feasible_tool_at_flange=at_flange.feasible,
+                           min_link_clearance_tool_at_flange=at_flange.min_link_clearance)
+            rows.append(row)
+    runs = pd.DataFrame(rows)
+    args.out.mkdir(parents=True, exist_ok=True)
+    write_text_atomic(args.out / "arm_section4.csv", runs.to_csv(index=False))
+    print("| planner | exact paths | arm can follow (100 mm tool) | min link clearance mm | traversal s "
+          "| arm can follow (tool at the flange) |")
+    print("|---|---|---|---|---|---|")
+    for name, group in runs.groupby("planner", sort=False):
+        exact = group[group["exact"]]
+        print(f"| {name} | {len(exact)}/{len(group)} | {int(exact['feasible'].sum())}/{len(exact)} "
+              f"| {exact['min_link_clearance'].median():.1f} | {exact['traversal_time_s'].median():.3f} "
+              f"| {int(exact['feasible_tool_at_flange'].sum())}/{len(exact)} |")
+    sds_path = tool_paths(scene, "sds", 1)[0]
+    check = check_scene_path(scene, sds_path)
+    plots = args.out / "plots"
+    plots.mkdir(parents=True, exist_ok=True)
+    draw_arm_poses(robot, scene, check, plots / "paper_rv2f_cylinder_arm.png",
+                   title="Section 4: the RV-2F-D along the SDS path (100 mm tool)")
+    animate_arm(robot, scene, check, plots / "paper_rv2f_cylinder_arm.gif")
+    write_text_atomic(args.out / "paper_rv2f_cylinder_sds.prg",
+                      melfa_program(robot, check, tool=scene.robot["tool"], name="SDS, paper_rv2f_cylinder"))
+    write_text_atomic(args.out / "paper_rv2f_cylinder_sds_trajectory.csv", check.trajectory_csv())
+    print(f"\nwrote {args.out}/arm_section4.csv, plots/paper_rv2f_cylinder_arm.png and .gif, "
+          "paper_rv2f_cylinder_sds.prg, paper_rv2f_cylinder_sds_trajectory.csv")
+    return 0
+
+
+if __name__ == "__main__":
+    status = main()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(status)  # skip the interpreter teardown, whose nanobind "leaked" lines would bury the output
