@@ -105,13 +105,24 @@ def test_ik_of_fk_contains_q(fractions):
         np.testing.assert_allclose(ROBOT.fk(solution), pose, atol=1e-6)
 
 
-def test_out_of_reach_has_no_solution_and_the_command_says_so():
+def test_out_of_reach_has_no_solution_and_the_command_says_so(capsys):
     from sds_ompl.cli import main
 
     pose = np.eye(4)
     pose[:3, :3], pose[:3, 3] = POINTING_DOWN, [900.0, 0.0, 300.0]  # the wrist reaches 505 mm from J2
     assert ROBOT.ik(pose) == [] and ROBOT.ik(pose, within_limits=False) == []
     assert main(["arm", "ik", "900", "0", "300"]) == 2
+    assert capsys.readouterr().err.strip() == (
+        "sds-ompl: error: position: [900.0, 0.0, 300.0] mm with that orientation: out of the arm's reach"
+    )
+
+
+def test_arm_check_refuses_a_path_file_with_the_wrong_columns(tmp_path, capsys):
+    from sds_ompl.cli import main
+
+    (tmp_path / "bad.csv").write_text("q1,q2,q3\n0,0,0\n1,1,1\n")
+    assert main(["arm", "check", str(SCENES / "paper_rv2f_cylinder.yaml"), str(tmp_path / "bad.csv")]) == 2
+    assert "header: must be x,y,z, got q1,q2,q3" in capsys.readouterr().err
 
 
 def test_within_limits():
