@@ -20,6 +20,11 @@ from sds_ompl.cli import main as cli_main
 
 def main(argv=None):
     argv = list(sys.argv[1:] if argv is None else argv)
+    if "-h" in argv or "--help" in argv:
+        print("usage: run_benchmarks.py [sds-ompl bench options] [--no-paper-tables]\n\n" + __doc__.strip() +
+              "\n\n--no-paper-tables  run the benchmark only, without paper_tables.py and arm_section4.py\n\n"
+              "The benchmark's own options (sds-ompl bench):")
+        return cli_main(["bench", "--help"])
     tables = "--no-paper-tables" not in argv
     argv = [argument for argument in argv if argument != "--no-paper-tables"]
     status = cli_main(["bench", *argv])

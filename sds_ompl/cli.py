@@ -20,6 +20,8 @@ from .scene import load_scene
 __all__ = ["main", "build_parser"]
 
 EXIT_BAD_INPUT = 2
+#: ``plan`` found no exact solution (an approximate one, or none); ``arm check``: the arm cannot follow the path.
+EXIT_NOT_EXACT = 3
 
 
 def _number(kind, minimum=None, strict=False, label="value"):
@@ -124,7 +126,7 @@ def _cmd_plan(args):
             f"{scene.units}, energy {report['initial_energy']:.4f} -> "
             f"{'-' if report['final_energy'] is None else format(report['final_energy'], '.4f')}"
         )
-    return 0 if report["status"] in ("exact", "approximate") else 1
+    return 0 if report["status"] == "exact" else EXIT_NOT_EXACT
 
 
 def _arm_check(scene, points, source):
@@ -150,7 +152,7 @@ def _cmd_arm_check(args):
         verdict = "feasible" if check.feasible else f"not feasible: {check.reason}"
         print(f"{args.path}: {verdict}; min link clearance {check.min_link_clearance:.2f} mm, "
               f"max joint step {check.max_joint_step_rad:.4f} rad, traversal {check.traversal_time_s:.3f} s")
-    return 0 if check.feasible else 3
+    return 0 if check.feasible else EXIT_NOT_EXACT
 
 
 def _cmd_arm_fk(args):
@@ -280,7 +282,13 @@ def default_bench_scenes() -> list[Path]:
 
 def build_parser() -> argparse.ArgumentParser:
     """argparse.ArgumentParser: the whole command line."""
-    parser = argparse.ArgumentParser(prog="sds-ompl", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(
+        prog="sds-ompl",
+        description="Six-Direction Search (Li et al., Sensors 2024) beside OMPL's planners: scene files, the "
+                    "paper's energy, planning, exact clearance, benchmarks and the RV-2F-D arm.",
+        epilog="Exit status: 0 done (plan: an exact solution), 2 bad input, 3 plan: no exact solution or "
+               "arm check: the arm cannot follow the path.",
+    )
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     scene = commands.add_parser("scene", help="scene files")
@@ -289,10 +297,12 @@ def build_parser() -> argparse.ArgumentParser:
     check.add_argument("files", nargs="+", metavar="FILE")
     check.set_defaults(handler=_cmd_scene_check)
     random = scene_commands.add_parser("random", help="write a seeded random cluttered scene")
-    random.add_argument("--seed", type=_number(int, 0, label="--seed"), required=True)
-    random.add_argument("--obstacles", type=_number(int, 0, label="--obstacles"), default=12)
-    random.add_argument("--name", default=None)
-    random.add_argument("--out", required=True, metavar="FILE.yaml")
+    random.add_argument("--seed", type=_number(int, 0, label="--seed"), required=True,
+                        help="seed of the obstacles' random draw")
+    random.add_argument("--obstacles", type=_number(int, 0, label="--obstacles"), default=12,
+                        help="how many obstacles, a third each boxes, spheres and cylinders (default 12)")
+    random.add_argument("--name", default=None, help="scene name (default random_OBSTACLES_SEED)")
+    random.add_argument("--out", required=True, metavar="FILE.yaml", help="the scene file to write")
     random.set_defaults(handler=_cmd_scene_random)
 
     energy = commands.add_parser("energy", help="energy of the straight start-goal line (eqs. 1-7)")

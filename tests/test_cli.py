@@ -88,8 +88,8 @@ PLAN_FIELDS = {
 def test_plan_json_fields_and_schemes(extra, tmp_path):
     out = tmp_path / "path.csv"
     result = run_cli("plan", str(SCENES / "paper_single_cuboid.yaml"), "--json", "--out", str(out), *extra)
-    assert result.returncode == 0, result.stderr
     report = json.loads(result.stdout)  # nothing but the JSON object on stdout
+    assert result.returncode == (0 if report["status"] == "exact" else 3), result.stderr
     for key, kind in PLAN_FIELDS.items():
         assert isinstance(report[key], kind), key
     assert report["status"] in ("exact", "approximate")
@@ -231,3 +231,17 @@ def test_written_files_honour_the_umask(tmp_path):
     finally:
         os.umask(previous)
     assert (tmp_path / "path.csv").stat().st_mode & 0o777 == 0o644
+
+
+def test_plan_exits_3_without_an_exact_solution(capsys):
+    # The paper's plain fixed step ends in collision on the multi-obstacle scene: a valid prefix, approximate.
+    assert main(["plan", str(SCENES / "paper_multi_obstacle.yaml"), "--planner", "sds-0.1", "--json"]) == 3
+    assert json.loads(capsys.readouterr().out)["status"] == "approximate"
+    assert main(["plan", str(SCENES / "paper_multi_obstacle.yaml"), "--json"]) == 0
+
+
+def test_top_level_help_is_plain_text(capsys):
+    with pytest.raises(SystemExit, match="0"):
+        main(["--help"])
+    text = capsys.readouterr().out
+    assert "``" not in text and "Exit status: 0" in text

@@ -263,3 +263,16 @@ def test_cli_scene_random(tmp_path, capsys):
     assert main(["scene", "random", "--seed", "9", "--obstacles", "6", "--out", str(out)]) == 0
     assert "6 obstacles" in capsys.readouterr().out
     assert load_scene(out).name == "random_6_9"
+
+
+def test_a_key_given_twice_is_an_error_naming_it(tmp_path):
+    text = (SCENES / "paper_single_cuboid.yaml").read_text().replace("goal: [10, 10, 10]", "goal: [10, 10, 10]\ngoal: [9, 9, 9]")
+    (tmp_path / "twice.yaml").write_text(text)
+    with pytest.raises(SceneError, match=r"twice.yaml: goal: given twice in one mapping \(again at line \d+\)"):
+        load_scene(tmp_path / "twice.yaml")
+
+
+def test_exponents_without_a_dot_are_numbers(tmp_path):
+    text = (SCENES / "paper_single_cuboid.yaml").read_text().replace("goal: [10, 10, 10]", "goal: [1e1, 1.0e1, 10]")
+    (tmp_path / "exponents.yaml").write_text(text)
+    np.testing.assert_array_equal(load_scene(tmp_path / "exponents.yaml").goal, [10.0, 10.0, 10.0])

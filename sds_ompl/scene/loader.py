@@ -8,6 +8,7 @@ the file and the field.
 import json
 import math
 import os
+import re
 from dataclasses import dataclass, field
 from functools import cached_property
 from importlib import resources
@@ -29,6 +30,46 @@ from ..geometry.world import ObstacleGeometry
 __all__ = ["Scene", "scene_schema", "load_scene", "scene_from_dict"]
 
 _IDENTITY = (1.0, 0.0, 0.0, 0.0)
+
+
+class _SceneLoader(yaml.SafeLoader):
+    """PyYAML's safe loader with two YAML 1.2 behaviours a scene needs.
+
+    * ``1e3`` and ``1.0e3`` are numbers (PyYAML's YAML 1.1 float pattern wants a dot and a signed
+      exponent, so it reads them as strings);
+    * a key given twice in one mapping is an error naming the key (PyYAML keeps the last silently).
+    """
+
+
+_SceneLoader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:[0-9][0-9_]*)?(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
+    list("-+0123456789."),
+)
+
+
+class DuplicateKeyError(yaml.YAMLError):
+    """A mapping of a scene file repeats a key."""
+
+    def __init__(self, key, mark):
+        super().__init__(f"duplicate key {key!r}")
+        self.key, self.problem_mark = key, mark
+
+
+def _mapping_without_duplicates(loader, node, deep=False):
+    seen = set()
+    for key_node, _ in node.value:
+        key = loader.construct_object(key_node, deep=deep)
+        if key in seen:
+            raise DuplicateKeyError(key, key_node.start_mark)
+        seen.add(key)
+    return yaml.SafeLoader.construct_mapping(loader, node, deep)
+
+
+_SceneLoader.add_constructor(
+    yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG,
+    lambda loader, node: _mapping_without_duplicates(loader, node, deep=True),
+)
 
 
 def scene_schema() -> dict[str, Any]:
@@ -318,7 +359,10 @@ def load_scene(path: str | os.PathLike[str], use_mesh_cache: bool = True) -> Sce
         reason = getattr(error, "strerror", None) or str(error)
         raise SceneError(path, "", f"cannot read the file: {reason}") from None
     try:
-        data = yaml.safe_load(text)
+        data = yaml.load(text, Loader=_SceneLoader)
+    except DuplicateKeyError as error:
+        line = error.problem_mark.line + 1
+        raise SceneError(path, str(error.key), f"given twice in one mapping (again at line {line})") from None
     except yaml.YAMLError as error:
         mark = getattr(error, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""

@@ -63,12 +63,11 @@ def random_scene_document(
                 base = [float(center[0]), float(center[1]), round(float(max(center[2] - extent[2], 0.0)), 4)]
                 spec = {"type": "cylinder", "base": base, "radius": round(float(extent[0] / 2), 4),
                         "height": round(float(2 * extent[2]), 4)}
-            trial = dict(document, obstacles=[*document["obstacles"], spec])
-            try:
-                scene_from_dict(trial)
+            try:  # an obstacle is refused only for swallowing the start or the goal, whatever the others are
+                scene_from_dict(dict(document, obstacles=[spec]))
             except ValueError:
-                continue  # it swallowed the start or the goal: draw again
-            document = trial
+                continue  # draw again
+            document["obstacles"].append(spec)
             break
         else:
             raise RuntimeError(f"could not place obstacle {index} in {max_tries} tries")
