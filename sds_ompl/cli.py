@@ -120,6 +120,11 @@ def _cmd_plan(args):
     if args.json:
         print(json.dumps(report))
     else:
+        if args.check_arm and report.get("arm"):
+            arm = report["arm"]
+            verdict = "can follow the path" if arm["feasible"] else f"cannot follow the path: {arm['reason']}"
+            print(f"arm: {verdict}; min link clearance {arm['min_link_clearance']:.2f} mm, traversal "
+                  f"{arm['traversal_time_s']:.3f} s")
         print(
             f"{scene.name}: {report['planner']}: {report['status']} in {report['time_s'] * 1e3:.2f} ms, "
             f"{report['iterations']} iterations, {report['nodes']} waypoints, length {report['path_length']:.4f} "
@@ -162,8 +167,8 @@ def _cmd_arm_fk(args):
 
     q = np.radians(args.q) if args.degrees else np.array(args.q, dtype=float)
     pose = RV2F().fk(q)
-    report = {"q": q.tolist(), "position_mm": pose[:3, 3].tolist(), "rotation": pose[:3, :3].tolist(),
-              "within_limits": bool(RV2F().within_limits(q))}
+    report = {"q": list(args.q), "unit": "deg" if args.degrees else "rad", "position_mm": pose[:3, 3].tolist(),
+              "rotation": pose[:3, :3].tolist(), "within_limits": bool(RV2F().within_limits(q))}
     print(json.dumps(report) if args.json else
           f"flange at {np.round(pose[:3, 3], 3).tolist()} mm; rotation {np.round(pose[:3, :3], 6).tolist()}")
     return 0
@@ -189,7 +194,9 @@ def _cmd_arm_ik(args):
         why = "no solution inside the joint ranges" if reachable else "out of the arm's reach"
         raise InputError("position", "", f"{list(args.position)} mm with that orientation: {why}")
     if args.json:
-        print(json.dumps({"position_mm": list(args.position), "solutions": [q.tolist() for q in solutions]}))
+        unit = "deg" if args.degrees else "rad"
+        shown = [(np.degrees(q) if args.degrees else q).tolist() for q in solutions]
+        print(json.dumps({"position_mm": list(args.position), "unit": unit, "solutions": shown}))
     else:
         for q in solutions:
             print(" ".join(f"{angle:+.6f}" for angle in (np.degrees(q) if args.degrees else q)))

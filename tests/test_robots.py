@@ -192,11 +192,35 @@ def test_a_goal_800_mm_away_is_unreachable(arm_scene):
 
 def test_a_path_over_the_base_axis_forces_a_branch_flip_and_says_so():
     # The wrist centre crosses the J1 axis at arc length 100; the branch followed so far leans back past it
-    # until it leaves the ranges, and J1 must then turn half a turn between two samples.
+    # until J5 leaves its range, and the nearest solution inside the ranges has J1 half a turn away.
     check = check_path(ROBOT, [], [[100.0, 0.0, 400.0], [-100.0, 0.0, 400.0]], tool=(0, 0, 0))
     assert not check.feasible
     assert check.max_joint_step_rad == pytest.approx(math.pi, abs=0.1)
-    assert "J1 jumps" in check.reason and 100.0 <= check.first_failure_at <= 150.0
+    assert "leaves the range of J5" in check.reason and "3.142 rad away, J1" in check.reason
+    assert 100.0 <= check.first_failure_at <= 150.0
+
+
+def test_a_quaternion_orientation_is_accepted():
+    check = check_path(ROBOT, [], [[300.0, 0.0, 300.0], [300.0, 0.0, 310.0]], orientation=[0.0, 1.0, 0.0, 0.0])
+    assert check.feasible  # a quaternion orientation (half a turn about x: pointing down) is accepted
+
+
+def test_bad_orientations_and_poses_are_refused():
+    with pytest.raises(ValueError, match="rotation matrix or a unit quaternion"):
+        check_path(ROBOT, [], [[300.0, 0.0, 300.0]], orientation=2 * np.eye(3))
+    with pytest.raises(ValueError, match="unit norm"):
+        check_path(ROBOT, [], [[300.0, 0.0, 300.0]], orientation=[0.0, 2.0, 0.0, 0.0])
+    with pytest.raises(ValueError, match=r"finite \(4, 4\)"):
+        ROBOT.ik(np.eye(3))
+    with pytest.raises(ValueError, match="not a rotation matrix"):
+        ROBOT.ik(np.diag([2.0, 1.0, 1.0, 1.0]))
+
+
+def test_the_tool_is_checked_against_the_obstacles(arm_scene):
+    # The tool point itself runs through the cylinder while the links stay above it.
+    check = check_scene_path(arm_scene, [[150, -50, 170], [350, 150, 370]])
+    assert not check.feasible and check.link_collision
+    assert check.reason.startswith("the tool collides")
 
 
 def test_arm_check_command_writes_the_trajectory(tmp_path, arm_scene):

@@ -17,7 +17,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..core.paths import check_points
-from ..geometry.clearance import segment_distances
+from ..geometry.clearance import ClearanceWorld, segment_distances
+from ..geometry.transforms import quaternion_to_matrix
 from ..geometry.world import ObstacleGeometry
 from .rv2f import POINTING_DOWN, RV2F
 
@@ -37,7 +38,7 @@ class ArmCheck:
     Attributes
     ----------
     feasible : bool
-        Reachable, inside the ranges, no branch flip and no link collision along the whole path.
+        Reachable, inside the ranges, no branch flip and no link (or tool) collision along the whole path.
     reachable : bool
         Every sample has an IK solution (ranges aside).
     within_limits : bool
@@ -45,7 +46,8 @@ class ArmCheck:
     max_joint_step_rad : float
         Largest change of any joint between neighbouring samples.
     min_link_clearance : float
-        Smallest distance (mm) between any link capsule and any obstacle (negative: penetration).
+        Smallest distance (mm) between any link capsule (or the tool's) and any obstacle (negative:
+        penetration).
     link_collision : bool
     traversal_time_s : float
         Shortest time that keeps every joint at or under its maximum speed.
@@ -115,20 +117,76 @@ def densify(path: ArrayLike, resolution: float) -> tuple[NDArray[np.float64], ND
     return np.array(points), np.array(arc)
 
 
-def _obstacle_world(scene_or_obstacles):
-    geometry = getattr(scene_or_obstacles, "geometry", None)
+def _obstacle_world(obstacles):
+    """The clearance world of a scene, an ObstacleGeometry, a ClearanceWorld or a sequence of shapes."""
+    if isinstance(obstacles, ClearanceWorld):
+        return obstacles
+    geometry = getattr(obstacles, "geometry", None)
     if geometry is None:
-        geometry = scene_or_obstacles if isinstance(scene_or_obstacles, ObstacleGeometry) else ObstacleGeometry(
-            scene_or_obstacles)
+        geometry = obstacles if isinstance(obstacles, ObstacleGeometry) else ObstacleGeometry(obstacles)
     return geometry.clearance
 
 
-def link_clearances(robot: RV2F, world, q: ArrayLike) -> NDArray[np.float64]:
-    """(..., 5) float: distance (mm) from each link capsule to the nearest obstacle, for joint angles ``q``."""
+def link_clearances(
+    robot: RV2F, obstacles, q: ArrayLike, tool: ArrayLike | None = None, tool_radius: float = 0.0
+) -> NDArray[np.float64]:
+    """Distance (mm) from each link capsule (and the tool's) to the nearest obstacle, for joint angles ``q``.
+
+    Parameters
+    ----------
+    robot : RV2F
+    obstacles : Scene, ObstacleGeometry, ClearanceWorld or sequence of shapes
+    q : (..., 6) float
+    tool : (3,) float or None
+        The tool point in the flange frame (mm); with it, a sixth capsule from the flange to the tool
+        point, of ``tool_radius``, is measured too (so the tool point itself is).
+    tool_radius : float
+
+    Returns
+    -------
+    clearances : (..., 5) or (..., 6) float
+        Negative where a capsule penetrates.
+    """
+    world = _obstacle_world(obstacles)
     segments = robot.link_segments(q)
+    radii = robot.link_radii
+    if tool is not None:
+        flange = robot.fk(q)
+        tip = np.einsum("...ij,j->...i", flange[..., :3, :3], np.asarray(tool, dtype=float)) + flange[..., :3, 3]
+        segments = np.concatenate([segments, np.stack([flange[..., :3, 3], tip], axis=-2)[..., None, :, :]], -3)
+        radii = np.append(radii, tool_radius)
     flat = segments.reshape(-1, 2, 3)
     distances = segment_distances(world, flat[:, 0], flat[:, 1]).reshape(segments.shape[:-2])
-    return distances - robot.link_radii
+    return distances - radii
+
+
+def _rotation(orientation):
+    """A ``(3, 3)`` rotation from a matrix or a unit quaternion (w, x, y, z); refuses anything else."""
+    orientation = np.asarray(orientation, dtype=float)
+    if orientation.shape == (4,):
+        if abs(np.linalg.norm(orientation) - 1.0) > 1e-6:
+            raise ValueError(f"orientation quaternion must have unit norm, got {orientation.tolist()}")
+        orientation = quaternion_to_matrix(orientation)
+    if orientation.shape != (3, 3) or not np.allclose(orientation @ orientation.T, np.eye(3), atol=1e-9) or \
+            np.linalg.det(orientation) < 0:
+        raise ValueError("orientation must be a (3, 3) rotation matrix or a unit quaternion (w, x, y, z)")
+    return orientation
+
+
+def _jump_reason(robot, pose, previous, joint, step, arc, max_joint_step):
+    """Why the nearest solution jumps: the branch followed leaves a joint's range, or the branches meet."""
+    unlimited = robot.ik(pose, within_limits=False)
+    turn = 2 * np.pi
+    for solution in unlimited:
+        difference = (solution - previous + np.pi) % turn - np.pi  # each joint's nearest way round
+        if np.max(np.abs(difference)) <= max_joint_step:
+            beyond = previous + difference
+            outside = np.flatnonzero((beyond < robot.lower) | (beyond > robot.upper))
+            if len(outside):
+                names = ", ".join(f"J{k + 1}" for k in outside)
+                return (f"the branch followed leaves the range of {names} at arc length {arc:.1f} "
+                        f"(the nearest solution inside the ranges is {step:.3f} rad away, J{joint + 1})")
+    return f"J{joint + 1} jumps {step:.3f} rad between neighbouring samples (a branch flip) at arc length {arc:.1f}"
 
 
 def check_path(
@@ -140,6 +198,7 @@ def check_path(
     resolution: float = 2.0,
     max_joint_step: float = MAX_JOINT_STEP,
     start_q: ArrayLike | None = None,
+    tool_radius: float = 0.0,
 ) -> ArmCheck:
     """Check that ``robot`` can follow a tool path among a scene's obstacles (see the module text).
 
@@ -150,22 +209,32 @@ def check_path(
         In the robot's base frame, mm.
     path : (m, 3) float
         The tool point's waypoints (mm).
-    orientation : (3, 3) float
-        ``tool2base`` rotation held along the path (default: pointing down).
+    orientation : (3, 3) or (4,) float
+        ``tool2base`` rotation held along the path, as a matrix or a unit quaternion (w, x, y, z)
+        (default: pointing down).
     tool : (3,) float
-        The tool point in the flange frame (mm); the flange itself by default.
+        The tool point in the flange frame (mm); the flange itself by default.  The tool is measured
+        against the obstacles as a capsule of ``tool_radius`` from the flange to the tool point (so the
+        tool point itself is checked).
     resolution : float
         Largest distance (mm) between samples.
     max_joint_step : float
         Largest joint change (rad) between samples before it counts as a branch flip.
     start_q : (6,) float or None
         Joint angles to start nearest to; default the zero pose.
+    tool_radius : float
+        Radius (mm) of the tool's capsule (default 0: a line).
+
+    Only the links and the tool are checked against the obstacles: the scene's bounds and the floor are
+    not obstacles.  Failures are located at the first failing sample, so to ``resolution``.
 
     Returns
     -------
     check : ArmCheck
     """
-    orientation, tool = np.asarray(orientation, dtype=float), np.asarray(tool, dtype=float)
+    orientation, tool = _rotation(orientation), np.asarray(tool, dtype=float)
+    if check_points(path).shape[0] < 1:
+        raise ValueError("the path has no waypoints")
     points, arc = densify(path, resolution)
     world = _obstacle_world(scene_or_obstacles)
     reference = np.zeros(6) if start_q is None else np.asarray(start_q, dtype=float)
@@ -191,20 +260,19 @@ def check_path(
             max_step = max(max_step, step)
             if step > max_joint_step and failure is None:
                 joint = int(np.argmax(np.abs(chosen - previous)))
-                reason = (f"J{joint + 1} jumps {step:.3f} rad between neighbouring samples (a branch flip) "
-                          f"at arc length {arc[index]:.1f}")
+                reason = _jump_reason(robot, pose, previous, joint, step, arc[index], max_joint_step)
                 failure = float(arc[index])
         joints.append(chosen)
     joints = np.array(joints).reshape(-1, 6)
     kept = len(joints)
-    clearances = link_clearances(robot, world, joints) if kept else np.zeros((0, 5))
+    clearances = link_clearances(robot, world, joints, tool, tool_radius) if kept else np.zeros((0, 6))
     per_sample = clearances.min(axis=1) if clearances.size else np.full(kept, np.inf)
     min_clearance = float(per_sample.min()) if kept else float("nan")
     colliding = np.flatnonzero(per_sample <= 0.0)
     if len(colliding):
         first = int(colliding[0])
         if failure is None or arc[first] < failure:
-            link = robot.link_names[int(np.argmin(clearances[first]))]
+            link = (*robot.link_names, "tool")[int(np.argmin(clearances[first]))]
             reason = f"the {link} collides with an obstacle ({per_sample[first]:.2f} mm) at arc length {arc[first]:.1f}"
             failure = float(arc[first])
     steps = np.abs(np.diff(joints, axis=0)) / robot.max_speed if kept > 1 else np.zeros((0, 6))
@@ -238,4 +306,5 @@ def check_scene_path(scene, path: ArrayLike, resolution: float = 2.0) -> ArmChec
     """:func:`check_path` with the arm, tool and orientation of a scene's ``robot`` block."""
     robot = robot_for_scene(scene)
     block = scene.robot
-    return check_path(robot, scene, path, orientation=block["orientation"], tool=block["tool"], resolution=resolution)
+    return check_path(robot, scene, path, orientation=block["orientation"], tool=block["tool"], resolution=resolution,
+                      tool_radius=block.get("tool_radius", 0.0))

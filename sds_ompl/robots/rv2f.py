@@ -189,7 +189,11 @@ class RV2F:
             Empty when the pose is out of reach.
         """
         pose = np.asarray(pose, dtype=float)
+        if pose.shape != (4, 4) or not np.all(np.isfinite(pose)):
+            raise ValueError(f"pose must be a finite (4, 4) flange2base transform, got shape {pose.shape}")
         rotation, position = pose[:3, :3], pose[:3, 3]
+        if not np.allclose(rotation @ rotation.T, np.eye(3), atol=1e-9) or np.linalg.det(rotation) < 0:
+            raise ValueError("the pose's rotation part is not a rotation matrix")
         wrist = position - self.joints[5].origin[2] * rotation[:, 2]
         shoulder_height = self.joints[1].origin[2]
         upper, (offset, _, forearm) = self.joints[2].origin[2], np.add(self.joints[3].origin, self.joints[4].origin)

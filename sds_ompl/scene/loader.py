@@ -170,6 +170,8 @@ def _reject_non_finite(node, path, source):
 
 
 def _schema_message(error):
+    if error.validator == "oneOf" and list(error.path)[:1] == ["robot"]:
+        return f"must be down or a unit quaternion [w, x, y, z], got {error.instance!r}"
     if error.validator == "oneOf" and list(error.schema_path)[-2:-1] != ["allOf"]:
         return "a box needs either min and max, or center and size (with an optional rotation)"
     if error.validator == "additionalProperties":
@@ -267,6 +269,7 @@ def _robot_block(block, units, source):
         "tool": np.array(block.get("tool", (0.0, 0.0, 0.0)), dtype=float),
         "orientation": matrix,
         "link_radii": None if "link_radii" not in block else np.array(block["link_radii"], dtype=float),
+        "tool_radius": float(block.get("tool_radius", 0.0)),
     }
 
 
