@@ -20,6 +20,7 @@ from .scene import load_scene
 __all__ = ["main", "build_parser"]
 
 EXIT_BAD_INPUT = 2
+EXIT_INTERRUPTED = 130
 #: ``plan`` found no exact solution (an approximate one, or none); ``arm check``: the arm cannot follow the path.
 EXIT_NOT_EXACT = 3
 
@@ -247,6 +248,7 @@ def _planner_names(text, option, single=False):
 
 
 def _cmd_bench(args):
+    from .bench.folder import CampaignFolderError  # noqa: PLC0415 - as for plan
     from .bench.harness import DEFAULT_PLANNERS, Campaign, run_campaign  # noqa: PLC0415 - as for plan
     from .bench.query import quiet_ompl  # noqa: PLC0415 - as for plan
 
@@ -266,10 +268,13 @@ def _cmd_bench(args):
         args.out.mkdir(parents=True, exist_ok=True)
     except OSError as error:
         raise InputError(args.out, "", f"cannot create the output folder: {error.strerror or error}") from None
-    runs, summary = run_campaign(
-        campaign, args.out, resume=args.resume, jobs=args.jobs, show_progress=True,
-        log=lambda line: print(line, file=sys.stderr),
-    )
+    try:
+        runs, summary = run_campaign(
+            campaign, args.out, resume=args.resume, overwrite=args.overwrite, jobs=args.jobs, show_progress=True,
+            log=lambda line: print(line, file=sys.stderr),
+        )
+    except CampaignFolderError as error:
+        raise InputError(args.out, "", str(error).removeprefix(f"{args.out} ")) from None
     columns = ["scene", "planner", "runs", "success_rate", "exact_collision_free_rate", "time_s_median",
                "iterations_median", "path_length_median", "min_clearance_median"]
     if len(summary):
@@ -381,7 +386,10 @@ def build_parser() -> argparse.ArgumentParser:
                        help="also report each path after OMPL's PathSimplifier (default on)")
     bench.add_argument("--jobs", type=_number(int, 1, label="--jobs"), default=1, help="scenes in parallel processes")
     bench.add_argument("--save-paths", action="store_true", help="write every run's path as CSV")
-    bench.add_argument("--resume", action="store_true", help="skip scenes already complete in DIR")
+    bench.add_argument("--resume", action="store_true",
+                       help="continue the same campaign in DIR: skip scenes already complete there")
+    bench.add_argument("--overwrite", action="store_true",
+                       help="replace the campaign in DIR (removes what the tool wrote there, nothing else)")
     bench.set_defaults(handler=_cmd_bench)
     return parser
 
@@ -394,6 +402,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except InputError as error:
         print(f"sds-ompl: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("sds-ompl: interrupted; every finished scene is on disk (bench --resume continues)", file=sys.stderr)
+        return EXIT_INTERRUPTED
     except BrokenPipeError:
         return 0
 

@@ -1,5 +1,6 @@
 """The benchmark harness writes every output, keeps going past a crashing planner, and resumes."""
 
+import json
 import sqlite3
 
 import numpy as np
@@ -8,6 +9,7 @@ import pytest
 from conftest import SCENES
 
 from sds_ompl.bench import RUN_COLUMNS, Campaign, add_columns_to_log, run_campaign, summarise
+from sds_ompl.bench.folder import CampaignFolderError
 from sds_ompl.geometry.clearance import path_clearance
 from sds_ompl.planners import SDS, registry
 from sds_ompl.scene import load_scene
@@ -104,8 +106,34 @@ def test_resume_does_not_repeat_finished_scenes(tmp_path):
     assert any("paper_single_cuboid: complete" in line for line in lines)
     assert len(runs) == 2 * 2 * 2
     changed = Campaign(**{**SMALL, "scenes": SMALL["scenes"][:1], "planners": ["sds"], "save_paths": False})
-    run_campaign(changed, tmp_path, resume=True, show_progress=False, plots=False, log=lines.append)
-    assert part.stat().st_mtime_ns != first  # another configuration is not "complete"
+    with pytest.raises(CampaignFolderError, match=r"another campaign.*planners: \['sds', 'rrtconnect'\] there, \['sds'\] now"):
+        run_campaign(changed, tmp_path, resume=True, show_progress=False, plots=False, log=lines.append)
+    assert part.stat().st_mtime_ns == first  # refused before anything ran
+
+
+def test_a_used_folder_is_refused_and_overwrite_leaves_nothing_stale(tmp_path):
+    first = Campaign(**{**SMALL, "scenes": SMALL["scenes"][:1], "planners": ["rrtconnect", "sds"], "runs": 1})
+    run_campaign(first, tmp_path, show_progress=False, plots=False, log=lambda line: None)
+    assert (tmp_path / "paths" / "paper_single_cuboid" / "sds" / "0.csv").exists()
+    (tmp_path / "my_notes.txt").write_text("mine")
+    second = Campaign(**{**SMALL, "scenes": SMALL["scenes"][:1], "planners": ["rrt"], "runs": 1})
+    with pytest.raises(CampaignFolderError, match="already holds a campaign's results"):
+        run_campaign(second, tmp_path, show_progress=False, plots=False, log=lambda line: None)
+    runs, _ = run_campaign(second, tmp_path, overwrite=True, show_progress=False, plots=False, log=lambda line: None)
+    assert set(runs["planner"]) == {"rrt"}
+    assert not (tmp_path / "paths" / "paper_single_cuboid" / "sds").exists()  # nothing of the first campaign
+    assert (tmp_path / "my_notes.txt").read_text() == "mine"  # nor of anyone else's files lost
+    environment = json.loads((tmp_path / "environment.json").read_text())
+    assert environment["packages"]["ompl"] and environment["seed"] == 1 and environment["cpu_count"] >= 1
+
+
+def test_cli_refuses_a_used_folder_with_exit_2(tmp_path, capsys):
+    from sds_ompl.cli import main
+
+    scene = str(SCENES / "paper_single_cuboid.yaml")
+    assert main(["bench", scene, "--planners", "rrtconnect", "--runs", "1", "--out", str(tmp_path)]) == 0
+    assert main(["bench", scene, "--planners", "rrt", "--runs", "1", "--out", str(tmp_path)]) == 2
+    assert "use --resume to continue the same campaign, --overwrite to replace it" in capsys.readouterr().err
 
 
 class ExplodingSDS(SDS):
@@ -220,3 +248,15 @@ def test_parallel_scenes_each_in_their_own_process(tmp_path):
     seeds = runs.groupby("scene")["seed"].first()
     assert seeds.to_dict() == {"paper_single_cuboid": 7, "paper_multi_obstacle": 8}  # seed + scene index
     assert list(dict.fromkeys(runs["scene"])) == ["paper_single_cuboid", "paper_multi_obstacle"]
+
+
+def test_a_planner_reporting_its_own_iterations_keeps_them_and_the_database_builds(tmp_path):
+    campaign = Campaign(scenes=[SMALL["scenes"][0]], planners=["rrtstar", "sds"], runs=1, time_limit=0.2,
+                        simplify=False)
+    run_campaign(campaign, tmp_path, show_progress=False, plots=False, log=lambda line: None)
+    log = (tmp_path / "logs" / "paper_single_cuboid.log").read_text()
+    rrtstar = log[log.index("geometric_rrtstar"):log.index("geometric_sds")]
+    per_run = rrtstar[:rrtstar.index("progress properties")]  # RRT* reports iterations as progress too
+    assert per_run.count("\niterations INTEGER") == 1 and "\nmin_clearance REAL" in per_run
+    with sqlite3.connect(tmp_path / "benchmark.db") as database:
+        assert database.execute("SELECT COUNT(*) FROM runs").fetchone()[0] == 2

@@ -38,6 +38,7 @@ from ..planners.irrt import IRRT
 from ..planners.problem import scene_setup
 from ..planners.registry import PLANNERS, make_planner
 from ..scene import Scene, load_scene
+from .folder import prepare_folder, write_environment
 from .ompl_log import add_columns_to_log, write_database
 from .query import STATUS_NAMES, measure_run, quiet_ompl, seed_ompl, warm_up
 
@@ -373,6 +374,7 @@ def run_campaign(
     resume: bool = False,
     jobs: int = 1,
     show_progress: bool = True,
+    overwrite: bool = False,
     plots: bool = True,
     log: Callable[[str], Any] = print,
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
@@ -383,7 +385,10 @@ def run_campaign(
     campaign : Campaign
     out_dir : str or Path
     resume : bool
-        Skip scenes already complete in ``out_dir`` with the same configuration.
+        Continue the same campaign in ``out_dir``: skip scenes already complete there.
+    overwrite : bool
+        Remove what the tool wrote in ``out_dir`` first.  Without ``resume`` or ``overwrite`` a folder that
+        holds a campaign's results is refused (:class:`~sds_ompl.bench.folder.CampaignFolderError`).
     jobs : int
         Scenes run in parallel worker processes when > 1 (each scene also
         isolated from a crash of another); 1 runs them in this process.
@@ -399,9 +404,12 @@ def run_campaign(
     runs, summary : pandas.DataFrame
     """
     out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
     config = campaign.scene_config()
     scenes = [load_scene(path) for path in campaign.scenes]  # validate them all before running any
+    # jobs is part of what a campaign is while seeds depend on it (scene i runs with seed + i in its process)
+    prepare_folder(out_dir, {**config, "scenes": [scene.name for scene in scenes], "jobs": int(jobs)},
+                   resume=resume, overwrite=overwrite)
+    write_environment(out_dir, campaign.seed)
     pending = []
     for index, scene in enumerate(scenes):
         if resume and _scene_done(out_dir, scene.name, config):

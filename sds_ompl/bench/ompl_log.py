@@ -49,9 +49,14 @@ def add_columns_to_log(log: str | os.PathLike[str], measured: Mapping[str, Seque
             planner = line.removeprefix("geometric_")
         if planner is not None and line.endswith("properties for each run"):
             count = int(line.split()[0])
-            output.append(f"{count + len(LOG_COLUMNS)} properties for each run")
-            output.extend(lines[index + 1 : index + 1 + count])
-            output.extend(f"{name} {kind}" for name, kind in LOG_COLUMNS.items())
+            own = lines[index + 1 : index + 1 + count]
+            # A planner that reports a property of the same name (RRT* reports its iterations) keeps its own:
+            # a second column of one name would break the database.
+            taken = {property_line.rsplit(" ", 1)[0] for property_line in own}
+            columns = {name: kind for name, kind in LOG_COLUMNS.items() if name not in taken}
+            output.append(f"{count + len(columns)} properties for each run")
+            output.extend(own)
+            output.extend(f"{name} {kind}" for name, kind in columns.items())
             index += 1 + count
             runs_line = lines[index]
             run_count = int(runs_line.split()[0])
@@ -60,7 +65,7 @@ def add_columns_to_log(log: str | os.PathLike[str], measured: Mapping[str, Seque
                 values = measured.get(planner, [])
                 extra = values[run] if run < len(values) else {}
                 cells = []
-                for name, kind in LOG_COLUMNS.items():
+                for name, kind in columns.items():
                     value = extra.get(name)
                     if value is None or (isinstance(value, float) and not math.isfinite(value)):
                         cells.append("")

@@ -1,0 +1,142 @@
+"""An output folder holds one campaign: refused when it holds another's, resumed or overwritten on request.
+
+``campaign.json`` records what a campaign runs (its configuration, the scenes in order, ``jobs``) and
+``environment.json`` where its numbers came from (package versions, the git revision, Python, the CPU, the
+command line, the seed).  A folder that holds either, or any output the harness writes, belongs to a
+campaign: ``run_campaign`` refuses it unless asked to resume the same campaign or to overwrite it.
+Overwriting removes exactly what the tool writes there, never other files.
+"""
+
+import json
+import os
+import platform
+import shutil
+import subprocess
+import sys
+from importlib import metadata
+from pathlib import Path
+
+from ..files import write_text_atomic
+
+__all__ = ["CampaignFolderError", "TOOL_OUTPUTS", "prepare_folder", "environment_record", "write_environment"]
+
+#: Every file or folder the harness and the main job write into a campaign folder.
+TOOL_OUTPUTS = (
+    "campaign.json", "environment.json", "runs.csv", "summary.csv", "benchmark.db", ".benchmark.db.tmp",
+    "logs", "parts", "paths", "plots", "paper_tables.md", "paper_tables.csv", "paper_table3.csv",
+    "arm_section4.csv", "paper_rv2f_cylinder_sds.prg", "paper_rv2f_cylinder_sds_trajectory.csv",
+)
+
+
+class CampaignFolderError(ValueError):
+    """The output folder holds another campaign's results (the message says what to do)."""
+
+
+def _differences(recorded, wanted):
+    """What keeps ``wanted`` from continuing ``recorded``; a campaign may grow by scenes, nothing else."""
+    keys = sorted((set(recorded) | set(wanted)) - {"scenes"})
+    differences = [f"{key}: {recorded.get(key)!r} there, {wanted.get(key)!r} now" for key in keys
+                   if recorded.get(key) != wanted.get(key)]
+    missing = [name for name in recorded.get("scenes", []) if name not in wanted.get("scenes", [])]
+    if missing:
+        differences.append(f"scenes there but not now: {', '.join(missing)}")
+    return differences
+
+
+def prepare_folder(out_dir, description: dict, resume: bool = False, overwrite: bool = False) -> None:
+    """Make ``out_dir`` this campaign's folder, or raise :class:`CampaignFolderError`.
+
+    Parameters
+    ----------
+    out_dir : Path
+    description : dict
+        What the campaign runs (JSON-serialisable); recorded as ``campaign.json``.
+    resume : bool
+        Continue the campaign recorded there, which must be this one (it may add scenes).
+    overwrite : bool
+        Remove what the tool wrote there first.
+    """
+    out_dir = Path(out_dir)
+    if resume and overwrite:
+        raise CampaignFolderError("--resume and --overwrite exclude each other")
+    out_dir.mkdir(parents=True, exist_ok=True)
+    present = [name for name in TOOL_OUTPUTS if (out_dir / name).exists()]
+    record = out_dir / "campaign.json"
+    if present and overwrite:
+        for name in present:
+            target = out_dir / name
+            if target.is_dir():
+                shutil.rmtree(target)
+            else:
+                target.unlink()
+    elif present and resume:
+        try:
+            recorded = json.loads(record.read_text())
+        except (OSError, ValueError):
+            raise CampaignFolderError(
+                f"{out_dir} holds results without a readable campaign.json; use --overwrite to replace them"
+            ) from None
+        differences = _differences(recorded, description)
+        if differences:
+            raise CampaignFolderError(
+                f"{out_dir} holds another campaign, so --resume cannot continue it ({'; '.join(differences)}); "
+                "use --overwrite to replace it, or another --out"
+            )
+    elif present:
+        raise CampaignFolderError(
+            f"{out_dir} already holds a campaign's results ({', '.join(present[:4])}"
+            f"{', ...' if len(present) > 4 else ''}); use --resume to continue the same campaign, --overwrite to "
+            "replace it, or another --out"
+        )
+    write_text_atomic(record, json.dumps(description, indent=2, sort_keys=True) + "\n")
+
+
+def _version(package):
+    try:
+        return metadata.version(package)
+    except metadata.PackageNotFoundError:
+        return None
+
+
+def _git_revision():
+    root = Path(__file__).resolve().parents[2]
+    try:
+        result = subprocess.run(["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True, text=True,
+                                timeout=10, check=False)
+    except (OSError, subprocess.SubprocessError):
+        return None
+    if result.returncode != 0:
+        return None
+    return result.stdout.strip() or None
+
+
+def _cpu_model():
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or None
+
+
+def environment_record(seed: int) -> dict:
+    """dict: the versions, machine, command line and seed a campaign's numbers came from."""
+    packages = {name: _version(name) for name in ("ompl", "python-fcl", "trimesh", "numpy", "numba", "sds_ompl")}
+    return {
+        "packages": packages,
+        "git_revision": _git_revision(),
+        "python": sys.version.split()[0],
+        "platform": platform.platform(),
+        "cpu": _cpu_model(),
+        "cpu_count": os.cpu_count(),
+        "command_line": sys.argv,
+        "seed": int(seed),
+    }
+
+
+def write_environment(out_dir, seed: int) -> Path:
+    """Write ``environment.json`` into ``out_dir``; returns its path."""
+    target = Path(out_dir) / "environment.json"
+    write_text_atomic(target, json.dumps(environment_record(seed), indent=2) + "\n")
+    return target
