@@ -260,3 +260,29 @@ def test_a_planner_reporting_its_own_iterations_keeps_them_and_the_database_buil
     assert per_run.count("\niterations INTEGER") == 1 and "\nmin_clearance REAL" in per_run
     with sqlite3.connect(tmp_path / "benchmark.db") as database:
         assert database.execute("SELECT COUNT(*) FROM runs").fetchone()[0] == 2
+
+
+def test_ctrl_c_stops_after_the_scene_with_130_and_the_folder_resumes(tmp_path):
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    scenes = [str(SCENES / "paper_single_cuboid.yaml"), str(SCENES / "paper_multi_obstacle.yaml")]
+    command = [sys.executable, "-c", "from sds_ompl.cli import console_main; console_main()", "bench", *scenes,
+               "--planners", "rrtstar", "--runs", "3", "--time-limit", "0.4", "--no-simplify", "--out", str(tmp_path)]
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while not (tmp_path / "campaign.json").exists() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    time.sleep(0.3)  # inside the first scene's runs
+    process.send_signal(signal.SIGINT)
+    _, err = process.communicate(timeout=120)
+    assert process.returncode == 130, err[-2000:]
+    assert "sds-ompl: interrupted; every finished scene is on disk (bench --resume continues)" in err
+    assert "Traceback" not in err and "terminate called" not in err
+    assert (tmp_path / "parts" / "paper_single_cuboid.csv").exists()
+    assert not (tmp_path / "parts" / "paper_multi_obstacle.csv").exists()
+    campaign = Campaign(scenes=scenes, planners=["rrtstar"], runs=3, time_limit=0.4, simplify=False)
+    runs, _ = run_campaign(campaign, tmp_path, resume=True, show_progress=False, plots=False, log=lambda line: None)
+    assert len(runs) == 6

@@ -17,11 +17,14 @@ rebuilt from the parts, so a crash loses at most the scene in progress and
 ``resume`` skips scenes already complete with the same configuration.
 """
 
+import contextlib
 import json
 import math
 import multiprocessing
 import os
+import signal
 import sys
+import threading
 import time
 from collections.abc import Callable, Mapping
 from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor, as_completed
@@ -422,9 +425,12 @@ def run_campaign(
     started = time.perf_counter()
     try:
         if jobs <= 1:
-            for _, scene in pending:
-                rows = run_scene(scene, campaign, out_dir, progress=bar.update if bar else None)
-                _finish_scene(out_dir, scene.name, rows, config, log, started, order)
+            with _interrupt_between_scenes(log) as interrupted:
+                for _, scene in pending:
+                    rows = run_scene(scene, campaign, out_dir, progress=bar.update if bar else None)
+                    _finish_scene(out_dir, scene.name, rows, config, log, started, order)
+                    if interrupted():
+                        raise KeyboardInterrupt
         else:
             _run_parallel(pending, campaign, out_dir, jobs, bar, config, log, started, order)
     finally:
@@ -446,6 +452,35 @@ def _finish_scene(out_dir, scene_name, rows, config, log, started, scene_order):
     _record_scene(out_dir, scene_name, rows, config)
     _write_tables(out_dir, scene_order)  # runs.csv is current after every scene
     log(f"{scene_name}: {len(rows)} runs written ({time.perf_counter() - started:.1f} s so far)")
+
+
+@contextlib.contextmanager
+def _interrupt_between_scenes(log):
+    """While a scene runs in this process, Ctrl-C asks to stop after it (a second Ctrl-C stops at once).
+
+    A ``KeyboardInterrupt`` raised inside a Python callback that OMPL's C++ code called (a validity
+    checker, a planner) would end the process with ``std::terminate``; so the first Ctrl-C only sets a
+    flag, read between scenes, and the second ends the process with status 130 at once.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield lambda: False
+        return
+    requests = []
+
+    def on_interrupt(signum, frame):
+        requests.append(signum)
+        if len(requests) == 1:
+            log("interrupted: stopping after the scene in progress (Ctrl-C again stops at once, losing it)")
+        else:
+            sys.stderr.write("sds-ompl: interrupted; every finished scene is on disk (bench --resume continues)\n")
+            sys.stderr.flush()
+            os._exit(130)
+
+    previous = signal.signal(signal.SIGINT, on_interrupt)
+    try:
+        yield lambda: bool(requests)
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 def _run_scene_in_own_process(scene, index, campaign, out_dir):
