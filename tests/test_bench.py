@@ -286,3 +286,16 @@ def test_ctrl_c_stops_after_the_scene_with_130_and_the_folder_resumes(tmp_path):
     campaign = Campaign(scenes=scenes, planners=["rrtstar"], runs=3, time_limit=0.4, simplify=False)
     runs, _ = run_campaign(campaign, tmp_path, resume=True, show_progress=False, plots=False, log=lambda line: None)
     assert len(runs) == 6
+
+
+def test_python_planners_settings_reach_the_log_and_planner_arena(tmp_path):
+    campaign = Campaign(scenes=[SMALL["scenes"][0]], planners=["sds", "sds-var", "irrt"], runs=1, time_limit=2.0,
+                        simplify=False)
+    run_campaign(campaign, tmp_path, show_progress=False, plots=False, log=lambda line: None)
+    log = (tmp_path / "logs" / "paper_single_cuboid.log").read_text()
+    sds_specs = log[log.index("Planner sds specs:"):log.index("Planner sds-var specs:")]
+    assert "Reports approximate solutions: Yes" in sds_specs and "step nodes temperature" in sds_specs
+    with sqlite3.connect(tmp_path / "benchmark.db") as database:
+        configs = dict(database.execute("SELECT name, settings FROM plannerConfigs").fetchall())
+    assert "variable_step = 0" in configs["geometric_sds"] and "variable_step = 1" in configs["geometric_sds-var"]
+    assert "goal_bias = 0.05" in configs["geometric_irrt"]

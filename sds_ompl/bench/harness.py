@@ -42,7 +42,7 @@ from ..planners.problem import scene_setup
 from ..planners.registry import PLANNERS, make_planner
 from ..scene import Scene, load_scene
 from .folder import prepare_folder, write_environment
-from .ompl_log import add_columns_to_log, write_database
+from .ompl_log import add_columns_to_log, add_planner_settings, write_database
 from .query import STATUS_NAMES, measure_run, quiet_ompl, seed_ompl, warm_up
 
 __all__ = [
@@ -321,6 +321,8 @@ def run_scene(
             values = measured[name][index] if index < len(measured[name]) else {"status": "crash"}
             rows.append(result_row(scene.name, name, index, seed, run.to_dict(), values))
     add_columns_to_log(log, {name: measured[name] for name in measured})
+    add_planner_settings(log, {name: planner.settings() for name, planner in planners.items()
+                               if hasattr(planner, "settings") and callable(planner.settings)})
     return rows
 
 

@@ -12,7 +12,7 @@ from ompl import tools as ot
 
 from ..files import write_text_atomic
 
-__all__ = ["LOG_COLUMNS", "add_columns_to_log", "write_database"]
+__all__ = ["LOG_COLUMNS", "add_columns_to_log", "add_planner_settings", "write_database"]
 
 #: Extra per-run columns added to OMPL's log (and so to the Planner Arena database), with OMPL's types.
 LOG_COLUMNS: dict[str, str] = {
@@ -92,3 +92,57 @@ def write_database(out_dir: Path) -> None:
         with contextlib.redirect_stdout(io.StringIO()):  # readBenchmarkLog prints a line per file
             ot.readBenchmarkLog(str(temporary), [str(log) for log in logs], False)
         temporary.replace(database)
+
+
+def _format_setting(value):
+    if isinstance(value, bool):
+        return str(int(value))
+    if value is None:
+        return "none"
+    return str(value)
+
+
+def add_planner_settings(log: str | os.PathLike[str], settings: Mapping[str, Mapping[str, Any]]) -> None:
+    """Write Python planners' settings into an OMPL benchmark log, in place (atomically).
+
+    The OMPL 2.0.1 wheel does not bind ``params()`` or ``getSpecs()`` for Python planners, so OMPL's
+    log says nothing of their configuration and that they report approximate solutions.  For each named
+    planner this adds its settings to the planner's common properties (which ``readBenchmarkLog`` stores as
+    the planner configuration, so Planner Arena tells ``sds`` from ``sds-var``), lists them in its specs
+    and says that it reports approximate solutions.
+
+    Parameters
+    ----------
+    log : Path
+    settings : dict
+        Planner name (without ``geometric_``) -> its settings by name.
+    """
+    lines = Path(log).read_text().splitlines()
+    output, index = [], 0
+    while index < len(lines):
+        line = lines[index]
+        spec = line.removeprefix("Planner ").removesuffix(" specs:") if line.startswith("Planner ") else None
+        if spec in settings:
+            output.append(line)
+            index += 1
+            while index < len(lines) and not lines[index].startswith(("Planner ", "|>>>")):
+                current = lines[index]
+                if current.startswith("Reports approximate solutions:"):
+                    current = "Reports approximate solutions: Yes"
+                elif current.startswith("Aware of the following parameters:"):
+                    current = "Aware of the following parameters: " + " ".join(settings[spec])
+                output.append(current)
+                index += 1
+            continue
+        name = line.removeprefix("geometric_")
+        if line.startswith("geometric_") and name in settings and index + 1 < len(lines) and \
+                lines[index + 1].endswith("common properties"):
+            count = int(lines[index + 1].split()[0])
+            extra = [f"{key} = {_format_setting(value)}" for key, value in settings[name].items()]
+            output.extend([line, f"{count + len(extra)} common properties", *lines[index + 2:index + 2 + count],
+                           *extra])
+            index += 2 + count
+            continue
+        output.append(line)
+        index += 1
+    write_text_atomic(log, "\n".join(output) + "\n")

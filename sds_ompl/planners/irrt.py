@@ -83,7 +83,13 @@ class IRRT(PythonPlanner):
         """int: tree vertices of the last run (the benchmark's ``iterations`` for tree planners)."""
         return 0 if self.tree is None else len(self.tree.positions)
 
-    def settings(self, low: NDArray[np.float64], high: NDArray[np.float64]) -> IRRTSettings:
+    def settings(self) -> dict:
+        """dict: every setting by name (the wheel does not bind OMPL's ``params()``); ``None``: from the bounds."""
+        return {"range": self.range, "goal_bias": self.goal_bias, "subtarget_bias": self.subtarget_bias,
+                "subtarget_spread": self.subtarget_spread, "screen_radius": self.screen_radius,
+                "parent_radius": self.parent_radius, "seed": self.seed}
+
+    def settings_for(self, low: NDArray[np.float64], high: NDArray[np.float64]) -> IRRTSettings:
         """IRRTSettings: the parameters in force for bounds ``low``, ``high``."""
         step = self.range if self.range is not None else 0.05 * float(np.linalg.norm(high - low))
         return IRRTSettings(step, self.goal_bias, self.subtarget_bias, self.subtarget_spread,
@@ -106,7 +112,7 @@ class IRRT(PythonPlanner):
             return si.isValid(second) and si.checkMotion(first, second)
 
         self.tree = tree = irrt_search(
-            start, goal_point, low, high, self.settings(low, high), motion_valid, lambda: bool(ptc()), self._rng
+            start, goal_point, low, high, self.settings_for(low, high), motion_valid, lambda: bool(ptc()), self._rng
         )
         if tree.goal_parent is not None:
             points = np.vstack([tree.branch(tree.goal_parent), goal_point])
