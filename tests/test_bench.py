@@ -299,3 +299,28 @@ def test_python_planners_settings_reach_the_log_and_planner_arena(tmp_path):
         configs = dict(database.execute("SELECT name, settings FROM plannerConfigs").fetchall())
     assert "variable_step = 0" in configs["geometric_sds"] and "variable_step = 1" in configs["geometric_sds-var"]
     assert "goal_bias = 0.05" in configs["geometric_irrt"]
+
+
+def test_plots_wrap_at_four_panels_and_large_scenes_draw_a_bounded_number_of_obstacles(tmp_path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from PIL import Image
+
+    from sds_ompl.bench.plots import write_plots
+    from sds_ompl.geometry.drawing import MAX_DRAWN, draw_obstacles
+    from sds_ompl.scene import scene_from_dict
+    from sds_ompl.scene.random_scenes import random_scene_document
+
+    rows = [{**{column: None for column in RUN_COLUMNS}, "scene": f"s{k}", "planner": "p", "run": 0,
+             "exact": k != 3, "collision_free": k != 3, "time_s": 0.001 * (k + 1), "min_clearance": 0.1}
+            for k in range(9)]
+    write_plots(pd.DataFrame(rows), [], tmp_path)
+    with Image.open(tmp_path / "plots" / "time.png") as image:
+        width, height = image.size
+    assert width == 4 * 450 and height == 3 * 420  # 9 scenes: 4 a row, 3 rows
+    big = scene_from_dict(random_scene_document(1, obstacles=MAX_DRAWN + 50))
+    figure = plt.figure()
+    assert draw_obstacles(figure.add_subplot(projection="3d"), big.obstacles) == 50
+    plt.close(figure)

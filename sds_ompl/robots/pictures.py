@@ -4,36 +4,11 @@ from pathlib import Path
 
 import numpy as np
 
-from ..geometry.primitives import flatten_obstacles
+from ..geometry.drawing import draw_obstacles
 from .check import ArmCheck
 from .rv2f import RV2F
 
 __all__ = ["draw_arm_poses", "animate_arm"]
-
-
-def _cylinder_surface(axis, shape, colour="0.55"):
-    angles = np.linspace(0, 2 * np.pi, 40)
-    heights = np.linspace(0.0, shape.height, 2)
-    helper = np.array([1.0, 0, 0]) if abs(shape.axis[0]) < 0.9 else np.array([0, 1.0, 0])
-    first = np.cross(shape.axis, helper)
-    first /= np.linalg.norm(first)
-    second = np.cross(shape.axis, first)
-    ring = shape.radius * (np.cos(angles)[:, None] * first + np.sin(angles)[:, None] * second)
-    surface = shape.base + heights[:, None, None] * shape.axis + ring[None, :, :]
-    axis.plot_surface(surface[..., 0], surface[..., 1], surface[..., 2], color=colour, alpha=0.6, linewidth=0)
-
-
-def _obstacles(axis, obstacles):
-    for _, shape in flatten_obstacles(obstacles):
-        if shape.kind == "cylinder":
-            _cylinder_surface(axis, shape)
-        elif shape.kind == "sphere":
-            u, v = np.meshgrid(np.linspace(0, 2 * np.pi, 24), np.linspace(0, np.pi, 12))
-            axis.plot_surface(*(shape.center[:, None, None] + shape.radius * np.array(
-                [np.cos(u) * np.sin(v), np.sin(u) * np.sin(v), np.cos(v)])), color="0.55", alpha=0.6, linewidth=0)
-        else:
-            for corners in getattr(shape, "hull_corners", np.zeros((0, 3, 3))):
-                axis.plot(*np.vstack([corners, corners[:1]]).T, color="0.6", linewidth=0.4)
 
 
 def _arm(axis, robot, q, colour, width=3.0):
@@ -47,7 +22,7 @@ def _frame(scene, title):
 
     figure = plt.figure(figsize=(7, 6))
     axis = figure.add_subplot(projection="3d")
-    _obstacles(axis, scene.obstacles)
+    draw_obstacles(axis, scene.obstacles)
     axis.set(xlim=(-100, 500), ylim=(-300, 300), zlim=(0, 900), xlabel="x (mm)", ylabel="y (mm)", zlabel="z (mm)",
              title=title)
     axis.set_box_aspect((600, 600, 900))
