@@ -10,8 +10,6 @@ and the median smallest link clearance along the path, checked at 0.01 rad steps
 """
 
 import argparse
-import os
-import sys
 import time
 from pathlib import Path
 
@@ -20,6 +18,7 @@ from ompl import base as ob
 from ompl import geometric as og
 
 from sds_ompl.bench.query import quiet_ompl, seed_ompl
+from sds_ompl.cli import exit_now
 from sds_ompl.planners import SDS, path_to_array
 from sds_ompl.robots import robot_for_scene
 from sds_ompl.robots.check import link_clearances
@@ -96,7 +95,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    status = main()
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(status)  # skip the interpreter teardown, whose nanobind "leaked" lines would bury the output
+    exit_now(main())  # skips the teardown, whose nanobind "leaked" lines would bury the output

@@ -12,8 +12,6 @@ controller) and ``paper_rv2f_cylinder_sds_trajectory.csv`` (``t,q1..q6``).
 """
 
 import argparse
-import os
-import sys
 from pathlib import Path
 
 import pandas as pd
@@ -21,6 +19,7 @@ from ompl import base as ob
 from ompl import geometric as og
 
 from sds_ompl.bench.query import quiet_ompl, seed_ompl, status_name, warm_up
+from sds_ompl.cli import exit_now
 from sds_ompl.files import write_text_atomic
 from sds_ompl.planners import make_planner, path_to_array, scene_setup
 from sds_ompl.robots import check_path, check_scene_path, robot_for_scene
@@ -107,7 +106,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    status = main()
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(status)  # skip the interpreter teardown, whose nanobind "leaked" lines would bury the output
+    exit_now(main())  # skips the teardown, whose nanobind "leaked" lines would bury the output

@@ -11,8 +11,6 @@ It prints both medians and their ratio, scene by scene.  Goal: within 10 % or 20
 """
 
 import argparse
-import os
-import sys
 import tempfile
 import time
 from pathlib import Path
@@ -22,6 +20,7 @@ from ompl import base as ob
 
 from sds_ompl.bench import Campaign, run_campaign
 from sds_ompl.bench.query import quiet_ompl, seed_ompl, warm_up
+from sds_ompl.cli import exit_now
 from sds_ompl.planners import make_planner, scene_setup
 from sds_ompl.scene import load_scene
 
@@ -72,7 +71,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    status = main()
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(status)  # skip the interpreter teardown, whose nanobind "leaked" lines would bury the output
+    exit_now(main())  # skips the teardown, whose nanobind "leaked" lines would bury the output

@@ -14,7 +14,7 @@ from pathlib import Path
 import arm_section4
 import paper_tables
 
-from sds_ompl.cli import build_parser
+from sds_ompl.cli import build_parser, exit_now
 from sds_ompl.cli import main as cli_main
 
 
@@ -40,9 +40,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    status = main()
-    sys.stdout.flush()
-    sys.stderr.flush()
-    import os
-
-    os._exit(status)  # skip the interpreter teardown, whose nanobind "leaked" lines would bury the output
+    exit_now(main())  # skips the teardown, whose nanobind "leaked" lines would bury the output

@@ -15,13 +15,12 @@ same run as a ratio, with the sweeps and whether the path is exact.
 """
 
 import argparse
-import os
-import sys
 from pathlib import Path
 
 import numpy as np
 
 from sds_ompl.bench.query import quiet_ompl, timed_solves, warm_up
+from sds_ompl.cli import exit_now
 from sds_ompl.planners import SDS, scene_setup
 from sds_ompl.scene import load_scene
 
@@ -71,7 +70,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    status = main()
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(status)  # skip the interpreter teardown, whose nanobind "leaked" lines would bury the output
+    exit_now(main())  # skips the teardown, whose nanobind "leaked" lines would bury the output

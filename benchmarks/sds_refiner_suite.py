@@ -31,7 +31,6 @@ time, length, minimum clearance and smoothness; then whether ``sds-rrtconnect`` 
 """
 
 import argparse
-import os
 import sys
 import time
 from pathlib import Path
@@ -42,6 +41,7 @@ from ompl import base as ob
 from ompl import geometric as og
 
 from sds_ompl.bench.query import quiet_ompl, seed_ompl, status_name, warm_up
+from sds_ompl.cli import exit_now
 from sds_ompl.core.paths import path_length
 from sds_ompl.geometry.clearance import path_clearance
 from sds_ompl.planners import SDS, make_planner, path_to_array, scene_setup
@@ -228,7 +228,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    status = main()
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(status)  # skip the interpreter teardown, whose nanobind "leaked" lines would bury the output
+    exit_now(main())  # skips the teardown, whose nanobind "leaked" lines would bury the output

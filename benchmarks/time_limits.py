@@ -9,7 +9,6 @@ per sample.  Timings live here, not in the tests.
 """
 
 import argparse
-import sys
 import time
 from pathlib import Path
 
@@ -17,6 +16,7 @@ import numpy as np
 from ompl import base as ob
 
 from sds_ompl.bench.query import quiet_ompl, warm_up
+from sds_ompl.cli import exit_now
 from sds_ompl.planners import IRRT, SDS, scene_setup
 from sds_ompl.scene import load_scene
 
@@ -60,8 +60,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    status = main()
-    sys.stdout.flush()
-    import os
-
-    os._exit(status)  # skip the interpreter teardown, whose nanobind "leaked" lines would bury the output
+    exit_now(main())  # skips the teardown, whose nanobind "leaked" lines would bury the output

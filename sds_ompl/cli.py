@@ -417,7 +417,11 @@ def console_main() -> NoReturn:
     at exit for objects still referenced from C++, which are harmless but
     would bury the command's own output.
     """
-    status = main()
+    exit_now(main())
+
+
+def exit_now(status: int) -> NoReturn:
+    """Flush and end the process without the interpreter's teardown (see :func:`console_main`)."""
     sys.stdout.flush()
     sys.stderr.flush()
     os._exit(status)

@@ -97,6 +97,16 @@ def _layout(world):
     return n_polytopes, n_spheres, n_cylinders, offsets_at, planes_at, spheres_at, cylinders_at
 
 
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _clip(low, high, s0, rate):
+    """The part of the segment's parameter interval ``[low, high]`` inside one face, ``s0 + t * rate > 0``."""
+    if rate == 0.0:
+        return (low, high) if s0 > 0.0 else (1.0, 0.0)
+    if rate > 0.0:
+        return max(low, -s0 / rate), high
+    return low, min(high, -s0 / rate)
+
+
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def point_inside_world(world, x, y, z, depth):
     """True when the point is deeper than ``depth`` inside any obstacle."""
@@ -144,15 +154,7 @@ def segment_hits_world(world, x0, y0, z0, x1, y1, z1, depth):
             row = planes_at + 4 * k
             s0 = world[row] * x0 + world[row + 1] * y0 + world[row + 2] * z0 + world[row + 3] - depth
             rate = world[row] * ux + world[row + 1] * uy + world[row + 2] * uz
-            # inside this face where s0 + t * rate > 0
-            if rate == 0.0:
-                if s0 <= 0.0:
-                    low, high = 1.0, 0.0
-                    break
-            elif rate > 0.0:
-                low = max(low, -s0 / rate)
-            else:
-                high = min(high, -s0 / rate)
+            low, high = _clip(low, high, s0, rate)
             if low >= high:
                 break
         if low < high:
@@ -312,14 +314,7 @@ def segment_hits_nd(planes, offsets, balls, a, b, depth):
             for axis in range(n):
                 s0 += planes[k, axis] * a[axis]
                 rate += planes[k, axis] * (b[axis] - a[axis])
-            if rate == 0.0:
-                if s0 <= 0.0:
-                    low, high = 1.0, 0.0
-                    break
-            elif rate > 0.0:
-                low = max(low, -s0 / rate)
-            else:
-                high = min(high, -s0 / rate)
+            low, high = _clip(low, high, s0, rate)
             if low >= high:
                 break
         if low < high:

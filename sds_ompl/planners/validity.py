@@ -146,6 +146,11 @@ class CollisionWorld:
         return distances.min(axis=1) if distances.shape[1] else np.full(len(distances), np.inf)
 
 
+def _world_of(si, obstacles, margin):
+    low, high = space_bounds(si)
+    return CollisionWorld.from_obstacles(obstacles, low, high, margin)
+
+
 class ExactValidityChecker(ob.StateValidityChecker):
     """Validity checker for a point robot among obstacles: exact, compiled, in any dimension.
 
@@ -171,11 +176,8 @@ class ExactValidityChecker(ob.StateValidityChecker):
         world: CollisionWorld | None = None,
     ) -> None:
         super().__init__(si)
-        if world is None:
-            low, high = space_bounds(si)
-            world = CollisionWorld.from_obstacles(obstacles, low, high, margin)
-        self.world = world
-        self._dimension = world.dimension
+        self.world = world or _world_of(si, obstacles, margin)
+        self._dimension = self.world.dimension
 
     def isValid(self, state: "ob.State") -> bool:
         return self.world.point_valid([state[axis] for axis in range(self._dimension)])
@@ -204,11 +206,8 @@ class ExactMotionValidator(ob.MotionValidator):
         world: CollisionWorld | None = None,
     ) -> None:
         super().__init__(si)
-        if world is None:
-            low, high = space_bounds(si)
-            world = CollisionWorld.from_obstacles(obstacles, low, high, margin)
-        self.world = world
-        self._dimension = world.dimension
+        self.world = world or _world_of(si, obstacles, margin)
+        self._dimension = self.world.dimension
 
     def segments_valid(self, path: ArrayLike) -> NDArray[np.bool_]:
         """(m - 1,) bool: every segment of a polyline ``path`` (m, n) at once, as :meth:`checkMotion` would."""
