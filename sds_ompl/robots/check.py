@@ -79,7 +79,9 @@ class ArmCheck:
         return {
             "feasible": bool(self.feasible), "reachable": bool(self.reachable),
             "within_limits": bool(self.within_limits), "max_joint_step_rad": float(self.max_joint_step_rad),
-            "min_link_clearance": float(self.min_link_clearance), "link_collision": bool(self.link_collision),
+            # None without obstacles (an infinite distance is not JSON)
+            "min_link_clearance": float(self.min_link_clearance) if np.isfinite(self.min_link_clearance) else None,
+            "link_collision": bool(self.link_collision),
             "traversal_time_s": float(self.traversal_time_s),
             "first_failure_at": None if self.first_failure_at is None else float(self.first_failure_at),
             "reason": self.reason, "samples": int(len(self.arc)),
