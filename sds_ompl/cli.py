@@ -124,8 +124,9 @@ def _cmd_plan(args):
         if args.check_arm and report.get("arm"):
             arm = report["arm"]
             verdict = "can follow the path" if arm["feasible"] else f"cannot follow the path: {arm['reason']}"
-            print(f"arm: {verdict}; min link clearance {arm['min_link_clearance']:.2f} mm, traversal "
-                  f"{arm['traversal_time_s']:.3f} s")
+            clearance = "none (no obstacles)" if arm["min_link_clearance"] is None else \
+                f"{arm['min_link_clearance']:.2f} mm"
+            print(f"arm: {verdict}; min link clearance {clearance}, traversal {arm['traversal_time_s']:.3f} s")
         print(
             f"{scene.name}: {report['planner']}: {report['status']} in {report['time_s'] * 1e3:.2f} ms, "
             f"{report['iterations']} iterations, {report['nodes']} waypoints, length {report['path_length']:.4f} "
