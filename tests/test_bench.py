@@ -245,8 +245,10 @@ def test_parallel_scenes_each_in_their_own_process(tmp_path):
     runs, summary = run_campaign(campaign, tmp_path, jobs=2, show_progress=False, plots=False, log=lambda line: None)
     assert len(runs) == 2 * 2 * 2
     assert (runs["status"] == "exact").all()
+    from sds_ompl.bench.harness import scene_seed
+
     seeds = runs.groupby("scene")["seed"].first()
-    assert seeds.to_dict() == {"paper_single_cuboid": 7, "paper_multi_obstacle": 8}  # seed + scene index
+    assert seeds.to_dict() == {name: scene_seed(7, name) for name in ("paper_single_cuboid", "paper_multi_obstacle")}
     assert list(dict.fromkeys(runs["scene"])) == ["paper_single_cuboid", "paper_multi_obstacle"]
 
 
@@ -324,3 +326,24 @@ def test_plots_wrap_at_four_panels_and_large_scenes_draw_a_bounded_number_of_obs
     figure = plt.figure()
     assert draw_obstacles(figure.add_subplot(projection="3d"), big.obstacles) == 50
     plt.close(figure)
+
+
+def test_a_scenes_rows_are_the_same_alone_after_another_scene_and_resumed_with_jobs(tmp_path):
+    from sds_ompl.bench.harness import scene_seed
+
+    cuboid, multi = SMALL["scenes"]
+    options = dict(planners=["rrtconnect", "irrt"], runs=2, time_limit=2.0, simplify=False)
+    columns = ["planner", "run", "seed", "status", "iterations", "path_length", "min_clearance"]
+
+    def rows_of(scenes, folder, **kwargs):
+        runs, _ = run_campaign(Campaign(scenes=scenes, **options), folder, jobs=2, show_progress=False,
+                               plots=False, log=lambda line: None, **kwargs)
+        return runs[runs["scene"] == "paper_multi_obstacle"][columns].reset_index(drop=True)
+
+    alone = rows_of([multi], tmp_path / "alone")
+    after = rows_of([cuboid, multi], tmp_path / "after")
+    pd.testing.assert_frame_equal(alone, after)
+    rows_of([cuboid], tmp_path / "resumed")
+    resumed = rows_of([cuboid, multi], tmp_path / "resumed", resume=True)
+    pd.testing.assert_frame_equal(alone, resumed)
+    assert (alone["seed"] == scene_seed(1, "paper_multi_obstacle")).all()

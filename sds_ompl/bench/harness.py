@@ -18,6 +18,7 @@ rebuilt from the parts, so a crash loses at most the scene in progress and
 """
 
 import contextlib
+import hashlib
 import json
 import math
 import multiprocessing
@@ -53,6 +54,7 @@ __all__ = [
     "summarise",
     "run_scene",
     "run_campaign",
+    "scene_seed",
 ]
 
 #: ``runs.csv`` columns, in order, with their units.  Lengths and clearances are in the scene's units;
@@ -102,7 +104,7 @@ class Campaign:
     time_limit : float
         Seconds per run.
     seed : int
-        OMPL's random seed (in each worker process: ``seed + scene index``).
+        OMPL's random seed (in each worker process: :func:`scene_seed` of it and the scene's name).
     simplify : bool
         Also simplify each path with OMPL's PathSimplifier and report it.
     save_paths : bool
@@ -395,8 +397,10 @@ def run_campaign(
         Remove what the tool wrote in ``out_dir`` first.  Without ``resume`` or ``overwrite`` a folder that
         holds a campaign's results is refused (:class:`~sds_ompl.bench.folder.CampaignFolderError`).
     jobs : int
-        Scenes run in parallel worker processes when > 1 (each scene also
-        isolated from a crash of another); 1 runs them in this process.
+        Scenes run in parallel worker processes when > 1, each with the seed
+        :func:`scene_seed` of its name (so its rows are the same for any
+        ``jobs`` > 1, any order and any resume) and isolated from a crash of
+        another; 1 runs them all in this process, on one seed stream.
     show_progress : bool
         A progress bar over all runs on the terminal.
     plots : bool
@@ -411,8 +415,10 @@ def run_campaign(
     out_dir = Path(out_dir)
     config = campaign.scene_config()
     scenes = [load_scene(path) for path in campaign.scenes]  # validate them all before running any
-    # jobs is part of what a campaign is while seeds depend on it (scene i runs with seed + i in its process)
-    prepare_folder(out_dir, {**config, "scenes": [scene.name for scene in scenes], "jobs": int(jobs)},
+    # One process for all scenes draws one seed stream; a process per scene draws a seed of its own: the two
+    # give different rows, so which one ran is part of what a campaign is (the number of processes is not).
+    mode = "one process" if jobs <= 1 else "a process per scene"
+    prepare_folder(out_dir, {**config, "scenes": [scene.name for scene in scenes], "processes": mode},
                    resume=resume, overwrite=overwrite)
     write_environment(out_dir, campaign.seed)
     pending = []
@@ -485,11 +491,21 @@ def _interrupt_between_scenes(log):
         signal.signal(signal.SIGINT, previous)
 
 
-def _run_scene_in_own_process(scene, index, campaign, out_dir):
+def scene_seed(seed: int, scene_name: str) -> int:
+    """int: OMPL's seed for a scene run in its own process, from the campaign seed and the scene's name alone.
+
+    So a scene's rows do not depend on the other scenes, their order, ``--resume`` or the number of jobs.
+    """
+    digest = hashlib.sha256(f"{int(seed)}:{scene_name}".encode()).digest()
+    return int.from_bytes(digest[:4], "big") % (2**31 - 1) + 1
+
+
+def _run_scene_in_own_process(scene, campaign, out_dir):
     """One scene in a fresh spawned process; a crash of that process is this scene's alone."""
     context = multiprocessing.get_context("spawn")  # OMPL and numba are not fork-safe
+    seed = scene_seed(campaign.seed, scene.name)
     with ProcessPoolExecutor(max_workers=1, mp_context=context) as pool:
-        job = pool.submit(_worker, str(Path(scene.source)), asdict(campaign), str(out_dir), campaign.seed + index)
+        job = pool.submit(_worker, str(Path(scene.source)), asdict(campaign), str(out_dir), seed)
         return job.result()
 
 
@@ -498,7 +514,7 @@ def _run_parallel(pending, campaign, out_dir, jobs, bar, config, log, started, s
     # (BrokenProcessPool) ends that scene's process without touching the others.
     with ThreadPoolExecutor(max_workers=jobs) as threads:
         futures = {
-            threads.submit(_run_scene_in_own_process, scene, index, campaign, out_dir): (index, scene)
+            threads.submit(_run_scene_in_own_process, scene, campaign, out_dir): (index, scene)
             for index, scene in pending
         }
         for future in as_completed(futures):
@@ -508,7 +524,7 @@ def _run_parallel(pending, campaign, out_dir, jobs, bar, config, log, started, s
             except Exception as error:
                 log(f"{scene.name}: the worker failed ({type(error).__name__}: {error}); "
                     "its runs are recorded as crashes")
-                name, rows = scene.name, _crash_rows(scene.name, campaign, campaign.seed + index)
+                name, rows = scene.name, _crash_rows(scene.name, campaign, scene_seed(campaign.seed, scene.name))
             if bar is not None:
                 bar.update(len(campaign.planners) * campaign.runs)
             _finish_scene(out_dir, name, rows, config, log, started, scene_order)
