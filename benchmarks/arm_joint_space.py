@@ -18,12 +18,12 @@ from ompl import base as ob
 from ompl import geometric as og
 
 from sds_ompl.bench.query import quiet_ompl, seed_ompl
-from sds_ompl.cli import exit_now
 from sds_ompl.planners import SDS, path_to_array
 from sds_ompl.robots import robot_for_scene
 from sds_ompl.robots.check import link_clearances
 from sds_ompl.robots.joint_space import arm_clearance_fn, joint_path_length, joint_space_setup
 from sds_ompl.scene import load_scene
+from sds_ompl.shutdown import exit_now
 
 REPO = Path(__file__).resolve().parents[1]
 

@@ -19,13 +19,13 @@ from ompl import base as ob
 from ompl import geometric as og
 
 from sds_ompl.bench.query import quiet_ompl, seed_ompl, status_name, warm_up
-from sds_ompl.cli import exit_now
 from sds_ompl.files import write_text_atomic
 from sds_ompl.planners import make_planner, path_to_array, scene_setup
 from sds_ompl.robots import check_path, check_scene_path, robot_for_scene
 from sds_ompl.robots.melfa import melfa_program
 from sds_ompl.robots.pictures import animate_arm, draw_arm_poses
 from sds_ompl.scene import load_scene
+from sds_ompl.shutdown import exit_now
 
 REPO = Path(__file__).resolve().parents[1]
 DETERMINISTIC = ["sds", "sds-0.1", "sds-0.01", "sds-var", "sds-reduce"]

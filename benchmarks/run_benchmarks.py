@@ -14,8 +14,9 @@ from pathlib import Path
 import arm_section4
 import paper_tables
 
-from sds_ompl.cli import build_parser, exit_now
+from sds_ompl.cli import build_parser
 from sds_ompl.cli import main as cli_main
+from sds_ompl.shutdown import exit_now
 
 
 def main(argv=None):

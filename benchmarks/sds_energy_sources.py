@@ -20,9 +20,9 @@ from pathlib import Path
 import numpy as np
 
 from sds_ompl.bench.query import quiet_ompl, timed_solves, warm_up
-from sds_ompl.cli import exit_now
 from sds_ompl.planners import SDS, scene_setup
 from sds_ompl.scene import load_scene
+from sds_ompl.shutdown import exit_now
 
 REPO = Path(__file__).resolve().parents[1]
 

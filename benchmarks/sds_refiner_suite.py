@@ -41,11 +41,11 @@ from ompl import base as ob
 from ompl import geometric as og
 
 from sds_ompl.bench.query import quiet_ompl, seed_ompl, status_name, warm_up
-from sds_ompl.cli import exit_now
 from sds_ompl.core.paths import path_length
 from sds_ompl.geometry.clearance import path_clearance
 from sds_ompl.planners import SDS, make_planner, path_to_array, scene_setup
 from sds_ompl.scene import load_scene
+from sds_ompl.shutdown import exit_now
 
 REPO = Path(__file__).resolve().parents[1]
 

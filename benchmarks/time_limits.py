@@ -16,9 +16,9 @@ import numpy as np
 from ompl import base as ob
 
 from sds_ompl.bench.query import quiet_ompl, warm_up
-from sds_ompl.cli import exit_now
 from sds_ompl.planners import IRRT, SDS, scene_setup
 from sds_ompl.scene import load_scene
+from sds_ompl.shutdown import exit_now
 
 REPO = Path(__file__).resolve().parents[1]
 

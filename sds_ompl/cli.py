@@ -6,7 +6,6 @@ file and the field, and exit status 2; never a traceback.
 
 import argparse
 import json
-import os
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -16,6 +15,7 @@ from .core.paths import straight_line
 from .errors import InputError, SceneError
 from .files import read_points_csv, write_points_csv, write_text_atomic
 from .scene import load_scene
+from .shutdown import exit_now
 
 __all__ = ["main", "build_parser"]
 
@@ -272,10 +272,12 @@ def _cmd_bench(args):
     try:
         runs, summary = run_campaign(
             campaign, args.out, resume=args.resume, overwrite=args.overwrite, jobs=args.jobs, show_progress=True,
-            log=lambda line: print(line, file=sys.stderr),
+            log=lambda line: print(line, file=sys.stderr), scheduler=args.scheduler,
         )
     except CampaignFolderError as error:
         raise InputError(args.out, "", str(error).removeprefix(f"{args.out} ")) from None
+    except ImportError as error:
+        raise InputError("--scheduler", "", str(error)) from None
     columns = ["scene", "planner", "runs", "success_rate", "exact_collision_free_rate", "time_s_median",
                "iterations_median", "path_length_median", "min_clearance_median"]
     if len(summary):
@@ -389,6 +391,8 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--save-paths", action="store_true", help="write every run's path as CSV")
     bench.add_argument("--resume", action="store_true",
                        help="continue the same campaign in DIR: skip scenes already complete there")
+    bench.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                       help="run the scenes on a dask.distributed cluster (tcp://host:8786; the dist extra)")
     bench.add_argument("--overwrite", action="store_true",
                        help="replace the campaign in DIR (removes what the tool wrote there, nothing else)")
     bench.set_defaults(handler=_cmd_bench)
@@ -419,13 +423,6 @@ def console_main() -> NoReturn:
     would bury the command's own output.
     """
     exit_now(main())
-
-
-def exit_now(status: int) -> NoReturn:
-    """Flush and end the process without the interpreter's teardown (see :func:`console_main`)."""
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(status)
 
 
 if __name__ == "__main__":

@@ -347,3 +347,20 @@ def test_a_scenes_rows_are_the_same_alone_after_another_scene_and_resumed_with_j
     resumed = rows_of([cuboid, multi], tmp_path / "resumed", resume=True)
     pd.testing.assert_frame_equal(alone, resumed)
     assert (alone["seed"] == scene_seed(1, "paper_multi_obstacle")).all()
+
+
+def test_a_dask_run_gives_the_rows_of_a_local_run(tmp_path):
+    distributed = pytest.importorskip("distributed")
+    from sds_ompl.bench.harness import scene_seed
+
+    campaign = Campaign(scenes=SMALL["scenes"], planners=["rrtconnect", "sds"], runs=2, time_limit=2.0,
+                        simplify=False)
+    local, _ = run_campaign(campaign, tmp_path / "local", jobs=2, show_progress=False, plots=False,
+                            log=lambda line: None)
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=True, dashboard_address=None) as cluster:
+        remote, _ = run_campaign(campaign, tmp_path / "dask", scheduler=cluster.scheduler_address,
+                                 show_progress=False, plots=False, log=lambda line: None)
+    columns = ["scene", "planner", "run", "seed", "status", "iterations", "path_length", "min_clearance"]
+    pd.testing.assert_frame_equal(local[columns], remote[columns])
+    assert (remote["seed"] == remote["scene"].map(lambda name: scene_seed(1, name))).all()
+    assert (tmp_path / "dask" / "benchmark.db").exists() and (tmp_path / "dask" / "logs" / "paper_multi_obstacle.log").exists()

@@ -12,14 +12,15 @@ PACKAGE = Path(__file__).resolve().parents[1] / "sds_ompl"
 #: What each part of the package may import from the package (itself included), lowest first.
 ALLOWED = {
     "errors": set(),
+    "shutdown": set(),
     "files": {"errors"},
     "core": {"core"},
     "geometry": {"core", "geometry"},
     "scene": {"core", "geometry", "scene", "errors", "files"},
     "planners": {"core", "geometry", "scene", "planners"},
     "robots": {"core", "geometry", "scene", "planners", "robots"},
-    "bench": {"core", "geometry", "scene", "planners", "robots", "bench", "errors", "files"},
-    "cli": {"core", "geometry", "scene", "planners", "robots", "bench", "errors", "files"},
+    "bench": {"core", "geometry", "scene", "planners", "robots", "bench", "errors", "files", "shutdown"},
+    "cli": {"core", "geometry", "scene", "planners", "robots", "bench", "errors", "files", "shutdown"},
     "__init__": {"core", "geometry", "scene", "planners", "errors"},
 }
 #: Third-party packages each part must not import, at any depth of the module (late imports included).

@@ -24,7 +24,9 @@ import math
 import multiprocessing
 import os
 import signal
+import subprocess
 import sys
+import tempfile
 import threading
 import time
 from collections.abc import Callable, Mapping
@@ -233,7 +235,7 @@ def summarise(runs: pd.DataFrame) -> pd.DataFrame:
             "scene": scene, "planner": planner, "runs": len(group),
             "success_rate": float(group["exact"].astype(bool).mean()),
             "exact_collision_free_rate": float(
-                (group["exact"].astype(bool) & group["collision_free"].fillna(False).astype(bool)).mean()
+                (group["exact"].astype(bool) & group["collision_free"].eq(True)).mean()
             ),
             "crashes": int((group["status"] == "crash").sum()),
         }
@@ -382,6 +384,7 @@ def run_campaign(
     jobs: int = 1,
     show_progress: bool = True,
     overwrite: bool = False,
+    scheduler: str | None = None,
     plots: bool = True,
     log: Callable[[str], Any] = print,
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
@@ -396,6 +399,11 @@ def run_campaign(
     overwrite : bool
         Remove what the tool wrote in ``out_dir`` first.  Without ``resume`` or ``overwrite`` a folder that
         holds a campaign's results is refused (:class:`~sds_ompl.bench.folder.CampaignFolderError`).
+    scheduler : str or None
+        The address of a ``dask.distributed`` scheduler: the scenes run as tasks on its workers (each in a
+        fresh process there, seeded as with ``jobs`` > 1, so a Dask run gives a local run's rows).  Scene
+        files, their meshes and ``out_dir`` must be on a filesystem every worker sees; the rows come back to
+        this process, which writes the tables.  Needs the ``dist`` extra.
     jobs : int
         Scenes run in parallel worker processes when > 1, each with the seed
         :func:`scene_seed` of its name (so its rows are the same for any
@@ -417,7 +425,7 @@ def run_campaign(
     scenes = [load_scene(path) for path in campaign.scenes]  # validate them all before running any
     # One process for all scenes draws one seed stream; a process per scene draws a seed of its own: the two
     # give different rows, so which one ran is part of what a campaign is (the number of processes is not).
-    mode = "one process" if jobs <= 1 else "a process per scene"
+    mode = "one process" if jobs <= 1 and scheduler is None else "a process per scene"
     prepare_folder(out_dir, {**config, "scenes": [scene.name for scene in scenes], "processes": mode},
                    resume=resume, overwrite=overwrite)
     write_environment(out_dir, campaign.seed)
@@ -432,7 +440,9 @@ def run_campaign(
     bar = _progress_bar(total, show_progress)
     started = time.perf_counter()
     try:
-        if jobs <= 1:
+        if scheduler is not None:
+            _run_on_dask(scheduler, pending, campaign, out_dir, bar, config, log, started, order)
+        elif jobs <= 1:
             with _interrupt_between_scenes(log) as interrupted:
                 for _, scene in pending:
                     rows = run_scene(scene, campaign, out_dir, progress=bar.update if bar else None)
@@ -528,6 +538,61 @@ def _run_parallel(pending, campaign, out_dir, jobs, bar, config, log, started, s
             if bar is not None:
                 bar.update(len(campaign.planners) * campaign.runs)
             _finish_scene(out_dir, name, rows, config, log, started, scene_order)
+
+
+def _dask_client(scheduler):
+    try:
+        from distributed import Client  # noqa: PLC0415 - the optional dist extra loads only for --scheduler
+    except ImportError:
+        raise ImportError(
+            "running on a Dask cluster needs dask.distributed: pip install 'sds_ompl[dist]'"
+        ) from None
+    return Client(scheduler)
+
+
+def _scene_task(scene_file, scene_name, campaign_fields, out_dir):
+    """A Dask task: one scene in a fresh process on the worker (OMPL takes one seed per process).
+
+    Dask's workers are daemonic and may not start multiprocessing children, so the scene runs in a plain
+    subprocess (:mod:`sds_ompl.bench.worker`).
+    """
+    seed = scene_seed(campaign_fields["seed"], scene_name)
+    with tempfile.TemporaryDirectory() as folder:
+        rows_file = Path(folder) / "rows.json"
+        command = [sys.executable, "-m", "sds_ompl.bench.worker", scene_file, json.dumps(campaign_fields),
+                   str(out_dir), str(seed), str(rows_file)]
+        finished = subprocess.run(command, capture_output=True, text=True, check=False)
+        if finished.returncode != 0 or not rows_file.exists():
+            raise RuntimeError(f"the scene's process ended with status {finished.returncode}: "
+                               f"{finished.stderr.strip().splitlines()[-1:] or ''}")
+        result = json.loads(rows_file.read_text())
+    return result["scene"], result["rows"]
+
+
+def _run_on_dask(scheduler, pending, campaign, out_dir, bar, config, log, started, scene_order):
+    from distributed import as_completed as completed  # noqa: PLC0415 - as in _dask_client
+
+    client = _dask_client(scheduler)
+    folder = str(Path(out_dir).resolve())
+    try:
+        futures = {
+            client.submit(_scene_task, str(Path(scene.source).resolve()), scene.name, asdict(campaign), folder,
+                          pure=False): scene
+            for _, scene in pending
+        }
+        for future in completed(futures):
+            scene = futures[future]
+            try:
+                name, rows = future.result()
+            except Exception as error:
+                log(f"{scene.name}: the task failed ({type(error).__name__}: {error}); "
+                    "its runs are recorded as crashes")
+                name, rows = scene.name, _crash_rows(scene.name, campaign, scene_seed(campaign.seed, scene.name))
+            if bar is not None:
+                bar.update(len(campaign.planners) * campaign.runs)
+            _finish_scene(out_dir, name, rows, config, log, started, scene_order)
+    finally:
+        client.close()
 
 
 def _progress_bar(total, show):

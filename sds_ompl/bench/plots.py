@@ -36,7 +36,7 @@ def _box_plot(runs, column, label, target, log_scale=False):
         data = [good.loc[good["planner"] == planner, column].to_numpy(dtype=float) for planner in planners]
         axis.boxplot([values if len(values) else np.array([np.nan]) for values in data], showfliers=True)
         # Runs that were not exact, or whose path collides, are drawn as red crosses beside the boxes.
-        bad = of_scene[~of_scene["exact"].astype(bool) | ~of_scene["collision_free"].fillna(False).astype(bool)]
+        bad = of_scene[~of_scene["exact"].astype(bool) | ~of_scene["collision_free"].eq(True)]
         for position, planner in enumerate(planners, start=1):
             values = bad.loc[(bad["planner"] == planner) & bad[column].notna(), column].to_numpy(dtype=float)
             axis.plot(np.full(len(values), position + 0.25), values, "x", color="tab:red", markersize=5)
