@@ -32,7 +32,7 @@ import pandas as pd
 from sds_ompl.bench.query import measure_run, quiet_ompl, seed_ompl, status_name, timed_solves, warm_up
 from sds_ompl.core.energy import EnergyParams
 from sds_ompl.core.paths import path_length, straight_line
-from sds_ompl.planners import SDS, path_to_array, scene_setup
+from sds_ompl.planners import SDS, scene_setup
 from sds_ompl.planners.irrt import IRRT
 from sds_ompl.planners.registry import make_planner
 from sds_ompl.scene import load_scene
@@ -50,11 +50,14 @@ PAPER = {
     "reduction": {"iterations": 80, "total_energy": 3.927, "time_s": 0.064124, "avoids": "Y", "premature": "N",
                   "half_iterations": None, "half_energy": None},
 }
+#: The paper's one node-reduction row, compared with both readings of it.
+PAPER["reduction on variable"] = PAPER["reduction"]
 SCHEMES = {
     "fixed 0.1": dict(step=0.1),
     "fixed 0.01": dict(step=0.01),
     "variable": dict(step=0.1, variable_step=True),
     "reduction": dict(step=0.1, node_reduction=True),
+    "reduction on variable": dict(step=0.1, node_reduction=True, variable_step=True),
 }
 CALIBRATIONS = {
     "T=0.2, w_c=0.25 (default)": dict(temperature=0.2, collision_weight=0.25),
@@ -71,7 +74,9 @@ def run_scheme(scene, scheme, calibration, repeats):
     warm_up(scene, checker)
     times = timed_solves(setup, repeats, time_limit=60.0)
     result = planner.last_result
-    path = path_to_array(setup.getSolutionPath())
+    # Where the search converged, not the valid prefix an approximate solution returns: the paper's figures
+    # and its "avoids" column are about the whole converged path.
+    path = result.path
     clearances = [checker.world.point_clearance(point) for point in path]
     half_iterations, half_energy = result.iterations_to_fraction(0.5)
     row = {
@@ -82,8 +87,8 @@ def run_scheme(scene, scheme, calibration, repeats):
         "avoids": "Y" if setup.haveExactSolutionPath() else "N",
         "min_node_clearance": float(np.min(clearances)),
         "path_length": path_length(path),
-        "half_iterations": half_iterations if scheme != "reduction" else None,
-        "half_energy": half_energy if scheme != "reduction" else None,
+        "half_iterations": half_iterations if not scheme.startswith("reduction") else None,
+        "half_energy": half_energy if not scheme.startswith("reduction") else None,
         "initial_energy": result.initial_energy,
     }
     return row, planner, path

@@ -16,10 +16,11 @@ def multi():
     return load_scene(SCENES / "paper_multi_obstacle.yaml")
 
 
-#: The paper's plain fixed-step schemes converge with nodes inside the cuboid on this scene (README, Table 3):
+#: The plain fixed-step schemes and node reduction on the variable step converge with nodes inside the cuboid
+#: on this scene (README, Table 3):
 #: deterministic, so they return the valid prefix of their path, approximate, every time; every other planner
 #: solves this open scene in 0.3 s.
-ENDS_IN_COLLISION = {"sds-0.1", "sds-reduce"}
+ENDS_IN_COLLISION = {"sds-0.1", "sds-reduce", "sds-reduce-var"}
 
 
 @pytest.mark.parametrize("name", planner_names())
@@ -84,3 +85,22 @@ def test_seed_is_set_once_per_process():
     result = subprocess.run([sys.executable, "-c", program], capture_output=True, text=True, timeout=120)
     assert result.returncode == 0, result.stderr
     assert "refused: OMPL was seeded with 5 in this process; it cannot be reseeded with 6" in result.stdout
+
+
+@pytest.mark.parametrize(
+    ("name", "expected_status"),
+    [("sds-reduce", "approximate"), ("sds-reduce-var", "exact")],
+    ids=["on-fixed-step", "on-variable-step"],
+)
+def test_the_two_readings_of_node_reduction_on_the_single_cuboid(name, expected_status):
+    # Table 2 says node reduction avoids the cuboid; only the reading on the variable step does (README).
+    scene = load_scene(SCENES / "paper_single_cuboid.yaml")
+    report = plan(scene, name, time_limit=1.0)
+    assert report["status"] == expected_status
+    if expected_status == "exact":
+        path = np.array(report["path"])
+        np.testing.assert_allclose(path[[0, -1]], [scene.start, scene.goal])
+        (box,) = scene.obstacles
+        inside = np.all(np.abs(path - box.center) < np.asarray(box.size) / 2, axis=1)
+        assert not inside.any()
+        assert report["final_energy"] < plan(scene, "sds-var", time_limit=1.0)["final_energy"]
