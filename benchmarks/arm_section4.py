@@ -28,7 +28,7 @@ from sds_ompl.scene import load_scene
 from sds_ompl.shutdown import exit_now
 
 REPO = Path(__file__).resolve().parents[1]
-DETERMINISTIC = ["sds", "sds-0.1", "sds-0.01", "sds-var", "sds-reduce"]
+DETERMINISTIC = ["sds", "sds-0.1", "sds-0.01", "sds-var", "sds-reduce", "sds-reduce-fixed"]
 RANDOM = ["irrt", "rrt", "rrtconnect", "rrtconnect+simplify", "sds-rrtconnect"]
 
 

@@ -51,13 +51,13 @@ PAPER = {
                   "half_iterations": None, "half_energy": None},
 }
 #: The paper's one node-reduction row, compared with both readings of it.
-PAPER["reduction on variable"] = PAPER["reduction"]
+PAPER["reduction, fixed 0.1"] = PAPER["reduction"]
 SCHEMES = {
     "fixed 0.1": dict(step=0.1),
     "fixed 0.01": dict(step=0.01),
     "variable": dict(step=0.1, variable_step=True),
-    "reduction": dict(step=0.1, node_reduction=True),
-    "reduction on variable": dict(step=0.1, node_reduction=True, variable_step=True),
+    "reduction": dict(step=0.1, node_reduction=True, variable_step=True),
+    "reduction, fixed 0.1": dict(step=0.1, node_reduction=True),
 }
 CALIBRATIONS = {
     "T=0.2, w_c=0.25 (default)": dict(temperature=0.2, collision_weight=0.25),
@@ -230,7 +230,7 @@ def write_plots(scene, runs, folder):
                  title=f"{scheme}: {history[0]:.3f} -> {history[-1]:.3f} in {len(history) - 1} sweeps")
         axes.legend(fontsize=8)
         figure.tight_layout()
-        target = folder / f"single_cuboid_{scheme.replace(' ', '_')}.png"
+        target = folder / f"single_cuboid_{scheme.replace(',', '').replace(' ', '_')}.png"
         figure.savefig(target, dpi=110)
         plt.close(figure)
         written.append(target)

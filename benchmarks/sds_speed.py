@@ -37,7 +37,8 @@ SCHEMES = {
     "fixed 0.1": dict(step=0.1, refinements=0),
     "fixed 0.01": dict(step=0.01, refinements=0),
     "variable": dict(step=0.1, variable_step=True, refinements=0),
-    "reduction": dict(step=0.1, node_reduction=True, refinements=0),
+    "reduction": dict(step=0.1, node_reduction=True, variable_step=True, refinements=0),
+    "reduction, fixed 0.1": dict(step=0.1, node_reduction=True, refinements=0),
     "sds (refining)": dict(step=0.1),
 }
 

@@ -16,11 +16,11 @@ def multi():
     return load_scene(SCENES / "paper_multi_obstacle.yaml")
 
 
-#: The plain fixed-step schemes and node reduction on the variable step converge with nodes inside the cuboid
+#: The plain fixed-step schemes and both readings of node reduction converge with nodes inside the cuboid
 #: on this scene (README, Table 3):
 #: deterministic, so they return the valid prefix of their path, approximate, every time; every other planner
 #: solves this open scene in 0.3 s.
-ENDS_IN_COLLISION = {"sds-0.1", "sds-reduce", "sds-reduce-var"}
+ENDS_IN_COLLISION = {"sds-0.1", "sds-reduce", "sds-reduce-fixed"}
 
 
 @pytest.mark.parametrize("name", planner_names())
@@ -89,7 +89,7 @@ def test_seed_is_set_once_per_process():
 
 @pytest.mark.parametrize(
     ("name", "expected_status"),
-    [("sds-reduce", "approximate"), ("sds-reduce-var", "exact")],
+    [("sds-reduce-fixed", "approximate"), ("sds-reduce", "exact")],
     ids=["on-fixed-step", "on-variable-step"],
 )
 def test_the_two_readings_of_node_reduction_on_the_single_cuboid(name, expected_status):

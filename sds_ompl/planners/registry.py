@@ -55,13 +55,13 @@ _SDS_SPECS = [
                 description="paper scheme: fixed step 0.01"),
     PlannerSpec("sds-var", "sds", sds_options={"variable_step": True, "refinements": 0},
                 description="paper scheme: variable step, eq. (9), delta_0 = 0.1"),
-    PlannerSpec("sds-reduce", "sds", sds_options={"node_reduction": True, "refinements": 0},
-                description="paper scheme: path node reduction, Algorithm 1, step 0.1"),
-    # The other reading of Table 2's node-reduction row: Algorithm 1 on top of the variable step, the scheme
-    # the paper compares it with. It avoids the cuboid where the fixed-step reading ends inside it (README).
-    PlannerSpec("sds-reduce-var", "sds", sds_options={"node_reduction": True, "variable_step": True,
-                                                      "refinements": 0},
-                description="path node reduction, Algorithm 1, on the variable step of eq. (9)"),
+    # Table 2's node-reduction row read as Algorithm 1 on top of the variable step, the scheme the paper compares
+    # it with: it avoids the cuboid and beats variable step's energy, as Table 2 says. The reading on the fixed
+    # step matches only the row's 80 iterations and ends inside the cuboid (README, Tables 1-2).
+    PlannerSpec("sds-reduce", "sds", sds_options={"node_reduction": True, "variable_step": True, "refinements": 0},
+                description="paper scheme: path node reduction, Algorithm 1, on the variable step"),
+    PlannerSpec("sds-reduce-fixed", "sds", sds_options={"node_reduction": True, "refinements": 0},
+                description="path node reduction, Algorithm 1, on the fixed step 0.1 (the other reading)"),
     PlannerSpec("irrt", "irrt", description="the paper's comparison planner: improved RRT (sds_ompl.irrt)"),
 ]
 _OMPL_CLASSES = [
