@@ -1,0 +1,250 @@
+"""The default ``sds`` against what OMPL users already run: five goals, each as a ratio against its peer.
+
+Goals 1-3 run, on ``paper_single_cuboid``, ``paper_multi_obstacle`` and the 20 scenes of
+``scenes/random/*.yaml``, three planners with each scene's shared exact checker: ``sds`` (the default),
+``rrtconnect`` (raw) and ``rrtconnect+simplify`` (RRT-Connect, then OMPL's ``PathSimplifier.simplify``, whose
+time is part of the row). Each gets ``--runs`` counted runs per scene after a warm-up, timed with
+``time.perf_counter()`` around ``SimpleSetup.solve`` with the thread-free termination condition (the runs are
+those of ``benchmarks/sds_refiner_suite.py``). Per scene and over the suite:
+
+1. time: median ``sds`` solve time / median ``rrtconnect+simplify`` time (goal: at most 1);
+2. success: ``sds`` exact on every run wherever ``rrtconnect`` is (goal: no scene missed);
+3. quality: median minimum clearance over whole segments (goal: ``sds`` at least 2x the simplified path's),
+   path length (goal: within 5 %) and OMPL's smoothness (goal: within 2x).
+
+4. scaling: the cost of one full first sweep (fixed step 0.01, 100 nodes, every interior node tries its six
+   moves) on random boxes at the same density around a fixed straight path: 20, 50, 100 and 200 boxes in a
+   cube whose volume grows with the count, so the boxes near the path stay about as many (goal: 200 boxes cost
+   at most 2x what 20 cost).
+5. the kernel: fixed step 0.1 on the single cuboid, from the straight line: the points whose collision
+   energy is evaluated per solve (counted on the plain engine, which takes the same moves as the compiled
+   one; tested), the sigmoid evaluations (7 per point for a box: six faces and the output neuron, eqs. 1-3),
+   the compiled search's median time and its time per point and per sigmoid, beside two plain-numpy lower
+   bounds over a large array: the time per element of ``np.exp``, and of ``1 / (1 + e f)``, which is what
+   the compiled sweep computes per moved neuron (it caches ``e = exp(-s / T)`` per node and neuron and
+   multiplies by a per-move factor ``f``).
+
+Writes ``goals.csv`` and ``suite_runs.csv`` to ``--out`` (default ``results/sds_vs_peers``).
+"""
+
+import argparse
+import sys
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from sds_refiner_suite import run_planner, summarise_scenes
+from sds_speed import first_sweep_time, random_boxes
+
+from sds_ompl.bench.query import quiet_ompl, seed_ompl
+from sds_ompl.core.energy import EnergyParams
+from sds_ompl.core.paths import straight_line
+from sds_ompl.core.search import SearchOptions, six_direction_search
+from sds_ompl.geometry.shapes import Box
+from sds_ompl.geometry.world import ObstacleGeometry
+from sds_ompl.scene import load_scene
+from sds_ompl.shutdown import exit_now
+
+REPO = Path(__file__).resolve().parents[1]
+PEERS = ["sds", "rrtconnect", "rrtconnect+simplify"]
+SCALING_COUNTS = (20, 50, 100, 200)
+#: Sigmoid neurons a point passes per axis-aligned 3-D box: one per face, one output (eqs. 1-3).
+SIGMOIDS_PER_BOX = 7
+
+
+def suite_files():
+    files = [REPO / "scenes" / "paper_single_cuboid.yaml", REPO / "scenes" / "paper_multi_obstacle.yaml"]
+    return files + sorted((REPO / "scenes" / "random").glob("*.yaml"))
+
+
+def ratio(value, peer):
+    return float(value / peer) if peer and not pd.isna(peer) and not pd.isna(value) else np.nan
+
+
+def quality_goals(per_scene):
+    """pandas.DataFrame: per scene (and ``suite median``), goals 1-3 as ratios of sds to its peer."""
+    table = per_scene.set_index(["scene", "planner"])
+    rows = []
+    for scene in per_scene["scene"].unique():
+        sds, raw, simplified = (table.loc[(scene, name)] for name in PEERS)
+        rows.append({
+            "scene": scene,
+            "sds_time_ms": sds["time_ms_median"], "simplified_time_ms": simplified["time_ms_median"],
+            "sds_solved": bool(sds["solved"]), "rrtconnect_solved": bool(raw["solved"]),
+            "sds_clearance": sds["min_clearance_median"], "simplified_clearance": simplified["min_clearance_median"],
+            "sds_length": sds["path_length_median"], "simplified_length": simplified["path_length_median"],
+            "sds_smoothness": sds["smoothness_median"], "simplified_smoothness": simplified["smoothness_median"],
+        })
+    goals = pd.DataFrame(rows)
+    random_rows = goals[goals["scene"].str.startswith("random")]
+    # The suite row compares medians over the scenes: a ratio per scene is undefined where the simplified path is
+    # one straight segment (smoothness 0).
+    suite = {"scene": "random suite, median"}
+    for column in goals.columns[1:]:
+        if column.endswith("_solved"):
+            suite[column] = int(random_rows[column].sum())
+        else:
+            suite[column] = float(random_rows[column].median())
+    goals = pd.concat([goals, pd.DataFrame([suite])], ignore_index=True)
+    for measure in ("time_ms", "clearance", "length", "smoothness"):
+        sds_column = "sds_time_ms" if measure == "time_ms" else f"sds_{measure}"
+        peer_column = "simplified_time_ms" if measure == "time_ms" else f"simplified_{measure}"
+        goals[f"{measure.removesuffix('_ms')}_ratio"] = [
+            ratio(value, peer) for value, peer in zip(goals[sds_column], goals[peer_column])]
+    return goals
+
+
+def scaling_goal(repeats, seed=2024):
+    """pandas.DataFrame: first-sweep cost against box count at constant density around the path."""
+    rng = np.random.default_rng(seed)
+    params = EnergyParams()
+    line = straight_line((0, 0, 0), (10, 10, 10), params.nodes)
+    rows = []
+    for count in SCALING_COUNTS:
+        # random_boxes fills [1, 9]^3; scaling about the centre by (count / 20)^(1/3) keeps count / volume fixed
+        grow = (count / SCALING_COUNTS[0]) ** (1.0 / 3.0)
+        boxes = [Box(center=5.0 + grow * (box.center - 5.0), size=box.size) for box in random_boxes(count, rng)]
+        packed = ObstacleGeometry(boxes).energy_obstacles()
+        rows.append({"obstacles": count, "ms_first_sweep": 1e3 * first_sweep_time(packed, params, line, repeats)})
+    table = pd.DataFrame(rows)
+    table["cost_vs_20"] = table["ms_first_sweep"] / table["ms_first_sweep"].iloc[0]
+    return table
+
+
+def kernel_goal(repeats):
+    """dict: evaluations per solve of fixed step 0.1 on the single cuboid, and their cost against np.exp."""
+    scene = load_scene(REPO / "scenes" / "paper_single_cuboid.yaml")
+    model = scene.energy()
+    options = SearchOptions(step=0.1)
+    line = straight_line(scene.start, scene.goal, model.params.nodes)
+    evaluated = [0]
+
+    def counted_energy(points):
+        evaluated[0] += len(points)
+        return model.collision_energy(points)
+
+    plain = six_direction_search(line, counted_energy, model.params, replace(options, node_order="sequential"))
+    six_direction_search(line, model.packed, model.params, options)  # compiled before timing
+    times = []
+    for _ in range(repeats):
+        started = time.perf_counter()
+        compiled = six_direction_search(line, model.packed, model.params, options)
+        times.append(time.perf_counter() - started)
+    seconds = float(np.median(times))
+    points = evaluated[0]
+    sigmoids = points * SIGMOIDS_PER_BOX * len(scene.obstacles)
+    block = np.random.default_rng(0).uniform(-5.0, 5.0, 1_000_000)
+    np.exp(block)
+    exp_times = []
+    for _ in range(repeats):
+        started = time.perf_counter()
+        np.exp(block)
+        exp_times.append(time.perf_counter() - started)
+    exp_ns = 1e9 * float(np.median(exp_times)) / block.size
+    # What the compiled sweep does per moved neuron: it caches e_k = exp(-s_k / T) per node and multiplies by a
+    # per-move factor, so a sigmoid is 1 / (1 + e_k f_k), with no exp.
+    cached, factor = np.exp(block), np.exp(-0.5 * block)
+    cached_times = []
+    for _ in range(repeats):
+        started = time.perf_counter()
+        np.reciprocal(1.0 + cached * factor)
+        cached_times.append(time.perf_counter() - started)
+    cached_ns = 1e9 * float(np.median(cached_times)) / block.size
+    per_sigmoid_ns = 1e9 * seconds / sigmoids
+    return {
+        "iterations_compiled": compiled.iterations, "iterations_plain": plain.iterations,
+        "points_evaluated": points, "sigmoids": sigmoids, "solve_ms": 1e3 * seconds,
+        "ns_per_point": 1e9 * seconds / points, "ns_per_sigmoid": per_sigmoid_ns,
+        "numpy_exp_ns": exp_ns, "sigmoid_vs_exp": per_sigmoid_ns / exp_ns,
+        "numpy_cached_sigmoid_ns": cached_ns, "sigmoid_vs_cached": per_sigmoid_ns / cached_ns,
+    }
+
+
+def verdict(met):
+    return "met" if met else "NOT met"
+
+
+def report(goals, scaling, kernel, runs):
+    suite = goals.iloc[-1]
+    named = goals.iloc[:-1]
+    print(f"Goals 1-3: medians over the exact runs of {runs} per scene after a warm-up; ratio = sds / "
+          "rrtconnect+simplify; the suite row: medians over the random scenes\n")
+    print("| scene | time ms: sds / simplified RRT-C (ratio <= 1) | solved: sds / RRT-C "
+          "| min clearance (ratio >= 2) | length (ratio <= 1.05) | smoothness (ratio <= 2) |")
+    print("|---|---|---|---|---|---|")
+
+    def pair(row, measure, form):
+        sds, peer = getattr(row, f"sds_{measure}"), getattr(row, f"simplified_{measure}")
+        share = getattr(row, f"{measure.removesuffix('_ms')}_ratio")
+        text = "-" if pd.isna(sds) else format(sds, form)
+        return f"{text} / {format(peer, form)}" + ("" if pd.isna(share) else f" ({share:.2f})")
+
+    for row in goals.itertuples():
+        if row.Index == len(goals) - 1:  # the suite row counts scenes
+            scenes = len(goals) - 3  # less the two paper scenes and this row
+            solved = f"{row.sds_solved} of {scenes} / {row.rrtconnect_solved} of {scenes}"
+        else:
+            solved = f"{'Y' if row.sds_solved else 'N'} / {'Y' if row.rrtconnect_solved else 'N'}"
+        print(f"| {row.scene} | {pair(row, 'time_ms', '.2f')} | {solved} | {pair(row, 'clearance', '.3f')} "
+              f"| {pair(row, 'length', '.2f')} | {pair(row, 'smoothness', '.3f')} |")
+    time_met = bool((named["time_ratio"] <= 1.0).all()) and suite["time_ratio"] <= 1.0
+    solved_times = named["time_ratio"].dropna()
+    missed = [row.scene for row in named.itertuples() if row.rrtconnect_solved and not row.sds_solved]
+    print()
+    print(f"1. Time: {verdict(time_met)}; suite median {suite['time_ratio']:.2f}x, scenes "
+          f"{solved_times.min():.2f}x to {solved_times.max():.2f}x where sds solves.")
+    print(f"2. Success: {verdict(not missed)}; sds misses {len(missed)} of "
+          f"{int(named['rrtconnect_solved'].sum())} scenes RRT-Connect solves"
+          + (f" ({', '.join(missed)})." if missed else "."))
+    quality = [suite["clearance_ratio"] >= 2.0, suite["length_ratio"] <= 1.05, suite["smoothness_ratio"] <= 2.0]
+    print(f"3. Quality (suite medians): clearance {suite['clearance_ratio']:.2f}x ({verdict(quality[0])}), "
+          f"length {suite['length_ratio']:.3f}x ({verdict(quality[1])}), smoothness "
+          f"{suite['smoothness_ratio']:.1f}x ({verdict(quality[2])}).")
+    growth = float(scaling["cost_vs_20"].iloc[-1])
+    print("4. Scaling: one first sweep costs " + ", ".join(
+        f"{row.ms_first_sweep:.3f} ms at {row.obstacles}" for row in scaling.itertuples())
+        + f" boxes: {growth:.1f}x from 20 to 200 ({verdict(growth <= 2.0)}; goal <= 2x).")
+    print(f"5. Kernel: fixed step 0.1 on the single cuboid, {kernel['iterations_compiled']} sweeps (plain engine "
+          f"{kernel['iterations_plain']}), {kernel['points_evaluated']} points evaluated, "
+          f"{kernel['sigmoids']} sigmoids, {kernel['solve_ms']:.3f} ms: {kernel['ns_per_point']:.1f} ns a point, "
+          f"{kernel['ns_per_sigmoid']:.2f} ns a sigmoid against {kernel['numpy_exp_ns']:.2f} ns per np.exp "
+          f"element ({kernel['sigmoid_vs_exp']:.2f}x) and {kernel['numpy_cached_sigmoid_ns']:.2f} ns per element of "
+          f"numpy's 1 / (1 + e f), the cached form the kernel computes ({kernel['sigmoid_vs_cached']:.2f}x).")
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--runs", type=int, default=5, help="counted runs per scene and planner (default 5)")
+    parser.add_argument("--repeats", type=int, default=21, help="timed repeats for goals 4 and 5 (default 21)")
+    parser.add_argument("--time-limit", type=float, default=2.0, help="seconds per solve (default 2)")
+    parser.add_argument("--seed", type=int, default=1, help="OMPL's seed, once per process (default 1)")
+    parser.add_argument("--out", type=Path, default=Path("results/sds_vs_peers"),
+                        help="folder for goals.csv and suite_runs.csv (default results/sds_vs_peers)")
+    args = parser.parse_args(argv)
+    if args.runs < 1 or args.repeats < 1:
+        parser.error(f"--runs and --repeats must be >= 1, got {args.runs} and {args.repeats}")
+    if not args.time_limit > 0:
+        parser.error(f"--time-limit must be > 0, got {args.time_limit}")
+    quiet_ompl()
+    seed_ompl(args.seed)
+    rows = []
+    for file in suite_files():
+        scene = load_scene(file)
+        for planner in PEERS:
+            rows.extend(run_planner(scene, planner, args.runs, args.time_limit))
+        print(f"{scene.name}: done", file=sys.stderr, flush=True)
+    runs = pd.DataFrame(rows)
+    goals = quality_goals(summarise_scenes(runs))
+    scaling = scaling_goal(args.repeats)
+    kernel = kernel_goal(args.repeats)
+    args.out.mkdir(parents=True, exist_ok=True)
+    runs.to_csv(args.out / "suite_runs.csv", index=False)
+    goals.to_csv(args.out / "goals.csv", index=False)
+    report(goals, scaling, kernel, args.runs)
+    return 0
+
+
+if __name__ == "__main__":
+    exit_now(main())  # skips the teardown, whose nanobind "leaked" lines would bury the output
