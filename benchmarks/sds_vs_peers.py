@@ -24,7 +24,9 @@ those of ``benchmarks/sds_refiner_suite.py``). Per scene and over the suite:
    the compiled sweep computes per moved neuron (it caches ``e = exp(-s / T)`` per node and neuron and
    multiplies by a per-move factor ``f``).
 
-Writes ``goals.csv`` and ``suite_runs.csv`` to ``--out`` (default ``results/sds_vs_peers``).
+Writes ``goals.csv`` (goals 1-3, a row per scene and the suite row), ``scaling.csv`` (goal 4), ``kernel.csv``
+(goal 5) and ``suite_runs.csv`` (every run) to ``--out`` (default ``results/sds_vs_peers``). A cell without a
+ratio is one where sds has no exact run (``-``) or the peer's value is 0 (two straight paths: smoothness 0).
 """
 
 import argparse
@@ -170,7 +172,8 @@ def report(goals, scaling, kernel, runs):
     suite = goals.iloc[-1]
     named = goals.iloc[:-1]
     print(f"Goals 1-3: medians over the exact runs of {runs} per scene after a warm-up; ratio = sds / "
-          "rrtconnect+simplify; the suite row: medians over the random scenes\n")
+          "rrtconnect+simplify; the suite row: medians over the random scenes; no ratio: sds has no exact run (-) "
+          "or the peer's value is 0\n")
     print("| scene | time ms: sds / simplified RRT-C (ratio <= 1) | solved: sds / RRT-C "
           "| min clearance (ratio >= 2) | length (ratio <= 1.05) | smoothness (ratio <= 2) |")
     print("|---|---|---|---|---|---|")
@@ -221,7 +224,8 @@ def main(argv=None):
     parser.add_argument("--time-limit", type=float, default=2.0, help="seconds per solve (default 2)")
     parser.add_argument("--seed", type=int, default=1, help="OMPL's seed, once per process (default 1)")
     parser.add_argument("--out", type=Path, default=Path("results/sds_vs_peers"),
-                        help="folder for goals.csv and suite_runs.csv (default results/sds_vs_peers)")
+                        help="folder for goals.csv, scaling.csv, kernel.csv and suite_runs.csv "
+                             "(default results/sds_vs_peers)")
     args = parser.parse_args(argv)
     if args.runs < 1 or args.repeats < 1:
         parser.error(f"--runs and --repeats must be >= 1, got {args.runs} and {args.repeats}")
@@ -242,6 +246,8 @@ def main(argv=None):
     args.out.mkdir(parents=True, exist_ok=True)
     runs.to_csv(args.out / "suite_runs.csv", index=False)
     goals.to_csv(args.out / "goals.csv", index=False)
+    scaling.to_csv(args.out / "scaling.csv", index=False)
+    pd.DataFrame([kernel]).to_csv(args.out / "kernel.csv", index=False)
     report(goals, scaling, kernel, args.runs)
     return 0
 
