@@ -91,10 +91,8 @@ def quality_goals(per_scene):
             suite[column] = float(random_rows[column].median())
     goals = pd.concat([goals, pd.DataFrame([suite])], ignore_index=True)
     for measure in ("time_ms", "clearance", "length", "smoothness"):
-        sds_column = "sds_time_ms" if measure == "time_ms" else f"sds_{measure}"
-        peer_column = "simplified_time_ms" if measure == "time_ms" else f"simplified_{measure}"
         goals[f"{measure.removesuffix('_ms')}_ratio"] = [
-            ratio(value, peer) for value, peer in zip(goals[sds_column], goals[peer_column])]
+            ratio(value, peer) for value, peer in zip(goals[f"sds_{measure}"], goals[f"simplified_{measure}"])]
     return goals
 
 
