@@ -136,21 +136,25 @@ def kernel_goal(repeats):
     points = evaluated[0]
     sigmoids = points * SIGMOIDS_PER_BOX * len(scene.obstacles)
     block = np.random.default_rng(0).uniform(-5.0, 5.0, 1_000_000)
-    np.exp(block)
+    scratch = np.empty_like(block)  # written into, so that no allocation or page fault is timed
+    np.exp(block, out=scratch)
     exp_times = []
     for _ in range(repeats):
         started = time.perf_counter()
-        np.exp(block)
+        np.exp(block, out=scratch)
         exp_times.append(time.perf_counter() - started)
     exp_ns = 1e9 * float(np.median(exp_times)) / block.size
     # What the compiled sweep does per moved neuron: it caches e_k = exp(-s_k / T) per node and multiplies by a
     # per-move factor, so a sigmoid is 1 / (1 + e_k f_k), with no exp.
     cached, factor = np.exp(block), np.exp(-0.5 * block)
     cached_times = []
-    for _ in range(repeats):
+    for _ in range(repeats + 1):
         started = time.perf_counter()
-        np.reciprocal(1.0 + cached * factor)
+        np.multiply(cached, factor, out=scratch)
+        scratch += 1.0
+        np.reciprocal(scratch, out=scratch)
         cached_times.append(time.perf_counter() - started)
+    cached_times = cached_times[1:]  # warm-up
     cached_ns = 1e9 * float(np.median(cached_times)) / block.size
     per_sigmoid_ns = 1e9 * seconds / sigmoids
     return {
