@@ -17,8 +17,8 @@ those of ``benchmarks/sds_refiner_suite.py``). Per scene and over the suite:
    cube whose volume grows with the count, so the boxes near the path stay about as many (goal: 200 boxes cost
    at most 2x what 20 cost).
 5. the kernel: fixed step 0.1 on the single cuboid, from the straight line: the points whose collision
-   energy is evaluated per solve (counted on the plain engine, which takes the same moves as the compiled
-   one; tested), the sigmoid evaluations (7 per point for a box: six faces and the output neuron, eqs. 1-3),
+   energy is evaluated per solve (counted on the plain engine; the script prints both engines' sweep counts,
+   and ``tests/test_search.py`` checks that the two take the same moves on the multi-obstacle scene), the sigmoid evaluations (7 per point for a box: six faces and the output neuron, eqs. 1-3),
    the compiled search's median time and its time per point and per sigmoid, beside two plain-numpy lower
    bounds over a large array: the time per element of ``np.exp``, and of ``1 / (1 + e f)``, which is what
    the compiled sweep computes per moved neuron (it caches ``e = exp(-s / T)`` per node and neuron and
