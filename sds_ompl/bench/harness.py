@@ -523,21 +523,24 @@ def _run_parallel(pending, campaign, out_dir, jobs, bar, config, log, started, s
     # Threads only wait; each scene gets its own process: OMPL takes one seed per process, and a segfault
     # (BrokenProcessPool) ends that scene's process without touching the others.
     with ThreadPoolExecutor(max_workers=jobs) as threads:
-        futures = {
-            threads.submit(_run_scene_in_own_process, scene, campaign, out_dir): (index, scene)
-            for index, scene in pending
-        }
-        for future in as_completed(futures):
-            index, scene = futures[future]
-            try:
-                name, rows = future.result()
-            except Exception as error:
-                log(f"{scene.name}: the worker failed ({type(error).__name__}: {error}); "
-                    "its runs are recorded as crashes")
-                name, rows = scene.name, _crash_rows(scene.name, campaign, scene_seed(campaign.seed, scene.name))
-            if bar is not None:
-                bar.update(len(campaign.planners) * campaign.runs)
-            _finish_scene(out_dir, name, rows, config, log, started, scene_order)
+        futures = {threads.submit(_run_scene_in_own_process, scene, campaign, out_dir): scene for _, scene in pending}
+        _collect_scenes(as_completed(futures), futures, "worker", campaign, out_dir, bar, config, log, started,
+                        scene_order)
+
+
+def _collect_scenes(finished, futures, runner, campaign, out_dir, bar, config, log, started, scene_order):
+    """Record each scene as its future finishes; a future that failed (``runner``: who ran it) gives crash rows."""
+    for future in finished:
+        scene = futures[future]
+        try:
+            name, rows = future.result()
+        except Exception as error:
+            log(f"{scene.name}: the {runner} failed ({type(error).__name__}: {error}); "
+                "its runs are recorded as crashes")
+            name, rows = scene.name, _crash_rows(scene.name, campaign, scene_seed(campaign.seed, scene.name))
+        if bar is not None:
+            bar.update(len(campaign.planners) * campaign.runs)
+        _finish_scene(out_dir, name, rows, config, log, started, scene_order)
 
 
 def _dask_client(scheduler):
@@ -580,17 +583,8 @@ def _run_on_dask(scheduler, pending, campaign, out_dir, bar, config, log, starte
                           pure=False): scene
             for _, scene in pending
         }
-        for future in completed(futures):
-            scene = futures[future]
-            try:
-                name, rows = future.result()
-            except Exception as error:
-                log(f"{scene.name}: the task failed ({type(error).__name__}: {error}); "
-                    "its runs are recorded as crashes")
-                name, rows = scene.name, _crash_rows(scene.name, campaign, scene_seed(campaign.seed, scene.name))
-            if bar is not None:
-                bar.update(len(campaign.planners) * campaign.runs)
-            _finish_scene(out_dir, name, rows, config, log, started, scene_order)
+        _collect_scenes(completed(futures), futures, "task", campaign, out_dir, bar, config, log, started,
+                        scene_order)
     finally:
         client.close()
 
