@@ -12,14 +12,12 @@ It prints both medians and their ratio, scene by scene.  Goal: within 10 % or 20
 
 import argparse
 import tempfile
-import time
 from pathlib import Path
 
 import numpy as np
-from ompl import base as ob
 
 from sds_ompl.bench import Campaign, run_campaign
-from sds_ompl.bench.query import quiet_ompl, seed_ompl, warm_up
+from sds_ompl.bench.query import quiet_ompl, seed_ompl, timed_solves, warm_up
 from sds_ompl.planners import make_planner, scene_setup
 from sds_ompl.scene import load_scene
 from sds_ompl.shutdown import exit_now
@@ -32,14 +30,7 @@ def compute_time(scene, name, runs, time_limit):
     setup.setPlanner(make_planner(name, setup.getSpaceInformation(), scene))
     setup.setup()
     warm_up(scene, checker)
-    times = []
-    for run in range(runs + 1):
-        setup.clear()
-        started = time.perf_counter()
-        setup.solve(ob.timedPlannerTerminationCondition(time_limit))
-        if run:
-            times.append(time.perf_counter() - started)
-    return float(np.median(times))
+    return float(np.median(timed_solves(setup, runs, time_limit)))
 
 
 def harness_time(path, name, runs, time_limit, seed):

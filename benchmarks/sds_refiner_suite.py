@@ -109,6 +109,17 @@ def run_planner(scene, row_name, runs, time_limit):
     return rows
 
 
+def run_suite(files, planners, runs, time_limit):
+    """pandas.DataFrame: the runs of every planner (row names of ``PLANNERS``) on every scene file."""
+    rows = []
+    for file in files:
+        scene = load_scene(file)
+        for planner in planners:
+            rows.extend(run_planner(scene, planner, runs, time_limit))
+        print(f"{scene.name}: done", file=sys.stderr, flush=True)
+    return pd.DataFrame(rows)
+
+
 def median(values):
     values = pd.Series(values).dropna()
     return float(values.median()) if len(values) else np.nan
@@ -201,13 +212,7 @@ def main(argv=None):
         parser.error(f"--time-limit must be > 0, got {args.time_limit}")
     quiet_ompl()
     seed_ompl(args.seed)
-    rows = []
-    for file in scene_files():
-        scene = load_scene(file)
-        for planner in PLANNERS:
-            rows.extend(run_planner(scene, planner, args.runs, args.time_limit))
-        print(f"{scene.name}: done", file=sys.stderr, flush=True)
-    runs = pd.DataFrame(rows)
+    runs = run_suite(scene_files(), PLANNERS, args.runs, args.time_limit)
     per_scene = summarise_scenes(runs)
     overall = summarise_planners(runs, per_scene)
     args.out.mkdir(parents=True, exist_ok=True)

@@ -30,14 +30,13 @@ ratio is one where sds has no exact run (``-``) or the peer's value is 0 (two st
 """
 
 import argparse
-import sys
 import time
 from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from sds_refiner_suite import run_planner, summarise_scenes
+from sds_refiner_suite import run_suite, summarise_scenes
 from sds_speed import first_sweep_time, random_boxes
 
 from sds_ompl.bench.query import quiet_ompl, seed_ompl
@@ -235,13 +234,7 @@ def main(argv=None):
         parser.error(f"--time-limit must be > 0, got {args.time_limit}")
     quiet_ompl()
     seed_ompl(args.seed)
-    rows = []
-    for file in suite_files():
-        scene = load_scene(file)
-        for planner in PEERS:
-            rows.extend(run_planner(scene, planner, args.runs, args.time_limit))
-        print(f"{scene.name}: done", file=sys.stderr, flush=True)
-    runs = pd.DataFrame(rows)
+    runs = run_suite(suite_files(), PEERS, args.runs, args.time_limit)
     goals = quality_goals(summarise_scenes(runs))
     scaling = scaling_goal(args.repeats)
     kernel = kernel_goal(args.repeats)

@@ -9,13 +9,11 @@ per sample.  Timings live here, not in the tests.
 """
 
 import argparse
-import time
 from pathlib import Path
 
 import numpy as np
-from ompl import base as ob
 
-from sds_ompl.bench.query import quiet_ompl, warm_up
+from sds_ompl.bench.query import quiet_ompl, timed_solves, warm_up
 from sds_ompl.planners import IRRT, SDS, scene_setup
 from sds_ompl.scene import load_scene
 from sds_ompl.shutdown import exit_now
@@ -29,13 +27,7 @@ def overshoot(make_planner, scene, limit, repeats):
     setup.setPlanner(make_planner(setup.getSpaceInformation()))
     setup.setup()
     warm_up(scene, checker)
-    times = []
-    for run in range(repeats + 1):
-        setup.clear()
-        started = time.perf_counter()
-        setup.solve(ob.timedPlannerTerminationCondition(limit))
-        if run:  # run 0 warms up
-            times.append(time.perf_counter() - started)
+    times = timed_solves(setup, repeats, limit)
     return float(np.median(times)), float(np.max(times))
 
 
