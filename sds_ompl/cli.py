@@ -261,8 +261,10 @@ def _cmd_bench(args):
     try:
         campaign = Campaign(
             scenes=scenes, planners=args.planners, runs=args.runs, time_limit=args.time_limit, seed=args.seed,
-            simplify=args.simplify, save_paths=args.save_paths,
+            simplify=args.simplify, save_paths=args.save_paths, grace=args.grace, plugins=args.plugins,
         )
+    except ModuleNotFoundError as error:
+        raise InputError("--plugin", "", f"cannot import {error.name!r}: {error}") from None
     except ValueError as error:
         raise InputError("--planners", "", str(error)) from None
     try:
@@ -374,7 +376,7 @@ def build_parser() -> argparse.ArgumentParser:
     arm_ik.add_argument("--json", action="store_true", help="print one JSON object")
     arm_ik.set_defaults(handler=_cmd_arm_ik)
 
-    bench = commands.add_parser("bench", help="benchmark planners on scenes through ompl.tools.Benchmark")
+    bench = commands.add_parser("bench", help="benchmark planners on scenes (OMPL's log and Planner Arena database)")
     bench.add_argument("scenes", nargs="*", metavar="SCENE", help="scene files (default: scenes/paper_*.yaml)")
     bench.add_argument("--planners", default=None,
                        help="comma-separated registry names "
@@ -382,12 +384,20 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--runs", type=_number(int, 1, label="--runs"), default=20, help="runs per planner (default 20)")
     bench.add_argument("--time-limit", type=_number(float, 0, strict=True, label="--time-limit"), default=10.0,
                        help="seconds per run (default 10)")
-    bench.add_argument("--seed", type=_number(int, 0, label="--seed"), default=1, help="OMPL seed (default 1)")
+    bench.add_argument("--seed", type=_number(int, 0, label="--seed"), default=1,
+                       help="campaign seed: each run's OMPL seed derives from it, the scene, planner and run "
+                            "(default 1)")
     bench.add_argument("--out", type=Path, default=Path("results"), metavar="DIR",
                        help="output folder (default results)")
     bench.add_argument("--simplify", action=argparse.BooleanOptionalAction, default=True,
                        help="also report each path after OMPL's PathSimplifier (default on)")
-    bench.add_argument("--jobs", type=_number(int, 1, label="--jobs"), default=1, help="scenes in parallel processes")
+    bench.add_argument("--jobs", type=_number(int, 1, label="--jobs"), default=1,
+                       help="worker processes running scenes side by side (default 1; rows do not depend on it)")
+    bench.add_argument("--grace", type=_number(float, 0, label="--grace"), default=5.0, metavar="SECONDS",
+                       help="a solve still running this long after its time limit is stopped and recorded as a "
+                            "timeout (default 5)")
+    bench.add_argument("--plugin", dest="plugins", action="append", default=[], metavar="MODULE",
+                       help="import MODULE in every worker first (it may register planners); repeatable")
     bench.add_argument("--save-paths", action="store_true", help="write every run's path as CSV")
     bench.add_argument("--resume", action="store_true",
                        help="continue the same campaign in DIR: skip scenes already complete there")

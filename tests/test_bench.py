@@ -8,10 +8,9 @@ import pandas as pd
 import pytest
 from conftest import SCENES
 
-from sds_ompl.bench import RUN_COLUMNS, Campaign, add_columns_to_log, run_campaign, summarise
+from sds_ompl.bench import RUN_COLUMNS, Campaign, format_log, run_campaign, run_seed, summarise
 from sds_ompl.bench.folder import CampaignFolderError
 from sds_ompl.geometry.clearance import path_clearance
-from sds_ompl.planners import SDS, registry
 from sds_ompl.scene import load_scene
 
 SMALL = dict(
@@ -136,46 +135,114 @@ def test_cli_refuses_a_used_folder_with_exit_2(tmp_path, capsys):
     assert "use --resume to continue the same campaign, --overwrite to replace it" in capsys.readouterr().err
 
 
-class ExplodingSDS(SDS):
-    """A planner whose every solve raises."""
+PLUGIN = """
+import os
+import time
 
+from ompl import base as ob
+
+from sds_ompl.planners import SDS, register_planner
+
+
+class ExplodingSDS(SDS):
     def plan(self, ptc):
         raise RuntimeError("boom")
 
 
-def test_a_planner_that_raises_is_a_failed_run_and_the_campaign_goes_on(tmp_path, monkeypatch):
-    def exploding(si, scene, **options):
-        return ExplodingSDS(si, scene, name="exploding")
+class HangingSDS(SDS):
+    def plan(self, ptc):
+        time.sleep(60)  # ignores the termination condition
+        return ob.PlannerStatus(ob.PlannerStatus.TIMEOUT)
 
-    spec = registry.PlannerSpec("exploding", "test")
-    monkeypatch.setitem(registry.PLANNERS, "exploding", spec)
-    original = registry.make_planner
-    monkeypatch.setattr(
-        "sds_ompl.bench.harness.make_planner",
-        lambda name, si, scene, **kw: exploding(si, scene) if name == "exploding" else original(name, si, scene, **kw),
-    )
-    campaign = Campaign(**{**SMALL, "scenes": SMALL["scenes"][:1], "planners": ["exploding", "rrtconnect"],
-                           "save_paths": False})
-    runs, summary = run_campaign(campaign, tmp_path, show_progress=False, plots=False, log=lambda line: None)
-    exploded = runs[runs["planner"] == "exploding"]
+
+class DyingSDS(SDS):
+    def plan(self, ptc):
+        os._exit(9)  # the worker process dies mid-solve
+
+
+for name, cls in (("exploding", ExplodingSDS), ("hanging", HangingSDS), ("dying", DyingSDS)):
+    register_planner(f"{name}-{PREFIX}", lambda si, scene, cls=cls: cls(si, scene))
+"""
+
+
+@pytest.fixture
+def plugin(tmp_path, monkeypatch, request):
+    """A plugin module registering misbehaving planners; the workers import it through PYTHONPATH."""
+    prefix = request.node.name.replace("[", "_").replace("]", "_")[:40]
+    folder = tmp_path / "plugin"
+    folder.mkdir()
+    module = f"misbehaving_{abs(hash(prefix)) % 10**8}"
+    (folder / f"{module}.py").write_text(f"PREFIX = {prefix!r}\n" + PLUGIN)
+    monkeypatch.syspath_prepend(str(folder))
+    monkeypatch.setenv("PYTHONPATH", str(folder))
+    return module, prefix
+
+
+def test_a_planner_that_raises_is_a_failed_run_and_the_campaign_goes_on(tmp_path, plugin):
+    module, prefix = plugin
+    campaign = Campaign(**{**SMALL, "scenes": SMALL["scenes"][:1], "planners": [f"exploding-{prefix}", "rrtconnect"],
+                           "save_paths": False, "plugins": [module]})
+    runs, summary = run_campaign(campaign, tmp_path / "out", show_progress=False, plots=False, log=lambda line: None)
+    exploded = runs[runs["planner"] == f"exploding-{prefix}"]
     assert len(exploded) == 2 and (exploded["status"] == "crash").all() and not exploded["solved"].any()
     assert (runs[runs["planner"] == "rrtconnect"]["status"] == "exact").all()
-    assert summary.set_index("planner").loc["exploding", "crashes"] == 2
+    assert summary.set_index("planner").loc[f"exploding-{prefix}", "crashes"] == 2
 
 
-def test_log_rewriting_adds_columns(tmp_path):
-    log = tmp_path / "x.log"
-    log.write_text(
-        "geometric_sds\n1 common properties\na = 1\n2 properties for each run\ntime REAL\nsolved BOOLEAN\n"
-        "2 runs\n0.1; 1; \n0.2; 0; \n.\n"
-    )
-    add_columns_to_log(log, {"sds": [{"iterations": 5, "min_clearance": 0.25, "collision_free": True}, {}]})
-    text = log.read_text().splitlines()
-    assert text[3] == "11 properties for each run"
-    assert "min_clearance REAL" in text and "arm_feasible BOOLEAN" in text
-    runs_at = text.index("2 runs")
-    assert text[runs_at + 1] == "0.1; 1; 5; 0.25; 1; ; ; ; ; ; ; "
-    assert text[runs_at + 2] == "0.2; 0; ; ; ; ; ; ; ; ; ; "
+def test_a_hung_planner_is_a_timeout_a_dead_worker_a_crash_and_the_campaign_goes_on(tmp_path, plugin):
+    module, prefix = plugin
+    planners = [f"hanging-{prefix}", f"dying-{prefix}", "rrtconnect"]
+    campaign = Campaign(scenes=SMALL["scenes"][:1], planners=planners, runs=2, time_limit=0.2, grace=0.5,
+                        simplify=False, plugins=[module])
+    lines = []
+    runs, _ = run_campaign(campaign, tmp_path / "out", show_progress=False, plots=False, log=lines.append)
+    status = runs.groupby("planner")["status"].agg(list).to_dict()
+    assert status == {planners[0]: ["timeout"] * 2, planners[1]: ["crash"] * 2, "rrtconnect": ["exact"] * 2}
+    hung = runs[runs["planner"] == planners[0]]
+    assert (hung["time_s"] >= 0.7).all() and (hung["time_s"] < 30).all()  # stopped at limit + grace, not at 60 s
+    assert sum("a timeout" in line for line in lines) == 2 and sum("status 9" in line for line in lines) == 2
+    seeds = runs.set_index(["planner", "run"])["seed"]
+    assert seeds[("rrtconnect", 1)] == run_seed(1, "paper_single_cuboid", "rrtconnect", 1)
+    with sqlite3.connect(tmp_path / "out" / "benchmark.db") as database:
+        assert database.execute("SELECT COUNT(*) FROM runs").fetchone()[0] == 6
+
+
+def test_aorrtc_runs_in_the_harness(tmp_path):
+    campaign = Campaign(scenes=SMALL["scenes"][:1], planners=["aorrtc"], runs=1, time_limit=0.1, simplify=False)
+    runs, _ = run_campaign(campaign, tmp_path, show_progress=False, plots=False, log=lambda line: None)
+    assert runs["status"].tolist() == ["exact"] and runs["collision_free"].all()
+
+
+def test_the_log_is_ompls_format_and_planner_arena_reads_it(tmp_path):
+    from ompl import tools as ot
+
+    from sds_ompl.bench.ompl_log import LOG_COLUMNS
+
+    experiment = {"name": "toy", "started": "2026-01-02 03:04:05", "seed": 7, "time_limit": 2.5,
+                  "memory_limit": 4096, "runs": 2, "duration": 1.25, "host": "h", "cpu": "a cpu"}
+    records = {"sds": [
+        {"seed": 11, "properties": {"time REAL": "0.1", "status ENUM": "6", "solved BOOLEAN": "1"},
+         "measured": {"iterations": 5, "min_clearance": 0.25, "collision_free": True}},
+        {"seed": 12, "properties": {"time REAL": "0.2", "status ENUM": "4", "solved BOOLEAN": "0"}, "measured": {}},
+    ]}
+    text = format_log(experiment, "the setup", {"sds": {"step": "0.1", "nodes": "100"}}, records)
+    lines = text.splitlines()
+    assert lines[1:5] == ["Experiment toy", "0 experiment properties", "Running on h", "Starting at 2026-01-02 03:04:05"]
+    assert "2.5 seconds per run" in lines and "7 is the random seed" in lines
+    at = lines.index("geometric_sds")
+    assert lines[at + 1:at + 4] == ["2 common properties", "nodes = 100", "step = 0.1"]
+    assert lines[at + 4] == f"{3 + len(LOG_COLUMNS)} properties for each run"
+    assert lines[at + 5:at + 8] == ["solved BOOLEAN", "status ENUM", "time REAL"]  # sorted, as OMPL writes them
+    runs_at = lines.index("2 runs")
+    assert lines[runs_at + 1] == "1; 6; 0.1; 11; 5; 0.25; 1; ; ; ; ; ; ; ; "
+    assert lines[runs_at + 2] == "0; 4; 0.2; 12; ; ; ; ; ; ; ; ; ; ; "
+    (tmp_path / "toy.log").write_text(text)
+    ot.readBenchmarkLog(str(tmp_path / "toy.db"), [str(tmp_path / "toy.log")], False)
+    with sqlite3.connect(tmp_path / "toy.db") as database:
+        assert database.execute("SELECT timelimit, seed, runcount FROM experiments").fetchone() == (2.5, "7", 2)
+        assert database.execute("SELECT settings FROM plannerConfigs").fetchone()[0] == "nodes = 100\n;step = 0.1\n;"
+        assert database.execute("SELECT time, status, seed, min_clearance, iterations FROM runs").fetchall() == [
+            (0.1, 6, 11, 0.25, 5), (0.2, 4, 12, None, None)]
 
 
 def test_summarise_counts_collision_free_exact_runs():
@@ -221,15 +288,6 @@ def test_cli_bench_unknown_planner_runs_nothing(capsys, tmp_path):
     assert not (tmp_path / "out").exists()
 
 
-def test_a_planner_that_crashes_ompl_benchmark_is_refused_up_front(tmp_path, capsys):
-    from sds_ompl.cli import main
-
-    assert main(["bench", str(SCENES / "paper_rv2f_cylinder.yaml"), "--planners", "sds,aorrtc", "--out",
-                 str(tmp_path / "out")]) == 2
-    assert "aorrtc cannot be benchmarked" in capsys.readouterr().err
-    assert not (tmp_path / "out").exists()
-
-
 def test_cli_bench_bad_scene_runs_nothing(tmp_path, capsys):
     from sds_ompl.cli import main
 
@@ -240,31 +298,31 @@ def test_cli_bench_bad_scene_runs_nothing(tmp_path, capsys):
     assert not (tmp_path / "out").exists()
 
 
-def test_parallel_scenes_each_in_their_own_process(tmp_path):
+def test_parallel_scenes_give_one_process_rows_and_each_run_its_own_seed(tmp_path):
     campaign = Campaign(**{**SMALL, "planners": ["rrtconnect", "sds"], "save_paths": False, "seed": 7})
-    runs, summary = run_campaign(campaign, tmp_path, jobs=2, show_progress=False, plots=False, log=lambda line: None)
-    assert len(runs) == 2 * 2 * 2
-    assert (runs["status"] == "exact").all()
-    from sds_ompl.bench.harness import scene_seed
+    columns = ["scene", "planner", "run", "seed", "status", "iterations", "path_length", "min_clearance"]
+    one, _ = run_campaign(campaign, tmp_path / "one", jobs=1, show_progress=False, plots=False, log=lambda line: None)
+    two, _ = run_campaign(campaign, tmp_path / "two", jobs=2, show_progress=False, plots=False, log=lambda line: None)
+    pd.testing.assert_frame_equal(one[columns], two[columns])
+    assert len(two) == 2 * 2 * 2 and (two["status"] == "exact").all()
+    assert two["seed"].tolist() == [run_seed(7, row.scene, row.planner, row.run) for row in two.itertuples()]
+    assert two["seed"].nunique() == len(two)
+    assert list(dict.fromkeys(two["scene"])) == ["paper_single_cuboid", "paper_multi_obstacle"]
 
-    seeds = runs.groupby("scene")["seed"].first()
-    assert seeds.to_dict() == {name: scene_seed(7, name) for name in ("paper_single_cuboid", "paper_multi_obstacle")}
-    assert list(dict.fromkeys(runs["scene"])) == ["paper_single_cuboid", "paper_multi_obstacle"]
 
-
-def test_a_planner_reporting_its_own_iterations_keeps_them_and_the_database_builds(tmp_path):
+def test_log_columns_are_unique_and_the_database_builds(tmp_path):
     campaign = Campaign(scenes=[SMALL["scenes"][0]], planners=["rrtstar", "sds"], runs=1, time_limit=0.2,
                         simplify=False)
     run_campaign(campaign, tmp_path, show_progress=False, plots=False, log=lambda line: None)
-    log = (tmp_path / "logs" / "paper_single_cuboid.log").read_text()
-    rrtstar = log[log.index("geometric_rrtstar"):log.index("geometric_sds")]
-    per_run = rrtstar[:rrtstar.index("progress properties")]  # RRT* reports iterations as progress too
-    assert per_run.count("\niterations INTEGER") == 1 and "\nmin_clearance REAL" in per_run
+    log = (tmp_path / "logs" / "paper_single_cuboid.log").read_text().splitlines()
+    at = next(index for index, line in enumerate(log) if line.endswith("properties for each run"))
+    names = [line.rsplit(" ", 1)[0] for line in log[at + 1:at + 1 + int(log[at].split()[0])]]
+    assert len(names) == len(set(names)) and {"time", "iterations", "min_clearance"} <= set(names)
     with sqlite3.connect(tmp_path / "benchmark.db") as database:
         assert database.execute("SELECT COUNT(*) FROM runs").fetchone()[0] == 2
 
 
-def test_ctrl_c_stops_after_the_scene_with_130_and_the_folder_resumes(tmp_path):
+def test_ctrl_c_stops_at_once_with_130_and_the_folder_resumes(tmp_path):
     import signal
     import subprocess
     import sys
@@ -272,22 +330,24 @@ def test_ctrl_c_stops_after_the_scene_with_130_and_the_folder_resumes(tmp_path):
 
     scenes = [str(SCENES / "paper_single_cuboid.yaml"), str(SCENES / "paper_multi_obstacle.yaml")]
     command = [sys.executable, "-c", "from sds_ompl.cli import console_main; console_main()", "bench", *scenes,
-               "--planners", "rrtstar", "--runs", "3", "--time-limit", "0.4", "--no-simplify", "--out", str(tmp_path)]
+               "--planners", "rrtstar", "--runs", "3", "--time-limit", "0.5", "--no-simplify", "--out", str(tmp_path)]
     process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + 120
-    while not (tmp_path / "campaign.json").exists() and time.monotonic() < deadline:
-        time.sleep(0.05)
-    time.sleep(0.3)  # inside the first scene's runs
+    while not (tmp_path / "parts" / "paper_single_cuboid.csv").exists() and time.monotonic() < deadline:
+        time.sleep(0.02)
+    time.sleep(0.3)  # inside the second scene's runs
+    interrupted = time.monotonic()
     process.send_signal(signal.SIGINT)
     _, err = process.communicate(timeout=120)
+    assert time.monotonic() - interrupted < 5  # at once, not after the scene's remaining runs
     assert process.returncode == 130, err[-2000:]
-    assert "sds-ompl: interrupted; every finished scene is on disk (bench --resume continues)" in err
+    assert err.strip().splitlines()[-1] == "sds-ompl: interrupted; every finished scene is on disk (bench --resume continues)"
     assert "Traceback" not in err and "terminate called" not in err
-    assert (tmp_path / "parts" / "paper_single_cuboid.csv").exists()
     assert not (tmp_path / "parts" / "paper_multi_obstacle.csv").exists()
-    campaign = Campaign(scenes=scenes, planners=["rrtstar"], runs=3, time_limit=0.4, simplify=False)
-    runs, _ = run_campaign(campaign, tmp_path, resume=True, show_progress=False, plots=False, log=lambda line: None)
-    assert len(runs) == 6
+    campaign = Campaign(scenes=scenes, planners=["rrtstar"], runs=3, time_limit=0.5, simplify=False)
+    lines = []
+    runs, _ = run_campaign(campaign, tmp_path, resume=True, show_progress=False, plots=False, log=lines.append)
+    assert len(runs) == 6 and "paper_single_cuboid: complete" in lines[0]
 
 
 def test_python_planners_settings_reach_the_log_and_planner_arena(tmp_path):
@@ -328,39 +388,36 @@ def test_plots_wrap_at_four_panels_and_large_scenes_draw_a_bounded_number_of_obs
     plt.close(figure)
 
 
-def test_a_scenes_rows_are_the_same_alone_after_another_scene_and_resumed_with_jobs(tmp_path):
-    from sds_ompl.bench.harness import scene_seed
-
+def test_a_scenes_rows_are_the_same_alone_after_another_scene_resumed_and_with_jobs(tmp_path):
     cuboid, multi = SMALL["scenes"]
-    options = dict(planners=["rrtconnect", "irrt"], runs=2, time_limit=2.0, simplify=False)
-    columns = ["planner", "run", "seed", "status", "iterations", "path_length", "min_clearance"]
+    options = dict(planners=["rrtconnect", "irrt"], runs=2, time_limit=2.0, simplify=True)
+    columns = ["planner", "run", "seed", "status", "iterations", "path_length", "min_clearance",
+               "simplified_length"]
 
-    def rows_of(scenes, folder, **kwargs):
-        runs, _ = run_campaign(Campaign(scenes=scenes, **options), folder, jobs=2, show_progress=False,
+    def rows_of(scenes, folder, jobs=1, **kwargs):
+        runs, _ = run_campaign(Campaign(scenes=scenes, **options), folder, jobs=jobs, show_progress=False,
                                plots=False, log=lambda line: None, **kwargs)
         return runs[runs["scene"] == "paper_multi_obstacle"][columns].reset_index(drop=True)
 
     alone = rows_of([multi], tmp_path / "alone")
-    after = rows_of([cuboid, multi], tmp_path / "after")
-    pd.testing.assert_frame_equal(alone, after)
+    pd.testing.assert_frame_equal(alone, rows_of([cuboid, multi], tmp_path / "after"))
+    pd.testing.assert_frame_equal(alone, rows_of([cuboid, multi], tmp_path / "jobs", jobs=2))
     rows_of([cuboid], tmp_path / "resumed")
-    resumed = rows_of([cuboid, multi], tmp_path / "resumed", resume=True)
-    pd.testing.assert_frame_equal(alone, resumed)
-    assert (alone["seed"] == scene_seed(1, "paper_multi_obstacle")).all()
+    pd.testing.assert_frame_equal(alone, rows_of([cuboid, multi], tmp_path / "resumed", resume=True))
+    assert alone["seed"].tolist() == [run_seed(1, "paper_multi_obstacle", row.planner, row.run)
+                                      for row in alone.itertuples()]
 
 
 def test_a_dask_run_gives_the_rows_of_a_local_run(tmp_path):
     distributed = pytest.importorskip("distributed")
-    from sds_ompl.bench.harness import scene_seed
 
     campaign = Campaign(scenes=SMALL["scenes"], planners=["rrtconnect", "sds"], runs=2, time_limit=2.0,
                         simplify=False)
-    local, _ = run_campaign(campaign, tmp_path / "local", jobs=2, show_progress=False, plots=False,
-                            log=lambda line: None)
+    local, _ = run_campaign(campaign, tmp_path / "local", show_progress=False, plots=False, log=lambda line: None)
     with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=True, dashboard_address=None) as cluster:
         remote, _ = run_campaign(campaign, tmp_path / "dask", scheduler=cluster.scheduler_address,
                                  show_progress=False, plots=False, log=lambda line: None)
     columns = ["scene", "planner", "run", "seed", "status", "iterations", "path_length", "min_clearance"]
     pd.testing.assert_frame_equal(local[columns], remote[columns])
-    assert (remote["seed"] == remote["scene"].map(lambda name: scene_seed(1, name))).all()
+    assert remote["seed"].tolist() == [run_seed(1, row.scene, row.planner, row.run) for row in remote.itertuples()]
     assert (tmp_path / "dask" / "benchmark.db").exists() and (tmp_path / "dask" / "logs" / "paper_multi_obstacle.log").exists()

@@ -1,8 +1,9 @@
 """Benchmarks: one planning query and its measurement, the harness, OMPL's log and database, plots."""
 
-from .harness import DEFAULT_PLANNERS, RUN_COLUMNS, Campaign, result_row, run_campaign, run_scene, summarise
-from .ompl_log import add_columns_to_log
+from .harness import DEFAULT_PLANNERS, RUN_COLUMNS, Campaign, result_row, run_campaign, summarise
+from .ompl_log import format_log
 from .query import STATUS_NAMES, measure_run, plan, quiet_ompl, seed_ompl, timed_solves, warm_up
+from .runs import SceneRunner, run_seed
 
 __all__ = [
     "DEFAULT_PLANNERS",
@@ -10,9 +11,10 @@ __all__ = [
     "Campaign",
     "result_row",
     "run_campaign",
-    "run_scene",
+    "SceneRunner",
+    "run_seed",
     "summarise",
-    "add_columns_to_log",
+    "format_log",
     "STATUS_NAMES",
     "measure_run",
     "plan",

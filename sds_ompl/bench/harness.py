@@ -1,62 +1,56 @@
-"""The benchmark harness: SDS beside RRT, RRT-Connect, IRRT and any OMPL planner, through ``ompl.tools.Benchmark``.
+"""The benchmark harness: SDS beside RRT, RRT-Connect, IRRT and any OMPL planner, on one checker per scene.
 
-One experiment per scene, every planner on the scene's one validity checker
-and motion validator.  Outputs in the campaign folder:
+One experiment per scene, every planner on the scene's one validity checker and motion validator, each
+run timed by its own loop (:mod:`sds_ompl.bench.runs` says why not ``ompl.tools.Benchmark``) in a
+worker process that is watched (:mod:`sds_ompl.bench.supervisor`: a hung planner becomes a timeout row,
+a dead worker a crash row, and the campaign goes on).  Outputs in the campaign folder:
 
 * ``runs.csv``: one row per run, columns :data:`RUN_COLUMNS` (see :func:`result_row`);
 * ``summary.csv``: per scene and planner (see :func:`summarise`);
-* ``logs/SCENE.log``: OMPL's benchmark log, with this package's per-run
-  columns added, and ``benchmark.db``, the Planner Arena database built from
-  the logs by ``ompl.tools.readBenchmarkLog``;
+* ``logs/SCENE.log``: OMPL's benchmark log format with this package's per-run columns, and
+  ``benchmark.db``, the Planner Arena database built from the logs by ``ompl.tools.readBenchmarkLog``;
 * ``paths/SCENE/PLANNER/RUN.csv`` (header ``x,y,z``): every run with ``save_paths``, run 0 always;
 * ``plots/``: time and minimum-clearance box plots, one 3D view per scene.
 
-Each scene's results are written when it finishes (``parts/SCENE.csv`` and
-its configuration), and ``runs.csv``, ``summary.csv`` and the database are
-rebuilt from the parts, so a crash loses at most the scene in progress and
-``resume`` skips scenes already complete with the same configuration.
+Each scene's results are written when it finishes (``parts/SCENE.csv`` and its configuration), and
+``runs.csv``, ``summary.csv`` and the database are rebuilt from the parts, so an interruption loses at
+most the scenes in progress and ``resume`` skips scenes already complete with the same configuration.
 """
 
-import contextlib
-import hashlib
+import datetime
+import importlib
 import json
 import math
-import multiprocessing
 import os
-import signal
-import subprocess
+import queue
 import sys
-import tempfile
 import threading
 import time
 from collections.abc import Callable, Mapping
-from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor, as_completed
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
 import pandas as pd
-from ompl import tools as ot
 from tqdm import tqdm
 
-from ..files import write_points_csv, write_text_atomic
-from ..planners.irrt import IRRT
-from ..planners.problem import scene_setup
-from ..planners.registry import PLANNERS, make_planner
-from ..scene import Scene, load_scene
+from ..files import write_text_atomic
+from ..planners.registry import PLANNERS
+from ..scene import load_scene
 from .folder import prepare_folder, write_environment
-from .ompl_log import add_columns_to_log, add_planner_settings, write_database
-from .query import STATUS_NAMES, measure_run, quiet_ompl, seed_ompl, warm_up
+from .ompl_log import cpu_info, write_database, write_log
+from .query import STATUS_NAMES
+from .runs import run_seed
+from .supervisor import DEFAULT_GRACE, SceneResult, stop_all_workers, supervise_scene
 
 __all__ = [
     "RUN_COLUMNS",
     "DEFAULT_PLANNERS",
+    "MEMORY_LIMIT_MB",
     "Campaign",
     "result_row",
     "summarise",
-    "run_scene",
     "run_campaign",
-    "scene_seed",
 ]
 
 #: ``runs.csv`` columns, in order, with their units.  Lengths and clearances are in the scene's units;
@@ -66,11 +60,11 @@ RUN_COLUMNS: dict[str, str] = {
     "scene": "scene name",
     "planner": "registry name",
     "run": "run index from 0",
-    "seed": "OMPL's process-wide random seed (IRRT's own generator is seeded from it and the run)",
+    "seed": "the run's own OMPL seed, from the campaign seed, scene, planner and run (sds_ompl.bench.runs.run_seed)",
     "status": "exact, approximate, timeout, crash, invalid_start, invalid_goal, unrecognized_goal_type, ...",
     "solved": "OMPL found a path (exact or approximate)",
     "exact": "OMPL's exact solution",
-    "time_s": "planning time reported by OMPL, s",
+    "time_s": "the solve's wall time, s (SimpleSetup.solve with a thread-free termination condition)",
     "iterations": "SDS sweeps; tree or roadmap vertices otherwise",
     "path_length": "length of the returned path",
     "segments": "segments of the returned path",
@@ -90,6 +84,9 @@ RUN_COLUMNS: dict[str, str] = {
 
 DEFAULT_PLANNERS: list[str] = ["sds", "sds-var", "sds-reduce", "sds-0.01", "rrt", "rrtconnect", "irrt"]
 
+#: The memory limit OMPL's log records per run, MB (recorded, not enforced: OMPL's loop enforces it).
+MEMORY_LIMIT_MB = 4096.0
+
 
 @dataclass(frozen=True)
 class Campaign:
@@ -106,11 +103,17 @@ class Campaign:
     time_limit : float
         Seconds per run.
     seed : int
-        OMPL's random seed (in each worker process: :func:`scene_seed` of it and the scene's name).
+        The campaign seed: each run is seeded with :func:`~sds_ompl.bench.runs.run_seed` of it, the scene,
+        the planner and the run index.
     simplify : bool
         Also simplify each path with OMPL's PathSimplifier and report it.
     save_paths : bool
         Write every run's path as CSV.
+    grace : float
+        Seconds a solve may run past ``time_limit`` before its worker is stopped and the run is a timeout.
+    plugins : list of str
+        Modules every worker imports first: they may register planners
+        (:func:`sds_ompl.planners.registry.register_planner`) that the campaign then names.
     """
 
     scenes: list[str]
@@ -120,22 +123,27 @@ class Campaign:
     seed: int = 1
     simplify: bool = True
     save_paths: bool = False
+    grace: float = DEFAULT_GRACE
+    plugins: list[str] = field(default_factory=list)
 
     def __post_init__(self):
+        for module in self.plugins:
+            importlib.import_module(module)
         for name in self.planners:
             if name not in PLANNERS:
                 raise ValueError(f"unknown planner {name!r}")
-            if PLANNERS[name].benchmark_failure:
-                raise ValueError(f"{name} cannot be benchmarked: {PLANNERS[name].benchmark_failure}")
         if self.runs < 1:
             raise ValueError(f"runs must be >= 1, got {self.runs}")
         if not self.time_limit > 0:
             raise ValueError(f"time_limit must be > 0, got {self.time_limit}")
+        if not self.grace >= 0:
+            raise ValueError(f"grace must be >= 0, got {self.grace}")
 
     def scene_config(self) -> dict[str, Any]:
         """dict: the settings that make a finished scene reusable by ``resume``."""
         return {"planners": list(self.planners), "runs": self.runs, "time_limit": self.time_limit,
-                "seed": self.seed, "simplify": self.simplify, "save_paths": self.save_paths}
+                "seed": self.seed, "simplify": self.simplify, "save_paths": self.save_paths,
+                "plugins": list(self.plugins)}
 
 
 def _number(value):
@@ -178,7 +186,7 @@ def result_row(
 
     status_code = ompl("status", int)
     status = measured.get("status") or STATUS_NAMES.get(status_code, "unknown")
-    solved = bool(ompl("solved", int)) if ompl("solved", int) is not None else False
+    solved = ompl("solution length") is not None  # OMPL records a solution's properties only when there is one
     row = {
         "scene": scene,
         "planner": planner,
@@ -246,88 +254,28 @@ def summarise(runs: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def run_scene(
-    scene: Scene,
-    campaign: Campaign,
-    out_dir: Path,
-    progress: Callable[[], Any] | None = None,
-    seed: int | None = None,
-) -> list[dict[str, Any]]:
-    """Benchmark every planner of a campaign on one scene.
+def _scene_rows(scene_name, campaign, records):
+    return [result_row(scene_name, planner, record["run"], record["seed"], record["properties"], record["measured"])
+            for planner in campaign.planners for record in records[planner]]
 
-    Parameters
-    ----------
-    scene : sds_ompl.scene.Scene
-    campaign : Campaign
-    out_dir : Path
-        The campaign folder (``logs/`` and ``paths/`` are written under it).
-    progress : callable or None
-        Called with no argument after each run.
-    seed : int or None
-        OMPL's seed for this process; default ``campaign.seed``.
 
-    Returns
-    -------
-    rows : list of dict
-        :func:`result_row` rows, planners in campaign order, runs in order.
-    """
-    seed = seed_ompl(campaign.seed if seed is None else seed)
-    setup, checker = scene_setup(scene)
-    si = setup.getSpaceInformation()
-    warm_up(scene, checker)
-    benchmark = ot.Benchmark(setup, scene.name)
-    planners = {}
-    for name in campaign.planners:
-        planner = make_planner(name, si, scene)
-        planners[planner.getName()] = planner
-        benchmark.addPlanner(planner)
-    run_index = {name: 0 for name in planners}
-    measured = {name: [] for name in planners}
+def _write_scene_log(out_dir, result, campaign, started, duration):
+    description = result["description"] or {"setup": "", "planners": {}}
+    planners = {name: description["planners"].get(name, {}).get("common", {}) for name in campaign.planners}
+    experiment = {"name": result["scene"], "started": started, "seed": campaign.seed,
+                  "time_limit": campaign.time_limit, "memory_limit": MEMORY_LIMIT_MB, "runs": campaign.runs,
+                  "duration": duration, "cpu": _cpu_info()}
+    write_log(out_dir / "logs" / f"{result['scene']}.log", experiment, description["setup"], planners,
+              result["records"])
 
-    def before_run(planner):
-        python_planner = planners.get(planner.getName())
-        if isinstance(python_planner, IRRT):
-            python_planner.seed = [seed, run_index[planner.getName()]]
 
-    def after_run(planner, run):
-        name = planner.getName()
-        index = run_index[name]
-        # Run 0 is always kept: the 3D plot shows it.
-        keep = campaign.save_paths or index == 0
-        try:
-            values = measure_run(scene, setup, planners[name], simplify=campaign.simplify)
-            if keep and "path" in values:
-                save_to = out_dir / "paths" / scene.name / name / f"{index}.csv"
-                save_to.parent.mkdir(parents=True, exist_ok=True)
-                write_points_csv(save_to, values["path"])
-        except Exception as error:
-            values = {"status": "crash", "error": f"{type(error).__name__}: {error}"}
-        measured[name].append(values)
-        run_index[name] = index + 1
-        if progress is not None:
-            progress()
+_CPU_INFO = []
 
-    benchmark.setPreRunEvent(before_run)
-    benchmark.setPostRunEvent(after_run)
-    request = ot.Request(
-        maxTime=float(campaign.time_limit), maxMem=4096.0, runCount=int(campaign.runs),
-        displayProgress=False, saveConsoleOutput=False, simplify=False,
-    )
-    benchmark.benchmark(request)
-    log = out_dir / "logs" / f"{scene.name}.log"
-    log.parent.mkdir(parents=True, exist_ok=True)
-    benchmark.saveResultsToFile(str(log))
-    experiment = benchmark.getRecordedExperimentData()
-    rows = []
-    for planner_data in experiment.planners:
-        name = planner_data.name.removeprefix("geometric_")
-        for index, run in enumerate(planner_data.runs):
-            values = measured[name][index] if index < len(measured[name]) else {"status": "crash"}
-            rows.append(result_row(scene.name, name, index, seed, run.to_dict(), values))
-    add_columns_to_log(log, {name: measured[name] for name in measured})
-    add_planner_settings(log, {name: planner.settings() for name, planner in planners.items()
-                               if hasattr(planner, "settings") and callable(planner.settings)})
-    return rows
+
+def _cpu_info():
+    if not _CPU_INFO:
+        _CPU_INFO.append(cpu_info())
+    return _CPU_INFO[0]
 
 
 def _write_tables(out_dir, scene_order=()):
@@ -362,21 +310,6 @@ def _record_scene(out_dir, scene_name, rows, config):
     write_text_atomic(parts / f"{scene_name}.json", json.dumps(config, sort_keys=True))
 
 
-def _worker(scene_file, campaign_fields, out_dir, seed):
-    """Run one scene in a worker process (``jobs > 1``)."""
-    quiet_ompl()
-    campaign = Campaign(**campaign_fields)
-    scene = load_scene(scene_file)
-    return scene.name, run_scene(scene, campaign, Path(out_dir), seed=seed)
-
-
-def _crash_rows(scene_name, campaign, seed):
-    return [
-        result_row(scene_name, planner, run, seed, {}, {"status": "crash"})
-        for planner in campaign.planners for run in range(campaign.runs)
-    ]
-
-
 def run_campaign(
     campaign: Campaign,
     out_dir: str | os.PathLike[str],
@@ -396,25 +329,24 @@ def run_campaign(
     out_dir : str or Path
     resume : bool
         Continue the same campaign in ``out_dir``: skip scenes already complete there.
+    jobs : int
+        Worker processes that run scenes side by side (each scene's runs run in one worker, in order).
+        Every run has its own seed (:func:`~sds_ompl.bench.runs.run_seed`), so the rows are the same for
+        any ``jobs``, any scene order, ``resume`` and a Dask cluster.
+    show_progress : bool
+        A progress bar over all runs on the terminal.
     overwrite : bool
         Remove what the tool wrote in ``out_dir`` first.  Without ``resume`` or ``overwrite`` a folder that
         holds a campaign's results is refused (:class:`~sds_ompl.bench.folder.CampaignFolderError`).
     scheduler : str or None
-        The address of a ``dask.distributed`` scheduler: the scenes run as tasks on its workers (each in a
-        fresh process there, seeded as with ``jobs`` > 1, so a Dask run gives a local run's rows).  Scene
-        files, their meshes and ``out_dir`` must be on a filesystem every worker sees; the rows come back to
-        this process, which writes the tables.  Needs the ``dist`` extra.
-    jobs : int
-        Scenes run in parallel worker processes when > 1, each with the seed
-        :func:`scene_seed` of its name (so its rows are the same for any
-        ``jobs`` > 1, any order and any resume) and isolated from a crash of
-        another; 1 runs them all in this process, on one seed stream.
-    show_progress : bool
-        A progress bar over all runs on the terminal.
+        The address of a ``dask.distributed`` scheduler: each scene runs as a task on its workers (in a
+        worker process started there), with the rows a local run gives.  Scene files, their meshes and
+        ``out_dir`` must be on a filesystem every worker sees; the records come back to this process,
+        which writes the logs, the tables and the database.  Needs the ``dist`` extra.
     plots : bool
         Write the PNG plots.
     log : callable
-        Receives one line per finished or skipped scene.
+        Receives one line per finished or skipped scene, and one per run that hung or crashed.
 
     Returns
     -------
@@ -423,34 +355,33 @@ def run_campaign(
     out_dir = Path(out_dir)
     config = campaign.scene_config()
     scenes = [load_scene(path) for path in campaign.scenes]  # validate them all before running any
-    # One process for all scenes draws one seed stream; a process per scene draws a seed of its own: the two
-    # give different rows, so which one ran is part of what a campaign is (the number of processes is not).
-    mode = "one process" if jobs <= 1 and scheduler is None else "a process per scene"
-    prepare_folder(out_dir, {**config, "scenes": [scene.name for scene in scenes], "processes": mode},
-                   resume=resume, overwrite=overwrite)
+    prepare_folder(out_dir, {**config, "scenes": [scene.name for scene in scenes]}, resume=resume,
+                   overwrite=overwrite)
     write_environment(out_dir, campaign.seed)
     pending = []
-    for index, scene in enumerate(scenes):
+    for scene in scenes:
         if resume and _scene_done(out_dir, scene.name, config):
             log(f"{scene.name}: complete in {out_dir}, skipped (--resume)")
         else:
-            pending.append((index, scene))
+            pending.append(scene)
     order = [scene.name for scene in scenes]
-    total = len(pending) * len(campaign.planners) * campaign.runs
-    bar = _progress_bar(total, show_progress)
-    started = time.perf_counter()
+    bar = _progress_bar(len(pending) * len(campaign.planners) * campaign.runs, show_progress)
+    clock = time.perf_counter()
+
+    def finish(result, started, duration):
+        for note in result["notes"]:
+            log(f"{result['scene']}: {note}")
+        rows = _scene_rows(result["scene"], campaign, result["records"])
+        _write_scene_log(out_dir, result, campaign, started, duration)
+        _record_scene(out_dir, result["scene"], rows, config)
+        _write_tables(out_dir, order)  # runs.csv is current after every scene
+        log(f"{result['scene']}: {len(rows)} runs written ({time.perf_counter() - clock:.1f} s so far)")
+
     try:
         if scheduler is not None:
-            _run_on_dask(scheduler, pending, campaign, out_dir, bar, config, log, started, order)
-        elif jobs <= 1:
-            with _interrupt_between_scenes(log) as interrupted:
-                for _, scene in pending:
-                    rows = run_scene(scene, campaign, out_dir, progress=bar.update if bar else None)
-                    _finish_scene(out_dir, scene.name, rows, config, log, started, order)
-                    if interrupted():
-                        raise KeyboardInterrupt
+            _run_on_dask(scheduler, pending, campaign, out_dir, bar, finish)
         else:
-            _run_parallel(pending, campaign, out_dir, jobs, bar, config, log, started, order)
+            _run_locally(pending, campaign, out_dir, max(1, int(jobs)), bar, finish)
     finally:
         if bar is not None:
             bar.close()
@@ -466,81 +397,78 @@ def run_campaign(
     return runs, summary
 
 
-def _finish_scene(out_dir, scene_name, rows, config, log, started, scene_order):
-    _record_scene(out_dir, scene_name, rows, config)
-    _write_tables(out_dir, scene_order)  # runs.csv is current after every scene
-    log(f"{scene_name}: {len(rows)} runs written ({time.perf_counter() - started:.1f} s so far)")
+def _now():
+    return datetime.datetime.now().strftime("%Y-%m-%d %H:%M:%S")
 
 
-@contextlib.contextmanager
-def _interrupt_between_scenes(log):
-    """While a scene runs in this process, Ctrl-C asks to stop after it (a second Ctrl-C stops at once).
-
-    A ``KeyboardInterrupt`` raised inside a Python callback that OMPL's C++ code called (a validity
-    checker, a planner) would end the process with ``std::terminate``; so the first Ctrl-C only sets a
-    flag, read between scenes, and the second ends the process with status 130 at once.
-    """
-    if threading.current_thread() is not threading.main_thread():
-        yield lambda: False
-        return
-    requests = []
-
-    def on_interrupt(signum, frame):
-        requests.append(signum)
-        if len(requests) == 1:
-            log("interrupted: stopping after the scene in progress (Ctrl-C again stops at once, losing it)")
-        else:
-            sys.stderr.write("sds-ompl: interrupted; every finished scene is on disk (bench --resume continues)\n")
-            sys.stderr.flush()
-            os._exit(130)
-
-    previous = signal.signal(signal.SIGINT, on_interrupt)
-    try:
-        yield lambda: bool(requests)
-    finally:
-        signal.signal(signal.SIGINT, previous)
+def _supervise(scene, campaign, out_dir, worker=None, on_record=None, stopping=None):
+    """One scene in a worker process: (its result, when it started, seconds it took, the live worker)."""
+    started, clock = _now(), time.perf_counter()
+    result, worker = supervise_scene(
+        str(Path(scene.source).resolve()), scene.name, asdict(campaign), str(Path(out_dir).resolve()),
+        lambda planner, run: run_seed(campaign.seed, scene.name, planner, run), grace=campaign.grace,
+        worker=worker, on_record=on_record, stopping=stopping,
+    )
+    return result, started, time.perf_counter() - clock, worker
 
 
-def scene_seed(seed: int, scene_name: str) -> int:
-    """int: OMPL's seed for a scene run in its own process, from the campaign seed and the scene's name alone.
+def _run_locally(pending, campaign, out_dir, jobs, bar, finish):
+    """Scenes on ``jobs`` threads, each driving one worker process; this thread writes every output."""
+    scenes, finished, stopping = queue.Queue(), queue.Queue(), threading.Event()
+    for scene in pending:
+        scenes.put(scene)
 
-    So a scene's rows do not depend on the other scenes, their order, ``--resume`` or the number of jobs.
-    """
-    digest = hashlib.sha256(f"{int(seed)}:{scene_name}".encode()).digest()
-    return int.from_bytes(digest[:4], "big") % (2**31 - 1) + 1
-
-
-def _run_scene_in_own_process(scene, campaign, out_dir):
-    """One scene in a fresh spawned process; a crash of that process is this scene's alone."""
-    context = multiprocessing.get_context("spawn")  # OMPL and numba are not fork-safe
-    seed = scene_seed(campaign.seed, scene.name)
-    with ProcessPoolExecutor(max_workers=1, mp_context=context) as pool:
-        job = pool.submit(_worker, str(Path(scene.source)), asdict(campaign), str(out_dir), seed)
-        return job.result()
-
-
-def _run_parallel(pending, campaign, out_dir, jobs, bar, config, log, started, scene_order):
-    # Threads only wait; each scene gets its own process: OMPL takes one seed per process, and a segfault
-    # (BrokenProcessPool) ends that scene's process without touching the others.
-    with ThreadPoolExecutor(max_workers=jobs) as threads:
-        futures = {threads.submit(_run_scene_in_own_process, scene, campaign, out_dir): scene for _, scene in pending}
-        _collect_scenes(as_completed(futures), futures, "worker", campaign, out_dir, bar, config, log, started,
-                        scene_order)
-
-
-def _collect_scenes(finished, futures, runner, campaign, out_dir, bar, config, log, started, scene_order):
-    """Record each scene as its future finishes; a future that failed (``runner``: who ran it) gives crash rows."""
-    for future in finished:
-        scene = futures[future]
+    def drive():
+        worker = None
         try:
-            name, rows = future.result()
-        except Exception as error:
-            log(f"{scene.name}: the {runner} failed ({type(error).__name__}: {error}); "
-                "its runs are recorded as crashes")
-            name, rows = scene.name, _crash_rows(scene.name, campaign, scene_seed(campaign.seed, scene.name))
-        if bar is not None:
-            bar.update(len(campaign.planners) * campaign.runs)
-        _finish_scene(out_dir, name, rows, config, log, started, scene_order)
+            while not stopping.is_set():
+                try:
+                    scene = scenes.get_nowait()
+                except queue.Empty:
+                    break
+                try:
+                    result, started, duration, worker = _supervise(
+                        scene, campaign, out_dir, worker, lambda record: finished.put(("run", None)), stopping)
+                except KeyboardInterrupt:
+                    break
+                except Exception as error:  # the harness's own failure: the scene's runs are crashes
+                    result, started, duration = _crashed_scene(scene, campaign, error), _now(), 0.0
+                finished.put(("scene", (result, started, duration)))
+        finally:
+            if worker is not None:
+                worker.close()
+            finished.put(("thread", None))
+
+    threads = [threading.Thread(target=drive, daemon=True) for _ in range(min(jobs, max(1, len(pending))))]
+    for thread in threads:
+        thread.start()
+    running = len(threads)
+    try:
+        while running:
+            try:
+                kind, value = finished.get(timeout=0.2)  # a timeout keeps Ctrl-C responsive
+            except queue.Empty:
+                continue
+            if kind == "run" and bar is not None:
+                bar.update(1)
+            elif kind == "scene":
+                finish(*value)
+            elif kind == "thread":
+                running -= 1
+    except KeyboardInterrupt:
+        stopping.set()
+        stop_all_workers()
+        raise
+
+
+def _crashed_scene(scene, campaign, error):
+    why = f"{type(error).__name__}: {error}"
+    records = {planner: [{"planner": planner, "run": run, "seed": run_seed(campaign.seed, scene.name, planner, run),
+                          "properties": {"status ENUM": "7", "solved BOOLEAN": "0"},
+                          "measured": {"status": "crash", "error": why}} for run in range(campaign.runs)]
+               for planner in campaign.planners}
+    return SceneResult(scene=scene.name, description=None, records=records,
+                       notes=[f"the scene could not be run ({why}); its runs are crashes"])
 
 
 def _dask_client(scheduler):
@@ -553,38 +481,34 @@ def _dask_client(scheduler):
     return Client(scheduler)
 
 
-def _scene_task(scene_file, scene_name, campaign_fields, out_dir):
-    """A Dask task: one scene in a fresh process on the worker (OMPL takes one seed per process).
-
-    Dask's workers are daemonic and may not start multiprocessing children, so the scene runs in a plain
-    subprocess (:mod:`sds_ompl.bench.worker`).
-    """
-    seed = scene_seed(campaign_fields["seed"], scene_name)
-    with tempfile.TemporaryDirectory() as folder:
-        rows_file = Path(folder) / "rows.json"
-        command = [sys.executable, "-m", "sds_ompl.bench.worker", scene_file, json.dumps(campaign_fields),
-                   str(out_dir), str(seed), str(rows_file)]
-        finished = subprocess.run(command, capture_output=True, text=True, check=False)
-        if finished.returncode != 0 or not rows_file.exists():
-            raise RuntimeError(f"the scene's process ended with status {finished.returncode}: "
-                               f"{finished.stderr.strip().splitlines()[-1:] or ''}")
-        result = json.loads(rows_file.read_text())
-    return result["scene"], result["rows"]
+def _scene_task(scene_file, campaign_fields, out_dir):
+    """A Dask task: one scene in a worker process started on the Dask worker, closed at the end."""
+    campaign = Campaign(**campaign_fields)
+    scene = load_scene(scene_file)
+    result, started, duration, worker = _supervise(scene, campaign, out_dir)
+    if worker is not None:
+        worker.close()
+    return dict(result), started, duration
 
 
-def _run_on_dask(scheduler, pending, campaign, out_dir, bar, config, log, started, scene_order):
-    from distributed import as_completed as completed  # noqa: PLC0415 - as in _dask_client
+def _run_on_dask(scheduler, pending, campaign, out_dir, bar, finish):
+    from distributed import as_completed  # noqa: PLC0415 - as in _dask_client
 
     client = _dask_client(scheduler)
     folder = str(Path(out_dir).resolve())
     try:
-        futures = {
-            client.submit(_scene_task, str(Path(scene.source).resolve()), scene.name, asdict(campaign), folder,
-                          pure=False): scene
-            for _, scene in pending
-        }
-        _collect_scenes(completed(futures), futures, "task", campaign, out_dir, bar, config, log, started,
-                        scene_order)
+        futures = {client.submit(_scene_task, str(Path(scene.source).resolve()), asdict(campaign), folder,
+                                 pure=False): scene for scene in pending}
+        for future in as_completed(futures):
+            scene = futures[future]
+            try:
+                result, started, duration = future.result()
+                result = SceneResult(result)
+            except Exception as error:
+                result, started, duration = _crashed_scene(scene, campaign, error), _now(), 0.0
+            if bar is not None:
+                bar.update(len(campaign.planners) * campaign.runs)
+            finish(result, started, duration)
     finally:
         client.close()
 

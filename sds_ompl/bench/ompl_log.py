@@ -1,10 +1,21 @@
-"""OMPL's benchmark log with this package's per-run columns, and the Planner Arena database built from it."""
+"""OMPL's benchmark log, written from this package's own run loop, and the Planner Arena database built from it.
+
+The format is the one ``ompl::tools::Benchmark::saveResultsToStream`` writes and
+``ompl.tools.readBenchmarkLog`` reads: an experiment header, then per planner its
+common properties (its configuration, which Planner Arena shows), the names and
+types of the per-run properties, and one line per run.
+"""
 
 import contextlib
 import io
 import math
 import os
+import platform
+import shutil
+import socket
+import subprocess
 from collections.abc import Mapping, Sequence
+from importlib import metadata
 from pathlib import Path
 from typing import Any
 
@@ -12,74 +23,114 @@ from ompl import tools as ot
 
 from ..files import write_text_atomic
 
-__all__ = ["LOG_COLUMNS", "add_columns_to_log", "add_planner_settings", "write_database"]
+__all__ = ["LOG_COLUMNS", "STATUS_ENUM", "format_log", "write_log", "write_database", "cpu_info"]
 
-#: Extra per-run columns added to OMPL's log (and so to the Planner Arena database), with OMPL's types.
+#: This package's per-run columns added to OMPL's (and so to the Planner Arena database), with OMPL's types.
 LOG_COLUMNS: dict[str, str] = {
+    "seed": "INTEGER",
     "iterations": "INTEGER",
     "min_clearance": "REAL",
     "collision_free": "BOOLEAN",
     "total_energy": "REAL",
     "collision_energy": "REAL",
     "path_energy": "REAL",
+    "simplified_length": "REAL",
     "simplified_min_clearance": "REAL",
     "arm_feasible": "BOOLEAN",
     "arm_min_clearance": "REAL",
 }
 
+#: OMPL's ``PlannerStatus`` descriptions, by code, as its log's enum line lists them.
+STATUS_ENUM: list[str] = [
+    "Unknown status", "Invalid start", "Invalid goal", "Unrecognized goal type", "Timeout",
+    "Approximate solution", "Exact solution", "Crash", "Abort", "Infeasible",
+]
 
-def add_columns_to_log(log: str | os.PathLike[str], measured: Mapping[str, Sequence[Mapping[str, Any]]]) -> None:
-    """Add this package's per-run columns to an OMPL benchmark log, in place (atomically).
 
-    OMPL's post-run event gets a copy of the run's properties, so extra
-    properties cannot reach the log through it; the saved log is rewritten
-    instead, which is what ``readBenchmarkLog`` then puts into the database.
+def cpu_info() -> str:
+    """str: ``lscpu``'s report, as OMPL's log carries it (empty where ``lscpu`` is missing)."""
+    if shutil.which("lscpu") is None:
+        return ""
+    try:
+        return subprocess.run(["lscpu"], capture_output=True, text=True, timeout=10, check=False).stdout
+    except (OSError, subprocess.SubprocessError):
+        return ""
+
+
+def _cell(value, kind):
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return ""
+    if kind == "BOOLEAN":
+        return str(int(bool(value)))
+    return repr(float(value)) if kind == "REAL" else str(int(value))
+
+
+def format_log(
+    experiment: Mapping[str, Any],
+    setup: str,
+    planners: Mapping[str, Mapping[str, str]],
+    records: Mapping[str, Sequence[Mapping[str, Any]]],
+) -> str:
+    """The text of an OMPL benchmark log.
 
     Parameters
     ----------
-    log : Path
-    measured : dict
-        Planner name (without ``geometric_``) -> list of per-run dicts.
+    experiment : dict
+        ``name``, ``started`` (``YYYY-MM-DD HH:MM:SS``), ``seed``, ``time_limit`` (s), ``memory_limit`` (MB),
+        ``runs``, ``duration`` (s spent), optional ``host`` and ``cpu``.
+    setup : str
+        The setup's description (``SimpleSetup.print()`` and the planners' specs).
+    planners : dict
+        Planner name (without ``geometric_``) -> its common properties by name.
+    records : dict
+        Planner name -> its runs in order, each with ``properties`` (OMPL's ``"name TYPE"`` -> string) and
+        ``measured`` (this package's :data:`LOG_COLUMNS`, by name) and ``seed``.
+
+    Returns
+    -------
+    text : str
     """
-    lines = Path(log).read_text().splitlines()
-    output, index, planner = [], 0, None
-    while index < len(lines):
-        line = lines[index]
-        if line.startswith("geometric_") and index + 1 < len(lines) and lines[index + 1].endswith("common properties"):
-            planner = line.removeprefix("geometric_")
-        if planner is not None and line.endswith("properties for each run"):
-            count = int(line.split()[0])
-            own = lines[index + 1 : index + 1 + count]
-            # A planner that reports a property of the same name (RRT* reports its iterations) keeps its own:
-            # a second column of one name would break the database.
-            taken = {property_line.rsplit(" ", 1)[0] for property_line in own}
-            columns = {name: kind for name, kind in LOG_COLUMNS.items() if name not in taken}
-            output.append(f"{count + len(columns)} properties for each run")
-            output.extend(own)
-            output.extend(f"{name} {kind}" for name, kind in columns.items())
-            index += 1 + count
-            runs_line = lines[index]
-            run_count = int(runs_line.split()[0])
-            output.append(runs_line)
-            for run in range(run_count):
-                values = measured.get(planner, [])
-                extra = values[run] if run < len(values) else {}
-                cells = []
-                for name, kind in columns.items():
-                    value = extra.get(name)
-                    if value is None or (isinstance(value, float) and not math.isfinite(value)):
-                        cells.append("")
-                    elif kind == "BOOLEAN":
-                        cells.append(str(int(bool(value))))
-                    else:
-                        cells.append(repr(float(value)) if kind == "REAL" else str(int(value)))
-                output.append(lines[index + 1 + run].rstrip() + " " + "; ".join(cells) + "; ")
-            index += 1 + run_count
-            planner = None
-            continue
-        output.append(line)
-        index += 1
-    write_text_atomic(log, "\n".join(output) + "\n")
+    lines = [
+        f"OMPL version {metadata.version('ompl')}",
+        f"Experiment {experiment['name']}",
+        "0 experiment properties",
+        f"Running on {experiment.get('host') or socket.gethostname() or platform.node() or 'UNKNOWN'}",
+        f"Starting at {experiment['started']}",
+        "<<<|", setup.rstrip("\n"), "|>>>",
+        "<<<|", str(experiment.get("cpu", "")).rstrip("\n"), "|>>>",
+        f"{int(experiment['seed'])} is the random seed",
+        f"{float(experiment['time_limit']):g} seconds per run",
+        f"{float(experiment['memory_limit']):g} MB per run",
+        f"{int(experiment['runs'])} runs per planner",
+        f"{float(experiment['duration']):g} seconds spent to collect the data",
+        "1 enum type",
+        "status|" + "|".join(STATUS_ENUM),
+        f"{len(planners)} planners",
+    ]
+    for name, common in planners.items():
+        runs = list(records.get(name, []))
+        lines.append(f"geometric_{name}")
+        lines.append(f"{len(common)} common properties")
+        lines.extend(f"{key} = {common[key]}" for key in sorted(common))
+        ompl_names = sorted({key for record in runs for key in record["properties"]})
+        own = [key for key in ompl_names if key.rsplit(" ", 1)[0] not in LOG_COLUMNS]
+        lines.append(f"{len(own) + len(LOG_COLUMNS)} properties for each run")
+        lines.extend(own)
+        lines.extend(f"{column} {kind}" for column, kind in LOG_COLUMNS.items())
+        lines.append(f"{len(runs)} runs")
+        for record in runs:
+            values = {**record.get("measured", {}), "seed": record.get("seed")}
+            cells = [record["properties"].get(key, "") for key in own]
+            cells += [_cell(values.get(column), kind) for column, kind in LOG_COLUMNS.items()]
+            lines.append("".join(f"{cell}; " for cell in cells))
+        lines.append(".")
+    return "\n".join(lines) + "\n"
+
+
+def write_log(path: str | os.PathLike[str], *args: Any, **kwargs: Any) -> None:
+    """Write :func:`format_log`'s text to ``path``, atomically."""
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    write_text_atomic(path, format_log(*args, **kwargs))
 
 
 def write_database(out_dir: Path) -> None:
@@ -92,57 +143,3 @@ def write_database(out_dir: Path) -> None:
         with contextlib.redirect_stdout(io.StringIO()):  # readBenchmarkLog prints a line per file
             ot.readBenchmarkLog(str(temporary), [str(log) for log in logs], False)
         temporary.replace(database)
-
-
-def _format_setting(value):
-    if isinstance(value, bool):
-        return str(int(value))
-    if value is None:
-        return "none"
-    return str(value)
-
-
-def add_planner_settings(log: str | os.PathLike[str], settings: Mapping[str, Mapping[str, Any]]) -> None:
-    """Write Python planners' settings into an OMPL benchmark log, in place (atomically).
-
-    The OMPL 2.0.1 wheel does not bind ``params()`` or ``getSpecs()`` for Python planners, so OMPL's
-    log says nothing of their configuration and that they report approximate solutions.  For each named
-    planner this adds its settings to the planner's common properties (which ``readBenchmarkLog`` stores as
-    the planner configuration, so Planner Arena tells ``sds`` from ``sds-var``), lists them in its specs
-    and says that it reports approximate solutions.
-
-    Parameters
-    ----------
-    log : Path
-    settings : dict
-        Planner name (without ``geometric_``) -> its settings by name.
-    """
-    lines = Path(log).read_text().splitlines()
-    output, index = [], 0
-    while index < len(lines):
-        line = lines[index]
-        spec = line.removeprefix("Planner ").removesuffix(" specs:") if line.startswith("Planner ") else None
-        if spec in settings:
-            output.append(line)
-            index += 1
-            while index < len(lines) and not lines[index].startswith(("Planner ", "|>>>")):
-                current = lines[index]
-                if current.startswith("Reports approximate solutions:"):
-                    current = "Reports approximate solutions: Yes"
-                elif current.startswith("Aware of the following parameters:"):
-                    current = "Aware of the following parameters: " + " ".join(settings[spec])
-                output.append(current)
-                index += 1
-            continue
-        name = line.removeprefix("geometric_")
-        if line.startswith("geometric_") and name in settings and index + 1 < len(lines) and \
-                lines[index + 1].endswith("common properties"):
-            count = int(lines[index + 1].split()[0])
-            extra = [f"{key} = {_format_setting(value)}" for key, value in settings[name].items()]
-            output.extend([line, f"{count + len(extra)} common properties", *lines[index + 2:index + 2 + count],
-                           *extra])
-            index += 2 + count
-            continue
-        output.append(line)
-        index += 1
-    write_text_atomic(log, "\n".join(output) + "\n")

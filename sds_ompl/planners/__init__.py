@@ -10,7 +10,7 @@
 from .base import PythonPlanner
 from .irrt import IRRT
 from .problem import array_to_path, invalid_segments, path_to_array, scene_setup, scene_space, set_state
-from .registry import PLANNERS, PlannerSpec, make_planner, planner_names
+from .registry import PLANNERS, PlannerSpec, make_planner, planner_names, register_planner
 from .sds import SDS, SDSWarning, clearance_energy
 from .validity import (
     CollisionWorld,
@@ -35,6 +35,7 @@ __all__ = [
     "PLANNERS",
     "PlannerSpec",
     "make_planner",
+    "register_planner",
     "planner_names",
     "CollisionWorld",
     "ExactMotionValidator",

@@ -6,6 +6,7 @@ schemes of Tables 1-2).  Every geometric planner of the OMPL wheel can be
 named by its lower-case class name.
 """
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -18,7 +19,7 @@ from .sds import SDS
 if TYPE_CHECKING:
     from ..scene.loader import Scene
 
-__all__ = ["PlannerSpec", "PLANNERS", "planner_names", "make_planner"]
+__all__ = ["PlannerSpec", "PLANNERS", "planner_names", "make_planner", "register_planner"]
 
 
 @dataclass(frozen=True)
@@ -28,15 +29,15 @@ class PlannerSpec:
     Attributes
     ----------
     name : str
-    kind : {"sds", "sds-refiner", "irrt", "ompl"}
+    kind : {"sds", "sds-refiner", "irrt", "ompl", "custom"}
     ompl_class : str
         The ``ompl.geometric`` class, for ``kind == "ompl"`` (the planner) and ``"sds-refiner"`` (its seed).
     sds_options : dict
         Keyword arguments of :class:`sds_ompl.planners.SDS` (a ``model_step``
         is in energy model units: SDS scales it by the energy's length scale).
     description : str
-    benchmark_failure : str
-        Why the planner cannot run inside ``ompl.tools.Benchmark`` (empty when it can).
+    factory : callable or None
+        ``factory(si, scene) -> ompl.base.Planner``, for ``kind == "custom"`` (:func:`register_planner`).
     """
 
     name: str
@@ -44,7 +45,7 @@ class PlannerSpec:
     ompl_class: str = ""
     sds_options: dict[str, Any] = field(default_factory=dict)
     description: str = ""
-    benchmark_failure: str = ""
+    factory: Callable[..., ob.Planner] | None = None
 
 
 _SDS_SPECS = [
@@ -69,14 +70,8 @@ _OMPL_CLASSES = [
     "FMT", "BFMT", "KPIECE1", "BKPIECE1", "LBKPIECE1",
 ]
 PLANNERS: dict[str, PlannerSpec] = {spec.name: spec for spec in _SDS_SPECS}
-#: Found by running each planner three times in ompl.tools.Benchmark on the multi-obstacle scene.
-_BENCHMARK_FAILURES = {
-    "AORRTC": "it crashes the process (segmentation fault) inside ompl.tools.Benchmark in the OMPL 2.0.1 "
-              "wheel; `sds-ompl plan --planner aorrtc` runs it",
-}
 PLANNERS.update(
-    {name.lower(): PlannerSpec(name.lower(), "ompl", ompl_class=name, description=f"OMPL {name}",
-                               benchmark_failure=_BENCHMARK_FAILURES.get(name, ""))
+    {name.lower(): PlannerSpec(name.lower(), "ompl", ompl_class=name, description=f"OMPL {name}")
      for name in _OMPL_CLASSES if hasattr(og, name)}
 )
 # SDS as a refiner of every OMPL planner's path: sds-rrtconnect, sds-rrt, ...  (An asymptotically optimal seed
@@ -93,6 +88,38 @@ PLANNERS.update(
 def planner_names() -> list[str]:
     """list of str: every registered name."""
     return list(PLANNERS)
+
+
+def register_planner(
+    name: str, factory: "Callable[[ob.SpaceInformation, Scene], ob.Planner]", description: str = ""
+) -> PlannerSpec:
+    """Add a planner of your own to the registry, so ``bench``, ``plan`` and the harness can name it.
+
+    Parameters
+    ----------
+    name : str
+        Its registry name (not taken yet); the planner built is renamed to it.
+    factory : callable
+        ``factory(si, scene)`` returns a fresh ``ompl.base.Planner`` (a C++ planner or a Python subclass)
+        for the space information ``si`` of the scene ``scene``.
+    description : str
+
+    Returns
+    -------
+    spec : PlannerSpec
+
+    Notes
+    -----
+    The harness runs planners in worker processes: register them in a module that a campaign names in
+    ``Campaign(plugins=[...])`` (``sds-ompl bench --plugin MODULE``), so each worker registers them too.
+    """
+    if name in PLANNERS:
+        raise ValueError(f"planner name {name!r} is taken")
+    if not callable(factory):
+        raise TypeError(f"factory of {name!r} must be callable, got {type(factory).__name__}")
+    spec = PlannerSpec(name, "custom", description=description or f"{name} (registered)", factory=factory)
+    PLANNERS[name] = spec
+    return spec
 
 
 def make_planner(name: str, si: ob.SpaceInformation, scene: "Scene", **sds_overrides: Any) -> ob.Planner:
@@ -123,6 +150,10 @@ def make_planner(name: str, si: ob.SpaceInformation, scene: "Scene", **sds_overr
         return planner
     if spec.kind == "irrt":
         return IRRT(si, name=spec.name)
+    if spec.kind == "custom":
+        planner = spec.factory(si, scene)
+        planner.setName(spec.name)
+        return planner
     options = dict(spec.sds_options)
     if spec.kind == "sds-refiner":
         options["seed_planner"] = getattr(og, spec.ompl_class)(si)
