@@ -35,3 +35,23 @@ def test_readme_sds_example_gives_an_exact_100_node_path():
     )
     result = subprocess.run([sys.executable, "-c", program], cwd=REPO, capture_output=True, text=True, timeout=300)
     assert result.returncode == 0, result.stderr[-3000:]
+
+
+def test_readme_plugin_example_benchmarks_a_planner_of_ones_own(tmp_path):
+    """The plugin module and the bench command that names it, as written, in a folder with the scenes."""
+    module = next(text for text in EXAMPLES if text.startswith("# my_planners.py"))
+    command = re.search(r"```bash\n(PYTHONPATH=\. sds-ompl bench .*?)```", README, re.S).group(1)
+    (tmp_path / "my_planners.py").write_text(module)
+    (tmp_path / "scenes").symlink_to(REPO / "scenes")
+    environment = {"PATH": f"{Path(sys.executable).parent}:/usr/bin:/bin", "HOME": str(tmp_path)}
+    result = subprocess.run(["bash", "-c", command], cwd=tmp_path, capture_output=True, text=True, timeout=300,
+                            env=environment)
+    assert result.returncode == 0, result.stderr[-3000:]
+    import pandas as pd
+
+    runs = pd.read_csv(tmp_path / "results" / "mine" / "runs.csv")
+    assert runs.groupby("planner")["status"].agg(list).to_dict() == {
+        "rrtconnect": ["exact"] * 5, "rrtconnect-short": ["exact"] * 5}
+    log = (tmp_path / "results" / "mine" / "logs" / "paper_single_cuboid.log").read_text()
+    short = log[log.index("geometric_rrtconnect-short"):]
+    assert "range = 0.5" in short[:short.index("properties for each run")]

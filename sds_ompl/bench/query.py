@@ -6,6 +6,7 @@ from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from numpy.typing import NDArray
 from ompl import base as ob
 from ompl import geometric as og
 from ompl import util as ou
@@ -15,7 +16,7 @@ from ..core.paths import path_length, resample_path, straight_line
 from ..core.search import SearchOptions, six_direction_search
 from ..geometry.clearance import path_clearance
 from ..planners.irrt import IRRT
-from ..planners.problem import path_to_array, scene_setup
+from ..planners.problem import array_to_path, path_to_array, scene_setup
 from ..planners.registry import make_planner
 from ..planners.sds import SDS
 from ..planners.validity import SceneValidityChecker
@@ -33,6 +34,7 @@ __all__ = [
     "warm_up",
     "timed_solves",
     "measure_run",
+    "measure_path",
     "plan",
 ]
 
@@ -173,16 +175,8 @@ def measure_run(
     Returns
     -------
     measured : dict
-        ``iterations`` always, ``status`` only when it overrides OMPL's
-        (``crash`` when a Python planner raised); with a path: ``path``
-        ((m, 3) float), ``path_length``, ``nodes``, ``min_clearance`` and
-        ``collision_free`` (exact, over whole segments), ``initial_energy``
-        (the straight line's), ``total_energy``, ``collision_energy`` and
-        ``path_energy`` (of the path resampled to the energy's node count,
-        so that every planner's path is scored alike), and with
-        ``simplify`` ``simplified_length`` and ``simplified_min_clearance``;
-        for a scene with a robot block, ``arm_feasible`` and ``arm_min_clearance``
-        (:func:`sds_ompl.robots.check_scene_path`).
+        ``iterations`` always, ``status`` only when it overrides OMPL's (``crash`` when a Python planner
+        raised), and :func:`measure_path`'s fields.
     """
     si = setup.getSpaceInformation()
     measured = {"iterations": planner_iterations(planner, si)}
@@ -190,11 +184,44 @@ def measure_run(
         measured["status"] = "crash"
     if params is None:
         params = planner.energy_params if isinstance(planner, SDS) else scene.energy_params()
+    path = path_to_array(setup.getSolutionPath()) if setup.haveSolutionPath() else None
+    measured.update(measure_path(scene, path, params, si if simplify else None))
+    return measured
+
+
+def measure_path(
+    scene: "Scene",
+    path: NDArray[np.float64] | None,
+    params: EnergyParams,
+    simplify_in: ob.SpaceInformation | None = None,
+) -> dict[str, Any]:
+    """What is measured of a returned path (the part of :func:`measure_run` that needs no planner).
+
+    Parameters
+    ----------
+    scene : sds_ompl.scene.Scene
+    path : (m, 3) float or None
+        The returned path; ``None`` when there is none.
+    params : EnergyParams
+        The energy that scores the path.
+    simplify_in : ompl.base.SpaceInformation or None
+        Also measure the path after OMPL's ``PathSimplifier`` (1 s) in this space.
+
+    Returns
+    -------
+    measured : dict
+        ``initial_energy`` (the straight line's) always; with a path: ``path``, ``path_length``, ``nodes``,
+        ``min_clearance`` and ``collision_free`` (exact, over whole segments), ``total_energy``,
+        ``collision_energy`` and ``path_energy`` (of the path resampled to the energy's node count, so
+        that every planner's path is scored alike), with ``simplify_in`` ``simplified_length`` and
+        ``simplified_min_clearance``; for a scene with a robot block, ``arm_feasible`` and
+        ``arm_min_clearance`` (:func:`sds_ompl.robots.check_scene_path`).
+    """
     model = scene.energy(params)
-    measured["initial_energy"] = model.evaluate(straight_line(scene.start, scene.goal, params.nodes)).total_energy
-    if not setup.haveSolutionPath():
+    measured = {"initial_energy": model.evaluate(straight_line(scene.start, scene.goal, params.nodes)).total_energy}
+    if path is None:
         return measured
-    path = path_to_array(setup.getSolutionPath())
+    path = np.asarray(path, dtype=float)
     clearance = path_clearance(scene, path)
     energy = model.evaluate(path if len(path) == params.nodes else resample_path(path, params.nodes))
     measured.update(
@@ -205,9 +232,9 @@ def measure_run(
     if scene.robot is not None:
         arm = check_scene_path(scene, path)
         measured.update(arm_feasible=bool(arm.feasible), arm_min_clearance=float(arm.min_link_clearance))
-    if simplify:
-        simplified = og.PathGeometric(setup.getSolutionPath())
-        og.PathSimplifier(si).simplify(simplified, 1.0)
+    if simplify_in is not None:
+        simplified = array_to_path(simplify_in, path)
+        og.PathSimplifier(simplify_in).simplify(simplified, 1.0)
         points = path_to_array(simplified)
         measured["simplified_length"] = path_length(points)
         measured["simplified_min_clearance"] = float(path_clearance(scene, points).min_clearance)

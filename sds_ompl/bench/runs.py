@@ -11,10 +11,16 @@ write OMPL's log format.
 
 Seeds: OMPL draws each random generator's seed from one process-wide seed generator.
 ``RNG.setSeed`` re-seeds that generator (OMPL warns that generators created earlier keep their
-streams), so a run that re-seeds it and then builds a fresh planner, whose samplers and generators are
-all created afterwards, draws the same numbers wherever and after whatever it runs.  The space
-information is set up once per scene before any run, because its sanity checks draw from the
-generator the first time.
+streams).  Each run re-seeds it with the run's own seed and then clears the planner, as OMPL's loop
+does between runs; the samplers a planner allocates after ``clear()`` draw their seeds from it, so they
+are the run's own.  A generator a C++ planner owns from construction (RRT's goal-bias coin, say) goes on
+across that planner's runs; the runs of one planner on one scene always run in order on one instance,
+so the rows still do not depend on other scenes, their order, ``resume`` or the worker (a run after a
+worker restarts, on a hang or a crash, starts a fresh instance).  The space information is set up once
+per scene before any run, because its sanity checks draw from the generator the first time.
+Reusing the planner, rather than building one per run, also keeps first-solve allocations out of the
+times, as in OMPL's loop: a fresh RRT-Connect per run measured 0.068 ms against 0.012 ms on the arm's
+cylinder scene.
 """
 
 import hashlib
@@ -30,9 +36,10 @@ from ompl import util as ou
 
 from ..files import write_points_csv
 from ..planners.irrt import IRRT
-from ..planners.problem import scene_setup
+from ..planners.problem import array_to_path, path_to_array, scene_setup
 from ..planners.registry import make_planner
-from .query import measure_run, warm_up
+from ..planners.sds import SDS
+from .query import measure_path, warm_up
 
 if TYPE_CHECKING:
     from collections.abc import Callable, Iterable
@@ -88,7 +95,7 @@ def _format_setting(value):
 
 
 class SceneRunner:
-    """One scene's OMPL setup, built once, and its runs, each on a fresh planner with its own seed.
+    """One scene's OMPL setup and planners, built once, and its runs, each with its own seed.
 
     Parameters
     ----------
@@ -108,6 +115,14 @@ class SceneRunner:
         warm_up(scene, self.checker)
         self.si.setup()  # its sanity checks draw from OMPL's seed generator: once, before any run's seed
         self.memory_at_start = resident_megabytes()
+        self._planners = {}
+        self._current = None
+
+    def planner(self, name: str):
+        """ompl.base.Planner: the scene's one instance of a registered planner, built on first use."""
+        if name not in self._planners:
+            self._planners[name] = make_planner(name, self.si, self.scene)
+        return self._planners[name]
 
     def describe(self, planners: "Iterable[str]") -> dict[str, Any]:
         """What OMPL's log says of the setup and of each planner, from planners built for the purpose.
@@ -126,9 +141,10 @@ class SceneRunner:
                                                                                 declared.splitlines())))
         specs, described = [], {}
         for name in planners:
-            planner = make_planner(name, self.si, self.scene)
+            planner = self.planner(name)
             self.setup.setPlanner(planner)
             self.setup.setup()  # some parameters (RRT-Connect's range) take their values in setup()
+            self._current = name
             common = {**_declared_parameters(planner.printSettings()), **space_parameters}
             text = planner.printProperties() or ""
             settings = planner.settings() if callable(getattr(planner, "settings", None)) else None
@@ -146,42 +162,41 @@ class SceneRunner:
         setup_text += "\nProperties of benchmarked planners:\n" + "".join(specs)
         return {"setup": setup_text, "planners": described}
 
-    def run(
+    def solve(
         self,
         planner_name: str,
         run: int,
         seed: int,
-        save_path: Path | None = None,
         notify: "Callable[[str], Any] | None" = None,
     ) -> dict[str, Any]:
-        """One run.
+        """One timed solve and what must be read before the next one; :meth:`measure` finishes the record.
 
         Parameters
         ----------
         planner_name : str
         run : int
-            Its index (IRRT's own generator is seeded with ``seed`` too).
+            Its index.
         seed : int
-            The run's seed (:func:`run_seed`).
-        save_path : Path or None
-            Where to write the path (CSV ``x,y,z``), if any.
+            The run's seed (:func:`run_seed`); IRRT's own generator is seeded with it too.
         notify : callable or None
             Called with ``"start"`` just before the solve and ``"solved"`` just after it.
 
         Returns
         -------
-        record : dict
-            ``planner``, ``run``, ``seed``, ``properties`` (OMPL's run properties: ``"name TYPE"`` -> string)
-            and ``measured`` (:func:`~sds_ompl.bench.query.measure_run` without the path; with ``error``
-            when the measurement raised).
+        solved : dict
+            ``planner``, ``run``, ``seed``, ``properties`` (OMPL's run properties: ``"name TYPE"`` -> string),
+            ``path`` ((m, 3) float or None), ``iterations``, ``crashed`` (a Python planner raised) and ``params``
+            (the energy that scores the path).
         """
         setup = self.setup
         reseed_ompl(seed)
-        planner = make_planner(planner_name, self.si, self.scene)
+        planner = self.planner(planner_name)
         if isinstance(planner, IRRT):
             planner.seed = int(seed)
-        setup.setPlanner(planner)
-        setup.setup()
+        if self._current != planner_name:
+            setup.setPlanner(planner)
+            setup.setup()
+            self._current = planner_name
         setup.clear()
         if notify is not None:
             notify("start")
@@ -190,9 +205,68 @@ class SceneRunner:
         elapsed = time.perf_counter() - started
         if notify is not None:
             notify("solved")
-        properties = self._properties(planner, status, elapsed)
+        # Only what the next solve would overwrite is read here; the rest waits for measure() (it says why).
+        code = getattr(status.getStatus(), "value", status.getStatus())
+        pdef = setup.getProblemDefinition()
+        properties = {
+            "time REAL": repr(float(elapsed)),
+            "memory REAL": repr(max(0.0, resident_megabytes() - self.memory_at_start)),
+            "status ENUM": str(int(code)),
+            "solved BOOLEAN": str(int(setup.haveExactSolutionPath())),
+        }
+        path = None
+        if setup.haveSolutionPath():
+            path = path_to_array(setup.getSolutionPath(), self.si.getStateDimension())
+            properties["approximate solution BOOLEAN"] = str(int(pdef.hasApproximateSolution()))
+            properties["solution difference REAL"] = repr(float(pdef.getSolutionDifference()))
+        if isinstance(planner, SDS):
+            # SDS's planner data is its returned path as a chain (SDS.planner_data); filling a PlannerData
+            # between solves made the next solves about 5 % slower
+            vertices = 0 if planner.last_path is None else len(planner.last_path)
+            edges, iterations = max(0, vertices - 1), planner.iterations
+        else:
+            data = ob.PlannerData(self.si)
+            planner.getPlannerData(data)  # IRRT, a Python planner, gets OMPL's empty default
+            vertices, edges = data.numVertices(), data.numEdges()
+            iterations = planner.vertices if isinstance(planner, IRRT) else vertices
+        properties["graph states INTEGER"] = str(vertices)
+        properties["graph motions INTEGER"] = str(edges)
+        return {
+            "planner": planner_name, "run": int(run), "seed": int(seed), "properties": properties, "path": path,
+            "iterations": iterations, "crashed": bool(getattr(planner, "last_error", None)),
+            "params": planner.energy_params if isinstance(planner, SDS) else self.scene.energy_params(),
+        }
+
+    def measure(self, solved: dict[str, Any], save_path: Path | None = None) -> dict[str, Any]:
+        """The record of a solve: :func:`~sds_ompl.bench.query.measure_path` of its path, the path saved.
+
+        Measuring after a planner's runs, not between them, keeps the solves' caches as warm as in a plain
+        loop of solves: measuring the arm scene's path between runs (its arm check touches much memory)
+        made RRT-Connect's next solve 0.078 ms instead of 0.012 ms.
+
+        Parameters
+        ----------
+        solved : dict
+            From :meth:`solve`.
+        save_path : Path or None
+            Where to write the path (CSV ``x,y,z``), if any.
+
+        Returns
+        -------
+        record : dict
+            ``planner``, ``run``, ``seed``, ``properties`` and ``measured`` (the measurement without the
+            path; ``status`` ``crash`` with an ``error`` when the planner or the measurement raised).
+        """
+        reseed_ompl(solved["seed"])  # the simplifier's generator is the run's too
+        properties = dict(solved["properties"])
+        if solved["path"] is not None:
+            properties.update(self._path_properties(solved["path"]))
         try:
-            measured = measure_run(self.scene, setup, planner, simplify=self.simplify)
+            measured = {"iterations": solved["iterations"],
+                        **measure_path(self.scene, solved["path"], solved["params"],
+                                       self.si if self.simplify else None)}
+            if solved["crashed"]:
+                measured["status"] = "crash"
             path = measured.pop("path", None)
             if save_path is not None and path is not None:
                 save_path.parent.mkdir(parents=True, exist_ok=True)
@@ -201,40 +275,23 @@ class SceneRunner:
             measured = {"status": "crash", "error": f"{type(error).__name__}: {error}"}
         measured = {key: value for key, value in measured.items()
                     if not (isinstance(value, float) and not math.isfinite(value))}
-        return {"planner": planner_name, "run": int(run), "seed": int(seed), "properties": properties,
-                "measured": measured}
+        return {key: solved[key] for key in ("planner", "run", "seed")} | {"properties": properties,
+                                                                         "measured": measured}
 
-    def _properties(self, planner, status, elapsed):
-        """OMPL's per-run properties, named and typed as ``ompl::tools::Benchmark`` names them."""
-        setup, si = self.setup, self.si
-        code = getattr(status.getStatus(), "value", status.getStatus())
-        properties = {
-            "time REAL": repr(float(elapsed)),
-            "memory REAL": repr(max(0.0, resident_megabytes() - self.memory_at_start)),
-            "status ENUM": str(int(code)),
-            "solved BOOLEAN": str(int(setup.haveExactSolutionPath())),
+    def _path_properties(self, points):
+        """OMPL's per-run properties of a solution path, named and typed as ``ompl::tools::Benchmark`` names them."""
+        path = array_to_path(self.si, points)
+        space = self.si.getStateSpace()
+        factor = space.getValidSegmentCountFactor()
+        correct = path.check()
+        space.setValidSegmentCountFactor(factor * 4)
+        correct_strict = path.check()
+        space.setValidSegmentCountFactor(factor)
+        return {
+            "solution length REAL": repr(float(path.length())),
+            "solution smoothness REAL": repr(float(path.smoothness())),
+            "solution clearance REAL": repr(float(path.clearance())),
+            "solution segments INTEGER": str(path.getStateCount() - 1),
+            "correct solution BOOLEAN": str(int(correct)),
+            "correct solution strict BOOLEAN": str(int(correct_strict)),
         }
-        if setup.haveSolutionPath():
-            path, pdef = setup.getSolutionPath(), setup.getProblemDefinition()
-            space = si.getStateSpace()
-            factor = space.getValidSegmentCountFactor()
-            correct = path.check()
-            space.setValidSegmentCountFactor(factor * 4)
-            correct_strict = path.check()
-            space.setValidSegmentCountFactor(factor)
-            properties.update({
-                "approximate solution BOOLEAN": str(int(pdef.hasApproximateSolution())),
-                "solution difference REAL": repr(float(pdef.getSolutionDifference())),
-                "solution length REAL": repr(float(path.length())),
-                "solution smoothness REAL": repr(float(path.smoothness())),
-                "solution clearance REAL": repr(float(path.clearance())),
-                "solution segments INTEGER": str(path.getStateCount() - 1),
-                "correct solution BOOLEAN": str(int(correct)),
-                "correct solution strict BOOLEAN": str(int(correct_strict)),
-            })
-        data = ob.PlannerData(si)
-        fill = getattr(planner, "planner_data", None)  # Python planners cannot override getPlannerData
-        (fill if callable(fill) else planner.getPlannerData)(data)
-        properties["graph states INTEGER"] = str(data.numVertices())
-        properties["graph motions INTEGER"] = str(data.numEdges())
-        return properties

@@ -1,17 +1,20 @@
 """Runs a scene's runs in a worker process and watches it: a hung planner is a timeout, a dead worker a crash.
 
-The worker (:mod:`sds_ompl.bench.worker`) reports each run's start, the end of its solve and its
-record.  A solve that has not ended ``grace`` seconds after its time limit is taken as hung: the worker
-is killed, the run becomes a ``timeout`` record, and a fresh worker goes on with the scene's next run.
+The worker (:mod:`sds_ompl.bench.worker`) marks each solve and each measurement in a shared-memory
+heartbeat and sends each run's record when it is measured.  A solve that has not ended ``grace`` seconds
+after its time limit is taken as hung: the worker is killed, the run becomes a ``timeout`` record, and a
+fresh worker goes on with the scene's next run.
 A worker that dies (a segmentation fault in a planner, say) makes the run in progress a ``crash`` record,
 and the scene goes on the same way.  Every run carries its own seed, so a restart changes no other run.
 """
 
 import contextlib
 import json
+import mmap
 import os
 import queue
 import signal
+import struct
 import subprocess
 import sys
 import tempfile
@@ -22,7 +25,7 @@ from typing import Any
 
 __all__ = [
     "DEFAULT_GRACE", "SETUP_TIMEOUT", "MEASURE_TIMEOUT", "WorkerProcess", "SceneResult", "supervise_scene",
-    "stop_all_workers",
+    "stop_all_workers", "write_heartbeat", "read_heartbeat", "IDLE", "SOLVING", "MEASURING", "HEARTBEAT_SIZE",
 ]
 
 #: Seconds a solve may run past its time limit before its worker is killed and the run becomes a timeout.
@@ -32,7 +35,25 @@ SETUP_TIMEOUT = 600.0
 #: Seconds the measurement of one run (clearance, simplification, the arm check) may take.
 MEASURE_TIMEOUT = 600.0
 
+#: Seconds between looks at a quiet worker's heartbeat.
+POLL_INTERVAL = 0.1
 _TIMEOUT_CODE, _CRASH_CODE = 4, 7  # OMPL's PlannerStatus codes
+
+# The heartbeat: a few bytes of shared memory the worker writes at each phase, so the watch costs the solves
+# nothing (a pipe message at each start made the next solves about 8 % slower, by waking this process).
+IDLE, SOLVING, MEASURING = 0, 1, 2
+_HEARTBEAT = struct.Struct("<qqd")
+HEARTBEAT_SIZE = _HEARTBEAT.size
+
+
+def write_heartbeat(memory: mmap.mmap, phase: int, index: int) -> None:
+    """Record that the run ``index`` of the job entered ``phase`` now (the worker's side)."""
+    _HEARTBEAT.pack_into(memory, 0, phase, index, time.monotonic())
+
+
+def read_heartbeat(memory: mmap.mmap) -> tuple[int, int, float]:
+    """(phase, index, since): the last :func:`write_heartbeat`."""
+    return _HEARTBEAT.unpack_from(memory, 0)
 _LIVE_WORKERS: set["WorkerProcess"] = set()
 _LIVE_LOCK = threading.Lock()
 
@@ -54,8 +75,13 @@ class WorkerProcess:
 
     def __init__(self):
         self._stderr = tempfile.TemporaryFile(mode="w+")  # noqa: SIM115 - open as long as the worker lives
+        self._heartbeat_file = tempfile.NamedTemporaryFile(prefix="sds-ompl-heartbeat-")  # noqa: SIM115 - as above
+        self._heartbeat_file.write(bytes(HEARTBEAT_SIZE))
+        self._heartbeat_file.flush()
+        self._heartbeat = mmap.mmap(self._heartbeat_file.fileno(), HEARTBEAT_SIZE)
         self.process = subprocess.Popen(
-            [sys.executable, "-m", "sds_ompl.bench.worker"], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+            [sys.executable, "-m", "sds_ompl.bench.worker", self._heartbeat_file.name], stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
             stderr=self._stderr, text=True, bufsize=1, start_new_session=True,
         )
         self._messages = queue.Queue()
@@ -71,6 +97,10 @@ class WorkerProcess:
                 except ValueError:
                     continue
         self._messages.put(None)
+
+    def heartbeat(self) -> tuple[int, int, float]:
+        """(phase, index of the run in the current job, ``time.monotonic()`` when the phase began)."""
+        return read_heartbeat(self._heartbeat)
 
     def send(self, job: Mapping[str, Any]) -> None:
         """Give the worker a job (see :mod:`sds_ompl.bench.worker`)."""
@@ -110,6 +140,8 @@ class WorkerProcess:
     def __del__(self):
         with contextlib.suppress(Exception):
             self._stderr.close()
+            self._heartbeat.close()
+            self._heartbeat_file.close()
 
     def error_tail(self) -> str:
         """str: the last line the worker wrote to stderr."""
@@ -177,7 +209,8 @@ def supervise_scene(
         The live worker, for the next scene.
     """
     pending = [(planner, run) for planner in campaign["planners"] for run in range(int(campaign["runs"]))]
-    records, notes, description = {}, [], None
+    description = None
+    records, notes = {}, []
     solve_deadline = float(campaign["time_limit"]) + grace
 
     def finish(record):
@@ -191,30 +224,38 @@ def supervise_scene(
             raise KeyboardInterrupt
         if worker is None or not worker.alive():
             worker = WorkerProcess()
-        worker.send({"scene_file": scene_file, "campaign": dict(campaign), "out_dir": out_dir, "runs": pending})
-        current, started, deadline = None, time.monotonic(), time.monotonic() + SETUP_TIMEOUT
-        recorded_here = 0
+        job_runs = [tuple(item) for item in pending]
+        worker.send({"scene_file": scene_file, "campaign": dict(campaign), "out_dir": out_dir, "runs": job_runs})
+        sent, recorded_here = time.monotonic(), 0
         while True:
             try:
-                message = worker.next_message(deadline - time.monotonic())
+                message = worker.next_message(POLL_INTERVAL)
             except queue.Empty:
-                message = "hung"
-            if message == "hung" or message is None:
+                message = "quiet"
+            phase, index, since = worker.heartbeat()
+            now = time.monotonic()
+            if message == "quiet":
+                hung = ((phase == SOLVING and now - since > solve_deadline)
+                        or (phase == MEASURING and now - since > MEASURE_TIMEOUT)
+                        or (description is None and phase == IDLE and now - sent > SETUP_TIMEOUT))
+                if not hung:
+                    continue
+            if message in ("quiet", None):
                 ended = worker.describe_end() if message is None else None
                 worker.stop()
                 worker = None
+                current = job_runs[index] if phase in (SOLVING, MEASURING) else None
                 if current is None and recorded_here:
-                    # between runs, building the next planner: that run is the crash
-                    current, started = (*pending[0], False), time.monotonic()
-                if current is None:
+                    current = pending[0]  # between runs, building the next planner: that run is the crash
+                if current is None or (current not in pending):
                     why = ended or f"it did not answer within {SETUP_TIMEOUT:g} s"
                     notes.append(f"the scene's worker failed before a run: {why}; its runs are crashes")
                     for planner, run in list(pending):
                         finish(_failed_record(planner, run, seed_of(planner, run), _CRASH_CODE, "crash", 0.0, why))
                     break
-                planner, run, solving = current
-                elapsed = time.monotonic() - started
-                if message == "hung" and solving:
+                planner, run = current
+                elapsed = now - since if phase in (SOLVING, MEASURING) else 0.0
+                if message == "quiet" and phase == SOLVING:
                     notes.append(f"{planner} run {run}: still solving {elapsed:.1f} s after its start "
                                  f"(limit {campaign['time_limit']:g} s + {grace:g} s grace): stopped, a timeout")
                     finish(_failed_record(planner, run, seed_of(planner, run), _TIMEOUT_CODE, "timeout", elapsed,
@@ -227,17 +268,9 @@ def supervise_scene(
             event = message["event"]
             if event == "ready":
                 description = description or {key: value for key, value in message.items() if key != "event"}
-                deadline = time.monotonic() + MEASURE_TIMEOUT
-            elif event == "start":
-                current, started = (message["planner"], message["run"], True), time.monotonic()
-                deadline = started + solve_deadline
-            elif event == "solved":
-                current = (current[0], current[1], False)
-                deadline = time.monotonic() + MEASURE_TIMEOUT
             elif event == "record":
                 finish({key: value for key, value in message.items() if key != "event"})
                 recorded_here += 1
-                current, deadline = None, time.monotonic() + MEASURE_TIMEOUT
             elif event == "failed":
                 notes.append(f"the scene failed in its worker: {message['error']}; its remaining runs are crashes")
                 for planner, run in list(pending):
