@@ -5,6 +5,7 @@ file and the field, and exit status 2; never a traceback.
 """
 
 import argparse
+import importlib
 import json
 import sys
 from collections.abc import Sequence
@@ -253,6 +254,11 @@ def _cmd_bench(args):
     from .bench.harness import DEFAULT_PLANNERS, Campaign, run_campaign  # noqa: PLC0415 - as for plan
     from .bench.query import quiet_ompl  # noqa: PLC0415 - as for plan
 
+    for module in args.plugins:  # before the names are checked: a plugin may register planners
+        try:
+            importlib.import_module(module)
+        except ImportError as error:
+            raise InputError("--plugin", "", f"cannot import {module!r}: {error}") from None
     args.planners = DEFAULT_PLANNERS if args.planners is None else _planner_names(args.planners, "--planners")
     scenes = args.scenes or [str(path) for path in default_bench_scenes()]
     for scene in scenes:
@@ -263,8 +269,6 @@ def _cmd_bench(args):
             scenes=scenes, planners=args.planners, runs=args.runs, time_limit=args.time_limit, seed=args.seed,
             simplify=args.simplify, save_paths=args.save_paths, grace=args.grace, plugins=args.plugins,
         )
-    except ModuleNotFoundError as error:
-        raise InputError("--plugin", "", f"cannot import {error.name!r}: {error}") from None
     except ValueError as error:
         raise InputError("--planners", "", str(error)) from None
     try:

@@ -421,3 +421,28 @@ def test_a_dask_run_gives_the_rows_of_a_local_run(tmp_path):
     pd.testing.assert_frame_equal(local[columns], remote[columns])
     assert remote["seed"].tolist() == [run_seed(1, row.scene, row.planner, row.run) for row in remote.itertuples()]
     assert (tmp_path / "dask" / "benchmark.db").exists() and (tmp_path / "dask" / "logs" / "paper_multi_obstacle.log").exists()
+
+
+def test_harness_times_are_the_planners_compute_time(tmp_path):
+    """No ~1 ms floor: ompl.tools.Benchmark recorded 0.7-1.2 ms for RRT-Connect solves of 0.04 ms."""
+    from sds_ompl.bench.query import timed_solves, warm_up
+    from sds_ompl.planners import make_planner, scene_setup
+
+    scene = load_scene(SMALL["scenes"][0])
+    setup, checker = scene_setup(scene)
+    setup.setPlanner(make_planner("rrtconnect", setup.getSpaceInformation(), scene))
+    setup.setup()
+    warm_up(scene, checker)
+    direct = float(np.median(timed_solves(setup, 15, 10.0)))
+    campaign = Campaign(scenes=SMALL["scenes"][:1], planners=["rrtconnect"], runs=15, simplify=False)
+    runs, _ = run_campaign(campaign, tmp_path, show_progress=False, plots=False, log=lambda line: None)
+    harness = float(runs["time_s"].median())
+    assert harness < 3 * direct + 200e-6, (harness, direct)  # generous: a shared machine; the script has the figure
+
+
+def test_cli_bench_names_a_plugin_it_cannot_import(tmp_path, capsys):
+    from sds_ompl.cli import main
+
+    assert main(["bench", "--plugin", "no_such_module_for_sds", "--out", str(tmp_path / "out")]) == 2
+    assert "sds-ompl: error: --plugin: cannot import 'no_such_module_for_sds'" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()

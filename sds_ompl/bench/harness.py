@@ -481,13 +481,19 @@ def _dask_client(scheduler):
     return Client(scheduler)
 
 
+_TASK_WORKERS = threading.local()
+
+
 def _scene_task(scene_file, campaign_fields, out_dir):
-    """A Dask task: one scene in a worker process started on the Dask worker, closed at the end."""
+    """A Dask task: one scene in a worker process on the Dask worker.
+
+    The worker process stays for the Dask thread's next task (starting one costs about a second); it ends
+    when the Dask worker does, as its stdin closes.
+    """
     campaign = Campaign(**campaign_fields)
     scene = load_scene(scene_file)
-    result, started, duration, worker = _supervise(scene, campaign, out_dir)
-    if worker is not None:
-        worker.close()
+    result, started, duration, _TASK_WORKERS.worker = _supervise(
+        scene, campaign, out_dir, worker=getattr(_TASK_WORKERS, "worker", None))
     return dict(result), started, duration
 
 

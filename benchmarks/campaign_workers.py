@@ -1,0 +1,59 @@
+"""One campaign three ways: one worker, ``--jobs 2`` and a two-worker Dask ``LocalCluster``; wall time and rows.
+
+Default: the 20 random scenes and the two mesh scenes, ``sds``, ``rrtconnect`` and ``irrt``, 3 runs each,
+without simplification.  Each way runs in a fresh temporary folder; the script prints the wall time of
+``run_campaign`` and whether the rows (everything but the times and memory) equal the one-worker run's.
+The Dask way needs the ``dist`` extra and is skipped without it.  Rows are equal for planners that stop at
+their first solution; an anytime planner (``rrtstar``, ``aorrtc``, ...) plans until its time limit, so what it
+reaches depends on the machine's speed and load, and its rows differ between any two campaigns.
+"""
+
+import argparse
+import tempfile
+import time
+from pathlib import Path
+
+from sds_ompl.bench import Campaign, run_campaign
+from sds_ompl.shutdown import exit_now
+
+REPO = Path(__file__).resolve().parents[1]
+COMPARED = ["scene", "planner", "run", "seed", "status", "iterations", "path_length", "min_clearance", "nodes"]
+
+
+def timed_campaign(campaign, **options):
+    with tempfile.TemporaryDirectory() as folder:
+        started = time.perf_counter()
+        runs, _ = run_campaign(campaign, folder, show_progress=False, plots=False, log=lambda line: None, **options)
+        return time.perf_counter() - started, runs[COMPARED]
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("scenes", nargs="*", help="scene files (default: scenes/random/*.yaml scenes/mesh_*.yaml)")
+    parser.add_argument("--planners", default="sds,rrtconnect,irrt", help="comma-separated (default sds,rrtconnect,irrt)")
+    parser.add_argument("--runs", type=int, default=3, help="runs per planner and scene (default 3)")
+    parser.add_argument("--time-limit", type=float, default=10.0, help="seconds per run (default 10)")
+    args = parser.parse_args(argv)
+    scenes = args.scenes or [str(path) for path in [*sorted((REPO / "scenes" / "random").glob("*.yaml")),
+                                                    *sorted((REPO / "scenes").glob("mesh_*.yaml"))]]
+    campaign = Campaign(scenes=scenes, planners=args.planners.split(","), runs=args.runs,
+                        time_limit=args.time_limit, simplify=False)
+    print(f"{len(scenes)} scenes, {args.planners}, {args.runs} runs each")
+    one_time, one_rows = timed_campaign(campaign, jobs=1)
+    print(f"{'one worker':<26} {one_time:7.1f} s")
+    two_time, two_rows = timed_campaign(campaign, jobs=2)
+    print(f"{'--jobs 2':<26} {two_time:7.1f} s   {one_time / two_time:.2f}x   rows equal: {two_rows.equals(one_rows)}")
+    try:
+        from distributed import LocalCluster
+    except ImportError:
+        print("Dask: skipped (pip install '.[dist]')")
+        return 0
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        dask_time, dask_rows = timed_campaign(campaign, scheduler=cluster.scheduler_address)
+    print(f"{'Dask LocalCluster, 2':<26} {dask_time:7.1f} s   {one_time / dask_time:.2f}x   "
+          f"rows equal: {dask_rows.equals(one_rows)}")
+    return 0
+
+
+if __name__ == "__main__":
+    exit_now(main())
