@@ -95,6 +95,37 @@ def test_energy_minimum_in_collision_gives_a_valid_approximate_prefix_not_exact(
     assert not densely_collision_free(scene, planner.last_result.path)
 
 
+@pytest.mark.parametrize("scene_name", ["mesh_corner_trap", "random/random_20_013"])
+def test_the_default_falls_back_on_rrtconnect_where_the_energy_minimum_collides(scene_name):
+    from sds_ompl.planners import make_planner
+
+    scene = load_scene(SCENES / f"{scene_name}.yaml")
+    _, plain, plain_status, _ = solve(scene, refinements=4)  # the default's search, without its fallback
+    assert plain_status.getStatus() != EXACT
+    setup, checker = scene_setup(scene)
+    planner = make_planner("sds", setup.getSpaceInformation(), scene)
+    setup.setPlanner(planner)
+    status = setup.solve(ob.timedPlannerTerminationCondition(10.0))
+    assert status.getStatus() == EXACT and planner.used_fallback
+    path = path_to_array(setup.getSolutionPath())
+    np.testing.assert_array_equal(path[0], scene.start)
+    np.testing.assert_array_equal(path[-1], scene.goal)
+    assert path.shape[1] == 3 and densely_collision_free(scene, path)
+    assert planner.last_returned in ("refined", "seed")
+    assert planner.settings()["fallback_planner"] == "RRTConnect"
+
+
+def test_the_fallback_is_not_used_where_the_search_succeeds():
+    from sds_ompl.planners import make_planner
+
+    scene = load_scene(SCENES / "paper_single_cuboid.yaml")
+    setup, checker = scene_setup(scene)
+    planner = make_planner("sds", setup.getSpaceInformation(), scene)
+    setup.setPlanner(planner)
+    assert setup.solve(ob.timedPlannerTerminationCondition(10.0)).getStatus() == EXACT
+    assert not planner.used_fallback and planner.last_returned == "search"
+
+
 def test_a_termination_condition_that_fires_ends_the_search():
     # How promptly it returns is measured in benchmarks/time_limits.py.
     scene = load_scene(SCENES / "paper_single_cuboid.yaml")

@@ -36,6 +36,8 @@ class PlannerSpec:
         Keyword arguments of :class:`sds_ompl.planners.SDS` (a ``model_step``
         is in energy model units: SDS scales it by the energy's length scale).
     description : str
+    fallback : str
+        The ``ompl.geometric`` class of an SDS spec's fallback planner (``SDS(fallback_planner=...)``).
     factory : callable or None
         ``factory(si, scene) -> ompl.base.Planner``, for ``kind == "custom"`` (:func:`register_planner`).
     """
@@ -45,12 +47,14 @@ class PlannerSpec:
     ompl_class: str = ""
     sds_options: dict[str, Any] = field(default_factory=dict)
     description: str = ""
+    fallback: str = ""
     factory: Callable[..., ob.Planner] | None = None
 
 
 _SDS_SPECS = [
-    PlannerSpec("sds", "sds", sds_options={},
-                description="SDS, fixed step 0.1, halving the step while the path collides"),
+    PlannerSpec("sds", "sds", sds_options={}, fallback="RRTConnect",
+                description="SDS, fixed step 0.1, halving the step while the path collides, then refining "
+                            "RRT-Connect's path if it still collides"),
     PlannerSpec("sds-0.1", "sds", sds_options={"refinements": 0}, description="paper scheme: fixed step 0.1"),
     PlannerSpec("sds-0.01", "sds", sds_options={"model_step": 0.01, "refinements": 0},
                 description="paper scheme: fixed step 0.01"),
@@ -157,5 +161,7 @@ def make_planner(name: str, si: ob.SpaceInformation, scene: "Scene", **sds_overr
     options = dict(spec.sds_options)
     if spec.kind == "sds-refiner":
         options["seed_planner"] = getattr(og, spec.ompl_class)(si)
+    if spec.fallback:
+        options["fallback_planner"] = getattr(og, spec.fallback)(si)
     options.update({key: value for key, value in sds_overrides.items() if value is not None})
     return SDS(si, scene, name=spec.name, **options)

@@ -117,6 +117,11 @@ class SDS(PythonPlanner):
         valid and of no higher energy, else the seed's path: never a worse or
         invalid path than the seed.  Without a seed solution SDS plans from
         the straight line as usual.
+    fallback_planner : ompl.base.Planner or None
+        Used only when the search from the straight line ends without an exact path (the energy's minimum
+        lies in collision): this planner then runs on the same problem within what is left of the
+        termination condition, and SDS refines its path as with ``seed_planner``.  The registry's ``sds``
+        falls back on RRT-Connect.
     simplify_seed : bool
         Shortcut the seed's path with OMPL's ``PathSimplifier`` (within the
         termination condition) before refining it.  Off by default: a
@@ -186,7 +191,9 @@ class SDS(PythonPlanner):
     last_invalid_segments : list of int
         Segments of the searched path that the motion validator rejected.
     last_seed_path : (m, n) float or None
-        The seed planner's valid path of the last run.
+        The seed (or fallback) planner's valid path of the last run.
+    used_fallback : bool
+        The last run's search from the straight line failed and the fallback planner's path was refined.
     last_path : (m, n) float or None
         The path the last run returned.
     last_returned : str or None
@@ -204,6 +211,7 @@ class SDS(PythonPlanner):
     def __init__(
         self, si: ob.SpaceInformation, obstacles: Any = None, *, clearance_fn: Callable | None = None,
         seed_planner: ob.Planner | None = None, simplify_seed: bool = False, step: float | None = None,
+        fallback_planner: ob.Planner | None = None,
         model_step: float = PAPER_STEP,
         nodes: int | None = None, temperature: float | None = None, collision_weight: float | None = None,
         variable_step: bool = False, node_reduction: bool = False, max_iterations: int = 10_000,
@@ -238,8 +246,9 @@ class SDS(PythonPlanner):
         self._clearance_fn = clearance_fn
         self._check_obstacle_dimension()
         self.seed_planner = seed_planner
+        self.fallback_planner = fallback_planner
         self.simplify_seed = bool(simplify_seed)
-        self._seed_ready = False
+        self._ready_helpers = set()  # ids of seed or fallback planners set up already
         self._packed = None
         self._warned = False
         self.seed_path = seed_path
@@ -272,6 +281,7 @@ class SDS(PythonPlanner):
         self.last_returned = None
         self.last_path = None
         self.last_seed_path = None
+        self.used_fallback = False
 
     # -- parameters, named as OMPL planners name theirs ------------------------------------------------------
 
@@ -337,6 +347,7 @@ class SDS(PythonPlanner):
             options.max_iterations, "tolerance": options.tolerance, "refinements": self.refinements,
             "energy": self.energy_source,
             "seed_planner": None if self.seed_planner is None else self.seed_planner.getName(),
+            "fallback_planner": None if self.fallback_planner is None else self.fallback_planner.getName(),
         }
 
     # -- the planner interface ------------------------------------------------------------------------------
@@ -378,8 +389,9 @@ class SDS(PythonPlanner):
         """Forget the last run (OMPL's Benchmark calls this before every run)."""
         super().clear()  # without it the planner input states are spent after the first run
         self._forget()
-        if self.seed_planner is not None:
-            self.seed_planner.clear()
+        for helper in (self.seed_planner, self.fallback_planner):
+            if helper is not None:
+                helper.clear()
 
     def plan(self, ptc: ob.PlannerTerminationCondition) -> ob.PlannerStatus:
         """Search from the straight line (or the seed path) to each goal until exact or ``ptc`` fires.
@@ -402,7 +414,7 @@ class SDS(PythonPlanner):
             self.last_returned = "start"
             return self._add(np.array([query.start]), exact=True)
         should_stop = lambda: bool(ptc())  # noqa: E731
-        seed = self._seed_path(query, ptc) if self.seed_planner is not None else None
+        seed = self._seed_path(query, ptc, self.seed_planner) if self.seed_planner is not None else None
         if seed is not None:
             return self._refine_seed(seed, should_stop)
         best = None
@@ -415,6 +427,11 @@ class SDS(PythonPlanner):
             if answer[0] == 0.0:  # exact
                 break
         difference, path, exact, results, invalid = best
+        if not exact and self.fallback_planner is not None and not should_stop():
+            seed = self._seed_path(query, ptc, self.fallback_planner)
+            if seed is not None:
+                self.used_fallback = True
+                return self._refine_seed(seed, should_stop)
         self.last_results, self.last_result, self.last_invalid_segments = results, results[-1], invalid
         self.run_log.append(self._run_summary())
         if path is None:
@@ -445,19 +462,19 @@ class SDS(PythonPlanner):
         prefix = path[: first_invalid + 1]
         return self.goal_difference(prefix[-1]), prefix, False, refined.results, invalid
 
-    def _seed_path(self, query, ptc):
-        """The seed planner's exact path on the same start and goal, or None."""
+    def _seed_path(self, query, ptc, planner):
+        """``planner``'s exact path on the same start and goal, or None."""
         si = self.getSpaceInformation()
         seed_pdef = ob.ProblemDefinition(si)
         seed_pdef.addStartState(query.start_state)
         seed_pdef.setGoal(self.getProblemDefinition().getGoal())
-        self.seed_planner.clear()
-        self.seed_planner.setProblemDefinition(seed_pdef)
-        if not self._seed_ready:  # OMPL warns when a planner is set up twice; clear() keeps its setup
-            self.seed_planner.setup()
-            self._seed_ready = True
-        self._seed_pdef = seed_pdef  # the seed planner refers to it: keep it alive with the planner
-        status = self.seed_planner.solve(ptc)
+        planner.clear()
+        planner.setProblemDefinition(seed_pdef)
+        if id(planner) not in self._ready_helpers:  # OMPL warns when a planner is set up twice; clear() keeps it
+            planner.setup()
+            self._ready_helpers.add(id(planner))
+        self._seed_pdef = seed_pdef  # the planner refers to it: keep it alive with the planner
+        status = planner.solve(ptc)
         if status.getStatus() != ob.PlannerStatus.EXACT_SOLUTION or not seed_pdef.hasExactSolution():
             return None
         solution = seed_pdef.getSolutionPath()
