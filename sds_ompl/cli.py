@@ -251,14 +251,14 @@ def _planner_names(text, option, single=False):
 
 def _cmd_bench(args):
     from .bench.folder import CampaignFolderError  # noqa: PLC0415 - as for plan
-    from .bench.harness import DEFAULT_PLANNERS, Campaign, run_campaign  # noqa: PLC0415 - as for plan
+    from .bench.harness import DEFAULT_PLANNERS, Campaign, CampaignError, run_campaign  # noqa: PLC0415 - as for plan
     from .bench.query import quiet_ompl  # noqa: PLC0415 - as for plan
 
     for module in args.plugins:  # before the names are checked: a plugin may register planners
         try:
             importlib.import_module(module)
-        except ImportError as error:
-            raise InputError("--plugin", "", f"cannot import {module!r}: {error}") from None
+        except Exception as error:  # a missing module, a syntax error, a planner name taken ...
+            raise InputError("--plugin", "", f"cannot import {module!r}: {type(error).__name__}: {error}") from None
     args.planners = DEFAULT_PLANNERS if args.planners is None else _planner_names(args.planners, "--planners")
     scenes = args.scenes or [str(path) for path in default_bench_scenes()]
     for scene in scenes:
@@ -284,6 +284,8 @@ def _cmd_bench(args):
         raise InputError(args.out, "", str(error).removeprefix(f"{args.out} ")) from None
     except ImportError as error:
         raise InputError("--scheduler", "", str(error)) from None
+    except CampaignError as error:
+        raise InputError(error.field, "", str(error)) from None
     columns = ["scene", "planner", "runs", "success_rate", "exact_collision_free_rate", "time_s_median",
                "iterations_median", "path_length_median", "min_clearance_median"]
     if len(summary):

@@ -160,8 +160,19 @@ class DyingSDS(SDS):
         os._exit(9)  # the worker process dies mid-solve
 
 
+class RaisingPlanner(ob.Planner):  # not one of the package's planners: its exception goes through OMPL
+
+    def __init__(self, si):
+        super().__init__(si, "raising")
+
+    def solve(self, ptc):
+        raise RuntimeError("solve raised")
+
+
 for name, cls in (("exploding", ExplodingSDS), ("hanging", HangingSDS), ("dying", DyingSDS)):
     register_planner(f"{name}-{PREFIX}", lambda si, scene, cls=cls: cls(si, scene))
+register_planner(f"raising-{PREFIX}", lambda si, scene: RaisingPlanner(si))
+register_planner(f"badfactory-{PREFIX}", lambda si, scene: 1 / 0)
 """
 
 
@@ -205,6 +216,39 @@ def test_a_hung_planner_is_a_timeout_a_dead_worker_a_crash_and_the_campaign_goes
     assert seeds[("rrtconnect", 1)] == run_seed(1, "paper_single_cuboid", "rrtconnect", 1)
     with sqlite3.connect(tmp_path / "out" / "benchmark.db") as database:
         assert database.execute("SELECT COUNT(*) FROM runs").fetchone()[0] == 6
+
+
+def test_a_planner_or_factory_that_raises_costs_only_its_own_runs(tmp_path, plugin):
+    module, prefix = plugin
+    planners = [f"raising-{prefix}", f"badfactory-{prefix}", "rrtconnect"]
+    campaign = Campaign(scenes=SMALL["scenes"][:1], planners=planners, runs=2, time_limit=1.0, simplify=False,
+                        plugins=[module])
+    runs, _ = run_campaign(campaign, tmp_path / "out", show_progress=False, plots=True, log=lambda line: None)
+    status = runs.groupby("planner")["status"].agg(list).to_dict()
+    assert status == {planners[0]: ["crash"] * 2, planners[1]: ["crash"] * 2, "rrtconnect": ["exact"] * 2}
+    assert (tmp_path / "out" / "plots" / "time.png").exists()
+
+
+def test_a_campaign_names_each_planner_and_scene_once(tmp_path):
+    from sds_ompl.bench.harness import CampaignError
+
+    with pytest.raises(ValueError, match="planners named more than once: sds"):
+        Campaign(scenes=SMALL["scenes"], planners=["sds", "rrt", "sds"])
+    twice = Campaign(scenes=[SMALL["scenes"][0]] * 2, planners=["rrt"], runs=1)
+    with pytest.raises(CampaignError, match="scenes given more than once .*paper_single_cuboid"):
+        run_campaign(twice, tmp_path / "out", show_progress=False, log=lambda line: None)
+    assert not (tmp_path / "out").exists()
+
+
+def test_an_unreachable_scheduler_is_refused_before_anything_is_written(tmp_path):
+    pytest.importorskip("distributed")
+    from sds_ompl.bench.harness import CampaignError
+
+    campaign = Campaign(scenes=SMALL["scenes"][:1], planners=["rrt"], runs=1)
+    with pytest.raises(CampaignError, match="cannot reach the Dask scheduler 'tcp://127.0.0.1:bad'"):
+        run_campaign(campaign, tmp_path / "out", scheduler="tcp://127.0.0.1:bad", show_progress=False,
+                     log=lambda line: None)
+    assert not (tmp_path / "out").exists()
 
 
 def test_aorrtc_runs_in_the_harness(tmp_path):
@@ -390,7 +434,8 @@ def test_plots_wrap_at_four_panels_and_large_scenes_draw_a_bounded_number_of_obs
 
 def test_a_scenes_rows_are_the_same_alone_after_another_scene_resumed_and_with_jobs(tmp_path):
     cuboid, multi = SMALL["scenes"]
-    options = dict(planners=["rrtconnect", "irrt"], runs=2, time_limit=2.0, simplify=True)
+    # rrt and kpiece1 own generators from their construction; irrt has its own; simplification draws too
+    options = dict(planners=["rrtconnect", "irrt", "rrt", "kpiece1"], runs=2, time_limit=2.0, simplify=True)
     columns = ["planner", "run", "seed", "status", "iterations", "path_length", "min_clearance",
                "simplified_length"]
 
@@ -400,6 +445,7 @@ def test_a_scenes_rows_are_the_same_alone_after_another_scene_resumed_and_with_j
         return runs[runs["scene"] == "paper_multi_obstacle"][columns].reset_index(drop=True)
 
     alone = rows_of([multi], tmp_path / "alone")
+    pd.testing.assert_frame_equal(alone, rows_of([multi], tmp_path / "again"))
     pd.testing.assert_frame_equal(alone, rows_of([cuboid, multi], tmp_path / "after"))
     pd.testing.assert_frame_equal(alone, rows_of([cuboid, multi], tmp_path / "jobs", jobs=2))
     rows_of([cuboid], tmp_path / "resumed")
@@ -440,9 +486,21 @@ def test_harness_times_are_the_planners_compute_time(tmp_path):
     assert harness < 3 * direct + 200e-6, (harness, direct)  # generous: a shared machine; the script has the figure
 
 
-def test_cli_bench_names_a_plugin_it_cannot_import(tmp_path, capsys):
+@pytest.mark.parametrize(("source", "message"), [
+    (None, "cannot import 'broken_plugin_for_sds': ModuleNotFoundError"),
+    ("def oops(:\n", "cannot import 'broken_plugin_for_sds': SyntaxError"),
+    ("from sds_ompl.planners import register_planner\nregister_planner('sds', lambda si, scene: None)\n",
+     "cannot import 'broken_plugin_for_sds': ValueError: planner name 'sds' is taken"),
+])
+def test_cli_bench_names_a_plugin_it_cannot_import(tmp_path, capsys, monkeypatch, source, message):
+    import sys
+
     from sds_ompl.cli import main
 
-    assert main(["bench", "--plugin", "no_such_module_for_sds", "--out", str(tmp_path / "out")]) == 2
-    assert "sds-ompl: error: --plugin: cannot import 'no_such_module_for_sds'" in capsys.readouterr().err
+    if source is not None:
+        (tmp_path / "broken_plugin_for_sds.py").write_text(source)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.delitem(sys.modules, "broken_plugin_for_sds", raising=False)
+    assert main(["bench", "--plugin", "broken_plugin_for_sds", "--out", str(tmp_path / "out")]) == 2
+    assert f"sds-ompl: error: --plugin: {message}" in capsys.readouterr().err
     assert not (tmp_path / "out").exists()

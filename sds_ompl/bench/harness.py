@@ -44,6 +44,7 @@ from .runs import run_seed
 from .supervisor import DEFAULT_GRACE, SceneResult, stop_all_workers, supervise_scene
 
 __all__ = [
+    "CampaignError",
     "RUN_COLUMNS",
     "DEFAULT_PLANNERS",
     "MEMORY_LIMIT_MB",
@@ -84,8 +85,25 @@ RUN_COLUMNS: dict[str, str] = {
 
 DEFAULT_PLANNERS: list[str] = ["sds", "sds-var", "sds-reduce", "sds-0.01", "rrt", "rrtconnect", "irrt"]
 
+#: Seconds to wait for a Dask scheduler to answer.
+DASK_CONNECT_TIMEOUT = 10.0
+
 #: The memory limit OMPL's log records per run, MB (recorded, not enforced: OMPL's loop enforces it).
 MEMORY_LIMIT_MB = 4096.0
+
+
+class CampaignError(ValueError):
+    """A campaign that cannot start: a scene given twice, a Dask scheduler out of reach.
+
+    Attributes
+    ----------
+    field : str
+        What is at fault, as the command line names it (``SCENE``, ``--scheduler``).
+    """
+
+    def __init__(self, field: str, message: str):
+        super().__init__(message)
+        self.field = field
 
 
 @dataclass(frozen=True)
@@ -129,6 +147,9 @@ class Campaign:
     def __post_init__(self):
         for module in self.plugins:
             importlib.import_module(module)
+        repeated = sorted({name for name in self.planners if self.planners.count(name) > 1})
+        if repeated:
+            raise ValueError(f"planners named more than once: {', '.join(repeated)}")
         for name in self.planners:
             if name not in PLANNERS:
                 raise ValueError(f"unknown planner {name!r}")
@@ -355,6 +376,20 @@ def run_campaign(
     out_dir = Path(out_dir)
     config = campaign.scene_config()
     scenes = [load_scene(path) for path in campaign.scenes]  # validate them all before running any
+    names = [scene.name for scene in scenes]
+    repeated = sorted({name for name in names if names.count(name) > 1})
+    if repeated:
+        raise CampaignError("SCENE", f"scenes given more than once (by name): {', '.join(repeated)}")
+    client = _dask_client(scheduler) if scheduler is not None else None  # unreachable: refused before any file
+    try:
+        return _run_campaign(campaign, scenes, out_dir, config, resume, jobs, show_progress, overwrite, client,
+                             plots, log)
+    finally:
+        if client is not None:
+            client.close()
+
+
+def _run_campaign(campaign, scenes, out_dir, config, resume, jobs, show_progress, overwrite, client, plots, log):
     prepare_folder(out_dir, {**config, "scenes": [scene.name for scene in scenes]}, resume=resume,
                    overwrite=overwrite)
     write_environment(out_dir, campaign.seed)
@@ -378,8 +413,8 @@ def run_campaign(
         log(f"{result['scene']}: {len(rows)} runs written ({time.perf_counter() - clock:.1f} s so far)")
 
     try:
-        if scheduler is not None:
-            _run_on_dask(scheduler, pending, campaign, out_dir, bar, finish)
+        if client is not None:
+            _run_on_dask(client, pending, campaign, out_dir, bar, finish)
         else:
             _run_locally(pending, campaign, out_dir, max(1, int(jobs)), bar, finish)
     finally:
@@ -478,7 +513,11 @@ def _dask_client(scheduler):
         raise ImportError(
             "running on a Dask cluster needs dask.distributed: pip install 'sds_ompl[dist]'"
         ) from None
-    return Client(scheduler)
+    try:
+        return Client(scheduler, timeout=DASK_CONNECT_TIMEOUT)
+    except (OSError, TimeoutError, ValueError, TypeError) as error:
+        raise CampaignError("--scheduler", f"cannot reach the Dask scheduler {scheduler!r}: "
+                                           f"{type(error).__name__}: {error}") from None
 
 
 _TASK_WORKERS = threading.local()
@@ -497,26 +536,22 @@ def _scene_task(scene_file, campaign_fields, out_dir):
     return dict(result), started, duration
 
 
-def _run_on_dask(scheduler, pending, campaign, out_dir, bar, finish):
+def _run_on_dask(client, pending, campaign, out_dir, bar, finish):
     from distributed import as_completed  # noqa: PLC0415 - as in _dask_client
 
-    client = _dask_client(scheduler)
     folder = str(Path(out_dir).resolve())
-    try:
-        futures = {client.submit(_scene_task, str(Path(scene.source).resolve()), asdict(campaign), folder,
-                                 pure=False): scene for scene in pending}
-        for future in as_completed(futures):
-            scene = futures[future]
-            try:
-                result, started, duration = future.result()
-                result = SceneResult(result)
-            except Exception as error:
-                result, started, duration = _crashed_scene(scene, campaign, error), _now(), 0.0
-            if bar is not None:
-                bar.update(len(campaign.planners) * campaign.runs)
-            finish(result, started, duration)
-    finally:
-        client.close()
+    futures = {client.submit(_scene_task, str(Path(scene.source).resolve()), asdict(campaign), folder,
+                             pure=False): scene for scene in pending}
+    for future in as_completed(futures):
+        scene = futures[future]
+        try:
+            result, started, duration = future.result()
+            result = SceneResult(result)
+        except Exception as error:
+            result, started, duration = _crashed_scene(scene, campaign, error), _now(), 0.0
+        if bar is not None:
+            bar.update(len(campaign.planners) * campaign.runs)
+        finish(result, started, duration)
 
 
 def _progress_bar(total, show):

@@ -75,7 +75,8 @@ def _scene_view(scene, runs, out_dir, target):
     axis.set(xlim=(scene.low[0], scene.high[0]), ylim=(scene.low[1], scene.high[1]), zlim=(scene.low[2], scene.high[2]),
              xlabel=f"x ({scene.units})", ylabel=f"y ({scene.units})", zlabel=f"z ({scene.units})", title=title)
     axis.set_box_aspect(tuple(np.asarray(scene.high) - np.asarray(scene.low)))
-    axis.legend(fontsize=7, loc="upper left")
+    if axis.get_legend_handles_labels()[0]:  # no path at all (every run crashed): no legend
+        axis.legend(fontsize=7, loc="upper left")
     figure.tight_layout()
     figure.savefig(target, dpi=100)
     plt.close(figure)

@@ -11,16 +11,19 @@ write OMPL's log format.
 
 Seeds: OMPL draws each random generator's seed from one process-wide seed generator.
 ``RNG.setSeed`` re-seeds that generator (OMPL warns that generators created earlier keep their
-streams).  Each run re-seeds it with the run's own seed and then clears the planner, as OMPL's loop
-does between runs; the samplers a planner allocates after ``clear()`` draw their seeds from it, so they
-are the run's own.  A generator a C++ planner owns from construction (RRT's goal-bias coin, say) goes on
-across that planner's runs; the runs of one planner on one scene always run in order on one instance,
-so the rows still do not depend on other scenes, their order, ``resume`` or the worker (a run after a
-worker restarts, on a hang or a crash, starts a fresh instance).  The space information is set up once
-per scene before any run, because its sanity checks draw from the generator the first time.
-Reusing the planner, rather than building one per run, also keeps first-solve allocations out of the
-times, as in OMPL's loop: a fresh RRT-Connect per run measured 0.068 ms against 0.012 ms on the arm's
-cylinder scene.
+streams).  A planner instance is built right after a re-seed with a seed of its own (the campaign's,
+the scene's, the planner's), so the generators it owns from construction (RRT's goal-bias coin, say)
+start alike wherever it is built; each run then re-seeds the generator with the run's own seed and
+clears the planner, as OMPL's loop does between runs, so the samplers the planner allocates after
+``clear()`` are the run's own.  An owned generator goes on across the instance's runs, and the runs of
+one planner on one scene always run in order on one instance, so the rows do not depend on other
+scenes, their order, ``resume`` or the worker (a run after a worker restarts, on a hang or a crash,
+starts a fresh instance).  The space information is set up once per scene, after a re-seed of its own,
+because its sanity checks and the default projection's cell sizes (KPIECE's grid) draw from the
+generator.  Reusing the planner, rather than building one
+per run, keeps first-solve allocations out of the times, as in OMPL's loop (a fresh RRT-Connect per
+run measured 0.068 ms against 0.012 ms on the arm's cylinder scene), and each instance makes one untimed
+warm-up solve before its first run.
 """
 
 import hashlib
@@ -46,7 +49,13 @@ if TYPE_CHECKING:
 
     from ..scene.loader import Scene
 
-__all__ = ["run_seed", "reseed_ompl", "resident_megabytes", "SceneRunner"]
+__all__ = ["WARM_UP_LIMIT", "CRASH_CODE", "run_seed", "reseed_ompl", "resident_megabytes", "SceneRunner"]
+
+#: Seconds of the one untimed solve each planner instance makes before its first timed run (at most the
+#: time limit): a first solve pays for allocations and cold caches that the runs after it do not.
+WARM_UP_LIMIT = 0.1
+#: OMPL's ``PlannerStatus::CRASH``.
+CRASH_CODE = 7
 
 
 def run_seed(seed: int, scene_name: str, planner: str, run: int) -> int:
@@ -104,25 +113,42 @@ class SceneRunner:
         Seconds per run.
     simplify : bool
         Also measure each path after OMPL's ``PathSimplifier``.
+    seed : int
+        The campaign seed: a planner is built right after OMPL's generator is re-seeded with
+        ``run_seed(seed, scene, planner, -1)``, so the generators it owns from construction (RRT's
+        goal-bias coin) do not depend on what ran before it.
     """
 
-    def __init__(self, scene: "Scene", time_limit: float, simplify: bool = True):
+    def __init__(self, scene: "Scene", time_limit: float, simplify: bool = True, seed: int = 1):
         self.scene = scene
         self.time_limit = float(time_limit)
         self.simplify = bool(simplify)
+        self.seed = int(seed)
         self.setup, self.checker = scene_setup(scene)
         self.si = self.setup.getSpaceInformation()
         warm_up(scene, self.checker)
-        self.si.setup()  # its sanity checks draw from OMPL's seed generator: once, before any run's seed
+        # its sanity checks and the default projection's cell sizes draw from OMPL's generator: seeded too
+        reseed_ompl(run_seed(self.seed, scene.name, "", -1))
+        self.si.setup()
         self.memory_at_start = resident_megabytes()
         self._planners = {}
+        self._warm = set()
         self._current = None
 
     def planner(self, name: str):
         """ompl.base.Planner: the scene's one instance of a registered planner, built on first use."""
         if name not in self._planners:
+            reseed_ompl(run_seed(self.seed, self.scene.name, name, -1))
             self._planners[name] = make_planner(name, self.si, self.scene)
         return self._planners[name]
+
+    def _use(self, name):
+        planner = self.planner(name)
+        if self._current != name:
+            self.setup.setPlanner(planner)
+            self.setup.setup()  # some parameters (RRT-Connect's range) take their values in setup()
+            self._current = name
+        return planner
 
     def describe(self, planners: "Iterable[str]") -> dict[str, Any]:
         """What OMPL's log says of the setup and of each planner, from planners built for the purpose.
@@ -141,10 +167,11 @@ class SceneRunner:
                                                                                 declared.splitlines())))
         specs, described = [], {}
         for name in planners:
-            planner = self.planner(name)
-            self.setup.setPlanner(planner)
-            self.setup.setup()  # some parameters (RRT-Connect's range) take their values in setup()
-            self._current = name
+            try:
+                planner = self._use(name)
+            except Exception as error:  # its runs will say so, one crash each
+                described[name] = {"common": {}, "error": f"{type(error).__name__}: {error}"}
+                continue
             common = {**_declared_parameters(planner.printSettings()), **space_parameters}
             text = planner.printProperties() or ""
             settings = planner.settings() if callable(getattr(planner, "settings", None)) else None
@@ -179,30 +206,40 @@ class SceneRunner:
         seed : int
             The run's seed (:func:`run_seed`); IRRT's own generator is seeded with it too.
         notify : callable or None
-            Called with ``"start"`` just before the solve and ``"solved"`` just after it.
+            Called with ``"start"`` just before the solve (and before the instance's untimed warm-up solve,
+            :data:`WARM_UP_LIMIT`, on its first run) and ``"solved"`` just after it.
 
         Returns
         -------
         solved : dict
             ``planner``, ``run``, ``seed``, ``properties`` (OMPL's run properties: ``"name TYPE"`` -> string),
-            ``path`` ((m, 3) float or None), ``iterations``, ``crashed`` (a Python planner raised) and ``params``
-            (the energy that scores the path).
+            ``path`` ((m, 3) float or None), ``iterations``, ``crashed`` (a Python planner reported a crash,
+            or raised: then ``error`` says what) and ``params`` (the energy that scores the path).
         """
         setup = self.setup
-        reseed_ompl(seed)
-        planner = self.planner(planner_name)
-        if isinstance(planner, IRRT):
-            planner.seed = int(seed)
-        if self._current != planner_name:
-            setup.setPlanner(planner)
-            setup.setup()
-            self._current = planner_name
-        setup.clear()
-        if notify is not None:
-            notify("start")
-        started = time.perf_counter()
-        status = setup.solve(ob.timedPlannerTerminationCondition(self.time_limit))
-        elapsed = time.perf_counter() - started
+        try:
+            planner = self._use(planner_name)
+            if planner_name not in self._warm:  # the first solve of an instance is cold: not counted
+                if notify is not None:
+                    notify("start")
+                setup.clear()
+                setup.solve(ob.timedPlannerTerminationCondition(min(self.time_limit, WARM_UP_LIMIT)))
+                self._warm.add(planner_name)
+            reseed_ompl(seed)
+            if isinstance(planner, IRRT):
+                planner.seed = int(seed)
+            setup.clear()
+            if notify is not None:
+                notify("start")
+            started = time.perf_counter()
+            status = setup.solve(ob.timedPlannerTerminationCondition(self.time_limit))
+            elapsed = time.perf_counter() - started
+        except Exception as error:  # a planner of one's own that raises, or a factory that does
+            if notify is not None:
+                notify("solved")
+            return {"planner": planner_name, "run": int(run), "seed": int(seed), "path": None, "iterations": None,
+                    "properties": {"status ENUM": str(CRASH_CODE), "solved BOOLEAN": "0"}, "crashed": True,
+                    "params": None, "error": f"{type(error).__name__}: {error}"}
         if notify is not None:
             notify("solved")
         # Only what the next solve would overwrite is read here; the rest waits for measure() (it says why).
@@ -257,6 +294,9 @@ class SceneRunner:
             ``planner``, ``run``, ``seed``, ``properties`` and ``measured`` (the measurement without the
             path; ``status`` ``crash`` with an ``error`` when the planner or the measurement raised).
         """
+        if solved.get("error"):
+            return {key: solved[key] for key in ("planner", "run", "seed", "properties")} | {
+                "measured": {"status": "crash", "error": solved["error"]}}
         reseed_ompl(solved["seed"])  # the simplifier's generator is the run's too
         properties = dict(solved["properties"])
         if solved["path"] is not None:

@@ -153,6 +153,9 @@ class WorkerProcess:
         return lines[-1] if lines else ""
 
     def describe_end(self) -> str:
+        """str: how the worker ended, for a note (its output closes a moment before its exit is seen)."""
+        with contextlib.suppress(subprocess.TimeoutExpired):
+            self.process.wait(timeout=5)
         code = self.process.poll()
         if code is None:
             return "it stopped answering"

@@ -39,7 +39,7 @@ def _run_job(job, emit, beat):
     campaign = job["campaign"]
     _import_plugins(campaign.get("plugins", ()))
     scene = load_scene(job["scene_file"])
-    runner = SceneRunner(scene, campaign["time_limit"], simplify=campaign["simplify"])
+    runner = SceneRunner(scene, campaign["time_limit"], simplify=campaign["simplify"], seed=campaign["seed"])
     emit({"event": "ready", "scene": scene.name, **runner.describe(campaign["planners"])})
     out_dir = Path(job["out_dir"])
     for planner, runs in itertools.groupby(enumerate(job["runs"]), key=lambda item: item[1][0]):

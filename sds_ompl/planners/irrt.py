@@ -84,10 +84,13 @@ class IRRT(PythonPlanner):
         return 0 if self.tree is None else len(self.tree.positions)
 
     def settings(self) -> dict:
-        """dict: every setting by name (the wheel does not bind OMPL's ``params()``); ``None``: from the bounds."""
-        return {"range": self.range, "goal_bias": self.goal_bias, "subtarget_bias": self.subtarget_bias,
-                "subtarget_spread": self.subtarget_spread, "screen_radius": self.screen_radius,
-                "parent_radius": self.parent_radius, "seed": self.seed}
+        """dict: every setting by name, the values in force for this space's bounds (the wheel does not bind
+        OMPL's ``params()``); ``seed`` is ``None`` until one is set."""
+        bounds = self.getSpaceInformation().getStateSpace().getBounds()
+        rules = self.settings_for(np.array(bounds.low), np.array(bounds.high))
+        return {"range": rules.range, "goal_bias": rules.goal_bias, "subtarget_bias": rules.subtarget_bias,
+                "subtarget_spread": rules.subtarget_spread, "screen_radius": rules.screen,
+                "parent_radius": rules.parent, "seed": self.seed}
 
     def settings_for(self, low: NDArray[np.float64], high: NDArray[np.float64]) -> IRRTSettings:
         """IRRTSettings: the parameters in force for bounds ``low``, ``high``."""

@@ -24,6 +24,8 @@ from ..core.energy import EnergyParams, ObstacleEnergy, PackedObstacles, sigmoid
 from ..core.paths import resample_path, straight_line
 from ..core.refine import search_with_refinement
 from ..core.search import SearchOptions
+from ..core.smoothing import shortcut_keeping_clearance
+from ..geometry.clearance import segment_distances
 from ..geometry.primitives import obstacle_dimension
 from ..geometry.world import ObstacleGeometry
 from .base import PythonPlanner
@@ -122,6 +124,11 @@ class SDS(PythonPlanner):
         lies in collision): this planner then runs on the same problem within what is left of the
         termination condition, and SDS refines its path as with ``seed_planner``.  The registry's ``sds``
         falls back on RRT-Connect.
+    smooth : bool
+        Shortcut the exact path before returning it, never closer to the obstacles than the segments it
+        replaces (:func:`sds_ompl.core.smoothing.shortcut_keeping_clearance`): fewer nodes, a shorter and
+        smoother path, no longer the energy's minimiser; ``last_unsmoothed_path`` keeps SDS's own.
+        Needs ``obstacles`` in 3-D (their exact segment distances).
     simplify_seed : bool
         Shortcut the seed's path with OMPL's ``PathSimplifier`` (within the
         termination condition) before refining it.  Off by default: a
@@ -194,6 +201,8 @@ class SDS(PythonPlanner):
         The seed (or fallback) planner's valid path of the last run.
     used_fallback : bool
         The last run's search from the straight line failed and the fallback planner's path was refined.
+    last_unsmoothed_path : (m, n) float or None
+        With ``smooth``: the exact path before the smoothing pass.
     last_path : (m, n) float or None
         The path the last run returned.
     last_returned : str or None
@@ -211,7 +220,7 @@ class SDS(PythonPlanner):
     def __init__(
         self, si: ob.SpaceInformation, obstacles: Any = None, *, clearance_fn: Callable | None = None,
         seed_planner: ob.Planner | None = None, simplify_seed: bool = False, step: float | None = None,
-        fallback_planner: ob.Planner | None = None,
+        fallback_planner: ob.Planner | None = None, smooth: bool = False,
         model_step: float = PAPER_STEP,
         nodes: int | None = None, temperature: float | None = None, collision_weight: float | None = None,
         variable_step: bool = False, node_reduction: bool = False, max_iterations: int = 10_000,
@@ -247,6 +256,9 @@ class SDS(PythonPlanner):
         self._check_obstacle_dimension()
         self.seed_planner = seed_planner
         self.fallback_planner = fallback_planner
+        self.smooth = bool(smooth)
+        if self.smooth and (obstacles is None or isinstance(obstacles, PackedObstacles) or self.dimension != 3):
+            raise ValueError("smooth=True needs obstacles in 3-D: the pass keeps their exact segment distances")
         self.simplify_seed = bool(simplify_seed)
         self._ready_helpers = set()  # ids of seed or fallback planners set up already
         self._packed = None
@@ -282,6 +294,7 @@ class SDS(PythonPlanner):
         self.last_path = None
         self.last_seed_path = None
         self.used_fallback = False
+        self.last_unsmoothed_path = None
 
     # -- parameters, named as OMPL planners name theirs ------------------------------------------------------
 
@@ -348,6 +361,7 @@ class SDS(PythonPlanner):
             "energy": self.energy_source,
             "seed_planner": None if self.seed_planner is None else self.seed_planner.getName(),
             "fallback_planner": None if self.fallback_planner is None else self.fallback_planner.getName(),
+            "smooth": self.smooth,
         }
 
     # -- the planner interface ------------------------------------------------------------------------------
@@ -543,10 +557,20 @@ class SDS(PythonPlanner):
         return data
 
     def _add(self, points, exact, difference=0.0):
-        self.last_path = np.asarray(points, dtype=float)
+        points = np.asarray(points, dtype=float)
+        if exact and self.smooth:
+            self.last_unsmoothed_path = points
+            points = shortcut_keeping_clearance(points, self._segment_clearance,
+                                                segments_valid_function(self.getSpaceInformation()))
+        self.last_path = points
         path = array_to_path(self.getSpaceInformation(), points)
         self.getProblemDefinition().addSolutionPath(path, not exact, float(difference), self.getName())
         return ob.PlannerStatus(ob.PlannerStatus.EXACT_SOLUTION if exact else ob.PlannerStatus.APPROXIMATE_SOLUTION)
+
+    def _segment_clearance(self, starts, ends):
+        obstacles = self._obstacles
+        geometry = getattr(obstacles, "geometry", None) or ObstacleGeometry(obstacles, self.dimension)
+        return segment_distances(geometry.clearance, starts, ends)
 
     # -- what the last run did ------------------------------------------------------------------------------
 
