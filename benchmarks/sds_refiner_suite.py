@@ -56,6 +56,7 @@ PLANNERS = {
     "sds-rrtconnect": ("sds-rrtconnect", False, {}),
     "sds-rrtconnect, simplified seed": ("sds-rrtconnect", False, {"simplify_seed": True}),
     "sds": ("sds", False, {}),
+    "sds-smooth": ("sds-smooth", False, {}),
 }
 SIMPLIFY_SECONDS = 1.0
 

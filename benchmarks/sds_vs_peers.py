@@ -64,12 +64,12 @@ def ratio(value, peer):
     return float(value / peer) if peer and not pd.isna(peer) and not pd.isna(value) else np.nan
 
 
-def quality_goals(per_scene):
+def quality_goals(per_scene, sds_name="sds"):
     """pandas.DataFrame: per scene (and ``suite median``), goals 1-3 as ratios of sds to its peer."""
     table = per_scene.set_index(["scene", "planner"])
     rows = []
     for scene in per_scene["scene"].unique():
-        sds, raw, simplified = (table.loc[(scene, name)] for name in PEERS)
+        sds, raw, simplified = (table.loc[(scene, name)] for name in [sds_name, *PEERS[1:]])
         rows.append({
             "scene": scene,
             "sds_time_ms": sds["time_ms_median"], "simplified_time_ms": simplified["time_ms_median"],
@@ -169,10 +169,10 @@ def verdict(met):
     return "met" if met else "NOT met"
 
 
-def report(goals, scaling, kernel, runs):
+def report(goals, scaling, kernel, runs, sds_name="sds"):
     suite = goals.iloc[-1]
     named = goals.iloc[:-1]
-    print(f"Goals 1-3: medians over the exact runs of {runs} per scene after a warm-up; ratio = sds / "
+    print(f"Goals 1-3 for {sds_name}: medians over the exact runs of {runs} per scene after a warm-up; ratio = sds / "
           "rrtconnect+simplify; the suite row: medians over the random scenes; no ratio: sds has no exact run (-) "
           "or the peer's value is 0\n")
     print("| scene | time ms: sds / simplified RRT-C (ratio <= 1) | solved: sds / RRT-C "
@@ -224,6 +224,9 @@ def main(argv=None):
     parser.add_argument("--repeats", type=int, default=21, help="timed repeats for goals 4 and 5 (default 21)")
     parser.add_argument("--time-limit", type=float, default=2.0, help="seconds per solve (default 2)")
     parser.add_argument("--seed", type=int, default=1, help="OMPL's seed, once per process (default 1)")
+    parser.add_argument("--sds", default="sds", choices=["sds", "sds-smooth"],
+                        help="the SDS planner measured against the peers (default sds; sds-smooth: its path "
+                             "shortcut without lowering its clearance)")
     parser.add_argument("--out", type=Path, default=Path("results/sds_vs_peers"),
                         help="folder for goals.csv, scaling.csv, kernel.csv and suite_runs.csv "
                              "(default results/sds_vs_peers)")
@@ -234,8 +237,8 @@ def main(argv=None):
         parser.error(f"--time-limit must be > 0, got {args.time_limit}")
     quiet_ompl()
     seed_ompl(args.seed)
-    runs = run_suite(suite_files(), PEERS, args.runs, args.time_limit)
-    goals = quality_goals(summarise_scenes(runs))
+    runs = run_suite(suite_files(), [args.sds, *PEERS[1:]], args.runs, args.time_limit)
+    goals = quality_goals(summarise_scenes(runs), args.sds)
     scaling = scaling_goal(args.repeats)
     kernel = kernel_goal(args.repeats)
     args.out.mkdir(parents=True, exist_ok=True)
@@ -243,7 +246,7 @@ def main(argv=None):
     goals.to_csv(args.out / "goals.csv", index=False)
     scaling.to_csv(args.out / "scaling.csv", index=False)
     pd.DataFrame([kernel]).to_csv(args.out / "kernel.csv", index=False)
-    report(goals, scaling, kernel, args.runs)
+    report(goals, scaling, kernel, args.runs, args.sds)
     return 0
 
 

@@ -9,7 +9,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from sds_ompl.core.tolerances import TOL
-from sds_ompl.geometry.clearance import path_clearance
+from sds_ompl.geometry.clearance import path_clearance, segment_distances
 from sds_ompl.geometry.fcl_check import fcl_path_clearance, fcl_points_collide
 from sds_ompl.geometry.transforms import quaternion_to_matrix
 from sds_ompl.planners import scene_setup
@@ -249,3 +249,23 @@ def test_bounds_are_part_of_validity():
 def test_no_obstacles():
     clearance = path_clearance(scene_with(), [[0, 0, 0], [1, 1, 1]])
     assert clearance.collision_free and clearance.min_clearance == math.inf
+
+
+@pytest.mark.parametrize("name", ["paper_multi_obstacle", "paper_rv2f_cylinder", "mesh_arch", "mesh_corner_trap",
+                                  "random/random_30_004"])
+def test_segment_distances_skip_only_what_cannot_be_nearest(name):
+    """Bounding-sphere culling gives exactly the minimum over every primitive (path_clearance does not cull)."""
+    scene = load_scene(SCENES / f"{name}.yaml")
+    rng = np.random.default_rng(7)
+    low, high = np.asarray(scene.low), np.asarray(scene.high)
+    starts = rng.uniform(low, high, (150, 3))
+    ends = starts + rng.normal(0.0, 0.1 * (high - low).max(), (150, 3))
+    ends[:5] = starts[:5]  # zero-length segments too
+    culled = segment_distances(scene.geometry.clearance, starts, ends)
+    every = [path_clearance(scene, np.array([start, end])).min_clearance for start, end in zip(starts, ends)]
+    np.testing.assert_array_equal(culled, every)
+    world = scene.geometry.clearance
+    points = rng.uniform(low, high, (400, 3))
+    distances, _ = world.signed_distance(points)
+    to_spheres = np.linalg.norm(points[:, None] - world.bounding_centers[None], axis=2) - world.bounding_radii
+    assert (distances >= to_spheres - 1e-9).all()  # the bound the culling relies on

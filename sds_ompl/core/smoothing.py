@@ -15,7 +15,10 @@ from numpy.typing import ArrayLike, NDArray
 
 from .paths import check_points
 
-__all__ = ["shortcut_keeping_clearance"]
+__all__ = ["CHUNK", "shortcut_keeping_clearance"]
+
+#: Shortcut ends tried per batch of segment distances, from the farthest node back.
+CHUNK = 8
 
 
 def shortcut_keeping_clearance(
@@ -48,18 +51,16 @@ def shortcut_keeping_clearance(
         return path.copy()
     kept, i, last = [0], 0, len(path) - 1
     while i < last:
-        ends = np.arange(i + 2, last + 1)
-        if len(ends):
-            # a shortcut i -> j replaces segments i .. j-1: it must keep their smallest clearance
-            budget = np.minimum.accumulate(own[i:last])[1:]
-            reach = segment_clearance(np.repeat(path[i][None], len(ends), axis=0), path[ends])
-            candidates = ends[reach >= budget]
-        else:
-            candidates = ends
+        # a shortcut i -> end replaces segments i .. end-1: it must keep their smallest clearance
+        budget = np.minimum.accumulate(own[i:last])  # budget[k]: for the shortcut to node i + 1 + k
         j = i + 1
-        for end in candidates[::-1]:  # the farthest first; the motion validator has the last word
-            if segments_valid(path[[i, end]])[0]:
-                j = int(end)
+        ends = np.arange(last, i + 1, -1)  # the farthest first, in chunks: long shortcuts are found at once
+        for chunk in np.array_split(ends, max(1, len(ends) // CHUNK)):
+            reach = segment_clearance(np.repeat(path[i][None], len(chunk), axis=0), path[chunk])
+            passing = chunk[reach >= budget[chunk - i - 1]]
+            found = next((int(end) for end in passing if segments_valid(path[[i, end]])[0]), None)
+            if found is not None:  # the motion validator has the last word
+                j = found
                 break
         kept.append(j)
         i = j

@@ -139,6 +139,25 @@ class ClearanceWorld:
         self.plane_offsets = np.array(plane_offsets, dtype=np.int64)
         self.triangles = np.concatenate(triangles) if triangles else np.zeros((0, 9))
         self.triangle_offsets = np.array(triangle_offsets, dtype=np.int64)
+        self.bounding_centers, self.bounding_radii = self._bounding_spheres()
+
+    def _bounding_spheres(self):
+        """(k, 3) centres and (k,) radii of spheres that hold each primitive (for culling, not exact)."""
+        centers, radii = np.zeros((len(self.kinds), 3)), np.zeros(len(self.kinds))
+        for j, (kind, row) in enumerate(zip(self.kinds, self.parameters)):
+            if kind == _BOX:
+                centers[j], radii[j] = row[:3], np.linalg.norm(row[12:15])
+            elif kind == _SPHERE:
+                centers[j], radii[j] = row[:3], row[3]
+            elif kind == _CYLINDER:
+                half = 0.5 * row[7] * row[3:6] / np.linalg.norm(row[3:6])
+                centers[j], radii[j] = row[:3] + half, math.hypot(row[6], np.linalg.norm(half))
+            else:
+                number = int(row[0])
+                corners = self.triangles[self.triangle_offsets[number]:self.triangle_offsets[number + 1]].reshape(-1, 3)
+                centers[j] = corners.mean(axis=0)
+                radii[j] = np.linalg.norm(corners - centers[j], axis=1).max()
+        return centers, radii * (1.0 + 1e-12) + 1e-12  # rounding must not make a sphere too small
 
     @classmethod
     def from_obstacles(
@@ -475,11 +494,28 @@ def path_clearance(scene_or_world, path: ArrayLike) -> PathClearance:
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _segments_sdf(starts, ends, kinds, parameters, planes, plane_offsets, triangles, triangle_offsets, out):
+def _segments_sdf(starts, ends, centers, radii, kinds, parameters, planes, plane_offsets, triangles,
+                  triangle_offsets, out):
+    """The smallest of the segments' distances to the primitives, nearest bounding sphere first.
+
+    A primitive whose bounding sphere is no nearer than the smallest distance found so far cannot be nearer
+    itself (its distance is at least the sphere's), so it is skipped: the result equals the minimum over all.
+    """
     scratch = np.empty(3)
+    lower = np.empty(kinds.shape[0])
     for s in range(starts.shape[0]):
-        best = np.inf
+        ux, uy, uz = ends[s, 0] - starts[s, 0], ends[s, 1] - starts[s, 1], ends[s, 2] - starts[s, 2]
+        length_squared = ux * ux + uy * uy + uz * uz
         for j in range(kinds.shape[0]):
+            cx, cy, cz = centers[j, 0] - starts[s, 0], centers[j, 1] - starts[s, 1], centers[j, 2] - starts[s, 2]
+            t = (cx * ux + cy * uy + cz * uz) / length_squared if length_squared > 0.0 else 0.0
+            t = min(1.0, max(0.0, t))
+            dx, dy, dz = cx - t * ux, cy - t * uy, cz - t * uz
+            lower[j] = math.sqrt(dx * dx + dy * dy + dz * dz) - radii[j]
+        best = np.inf
+        for j in np.argsort(lower):
+            if lower[j] >= best:
+                break
             distance, _ = _segment_min_sdf(
                 starts[s], ends[s], kinds[j], parameters[j], planes, plane_offsets, triangles, triangle_offsets,
                 scratch,
@@ -505,5 +541,5 @@ def segment_distances(world: ClearanceWorld, starts: ArrayLike, ends: ArrayLike)
     starts = np.ascontiguousarray(check_points(starts))
     ends = np.ascontiguousarray(check_points(ends))
     out = np.empty(len(starts))
-    _segments_sdf(starts, ends, *world.arrays, out)
+    _segments_sdf(starts, ends, world.bounding_centers, world.bounding_radii, *world.arrays, out)
     return out
