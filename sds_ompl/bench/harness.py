@@ -18,6 +18,7 @@ most the scenes in progress and ``resume`` skips scenes already complete with th
 """
 
 import datetime
+import functools
 import importlib
 import json
 import math
@@ -290,13 +291,9 @@ def _write_scene_log(out_dir, result, campaign, started, duration):
               result["records"])
 
 
-_CPU_INFO = []
-
-
+@functools.cache
 def _cpu_info():
-    if not _CPU_INFO:
-        _CPU_INFO.append(cpu_info())
-    return _CPU_INFO[0]
+    return cpu_info()  # lscpu once per process
 
 
 def _write_tables(out_dir, scene_order=()):

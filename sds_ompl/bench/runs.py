@@ -151,7 +151,7 @@ class SceneRunner:
         return planner
 
     def describe(self, planners: "Iterable[str]") -> dict[str, Any]:
-        """What OMPL's log says of the setup and of each planner, from planners built for the purpose.
+        """What OMPL's log says of the setup and of each planner (built here, the instances the runs use).
 
         Returns
         -------

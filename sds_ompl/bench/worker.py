@@ -11,6 +11,7 @@ protocol stays clean.  A plain subprocess, not ``multiprocessing``: Dask's worke
 may not start children.
 """
 
+import importlib
 import itertools
 import json
 import mmap
@@ -28,16 +29,10 @@ from .supervisor import HEARTBEAT_SIZE, IDLE, MEASURING, SOLVING, write_heartbea
 __all__ = ["main"]
 
 
-def _import_plugins(modules):
-    import importlib  # noqa: PLC0415 - only workers of campaigns that name plugin modules need it
-
-    for module in modules:
-        importlib.import_module(module)
-
-
 def _run_job(job, emit, beat):
     campaign = job["campaign"]
-    _import_plugins(campaign.get("plugins", ()))
+    for module in campaign.get("plugins", ()):
+        importlib.import_module(module)  # it may register the planners the campaign names
     scene = load_scene(job["scene_file"])
     runner = SceneRunner(scene, campaign["time_limit"], simplify=campaign["simplify"], seed=campaign["seed"])
     emit({"event": "ready", "scene": scene.name, **runner.describe(campaign["planners"])})
