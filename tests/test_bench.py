@@ -504,3 +504,20 @@ def test_cli_bench_names_a_plugin_it_cannot_import(tmp_path, capsys, monkeypatch
     assert main(["bench", "--plugin", "broken_plugin_for_sds", "--out", str(tmp_path / "out")]) == 2
     assert f"sds-ompl: error: --plugin: {message}" in capsys.readouterr().err
     assert not (tmp_path / "out").exists()
+
+
+def test_every_output_of_a_campaign_honours_the_umask(tmp_path):
+    import os
+
+    previous = os.umask(0o022)
+    try:
+        campaign = Campaign(scenes=SMALL["scenes"][:1], planners=["rrtconnect", "sds"], runs=1, simplify=False)
+        run_campaign(campaign, tmp_path / "out", show_progress=False, log=lambda line: None)
+    finally:
+        os.umask(previous)
+    files = [path for path in (tmp_path / "out").rglob("*") if path.is_file()]
+    folders = [path for path in (tmp_path / "out").rglob("*") if path.is_dir()]
+    assert {"runs.csv", "benchmark.db", "paper_single_cuboid.log", "0.csv", "time.png"} <= {path.name for path in files}
+    assert {path.relative_to(tmp_path): oct(path.stat().st_mode & 0o777) for path in files
+            if path.stat().st_mode & 0o777 != 0o644} == {}
+    assert all(path.stat().st_mode & 0o777 == 0o755 for path in folders)
