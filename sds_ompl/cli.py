@@ -7,6 +7,7 @@ file and the field, and exit status 2; never a traceback.
 import argparse
 import importlib
 import json
+import os
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -249,6 +250,18 @@ def _planner_names(text, option, single=False):
     return names
 
 
+def _check_output_folder(out):
+    """Refuse an output folder that cannot be made, without making it."""
+    target = Path(out)
+    if target.exists() and not target.is_dir():
+        raise InputError(out, "", "cannot create the output folder: a file of that name exists")
+    existing = target.absolute()
+    while not existing.exists():
+        existing = existing.parent
+    if not existing.is_dir() or not os.access(existing, os.W_OK | os.X_OK):
+        raise InputError(out, "", f"cannot create the output folder: {existing} is not a writable folder")
+
+
 def _cmd_bench(args):
     from .bench.folder import CampaignFolderError  # noqa: PLC0415 - as for plan
     from .bench.harness import DEFAULT_PLANNERS, Campaign, CampaignError, run_campaign  # noqa: PLC0415 - as for plan
@@ -271,10 +284,7 @@ def _cmd_bench(args):
         )
     except ValueError as error:
         raise InputError("--planners", "", str(error)) from None
-    try:
-        args.out.mkdir(parents=True, exist_ok=True)
-    except OSError as error:
-        raise InputError(args.out, "", f"cannot create the output folder: {error.strerror or error}") from None
+    _check_output_folder(args.out)  # without making it: a refused campaign leaves no folder behind
     try:
         runs, summary = run_campaign(
             campaign, args.out, resume=args.resume, overwrite=args.overwrite, jobs=args.jobs, show_progress=True,
@@ -282,6 +292,7 @@ def _cmd_bench(args):
         )
     except CampaignFolderError as error:
         raise InputError(args.out, "", str(error).removeprefix(f"{args.out} ")) from None
+
     except ImportError as error:
         raise InputError("--scheduler", "", str(error)) from None
     except CampaignError as error:

@@ -223,10 +223,17 @@ def test_a_planner_or_factory_that_raises_costs_only_its_own_runs(tmp_path, plug
     planners = [f"raising-{prefix}", f"badfactory-{prefix}", "rrtconnect"]
     campaign = Campaign(scenes=SMALL["scenes"][:1], planners=planners, runs=2, time_limit=1.0, simplify=False,
                         plugins=[module])
-    runs, _ = run_campaign(campaign, tmp_path / "out", show_progress=False, plots=True, log=lambda line: None)
+    lines = []
+    runs, _ = run_campaign(campaign, tmp_path / "out", show_progress=False, plots=True, log=lines.append)
     status = runs.groupby("planner")["status"].agg(list).to_dict()
     assert status == {planners[0]: ["crash"] * 2, planners[1]: ["crash"] * 2, "rrtconnect": ["exact"] * 2}
     assert (tmp_path / "out" / "plots" / "time.png").exists()
+    assert any(f"{planners[0]}: 2 of 2 runs crashed; run 0: RuntimeError: solve raised" in line for line in lines)
+    assert any(f"{planners[1]}: 2 of 2 runs crashed; run 0: ZeroDivisionError" in line for line in lines)
+    text = (tmp_path / "out" / "runs.csv").read_text().splitlines()
+    header = text[0].split(",")
+    exact_row = next(line.split(",") for line in text[1:] if ",rrtconnect,0," in line)
+    assert "." not in exact_row[header.index("iterations")] and "." not in exact_row[header.index("segments")]
 
 
 def test_a_campaign_names_each_planner_and_scene_once(tmp_path):
@@ -238,6 +245,18 @@ def test_a_campaign_names_each_planner_and_scene_once(tmp_path):
     with pytest.raises(CampaignError, match="scenes given more than once .*paper_single_cuboid"):
         run_campaign(twice, tmp_path / "out", show_progress=False, log=lambda line: None)
     assert not (tmp_path / "out").exists()
+
+
+def test_cli_leaves_no_output_folder_when_it_refuses_a_campaign(tmp_path, capsys):
+    from sds_ompl.cli import main
+
+    scene = SMALL["scenes"][0]
+    assert main(["bench", scene, scene, "--out", str(tmp_path / "a" / "b")]) == 2
+    assert "SCENE: scenes given more than once" in capsys.readouterr().err
+    assert not (tmp_path / "a").exists()
+    (tmp_path / "file").write_text("x")
+    assert main(["bench", scene, "--out", str(tmp_path / "file")]) == 2
+    assert "cannot create the output folder: a file of that name exists" in capsys.readouterr().err
 
 
 def test_an_unreachable_scheduler_is_refused_before_anything_is_written(tmp_path):

@@ -59,7 +59,10 @@ def prepare_folder(out_dir, description: dict, resume: bool = False, overwrite: 
     out_dir = Path(out_dir)
     if resume and overwrite:
         raise CampaignFolderError("--resume and --overwrite exclude each other")
-    out_dir.mkdir(parents=True, exist_ok=True)
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise CampaignFolderError(f"{out_dir} cannot be created: {error.strerror or error}") from None
     present = [name for name in TOOL_OUTPUTS if (out_dir / name).exists()]
     record = out_dir / "campaign.json"
     if present and overwrite:

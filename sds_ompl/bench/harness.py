@@ -303,7 +303,7 @@ def _write_tables(out_dir, scene_order=()):
         runs = pd.concat([pd.read_csv(part) for part in parts], ignore_index=True)
     else:
         runs = pd.DataFrame(columns=list(RUN_COLUMNS))
-    runs = runs[list(RUN_COLUMNS)]
+    runs = _with_integer_columns(runs[list(RUN_COLUMNS)])
     write_text_atomic(out_dir / "runs.csv", runs.to_csv(index=False))
     summary = summarise(runs) if len(runs) else pd.DataFrame()
     write_text_atomic(out_dir / "summary.csv", summary.to_csv(index=False))
@@ -321,10 +321,19 @@ def _scene_done(out_dir, scene_name, config):
         return False
 
 
+#: ``runs.csv`` columns that hold whole numbers (kept whole where a crash row leaves them empty).
+INTEGER_COLUMNS = ("run", "seed", "iterations", "segments", "nodes")
+
+
+def _with_integer_columns(runs):
+    return runs.astype({column: "Int64" for column in INTEGER_COLUMNS})
+
+
 def _record_scene(out_dir, scene_name, rows, config):
     parts = out_dir / "parts"
     parts.mkdir(parents=True, exist_ok=True)
-    write_text_atomic(parts / f"{scene_name}.csv", pd.DataFrame(rows, columns=list(RUN_COLUMNS)).to_csv(index=False))
+    table = _with_integer_columns(pd.DataFrame(rows, columns=list(RUN_COLUMNS)))
+    write_text_atomic(parts / f"{scene_name}.csv", table.to_csv(index=False))
     write_text_atomic(parts / f"{scene_name}.json", json.dumps(config, sort_keys=True))
 
 
@@ -403,6 +412,11 @@ def _run_campaign(campaign, scenes, out_dir, config, resume, jobs, show_progress
     def finish(result, started, duration):
         for note in result["notes"]:
             log(f"{result['scene']}: {note}")
+        for planner, records in result["records"].items():
+            failed = [record for record in records if record["measured"].get("error")]
+            if failed and not any(f"{planner} run {failed[0]['run']}:" in note for note in result["notes"]):
+                log(f"{result['scene']}: {planner}: {len(failed)} of {len(records)} runs crashed; "
+                    f"run {failed[0]['run']}: {failed[0]['measured']['error']}")
         rows = _scene_rows(result["scene"], campaign, result["records"])
         _write_scene_log(out_dir, result, campaign, started, duration)
         _record_scene(out_dir, result["scene"], rows, config)
