@@ -13,11 +13,22 @@ import tempfile
 import time
 from pathlib import Path
 
+import pandas as pd
+
 from sds_ompl.bench import Campaign, run_campaign
 from sds_ompl.shutdown import exit_now
 
 REPO = Path(__file__).resolve().parents[1]
 COMPARED = ["scene", "planner", "run", "seed", "status", "iterations", "path_length", "min_clearance", "nodes"]
+
+
+def same_rows(first, second):
+    """bool: equal cell by cell (empty cells equal), whatever the column types."""
+    try:
+        pd.testing.assert_frame_equal(first.reset_index(drop=True), second.reset_index(drop=True), check_dtype=False)
+    except AssertionError:
+        return False
+    return True
 
 
 def timed_campaign(campaign, **options):
@@ -42,7 +53,7 @@ def main(argv=None):
     one_time, one_rows = timed_campaign(campaign, jobs=1)
     print(f"{'one worker':<26} {one_time:7.1f} s")
     two_time, two_rows = timed_campaign(campaign, jobs=2)
-    print(f"{'--jobs 2':<26} {two_time:7.1f} s   {one_time / two_time:.2f}x   rows equal: {two_rows.equals(one_rows)}")
+    print(f"{'--jobs 2':<26} {two_time:7.1f} s   {one_time / two_time:.2f}x   rows equal: {same_rows(two_rows, one_rows)}")
     try:
         from distributed import LocalCluster
     except ImportError:
@@ -51,7 +62,7 @@ def main(argv=None):
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
         dask_time, dask_rows = timed_campaign(campaign, scheduler=cluster.scheduler_address)
     print(f"{'Dask LocalCluster, 2':<26} {dask_time:7.1f} s   {one_time / dask_time:.2f}x   "
-          f"rows equal: {dask_rows.equals(one_rows)}")
+          f"rows equal: {same_rows(dask_rows, one_rows)}")
     return 0
 
 
