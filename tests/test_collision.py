@@ -269,3 +269,40 @@ def test_segment_distances_skip_only_what_cannot_be_nearest(name):
     distances, _ = world.signed_distance(points)
     to_spheres = np.linalg.norm(points[:, None] - world.bounding_centers[None], axis=2) - world.bounding_radii
     assert (distances >= to_spheres - 1e-9).all()  # the bound the culling relies on
+
+
+def winding_numbers(points, triangles, chunk=2000):
+    """Independent inside test: the generalised winding number of a closed triangle mesh (0 out, 1 in)."""
+    numbers = np.zeros(len(points))
+    for start in range(0, len(points), chunk):
+        offset = points[start:start + chunk, None, :]
+        a, b, c = (triangles[None, :, k, :] - offset for k in range(3))
+        la, lb, lc = (np.linalg.norm(v, axis=-1) for v in (a, b, c))
+        numerator = np.einsum("ijk,ijk->ij", a, np.cross(b, c))
+        denominator = (la * lb * lc + np.einsum("ijk,ijk->ij", a, b) * lc + np.einsum("ijk,ijk->ij", a, c) * lb
+                       + np.einsum("ijk,ijk->ij", b, c) * la)
+        numbers[start:start + chunk] = (2.0 * np.arctan2(numerator, denominator)).sum(axis=1) / (4.0 * np.pi)
+    return numbers
+
+
+@pytest.mark.parametrize("name", ["mesh_corner_trap", "mesh_arch"])
+def test_no_point_inside_a_mesh_passes_between_its_pieces(name, monkeypatch):
+    from sds_ompl.planners.validity import CollisionWorld
+
+    def accepted_inside(scene):
+        mesh = scene.obstacles[0].mesh
+        points = np.random.default_rng(0).uniform(*mesh.bounds, (40000, 3))
+        inside = points[winding_numbers(points, mesh.triangles) > 0.5]
+        world = CollisionWorld(scene, 0.0)
+        return len(inside), sum(world.point_valid(point) for point in inside)
+
+    inside, accepted = accepted_inside(load_scene(SCENES / f"{name}.yaml"))
+    assert inside > 10000 and accepted == 0
+    monkeypatch.setattr("sds_ompl.scene.loader.MESH_SEAM_CLOSURE", 0.0)  # the pieces as CoACD left them
+    assert accepted_inside(load_scene(SCENES / f"{name}.yaml"))[1] > 0  # so the test can fail
+
+
+def test_a_segment_along_a_seam_of_the_corner_trap_collides():
+    scene = load_scene(SCENES / "mesh_corner_trap.yaml")
+    segment = np.array([[6.8539, 6.5, 6.5], [6.8539, 8.5, 6.5]])  # inside the wall, along CoACD's seam
+    assert not path_clearance(scene, segment).collision_free

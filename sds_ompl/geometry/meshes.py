@@ -23,6 +23,7 @@ if TYPE_CHECKING:
     import trimesh
 
 __all__ = [
+    "MESH_SEAM_CLOSURE",
     "DECOMPOSITION_THRESHOLD",
     "load_mesh_file",
     "user_cache_dir",
@@ -34,6 +35,12 @@ __all__ = [
 DECOMPOSITION_THRESHOLD = 0.05
 _DECOMPOSITION_SEED = 0
 _CACHE_FORMAT = 1
+
+
+#: How far each convex piece of a mesh is grown, as a share of the mesh's diagonal, so that neighbouring
+#: pieces overlap: CoACD leaves seams between them (about 1e-4 wide, 1e-5 of the diagonal, in the shipped
+#: meshes) and some outer faces that stop as far short of the mesh's surface.
+MESH_SEAM_CLOSURE = 1e-4
 
 
 def load_mesh_file(path: str | os.PathLike[str]) -> "trimesh.Trimesh":

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.spatial import ConvexHull, QhullError
+from scipy.spatial import ConvexHull, HalfspaceIntersection, QhullError
 
 from ..core.paths import check_points
 from ..core.tolerances import TOL
@@ -253,6 +253,13 @@ class ConvexPolytope:
     def contains(self, points: ArrayLike, margin: float = 0.0) -> NDArray[np.bool_]:
         """(n,) bool: points deeper than ``margin`` inside the hull."""
         return _inside_half_spaces(self.half_spaces(), check_points(points), margin)
+
+    def grown(self, distance: float) -> "ConvexPolytope":
+        """ConvexPolytope: this polytope with every face pushed out by ``distance`` (its corners sharpen)."""
+        outward = self._hull.equations.copy()  # n . p + d <= 0 inside, |n| = 1
+        outward[:, 3] -= float(distance)
+        interior = self.hull_vertices.mean(axis=0)
+        return ConvexPolytope(HalfspaceIntersection(outward, interior).intersections)
 
 
 @dataclass(frozen=True)

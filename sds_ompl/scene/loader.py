@@ -22,7 +22,7 @@ from jsonschema import Draft202012Validator
 from ..core.energy import EnergyParams, ObstacleEnergy
 from ..core.tolerances import TOL
 from ..errors import SceneError
-from ..geometry.meshes import convex_pieces, load_mesh_file
+from ..geometry.meshes import MESH_SEAM_CLOSURE, convex_pieces, load_mesh_file
 from ..geometry.shapes import Box, ConvexPolytope, Cylinder, MeshObstacle, Sphere
 from ..geometry.transforms import quaternion_to_matrix
 from ..geometry.world import ObstacleGeometry
@@ -215,17 +215,22 @@ def _build_mesh(spec, base_dir, source, field_name, use_mesh_cache):
         raise SceneError(source, f"{field_name}.file", f"cannot read mesh {mesh_path}: {reason}") from None
     except ValueError as error:
         raise SceneError(source, f"{field_name}.file", f"cannot read mesh {mesh_path}: {error}") from None
+    mesh_file_frame = mesh
     scale = float(spec.get("scale", 1.0))
     rotation = quaternion_to_matrix(_quaternion(spec.get("rotation"), source, f"{field_name}.rotation"))
     translation = np.array(spec.get("translation", (0.0, 0.0, 0.0)), dtype=float)
     mesh2scene = np.eye(4)
     mesh2scene[:3, :3] = scale * rotation
     mesh2scene[:3, 3] = translation
-    pieces = []
-    for vertices in convex_pieces(mesh_path, mesh, use_cache=use_mesh_cache):
-        pieces.append(ConvexPolytope(vertices @ mesh2scene[:3, :3].T + translation))
     mesh = mesh.copy()
     mesh.apply_transform(mesh2scene)
+    pieces = [ConvexPolytope(vertices @ mesh2scene[:3, :3].T + translation)
+              for vertices in convex_pieces(mesh_path, mesh_file_frame, use_cache=use_mesh_cache)]
+    if len(pieces) > 1:
+        # A decomposition's pieces leave seams between them (CoACD's: about 1e-4 wide in the shipped meshes),
+        # and what runs inside a seam would pass the checks: each piece grows by a little more, so they overlap.
+        seam = MESH_SEAM_CLOSURE * float(np.linalg.norm(mesh.extents))
+        pieces = [piece.grown(seam) for piece in pieces]
     return MeshObstacle(file=spec["file"], mesh=mesh, pieces=tuple(pieces))
 
 
