@@ -72,6 +72,7 @@ def main(heartbeat_file: str) -> int:
         if not line.strip():
             continue
         job = json.loads(line)
+        write_heartbeat(heartbeat, IDLE, 0)  # nothing of an earlier job's phase carries over
         try:
             _run_job(job, emit, lambda phase, index: write_heartbeat(heartbeat, phase, index))
         except Exception as error:
