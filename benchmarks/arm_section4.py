@@ -18,9 +18,9 @@ import pandas as pd
 from ompl import base as ob
 from ompl import geometric as og
 
-from sds_ompl.bench.query import quiet_ompl, seed_ompl, status_name, warm_up
+from sds_ompl.bench.query import prepared_setup, quiet_ompl, seed_ompl, status_name
 from sds_ompl.files import write_text_atomic
-from sds_ompl.planners import make_planner, path_to_array, scene_setup
+from sds_ompl.planners import path_to_array
 from sds_ompl.robots import check_path, check_scene_path, robot_for_scene
 from sds_ompl.robots.melfa import melfa_program
 from sds_ompl.robots.pictures import animate_arm, draw_arm_poses
@@ -35,12 +35,8 @@ RANDOM = ["irrt", "rrt", "rrtconnect", "rrtconnect+simplify", "sds-rrtconnect"]
 def tool_paths(scene, name, runs):
     """The exact tool paths of ``runs`` solves of a planner (``rrtconnect+simplify``: simplified)."""
     registry_name = "rrtconnect" if name == "rrtconnect+simplify" else name
-    setup, checker = scene_setup(scene)
+    setup, checker, planner = prepared_setup(scene, registry_name)
     si = setup.getSpaceInformation()
-    planner = make_planner(registry_name, si, scene)
-    setup.setPlanner(planner)
-    setup.setup()
-    warm_up(scene, checker)
     paths = []
     for run in range(runs):
         setup.clear()

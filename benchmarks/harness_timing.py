@@ -25,8 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from sds_ompl.bench import Campaign, run_campaign
-from sds_ompl.bench.query import quiet_ompl, seed_ompl, timed_solves, warm_up
-from sds_ompl.planners import make_planner, scene_setup
+from sds_ompl.bench.query import prepared_setup, quiet_ompl, seed_ompl, timed_solves
 from sds_ompl.scene import load_scene
 from sds_ompl.shutdown import exit_now
 
@@ -41,10 +40,7 @@ def compute_time(path, name, runs, time_limit):
 
 
 def compute_time_here(scene, name, runs, time_limit):
-    setup, checker = scene_setup(scene)
-    setup.setPlanner(make_planner(name, setup.getSpaceInformation(), scene))
-    setup.setup()
-    warm_up(scene, checker)
+    setup, checker, _ = prepared_setup(scene, name)  # the checker must outlive the setup
     return float(np.median(timed_solves(setup, runs, time_limit)))
 
 

@@ -29,12 +29,11 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from sds_ompl.bench.query import measure_run, quiet_ompl, seed_ompl, status_name, timed_solves, warm_up
+from sds_ompl.bench.query import measure_run, prepared_setup, quiet_ompl, seed_ompl, status_name, timed_solves
 from sds_ompl.core.energy import EnergyParams
 from sds_ompl.core.paths import path_length, straight_line
-from sds_ompl.planners import SDS, scene_setup
+from sds_ompl.planners import SDS
 from sds_ompl.planners.irrt import IRRT
-from sds_ompl.planners.registry import make_planner
 from sds_ompl.scene import load_scene
 
 REPO = Path(__file__).resolve().parents[1]
@@ -67,11 +66,8 @@ CALIBRATIONS = {
 
 def run_scheme(scene, scheme, calibration, repeats):
     """Solve with one plain scheme (no refinement); returns the row and the planner's last result."""
-    setup, checker = scene_setup(scene)
-    planner = SDS(setup.getSpaceInformation(), scene, refinements=0, **SCHEMES[scheme], **calibration)
-    setup.setPlanner(planner)
-    setup.setup()
-    warm_up(scene, checker)
+    setup, checker, planner = prepared_setup(
+        scene, lambda si: SDS(si, scene, refinements=0, **SCHEMES[scheme], **calibration))
     times = timed_solves(setup, repeats, time_limit=60.0)
     result = planner.last_result
     # Where the search converged, not the valid prefix an approximate solution returns: the paper's figures
@@ -133,12 +129,7 @@ TABLE3_PLANNERS = {
 
 def table3_row(scene, name, paper_name, runs, time_limit):
     """One planner's Table 3 row: medians over ``runs`` timed solves after a warm-up."""
-    setup, checker = scene_setup(scene)
-    si = setup.getSpaceInformation()
-    planner = make_planner(name, si, scene)
-    setup.setPlanner(planner)
-    setup.setup()
-    warm_up(scene, checker)
+    setup, checker, planner = prepared_setup(scene, name)
     iterations, clearances, lengths, exact = [], [], [], []
 
     def reseed(run):

@@ -19,8 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
-from sds_ompl.bench.query import quiet_ompl, timed_solves, warm_up
-from sds_ompl.planners import SDS, scene_setup
+from sds_ompl.bench.query import prepared_setup, quiet_ompl, timed_solves
+from sds_ompl.planners import SDS
 from sds_ompl.scene import load_scene
 from sds_ompl.shutdown import exit_now
 
@@ -54,11 +54,7 @@ def main(argv=None):
     }
     rows, baseline = [], None
     for name, build in sources.items():
-        setup, checker = scene_setup(scene)
-        planner = build(setup.getSpaceInformation())
-        setup.setPlanner(planner)
-        setup.setup()
-        warm_up(scene, checker)
+        setup, checker, planner = prepared_setup(scene, build)
         repeats = args.repeats if name != "checker clearance()" else max(1, args.repeats // 4)
         seconds = float(np.median(timed_solves(setup, repeats, time_limit=60.0)))
         baseline = seconds if baseline is None else baseline

@@ -40,10 +40,10 @@ import pandas as pd
 from ompl import base as ob
 from ompl import geometric as og
 
-from sds_ompl.bench.query import quiet_ompl, seed_ompl, status_name, warm_up
+from sds_ompl.bench.query import prepared_setup, quiet_ompl, seed_ompl, status_name
 from sds_ompl.core.paths import path_length
 from sds_ompl.geometry.clearance import path_clearance
-from sds_ompl.planners import SDS, make_planner, path_to_array, scene_setup
+from sds_ompl.planners import SDS, path_to_array
 from sds_ompl.scene import load_scene
 from sds_ompl.shutdown import exit_now
 
@@ -70,12 +70,8 @@ def scene_files():
 def run_planner(scene, row_name, runs, time_limit):
     """The measured runs of one planner on one scene (a warm-up run first, not counted)."""
     registry_name, simplify, options = PLANNERS[row_name]
-    setup, checker = scene_setup(scene)
+    setup, checker, planner = prepared_setup(scene, registry_name, **options)
     si = setup.getSpaceInformation()
-    planner = make_planner(registry_name, si, scene, **options)
-    setup.setPlanner(planner)
-    setup.setup()
-    warm_up(scene, checker)
     simplifier = og.PathSimplifier(si) if simplify else None
     rows = []
     for run in range(runs + 1):

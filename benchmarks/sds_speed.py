@@ -23,7 +23,7 @@ import numpy as np
 import pandas as pd
 from ompl import geometric as og
 
-from sds_ompl.bench.query import quiet_ompl, timed_solves, warm_up
+from sds_ompl.bench.query import prepared_setup, quiet_ompl, timed_solves
 from sds_ompl.core.energy import EnergyParams
 from sds_ompl.core.paths import straight_line
 from sds_ompl.core.search import SearchOptions, six_direction_search
@@ -54,11 +54,9 @@ def scheme_table(repeats):
         scene = load_scene(REPO / "scenes" / f"{name}.yaml")
         scale = scene.energy_overrides.get("length_scale", 1.0)
         for scheme, options in SCHEMES.items():
-            setup, checker = scene_setup(scene)
-            planner = SDS(setup.getSpaceInformation(), scene, **{**options, "step": options["step"] * scale})
-            setup.setPlanner(planner)
-            setup.setup()
-            warm_up(scene, checker)
+            step = options["step"] * scale
+            setup, checker, planner = prepared_setup(
+                scene, lambda si, scene=scene, options=options, step=step: SDS(si, scene, **{**options, "step": step}))
             seconds = median_solve_time(setup, repeats)
             rows.append({"scene": name, "planner": f"SDS {scheme}", "median_ms": 1e3 * seconds,
                          "iterations": planner.iterations, "exact": setup.haveExactSolutionPath()})

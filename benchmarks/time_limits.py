@@ -13,8 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
-from sds_ompl.bench.query import quiet_ompl, timed_solves, warm_up
-from sds_ompl.planners import IRRT, SDS, scene_setup
+from sds_ompl.bench.query import prepared_setup, quiet_ompl, timed_solves
+from sds_ompl.planners import IRRT, SDS
 from sds_ompl.scene import load_scene
 from sds_ompl.shutdown import exit_now
 
@@ -23,10 +23,7 @@ REPO = Path(__file__).resolve().parents[1]
 
 def overshoot(make_planner, scene, limit, repeats):
     """(median, max) seconds of ``solve`` under a ``limit``-second termination condition."""
-    setup, checker = scene_setup(scene)
-    setup.setPlanner(make_planner(setup.getSpaceInformation()))
-    setup.setup()
-    warm_up(scene, checker)
+    setup, checker, _ = prepared_setup(scene, make_planner)
     times = timed_solves(setup, repeats, limit)
     return float(np.median(times)), float(np.max(times))
 

@@ -490,14 +490,9 @@ def test_a_dask_run_gives_the_rows_of_a_local_run(tmp_path):
 
 def test_harness_times_are_the_planners_compute_time(tmp_path):
     """No ~1 ms floor: ompl.tools.Benchmark recorded 0.7-1.2 ms for RRT-Connect solves of 0.04 ms."""
-    from sds_ompl.bench.query import timed_solves, warm_up
-    from sds_ompl.planners import make_planner, scene_setup
+    from sds_ompl.bench.query import prepared_setup, timed_solves
 
-    scene = load_scene(SMALL["scenes"][0])
-    setup, checker = scene_setup(scene)
-    setup.setPlanner(make_planner("rrtconnect", setup.getSpaceInformation(), scene))
-    setup.setup()
-    warm_up(scene, checker)
+    setup, checker, _ = prepared_setup(load_scene(SMALL["scenes"][0]), "rrtconnect")
     direct = float(np.median(timed_solves(setup, 15, 10.0)))
     campaign = Campaign(scenes=SMALL["scenes"][:1], planners=["rrtconnect"], runs=15, simplify=False)
     runs, _ = run_campaign(campaign, tmp_path, show_progress=False, plots=False, log=lambda line: None)

@@ -32,6 +32,7 @@ __all__ = [
     "seed_ompl",
     "planner_iterations",
     "warm_up",
+    "prepared_setup",
     "timed_solves",
     "measure_run",
     "measure_path",
@@ -109,6 +110,35 @@ def warm_up(scene: "Scene", checker: SceneValidityChecker) -> None:
     checker.world.segments_valid(line)
     path_clearance(scene, line[:2])
     segment_distances(scene.geometry.clearance, line[:1], line[1:2])  # the smoothing pass's kernel
+
+
+def prepared_setup(
+    scene: "Scene",
+    planner: str | Callable[[ob.SpaceInformation], ob.Planner],
+    **sds_options: Any,
+) -> tuple[og.SimpleSetup, SceneValidityChecker, ob.Planner]:
+    """The scene's setup with a planner set up in it and the compiled kernels loaded: ready to be timed.
+
+    Parameters
+    ----------
+    scene : sds_ompl.scene.Scene
+    planner : str or callable
+        A registry name (built with ``sds_options``) or ``build(si) -> ompl.base.Planner``.
+
+    Returns
+    -------
+    setup : ompl.geometric.SimpleSetup
+    checker : SceneValidityChecker
+        Keep a reference to it (see :func:`~sds_ompl.planners.problem.scene_setup`).
+    planner : ompl.base.Planner
+    """
+    setup, checker = scene_setup(scene)
+    si = setup.getSpaceInformation()
+    built = make_planner(planner, si, scene, **sds_options) if isinstance(planner, str) else planner(si)
+    setup.setPlanner(built)
+    setup.setup()
+    warm_up(scene, checker)
+    return setup, checker, built
 
 
 def timed_solves(
@@ -279,12 +309,8 @@ def plan(
     """
     if seed is not None:
         seed_ompl(seed)
-    setup, checker = scene_setup(scene)
+    setup, checker, planner = prepared_setup(scene, planner_name, **sds_options)
     si = setup.getSpaceInformation()
-    planner = make_planner(planner_name, si, scene, **sds_options)
-    setup.setPlanner(planner)
-    setup.setup()
-    warm_up(scene, checker)
     started = time.perf_counter()
     status = setup.solve(ob.timedPlannerTerminationCondition(float(time_limit)))
     elapsed = time.perf_counter() - started
