@@ -10,6 +10,7 @@ from ompl import geometric as og
 from .validity import CollisionWorld, ExactMotionValidator, SceneMotionValidator, SceneValidityChecker
 
 __all__ = [
+    "bounded_space",
     "scene_space",
     "scene_setup",
     "set_state",
@@ -20,15 +21,21 @@ __all__ = [
 ]
 
 
-def scene_space(scene) -> ob.RealVectorStateSpace:
-    """ompl.base.RealVectorStateSpace: the scene's bounded 3D workspace."""
-    space = ob.RealVectorStateSpace(3)
-    bounds = ob.RealVectorBounds(3)
-    for axis in range(3):
-        bounds.setLow(axis, float(scene.low[axis]))
-        bounds.setHigh(axis, float(scene.high[axis]))
+def bounded_space(low: ArrayLike, high: ArrayLike) -> ob.RealVectorStateSpace:
+    """ompl.base.RealVectorStateSpace: the box ``low`` .. ``high``, one dimension per coordinate."""
+    low, high = np.asarray(low, dtype=float), np.asarray(high, dtype=float)
+    space = ob.RealVectorStateSpace(len(low))
+    bounds = ob.RealVectorBounds(len(low))
+    for axis in range(len(low)):
+        bounds.setLow(axis, float(low[axis]))
+        bounds.setHigh(axis, float(high[axis]))
     space.setBounds(bounds)
     return space
+
+
+def scene_space(scene) -> ob.RealVectorStateSpace:
+    """ompl.base.RealVectorStateSpace: the scene's bounded 3D workspace."""
+    return bounded_space(scene.low, scene.high)
 
 
 def set_state(state, point: ArrayLike):

@@ -12,7 +12,7 @@ from numpy.typing import ArrayLike
 from ompl import base as ob
 from ompl import geometric as og
 
-from ..planners.problem import set_state
+from ..planners.problem import bounded_space, set_state
 from .check import _obstacle_world, link_clearances
 from .rv2f import RV2F
 
@@ -73,12 +73,7 @@ def joint_space_setup(
     checker : ArmValidityChecker
         Keep a reference: the Python checker must outlive the setup.
     """
-    space = ob.RealVectorStateSpace(6)
-    bounds = ob.RealVectorBounds(6)
-    for joint in range(6):
-        bounds.setLow(joint, float(robot.lower[joint]))
-        bounds.setHigh(joint, float(robot.upper[joint]))
-    space.setBounds(bounds)
+    space = bounded_space(robot.lower, robot.upper)
     setup = og.SimpleSetup(space)
     si = setup.getSpaceInformation()
     checker = ArmValidityChecker(si, robot, _obstacle_world(scene_or_obstacles))
