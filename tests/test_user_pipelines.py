@@ -71,7 +71,8 @@ class UserChecker(ob.StateValidityChecker):
         return bool(self.world.free([state[i] for i in range(self.world.dimension)])[0])
 
 
-def user_setup(world, start, goal, checker=True):
+def user_setup(world, start, goal, checker=True, exact_motion=False):
+    """A user's own SimpleSetup on the unit box; ``exact_motion``: with the package's exact motion validator."""
     dimension = world.dimension
     space = ob.RealVectorStateSpace(dimension)
     bounds = ob.RealVectorBounds(dimension)
@@ -88,6 +89,9 @@ def user_setup(world, start, goal, checker=True):
     for axis in range(dimension):
         start_state[axis], goal_state[axis] = float(start[axis]), float(goal[axis])
     setup.setStartAndGoalStates(start_state, goal_state)
+    if exact_motion:
+        si = setup.getSpaceInformation()
+        si.setMotionValidator(ExactMotionValidator(si, world.shapes()))
     return setup, keep
 
 
@@ -128,9 +132,8 @@ def test_one_dimension_plans_along_the_line():
 def test_user_obstacles_in_n_dimensions_give_exact_valid_paths(dimension):
     world = BoxWorld(dimension, offset_box(dimension))
     start, goal = np.full(dimension, 0.1), np.full(dimension, 0.9)
-    setup, _ = user_setup(world, start, goal)
+    setup, _ = user_setup(world, start, goal, exact_motion=True)
     si = setup.getSpaceInformation()
-    si.setMotionValidator(ExactMotionValidator(si, world.shapes()))
     planner = SDS(si, obstacles=world.shapes())
     setup.setPlanner(planner)
     path = check_exact(setup, world, start, goal, setup.solve(ob.timedPlannerTerminationCondition(5.0)))
@@ -144,9 +147,8 @@ def test_a_box_centred_on_the_line_in_seven_dimensions(refine):
     # or the valid prefix); refining RRT-Connect's path is exact.
     world = BoxWorld(7, middle_box(7))
     start, goal = np.full(7, 0.1), np.full(7, 0.9)
-    setup, _ = user_setup(world, start, goal)
+    setup, _ = user_setup(world, start, goal, exact_motion=True)
     si = setup.getSpaceInformation()
-    si.setMotionValidator(ExactMotionValidator(si, world.shapes()))
     planner = SDS(si, obstacles=world.shapes(), seed_planner=og.RRTConnect(si) if refine else None)
     setup.setPlanner(planner)
     status = setup.solve(ob.timedPlannerTerminationCondition(5.0))
@@ -166,9 +168,8 @@ def test_a_box_centred_on_the_line_in_seven_dimensions(refine):
 def test_a_vectorised_clearance_fn_is_enough(dimension):
     world = BoxWorld(dimension, offset_box(dimension))
     start, goal = np.full(dimension, 0.1), np.full(dimension, 0.9)
-    setup, _ = user_setup(world, start, goal)
+    setup, _ = user_setup(world, start, goal, exact_motion=True)
     si = setup.getSpaceInformation()
-    si.setMotionValidator(ExactMotionValidator(si, world.shapes()))
     planner = SDS(si, clearance_fn=world.clearance)
     setup.setPlanner(planner)
     check_exact(setup, world, start, goal, setup.solve(ob.timedPlannerTerminationCondition(5.0)))
@@ -390,9 +391,8 @@ def wall_with_a_hole():
 def test_the_wall_with_a_hole(name):
     world = wall_with_a_hole()
     start, goal = [0.1, 0.3, 0.3], [0.9, 0.3, 0.3]
-    setup, _ = user_setup(world, start, goal)
+    setup, _ = user_setup(world, start, goal, exact_motion=True)
     si = setup.getSpaceInformation()
-    si.setMotionValidator(ExactMotionValidator(si, world.shapes()))
     seed = og.RRTConnect(si) if name == "refiner" else None
     planner = SDS(si, obstacles=world.shapes(), seed_planner=seed)
     setup.setPlanner(planner)
@@ -416,9 +416,8 @@ def test_approximate_solutions_are_valid_and_the_refiner_never_worsens_its_seed(
     if not world.free(np.array([start, goal])).all():
         return
     for refiner in (False, True):
-        setup, _ = user_setup(world, start, goal)
+        setup, _ = user_setup(world, start, goal, exact_motion=True)
         si = setup.getSpaceInformation()
-        si.setMotionValidator(ExactMotionValidator(si, world.shapes()))
         planner = SDS(si, obstacles=world.shapes(), seed_planner=og.RRTConnect(si) if refiner else None,
                       refinements=0 if not refiner else 4)
         setup.setPlanner(planner)
