@@ -42,7 +42,7 @@ from .folder import prepare_folder, write_environment
 from .ompl_log import cpu_info, write_database, write_log
 from .query import STATUS_NAMES
 from .runs import run_seed
-from .supervisor import DEFAULT_GRACE, SceneResult, stop_all_workers, supervise_scene
+from .supervisor import DEFAULT_GRACE, SceneResult, failed_record, stop_all_workers, supervise_scene
 
 __all__ = [
     "CampaignError",
@@ -509,9 +509,8 @@ def _run_locally(pending, campaign, out_dir, jobs, bar, finish):
 
 def _crashed_scene(scene, campaign, error):
     why = f"{type(error).__name__}: {error}"
-    records = {planner: [{"planner": planner, "run": run, "seed": run_seed(campaign.seed, scene.name, planner, run),
-                          "properties": {"status ENUM": "7", "solved BOOLEAN": "0"},
-                          "measured": {"status": "crash", "error": why}} for run in range(campaign.runs)]
+    records = {planner: [failed_record(planner, run, run_seed(campaign.seed, scene.name, planner, run), "crash", why)
+                         for run in range(campaign.runs)]
                for planner in campaign.planners}
     return SceneResult(scene=scene.name, description=None, records=records,
                        notes=[f"the scene could not be run ({why}); its runs are crashes"])

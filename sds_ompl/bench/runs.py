@@ -43,19 +43,18 @@ from ..planners.problem import array_to_path, path_to_array, scene_setup
 from ..planners.registry import make_planner
 from ..planners.sds import SDS
 from .query import measure_path, warm_up
+from .supervisor import STATUS_CODES
 
 if TYPE_CHECKING:
     from collections.abc import Callable, Iterable
 
     from ..scene.loader import Scene
 
-__all__ = ["WARM_UP_LIMIT", "CRASH_CODE", "run_seed", "reseed_ompl", "resident_megabytes", "SceneRunner"]
+__all__ = ["WARM_UP_LIMIT", "run_seed", "reseed_ompl", "resident_megabytes", "SceneRunner"]
 
 #: Seconds of the one untimed solve each planner instance makes before its first timed run (at most the
 #: time limit): a first solve pays for allocations and cold caches that the runs after it do not.
 WARM_UP_LIMIT = 0.1
-#: OMPL's ``PlannerStatus::CRASH``.
-CRASH_CODE = 7
 
 
 def run_seed(seed: int, scene_name: str, planner: str, run: int) -> int:
@@ -238,7 +237,7 @@ class SceneRunner:
             if notify is not None:
                 notify("solved")
             return {"planner": planner_name, "run": int(run), "seed": int(seed), "path": None, "iterations": None,
-                    "properties": {"status ENUM": str(CRASH_CODE), "solved BOOLEAN": "0"}, "crashed": True,
+                    "properties": {"status ENUM": str(STATUS_CODES["crash"]), "solved BOOLEAN": "0"}, "crashed": True,
                     "params": None, "error": f"{type(error).__name__}: {error}"}
         if notify is not None:
             notify("solved")

@@ -25,7 +25,8 @@ from typing import Any
 
 __all__ = [
     "DEFAULT_GRACE", "SETUP_TIMEOUT", "MEASURE_TIMEOUT", "WorkerProcess", "SceneResult", "supervise_scene",
-    "stop_all_workers", "write_heartbeat", "read_heartbeat", "IDLE", "SOLVING", "MEASURING", "HEARTBEAT_SIZE",
+    "stop_all_workers", "failed_record", "STATUS_CODES",
+    "write_heartbeat", "read_heartbeat", "IDLE", "SOLVING", "MEASURING", "HEARTBEAT_SIZE",
 ]
 
 #: Seconds a solve may run past its time limit before its worker is killed and the run becomes a timeout.
@@ -37,7 +38,8 @@ MEASURE_TIMEOUT = 600.0
 
 #: Seconds between looks at a quiet worker's heartbeat.
 POLL_INTERVAL = 0.1
-_TIMEOUT_CODE, _CRASH_CODE = 4, 7  # OMPL's PlannerStatus codes
+#: OMPL's ``PlannerStatus`` codes of the records this module makes.
+STATUS_CODES = {"timeout": 4, "crash": 7}
 
 # The heartbeat: a few bytes of shared memory the worker writes at each phase, so the watch costs the solves
 # nothing (a pipe message at each start made the next solves about 8 % slower, by waking this process).
@@ -169,9 +171,13 @@ class SceneResult(dict):
     (by planner, in run order), with ``notes`` (what went wrong, one line each)."""
 
 
-def _failed_record(planner, run, seed, code, status, elapsed, error):
-    return {"planner": planner, "run": run, "seed": seed,
-            "properties": {"time REAL": repr(float(elapsed)), "status ENUM": str(code), "solved BOOLEAN": "0"},
+def failed_record(planner: str, run: int, seed: int, status: str, error: str,
+                  elapsed: float | None = None) -> dict[str, Any]:
+    """The record of a run that gave no result: ``status`` ``timeout`` or ``crash``, with why (and how long)."""
+    properties = {"status ENUM": str(STATUS_CODES[status]), "solved BOOLEAN": "0"}
+    if elapsed is not None:
+        properties["time REAL"] = repr(float(elapsed))
+    return {"planner": planner, "run": run, "seed": seed, "properties": properties,
             "measured": {"status": status, "error": error}}
 
 
@@ -222,6 +228,10 @@ def supervise_scene(
         if on_record is not None:
             on_record(record)
 
+    def crash_pending(why):
+        for planner, run in list(pending):
+            finish(failed_record(planner, run, seed_of(planner, run), "crash", why, elapsed=0.0))
+
     while pending:
         if stopping is not None and stopping.is_set():
             raise KeyboardInterrupt
@@ -253,20 +263,19 @@ def supervise_scene(
                 if current is None or (current not in pending):
                     why = ended or f"it did not answer within {SETUP_TIMEOUT:g} s"
                     notes.append(f"the scene's worker failed before a run: {why}; its runs are crashes")
-                    for planner, run in list(pending):
-                        finish(_failed_record(planner, run, seed_of(planner, run), _CRASH_CODE, "crash", 0.0, why))
+                    crash_pending(why)
                     break
                 planner, run = current
                 elapsed = now - since if phase in (SOLVING, MEASURING) else 0.0
                 if message == "quiet" and phase == SOLVING:
                     notes.append(f"{planner} run {run}: still solving {elapsed:.1f} s after its start "
                                  f"(limit {campaign['time_limit']:g} s + {grace:g} s grace): stopped, a timeout")
-                    finish(_failed_record(planner, run, seed_of(planner, run), _TIMEOUT_CODE, "timeout", elapsed,
-                                          "hung past the time limit and the grace period"))
+                    finish(failed_record(planner, run, seed_of(planner, run), "timeout",
+                                         "hung past the time limit and the grace period", elapsed))
                 else:
                     why = ended or f"its measurement took more than {MEASURE_TIMEOUT:g} s"
                     notes.append(f"{planner} run {run}: the worker failed ({why}): a crash")
-                    finish(_failed_record(planner, run, seed_of(planner, run), _CRASH_CODE, "crash", elapsed, why))
+                    finish(failed_record(planner, run, seed_of(planner, run), "crash", why, elapsed))
                 break
             event = message["event"]
             if event == "ready":
@@ -276,9 +285,7 @@ def supervise_scene(
                 recorded_here += 1
             elif event == "failed":
                 notes.append(f"the scene failed in its worker: {message['error']}; its remaining runs are crashes")
-                for planner, run in list(pending):
-                    finish(_failed_record(planner, run, seed_of(planner, run), _CRASH_CODE, "crash", 0.0,
-                                          message["error"]))
+                crash_pending(message["error"])
                 break
             elif event == "done":
                 break
