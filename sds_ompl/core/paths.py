@@ -1,5 +1,8 @@
 """Polylines as arrays: the input check, the paper's straight line, resampling and length."""
 
+import math
+
+import numba
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -66,16 +69,42 @@ def resample_path(path: ArrayLike, nodes: int) -> NDArray[np.float64]:
     resampled : (nodes, d) float
         Same first and last point; every resampled point lies on ``path``.
     """
-    path = np.asarray(path, dtype=float)
+    path = np.ascontiguousarray(path, dtype=float)
     if path.ndim != 2 or len(path) < 2:
         raise ValueError("a path needs at least 2 waypoints")
     if nodes < 2:
         raise ValueError(f"nodes must be >= 2, got {nodes}")
-    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))])
-    if arc[-1] == 0.0:
-        return np.repeat(path[:1], nodes, axis=0)
-    targets = np.linspace(0.0, arc[-1], nodes)
-    return np.column_stack([np.interp(targets, arc, path[:, axis]) for axis in range(path.shape[1])])
+    return _resample(path, int(nodes))
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _resample(path, nodes):
+    # Compiled because the search resamples between its coarse-to-fine levels, where numpy's ten calls cost
+    # as much as a sweep.
+    count, dimension = path.shape
+    arc = np.zeros(count)
+    for i in range(1, count):
+        squared = 0.0
+        for axis in range(dimension):
+            d = path[i, axis] - path[i - 1, axis]
+            squared += d * d
+        arc[i] = arc[i - 1] + math.sqrt(squared)
+    resampled = np.empty((nodes, dimension))
+    total = arc[count - 1]
+    segment = 0
+    for k in range(nodes):
+        target = total * k / (nodes - 1)
+        while segment < count - 2 and arc[segment + 1] <= target:
+            segment += 1
+        length = arc[segment + 1] - arc[segment]
+        t = (target - arc[segment]) / length if length > 0.0 else 0.0
+        t = min(max(t, 0.0), 1.0)
+        for axis in range(dimension):
+            a = path[segment, axis]
+            resampled[k, axis] = a + t * (path[segment + 1, axis] - a)
+    resampled[0] = path[0]
+    resampled[nodes - 1] = path[count - 1]
+    return resampled
 
 
 def path_length(path: ArrayLike) -> float:

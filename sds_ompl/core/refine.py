@@ -3,9 +3,11 @@
 The energy minimum that a coarse step converges to can sit in collision
 (Section 3.1's fixed step 0.1 ends with a node inside the cuboid): the
 network's energy is a smooth stand-in for the obstacles, not their surface.
-Halving the step lets the search move on from that minimum.  Validity is
-judged by an injected ``segments_valid`` callable, so this module knows
-nothing of OMPL or of any collision library.
+Halving the step lets the search move on from that minimum.  Only the
+nodes near the colliding segments start moving (a repair: the rest of the
+path has converged with the coarser step, and a node joins in as soon as a
+neighbour moves).  Validity is judged by an injected ``segments_valid``
+callable, so this module knows nothing of OMPL or of any collision library.
 """
 
 from collections.abc import Callable
@@ -17,7 +19,12 @@ from numpy.typing import ArrayLike, NDArray
 from .energy import EnergyParams, PackedObstacles
 from .search import SearchOptions, SearchResult, six_direction_search
 
-__all__ = ["RefinedSearch", "search_with_refinement"]
+__all__ = ["REPAIR_RADIUS", "RefinedSearch", "search_with_refinement"]
+
+#: Nodes on either side of a colliding segment that a step-halving repair starts moving.  Measured on the
+#: 22 scenes of ``benchmarks/sds_vs_peers.py``: 2 gave the lowest median solve time; 5, or every node,
+#: cost 1.3-1.4x as much and solved the same scenes.
+REPAIR_RADIUS = 2
 
 
 @dataclass
@@ -27,7 +34,8 @@ class RefinedSearch:
     Attributes
     ----------
     results : list of SearchResult
-        The plain scheme's search first, then one per halving of the step.
+        The first search, then one per halving of the step; after a retry
+        without coarse levels, that search and its halvings.
     invalid_segments : list of int
         Segments of the last path that ``segments_valid`` rejected.
     """
@@ -46,6 +54,14 @@ class RefinedSearch:
         return sum(result.iterations for result in self.results)
 
 
+def _near(segments, nodes):
+    """(nodes,) bool: the nodes within :data:`REPAIR_RADIUS` of any of ``segments`` (segment i joins nodes i, i + 1)."""
+    near = np.zeros(nodes, dtype=bool)
+    for segment in segments:
+        near[max(segment - REPAIR_RADIUS, 0):segment + REPAIR_RADIUS + 2] = True
+    return near
+
+
 def _invalid(segments_valid, path):
     return [int(i) for i in np.flatnonzero(~np.asarray(segments_valid(path), dtype=bool))]
 
@@ -59,8 +75,15 @@ def search_with_refinement(
     refinements: int,
     should_stop: Callable[[], bool] | None = None,
     bounds: tuple[ArrayLike, ArrayLike] | None = None,
+    retry_without_coarse: bool = False,
 ) -> RefinedSearch:
     """Six-direction search, then up to ``refinements`` searches with half the step while the path collides.
+
+    With ``retry_without_coarse``, a coarse-to-fine search whose path still
+    collides after its refinements is followed by the full-count search from
+    the same initial path, with its own refinements: coarse levels can settle
+    at a saddle of the energy that the full count passes (a straight line
+    through the middle of a symmetric obstacle).
 
     Parameters
     ----------
@@ -70,7 +93,7 @@ def search_with_refinement(
     params : EnergyParams
     options : SearchOptions
         The first search's options; each refinement halves ``step``, drops
-        node reduction (the path already has its full node count) and gets
+        node reduction and coarse levels (the path already has its full node count) and gets
         what is left of ``max_iterations``.
     segments_valid : callable
         ``(m, n) float -> (m - 1,) bool``: which segments of a path are free.
@@ -80,22 +103,40 @@ def search_with_refinement(
         Checked between sweeps and before each refinement.
     bounds : (low, high) or None
         The search's bounds (see :func:`~sds_ompl.core.search.six_direction_search`).
+    retry_without_coarse : bool
+        See above; without coarse levels in ``options`` it changes nothing.
 
     Returns
     -------
     refined : RefinedSearch
     """
-    result = six_direction_search(initial_path, energy, params, options, should_stop=should_stop, bounds=bounds)
-    results = [result]
-    invalid = _invalid(segments_valid, result.path)
-    for _ in range(refinements):
-        if not invalid or result.status == "terminated" or (should_stop is not None and should_stop()):
+    attempts = [options]
+    if retry_without_coarse and options.coarse_nodes:
+        attempts.append(replace(options, coarse_nodes=()))
+    results = []
+    for attempt in attempts:
+        if results and (results[-1].status == "terminated" or (should_stop is not None and should_stop())):
             break
         budget = options.max_iterations - sum(r.iterations for r in results)
         if budget < 1:
             break
-        options = replace(options, step=options.step / 2, node_reduction=False, max_iterations=budget)
-        result = six_direction_search(result.path, energy, params, options, should_stop=should_stop, bounds=bounds)
+        if budget != attempt.max_iterations:
+            attempt = replace(attempt, max_iterations=budget)
+        result = six_direction_search(initial_path, energy, params, attempt, should_stop=should_stop, bounds=bounds)
         results.append(result)
         invalid = _invalid(segments_valid, result.path)
+        step_options = replace(attempt, node_reduction=False, coarse_nodes=())
+        for _ in range(refinements):
+            if not invalid or result.status == "terminated" or (should_stop is not None and should_stop()):
+                break
+            budget = options.max_iterations - sum(r.iterations for r in results)
+            if budget < 1:
+                break
+            step_options = replace(step_options, step=step_options.step / 2, max_iterations=budget)
+            result = six_direction_search(result.path, energy, params, step_options, should_stop=should_stop,
+                                          bounds=bounds, moving_nodes=_near(invalid, len(result.path)))
+            results.append(result)
+            invalid = _invalid(segments_valid, result.path)
+        if not invalid:
+            break
     return RefinedSearch(results, invalid)

@@ -14,10 +14,11 @@ are not the paper's network (for example one built from an OMPL validity
 checker's ``clearance()``).
 """
 
+import functools
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import NamedTuple
 
 import numba
@@ -79,6 +80,18 @@ class SearchOptions:
         Upper bound on sweeps (both phases together with node reduction).
     tolerance : float
         The search has converged when a sweep lowers ``E`` by no more than this.
+    coarse_nodes : tuple of int
+        Coarse-to-fine levels: the search first runs on each of these node
+        counts (increasing, each below the full count), resampling the path
+        evenly to the next count in between, and finishes at the full count.
+        A level of ``n`` nodes moves by the step times ``(N - 1) / (n - 1)``
+        (the same fraction of the node spacing) and weighs the collision
+        energy by ``N (N - 1) / (n (n - 1))``: for a path resampled to ``n``
+        nodes ``L`` scales as ``1 / (n - 1)`` and ``C`` as ``n``, so this
+        weight makes each level minimise the same energy as the full count,
+        whose search then starts near its minimum and needs few sweeps.
+        The full count's search minimises the paper's ``E`` unchanged.
+        Not combined with ``node_reduction``.
     node_order : {None, "sequential", "red-black"}
         The order nodes move in within a sweep.  ``"sequential"`` is the
         paper's node after node; ``"red-black"`` moves every other node at
@@ -95,6 +108,7 @@ class SearchOptions:
     max_iterations: int = 10_000
     tolerance: float = 1e-9
     node_order: str | None = None
+    coarse_nodes: tuple = ()
 
     def __post_init__(self):
         problems = []
@@ -108,8 +122,14 @@ class SearchOptions:
             problems.append(f"tolerance must be >= 0, got {self.tolerance}")
         if self.node_order not in (None, "sequential", "red-black"):
             problems.append(f"node_order must be None, 'sequential' or 'red-black', got {self.node_order!r}")
+        coarse = tuple(self.coarse_nodes)
+        if not all(isinstance(n, (int, np.integer)) and n >= 3 for n in coarse) or list(coarse) != sorted(set(coarse)):
+            problems.append(f"coarse_nodes must be increasing node counts >= 3, got {self.coarse_nodes!r}")
+        elif coarse and self.node_reduction:
+            problems.append("coarse_nodes and node_reduction are two ways to start coarse: give one")
         if problems:
             raise ValueError("; ".join(problems))
+        object.__setattr__(self, "coarse_nodes", tuple(int(n) for n in coarse))
 
     @property
     def floor(self) -> float:
@@ -130,16 +150,18 @@ class SearchResult:
         detects convergence is not counted).
     total_energy, path_energy, collision_energy, step : (rows,) float
         History.  Each phase adds a row for its starting path and one per
-        sweep, so without node reduction row ``k`` is the path after sweep
-        ``k`` (``rows = iterations + 1``); with it the second phase starts at
-        row ``phase_starts[1]`` on the supplemented path, and the first
-        phase's rows are energies of the reduced (about half-node) path.
+        sweep, so with one phase row ``k`` is the path after sweep ``k``
+        (``rows = iterations + 1``); with node reduction or coarse levels each
+        later phase starts at row ``phase_starts[p]`` on the supplemented or
+        resampled path, and an earlier phase's rows are energies of its own
+        node count (and, for a coarse level, its own collision weight).
         ``step[k]`` is the step that produced row ``k``.
     status : {"converged", "max_iterations", "terminated"}
     initial_energy : float
-        ``E`` of the initial path at the full node count (the paper's 13.180).
+        ``E`` of the initial path at the full node count (the paper's 13.180);
+        evaluated when first read if the search started at fewer nodes.
     phase_iterations : tuple of int
-        Sweeps per phase: one entry, or two with node reduction.
+        Sweeps per phase: one entry, or one per coarse level or node-reduction phase and one at the full count.
     phase_starts : tuple of int
         History row where each phase starts.
     """
@@ -151,9 +173,14 @@ class SearchResult:
     collision_energy: np.ndarray
     step: np.ndarray
     status: str
-    initial_energy: float
+    initial_energy_of: Callable[[], float] = field(repr=False)
     phase_iterations: tuple = field(default_factory=tuple)
     phase_starts: tuple = field(default_factory=tuple)
+
+    @functools.cached_property
+    def initial_energy(self) -> float:
+        """float: ``E`` of the initial path at the full node count."""
+        return float(self.initial_energy_of())
 
     @property
     def final_energy(self) -> float:
@@ -460,8 +487,29 @@ _POLL_SECONDS = 2e-4  # work between termination checks: a solve(t) returns well
 _LARGEST_CHUNK = 64
 
 
+_NETWORKS: dict = {}  # id(packed) -> (packed, temperature, exponent, network); see _network
+_NETWORKS_KEPT = 16
+
+
 def _network(packed, params):
-    """The compiled sweep's :class:`_Network` for packed obstacles (model units)."""
+    """The compiled sweep's :class:`_Network` for packed obstacles (model units).
+
+    Kept for the last few obstacle sets (a planner searches the same obstacles
+    again and again, and building it costs as much as a short search's sweeps);
+    the entry holds the packed obstacles themselves, so a reused ``id`` of a
+    freed object cannot hit it.
+    """
+    entry = _NETWORKS.get(id(packed))
+    if entry is not None and entry[0] is packed and entry[1:3] == (params.temperature, params.sphere_exponent):
+        return entry[3]
+    network = _build_network(packed, params)
+    if len(_NETWORKS) >= _NETWORKS_KEPT:
+        _NETWORKS.pop(next(iter(_NETWORKS)))
+    _NETWORKS[id(packed)] = (packed, params.temperature, params.sphere_exponent, network)
+    return network
+
+
+def _build_network(packed, params):
     caps = []
     for base_x, base_y, base_z, axis_x, axis_y, axis_z, _, height in packed.cylinders:
         axis = np.array([axis_x, axis_y, axis_z])
@@ -486,10 +534,12 @@ def _initial_nodes(model_path, network):
     return nodes
 
 
-def _phase_compiled(path, packed, params, options, budget, history, should_stop, bounds):
+def _phase_compiled(path, packed, params, options, budget, history, should_stop, bounds, moving=None):
     scale = params.length_scale
     network = _network(packed, params)
     nodes = _initial_nodes(np.ascontiguousarray(path / scale), network)
+    if moving is not None:
+        nodes.dirty[:] = moving
     step0, floor = options.step / scale, options.floor / scale
     low, high = bounds if bounds is not None else (np.full(3, -np.inf), np.full(3, np.inf))
     sweep = _Sweep(
@@ -524,7 +574,7 @@ def _phase_compiled(path, packed, params, options, budget, history, should_stop,
 # --- plain engine over a collision-energy callable ------------------------------------------------------------
 
 
-def _phase_callable(path, collision_fn, params, options, budget, history, should_stop, bounds):
+def _phase_callable(path, collision_fn, params, options, budget, history, should_stop, bounds, moving=None):
     """Sweeps over any vectorised ``collision_fn`` (scene coordinates), in n dimensions.
 
     Red-black order (the default for callables) moves the odd interior nodes
@@ -548,7 +598,7 @@ def _phase_callable(path, collision_fn, params, options, budget, history, should
     colours = [interior[i:i + 1] for i in range(len(interior))] if options.node_order == "sequential" else [
         interior[0::2], interior[1::2]]
     colours = [colour for colour in colours if len(colour)]
-    dirty = np.ones(count, dtype=bool)
+    dirty = np.ones(count, dtype=bool) if moving is None else np.array(moving, dtype=bool)
     sweeps, status, step = 0, "max_iterations", None
     while sweeps < budget:
         if should_stop is not None and should_stop():
@@ -556,7 +606,9 @@ def _phase_callable(path, collision_fn, params, options, budget, history, should
             break
         new_step = variable_step(node_q, options.step, options.floor) if options.variable_step else options.step
         if new_step != step:
-            step, dirty[:] = new_step, True
+            if step is not None:
+                dirty[:] = True
+            step = new_step
             moves = step * directions  # (2n, n)
             square = 2.0 * step * step
         moved = 0
@@ -644,6 +696,28 @@ def evaluate_path(
     return length_energy, collision, length_energy + params.collision_weight * collision
 
 
+def _total_energy(path, energy, params):
+    return evaluate_path(path, energy, params)[2]
+
+
+def _coarse_levels(params, options):
+    """(params, options) of each phase before the full count's: node reduction's half count, or the coarse levels."""
+    nodes = params.nodes
+    if options.node_reduction:
+        return [(replace(params, nodes=(nodes + 1) // 2), options)]
+    levels = []
+    for count in options.coarse_nodes:
+        if count >= nodes:
+            raise ValueError(f"coarse_nodes must be below the full count of {nodes} nodes, got {options.coarse_nodes}")
+        spacing = (nodes - 1) / (count - 1)
+        weight = params.collision_weight * nodes * (nodes - 1) / (count * (count - 1))
+        levels.append((
+            replace(params, nodes=count, collision_weight=weight),
+            replace(options, step=options.step * spacing, step_floor=options.floor * spacing, coarse_nodes=()),
+        ))
+    return levels
+
+
 def six_direction_search(
     initial_path: ArrayLike,
     energy: PackedObstacles | Callable[[NDArray[np.float64]], ArrayLike],
@@ -651,6 +725,7 @@ def six_direction_search(
     options: SearchOptions = _DEFAULT_OPTIONS,
     should_stop: Callable[[], bool] | None = None,
     bounds: tuple[ArrayLike, ArrayLike] | None = None,
+    moving_nodes: ArrayLike | None = None,
 ) -> SearchResult:
     """Minimise ``E = L + w_c * C`` over a path by six-direction search.
 
@@ -677,6 +752,13 @@ def six_direction_search(
     bounds : (low, high) or None
         Each (n,) float: a move that would leave them is not a candidate, so
         the path stays inside (if it starts inside).
+    moving_nodes : (N,) bool or None
+        The nodes the first sweep evaluates (all by default); any other node
+        is evaluated once a neighbour has moved, so a search from a path that
+        is already converged except near some nodes (a repair) touches only
+        what those moves reach.  The full count's nodes; not with coarse
+        levels or node reduction, and a variable step that changes
+        evaluates every node again.
 
     Returns
     -------
@@ -689,28 +771,43 @@ def six_direction_search(
     if bounds is not None:
         bounds = tuple(np.asarray(side, dtype=float).reshape(path.shape[1]) for side in bounds)
     run_phase, phase_energy = _engine(energy, params, options, path.shape[1])
-    # With node reduction the first phase starts on fewer nodes, so the full-count start is evaluated here.
-    initial_energy = evaluate_path(path, energy, params)[2] if options.node_reduction else None
-    history = _History(options.max_iterations + 2)
+    levels = _coarse_levels(params, options)
+    if moving_nodes is not None:
+        moving_nodes = np.asarray(moving_nodes, dtype=bool)
+        if levels or moving_nodes.shape != (nodes,):
+            raise ValueError(f"moving_nodes must be ({nodes},) bool, for a search without coarse levels or node "
+                             f"reduction; got shape {moving_nodes.shape} with {len(levels)} coarse phases")
+    history = _History(options.max_iterations + len(levels) + 2)
     phases, phase_starts = [], []
     budget, status = options.max_iterations, "converged"
-    if options.node_reduction:
+    full_path = path
+    for level_params, level_options in levels:
         phase_starts.append(history.rows)
-        reduced, sweeps, status = run_phase(
-            resample_path(path, (nodes + 1) // 2), phase_energy, params, options, budget, history, should_stop, bounds
+        coarse, sweeps, status = run_phase(
+            resample_path(path, level_params.nodes), phase_energy, level_params, level_options, budget, history,
+            should_stop, bounds,
         )
         phases.append(sweeps)
         budget -= sweeps
-        path = supplement_nodes(reduced, nodes)
+        # Algorithm 1's supplement for node reduction; even resampling between coarse-to-fine levels
+        path = supplement_nodes(coarse, nodes) if options.node_reduction else coarse
+        if status != "converged":
+            break
+    if len(path) != nodes:
+        path = resample_path(path, nodes)
     if status == "converged" and budget > 0:
         phase_starts.append(history.rows)
-        path, sweeps, status = run_phase(path, phase_energy, params, options, budget, history, should_stop, bounds)
+        path, sweeps, status = run_phase(
+            path, phase_energy, params, options, budget, history, should_stop, bounds, moving_nodes
+        )
         phases.append(sweeps)
     elif status == "converged":
         status = "max_iterations"
     rows = history.rows
-    if initial_energy is None:
-        initial_energy = history.total[0]
+    if levels:  # the first row is a smaller node count's: evaluate the full count's start if it is asked for
+        initial_energy_of = functools.partial(_total_energy, full_path, energy, params)
+    else:
+        initial_energy_of = functools.partial(float, history.total[0])
     return SearchResult(
         path=path,
         iterations=int(sum(phases)),
@@ -719,7 +816,7 @@ def six_direction_search(
         collision_energy=history.collision[:rows].copy(),
         step=history.step[:rows].copy(),
         status=status,
-        initial_energy=float(initial_energy),
+        initial_energy_of=initial_energy_of,
         phase_iterations=tuple(phases),
         phase_starts=tuple(phase_starts),
     )

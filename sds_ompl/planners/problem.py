@@ -87,8 +87,12 @@ def array_to_path(si: ob.SpaceInformation, points: ArrayLike) -> og.PathGeometri
     """og.PathGeometric through ``points`` (m, n)."""
     path = og.PathGeometric(si)
     state = si.allocState()  # append() copies the state, so one scratch state serves every waypoint
+    append = path.append  # bound once: the loop is most of a short SDS solve's own time
+    # (the space that si.getStateSpace() returns crashes in copyFromReals in the 2.0.1 wheel)
     for point in np.asarray(points, dtype=float).tolist():
-        path.append(set_state(state, point))
+        for axis, value in enumerate(point):
+            state[axis] = value
+        append(state)
     return path
 
 

@@ -53,14 +53,15 @@ class PlannerSpec:
 
 _SDS_SPECS = [
     PlannerSpec("sds", "sds", sds_options={}, fallback="RRTConnect",
-                description="SDS, fixed step 0.1, halving the step while the path collides, then refining "
-                            "RRT-Connect's path if it still collides"),
+                description="SDS, fixed step 0.1, coarse to fine (25 then 100 nodes), halving the step while the "
+                            "path collides, then refining RRT-Connect's path if it still collides"),
     PlannerSpec("sds-smooth", "sds", sds_options={"smooth": True}, fallback="RRTConnect",
                 description="sds, its exact path shortcut without lowering its clearance (fewer nodes)"),
-    PlannerSpec("sds-0.1", "sds", sds_options={"refinements": 0}, description="paper scheme: fixed step 0.1"),
-    PlannerSpec("sds-0.01", "sds", sds_options={"model_step": 0.01, "refinements": 0},
+    PlannerSpec("sds-0.1", "sds", sds_options={"refinements": 0, "coarse_nodes": ()},
+                description="paper scheme: fixed step 0.1"),
+    PlannerSpec("sds-0.01", "sds", sds_options={"model_step": 0.01, "refinements": 0, "coarse_nodes": ()},
                 description="paper scheme: fixed step 0.01"),
-    PlannerSpec("sds-var", "sds", sds_options={"variable_step": True, "refinements": 0},
+    PlannerSpec("sds-var", "sds", sds_options={"variable_step": True, "refinements": 0, "coarse_nodes": ()},
                 description="paper scheme: variable step, eq. (9), delta_0 = 0.1"),
     # Table 2's node-reduction row read as Algorithm 1 on top of the variable step, the scheme the paper compares
     # it with: it avoids the cuboid and beats variable step's energy, as Table 2 says. The reading on the fixed

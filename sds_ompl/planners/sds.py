@@ -11,7 +11,7 @@ solution.  The full search result stays on the planner for inspection.
 """
 
 import warnings
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import replace
 from typing import Any
 
@@ -150,6 +150,13 @@ class SDS(PythonPlanner):
         Eq. (9).
     node_reduction : bool
         Algorithm 1.
+    coarse_nodes : sequence of int or None
+        Coarse-to-fine levels of a search from the straight line (see
+        :class:`~sds_ompl.core.search.SearchOptions`): ``None`` is one level
+        at a quarter of ``nodes`` (25 of 100; none below 20 nodes or with
+        ``node_reduction``), ``()`` none, the paper's schemes.  Seed paths
+        (``seed_path``, a seed or fallback planner's) are refined at the full
+        count.
     max_iterations : int
         Sweep limit.
     tolerance : float
@@ -163,7 +170,10 @@ class SDS(PythonPlanner):
         When the converged path fails the motion validator (the energy
         minimum of a coarse step can sit in collision, Section 3.1), search
         on from it with half the step, up to this many times, while the
-        termination condition allows.  0 gives the paper's plain scheme.
+        termination condition allows, moving the nodes near the colliding
+        segments first.  0 gives the paper's plain scheme.  Without a
+        ``fallback_planner``, a coarse-to-fine search that still collides
+        is followed by the full-count search and its own halvings.
     sphere_exponent : {2, 3} or None
     length_scale : float or None
         State units per energy model unit (see :class:`~sds_ompl.core.energy.EnergyParams`).
@@ -226,7 +236,7 @@ class SDS(PythonPlanner):
         variable_step: bool = False, node_reduction: bool = False, max_iterations: int = 10_000,
         tolerance: float = 1e-9, seed_path: ArrayLike | None = None, step_floor: float | None = None,
         refinements: int = 4, sphere_exponent: int | None = None, length_scale: float | None = None,
-        node_order: str | None = None, name: str = "SDS",
+        node_order: str | None = None, coarse_nodes: Sequence[int] | None = None, name: str = "SDS",
     ) -> None:
         super().__init__(si, name)
         if obstacles is not None and clearance_fn is not None:
@@ -248,6 +258,7 @@ class SDS(PythonPlanner):
         self._options = SearchOptions(
             step, variable_step, step_floor, node_reduction, max_iterations, tolerance, node_order
         )
+        self.coarse_nodes = coarse_nodes
         if not (isinstance(refinements, (int, np.integer)) and refinements >= 0):
             raise ValueError(f"refinements must be an integer >= 0, got {refinements!r}")
         self.refinements = int(refinements)
@@ -264,7 +275,7 @@ class SDS(PythonPlanner):
         self._packed = None
         self._warned = False
         self.seed_path = seed_path
-        self.run_log = []
+        self._runs = []
         self._forget()
 
     @staticmethod
@@ -328,14 +339,28 @@ class SDS(PythonPlanner):
     )
 
     @property
+    def coarse_nodes(self) -> tuple[int, ...]:
+        """tuple of int: the coarse-to-fine levels of a search from the straight line, as in force."""
+        if self._coarse_nodes is not None:
+            return self._coarse_nodes
+        count = (self._params.nodes + 3) // 4
+        return (count,) if count >= 5 and not self._options.node_reduction else ()
+
+    @coarse_nodes.setter
+    def coarse_nodes(self, value: Sequence[int] | None) -> None:
+        if value is not None:
+            value = replace(self._options, coarse_nodes=tuple(value)).coarse_nodes  # validated there
+        self._coarse_nodes = value
+
+    @property
     def energy_params(self) -> EnergyParams:
         """EnergyParams: the energy this planner minimises."""
         return self._params
 
     @property
     def search_options(self) -> SearchOptions:
-        """SearchOptions: how the search runs."""
-        return self._options
+        """SearchOptions: how a search from the straight line runs (seed paths are refined without coarse levels)."""
+        return replace(self._options, coarse_nodes=self.coarse_nodes)
 
     @property
     def energy_source(self) -> str:
@@ -356,8 +381,9 @@ class SDS(PythonPlanner):
             "step": options.step, "nodes": params.nodes, "temperature": params.temperature,
             "collision_weight": params.collision_weight, "length_scale": params.length_scale,
             "sphere_exponent": params.sphere_exponent, "variable_step": options.variable_step,
-            "node_reduction": options.node_reduction, "step_floor": options.floor, "max_iterations":
-            options.max_iterations, "tolerance": options.tolerance, "refinements": self.refinements,
+            "node_reduction": options.node_reduction, "coarse_nodes": list(self.coarse_nodes),
+            "step_floor": options.floor, "max_iterations": options.max_iterations, "tolerance": options.tolerance,
+            "refinements": self.refinements,
             "energy": self.energy_source,
             "seed_planner": None if self.seed_planner is None else self.seed_planner.getName(),
             "fallback_planner": None if self.fallback_planner is None else self.fallback_planner.getName(),
@@ -447,7 +473,7 @@ class SDS(PythonPlanner):
                 self.used_fallback = True
                 return self._refine_seed(seed, should_stop)
         self.last_results, self.last_result, self.last_invalid_segments = results, results[-1], invalid
-        self.run_log.append(self._run_summary())
+        self._runs.append(self._run_summary())
         if path is None:
             self.last_returned = "none"
             status = ob.PlannerStatus.TIMEOUT if should_stop() else ob.PlannerStatus.ABORT
@@ -461,11 +487,13 @@ class SDS(PythonPlanner):
         if self.seed_path is not None:
             initial = np.array(self.seed_path, dtype=float)
             initial[0], initial[-1] = start, goal
+            options = self._options
         else:
             initial = straight_line(start, goal, self._params.nodes)
+            options = self.search_options
         refined = search_with_refinement(
-            initial, self._energy(), self._params, self._options, segments_valid_function(si), self.refinements,
-            should_stop=should_stop, bounds=space_bounds(si),
+            initial, self._energy(), self._params, options, segments_valid_function(si), self.refinements,
+            should_stop=should_stop, bounds=space_bounds(si), retry_without_coarse=self.fallback_planner is None,
         )
         path, invalid = refined.last.path, refined.invalid_segments
         if not invalid and self.goal_satisfied(path[-1]):
@@ -516,7 +544,7 @@ class SDS(PythonPlanner):
         refined_energy = self.path_energy(refined.last.path)
         valid = not refined.invalid_segments and self.goal_satisfied(refined.last.path[-1])
         keep = valid and refined_energy <= seed_energy
-        self.run_log.append(self._run_summary())
+        self._runs.append(self._run_summary())
         self.last_returned = "refined" if keep else "seed"
         return self._add(refined.last.path if keep else seed, exact=True)
 
@@ -574,12 +602,18 @@ class SDS(PythonPlanner):
 
     # -- what the last run did ------------------------------------------------------------------------------
 
+    @property
+    def run_log(self) -> list[dict[str, Any]]:
+        """list of dict: one summary per ``solve()`` (see the class docstring)."""
+        # The initial energy is evaluated here, when asked for: after a coarse-to-fine search it costs a full
+        # evaluation of the straight line, as much as a short search.
+        return [dict(summary, initial_energy=first.initial_energy) for first, summary in self._runs]
+
     def _run_summary(self):
         result = self.last_result
-        return {
+        return self.last_results[0], {
             "iterations": self.iterations,
             "refinements": self.refinements_used,
-            "initial_energy": self.initial_energy,
             "total_energy": result.final_energy,
             "path_energy": float(result.path_energy[-1]),
             "collision_energy": float(result.collision_energy[-1]),
@@ -595,7 +629,7 @@ class SDS(PythonPlanner):
 
     @property
     def refinements_used(self) -> int | None:
-        """int or None: how many times the last run halved its step."""
+        """int or None: searches of the last run after its first (step halvings, and a retry without coarse levels)."""
         return len(self.last_results) - 1 if self.last_results else None
 
     @property
