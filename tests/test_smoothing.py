@@ -7,7 +7,7 @@ from hypothesis import strategies as st
 
 from sds_ompl.core.paths import path_length, resample_path
 from sds_ompl.core.smoothing import shortcut_keeping_clearance
-from sds_ompl.geometry.clearance import path_clearance, segment_distances
+from sds_ompl.geometry.clearance import path_clearance, point_distances, segment_distances, segments_reach
 from sds_ompl.scene import scene_from_dict
 from sds_ompl.scene.random_scenes import random_scene_document
 
@@ -15,7 +15,10 @@ SCENES = {seed: scene_from_dict(random_scene_document(seed, obstacles=14)) for s
 
 
 def distances_of(scene):
-    return lambda starts, ends: segment_distances(scene.geometry.clearance, starts, ends)
+    """The pass's two distance callables for a scene: node distances and the threshold test."""
+    world = scene.geometry.clearance
+    return (lambda points: point_distances(world, points),
+            lambda starts, ends, thresholds: segments_reach(world, starts, ends, thresholds))
 
 
 def valid_by_distance(scene):
@@ -49,12 +52,16 @@ def test_smoothing_keeps_validity_end_points_and_clearance(data):
     path = greedy_valid_path(scene, draws)
     path = split_segments(path, data.draw(st.integers(1, 8)))  # denser, same polyline: more to shortcut
     assert valid_by_distance(scene)(path).all()
-    smoothed = shortcut_keeping_clearance(path, distances_of(scene), valid_by_distance(scene))
+    smoothed = shortcut_keeping_clearance(path, *distances_of(scene), valid_by_distance(scene))
     assert valid_by_distance(scene)(smoothed).all() if len(smoothed) > 1 else True
     np.testing.assert_array_equal(smoothed[0], path[0])
     np.testing.assert_array_equal(smoothed[-1], path[-1])
-    indices = [int(np.flatnonzero((path == point).all(axis=1))[0]) for point in smoothed]
-    assert indices == sorted(indices)  # a subsequence, in order
+    indices, first = [], 0
+    for point in smoothed:  # a subsequence, in order (a drawn path may pass a point twice)
+        matches = np.flatnonzero((path[first:] == point).all(axis=1))
+        assert len(matches), f"{point} is not a later node of the path"
+        indices.append(first + int(matches[0]))
+        first = indices[-1] + 1
     before, after = path_clearance(scene, path), path_clearance(scene, smoothed)
     assert after.min_clearance >= before.min_clearance - 1e-12
     for (first, second), clearance in zip(zip(indices[:-1], indices[1:]), after.segment_clearance):
@@ -64,14 +71,16 @@ def test_smoothing_keeps_validity_end_points_and_clearance(data):
 
 def test_a_staircase_in_free_space_becomes_one_segment():
     steps = [[1, 1, 1], [2, 1, 1], [2, 2, 1], [2, 2, 2], [5, 5, 5], [9, 9, 9]]
-    smoothed = shortcut_keeping_clearance(steps, lambda starts, ends: np.full(len(starts), np.inf),
+    smoothed = shortcut_keeping_clearance(steps, lambda points: np.full(len(points), np.inf),
+                                          lambda starts, ends, thresholds: np.ones(len(starts), dtype=bool),
                                           lambda points: np.ones(len(points) - 1, dtype=bool))
     np.testing.assert_array_equal(smoothed, [[1, 1, 1], [9, 9, 9]])
 
 
 def test_an_invalid_path_is_returned_unchanged():
     path = np.array([[0.0, 0, 0], [1, 0, 0], [2, 0, 0]])
-    smoothed = shortcut_keeping_clearance(path, lambda starts, ends: np.ones(len(starts)),
+    smoothed = shortcut_keeping_clearance(path, lambda points: np.ones(len(points)),
+                                          lambda starts, ends, thresholds: np.ones(len(starts), dtype=bool),
                                           lambda points: np.array([True, False]))
     np.testing.assert_array_equal(smoothed, path)
 
@@ -96,3 +105,23 @@ def test_sds_smooth_returns_a_shorter_path_no_closer_to_the_obstacles(name):
     assert path_clearance(scene, path).min_clearance >= path_clearance(scene, own).min_clearance - 1e-12
     samples = np.concatenate([resample_path(path[i:i + 2], 200) for i in range(len(path) - 1)])
     assert not fcl_points_collide(scene.geometry, samples).any()  # FCL, independently
+
+
+@pytest.mark.parametrize("seed", sorted(SCENES))
+def test_segments_reach_is_the_exact_distance_compared_with_the_threshold(seed):
+    world = SCENES[seed].geometry.clearance
+    rng = np.random.default_rng(seed)
+    starts, ends = rng.uniform(0.0, 10.0, (400, 3)), rng.uniform(0.0, 10.0, (400, 3))
+    ends[:50] = starts[:50] + rng.normal(0.0, 0.05, (50, 3))  # short segments, near their own end points
+    exact = segment_distances(world, starts, ends)
+    thresholds = exact + rng.choice([-1e-6, 1e-6, -0.3, 0.3], len(exact))
+    np.testing.assert_array_equal(segments_reach(world, starts, ends, thresholds), exact >= thresholds)
+    np.testing.assert_array_equal(segments_reach(world, starts, ends, exact), np.ones(len(exact), dtype=bool))
+
+
+def test_point_distances_are_the_nearest_obstacles_signed_distance():
+    world = SCENES[1].geometry.clearance
+    points = np.random.default_rng(5).uniform(0.0, 10.0, (50, 3))
+    np.testing.assert_allclose(point_distances(world, points), world.signed_distance(points)[0].min(axis=1))
+    zero_length = segment_distances(world, points, points)
+    np.testing.assert_allclose(point_distances(world, points), zero_length, atol=1e-9)

@@ -14,7 +14,7 @@ from ompl import util as ou
 from ..core.energy import EnergyParams
 from ..core.paths import path_length, resample_path, straight_line
 from ..core.search import SearchOptions, six_direction_search
-from ..geometry.clearance import path_clearance, segment_distances
+from ..geometry.clearance import path_clearance, point_distances, segments_reach
 from ..planners.irrt import IRRT
 from ..planners.problem import array_to_path, path_to_array, scene_setup
 from ..planners.registry import make_planner
@@ -109,7 +109,8 @@ def warm_up(scene: "Scene", checker: SceneValidityChecker) -> None:
     checker.world.segment_valid(scene.start, scene.goal)
     checker.world.segments_valid(line)
     path_clearance(scene, line[:2])
-    segment_distances(scene.geometry.clearance, line[:1], line[1:2])  # the smoothing pass's kernel
+    point_distances(scene.geometry.clearance, line)  # the smoothing pass's kernels
+    segments_reach(scene.geometry.clearance, line[:1], line[1:2], [0.0])
 
 
 def prepared_setup(

@@ -39,6 +39,8 @@ __all__ = [
     "path_clearance",
     "clearance_from_distances",
     "segment_distances",
+    "segments_reach",
+    "point_distances",
 ]
 
 _GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
@@ -543,3 +545,107 @@ def segment_distances(world: ClearanceWorld, starts: ArrayLike, ends: ArrayLike)
     out = np.empty(len(starts))
     _segments_sdf(starts, ends, world.bounding_centers, world.bounding_radii, *world.arrays, out)
     return out
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _segment_reaches(p0, ux, uy, uz, threshold, kind, prm, planes, plane_offsets, triangles, triangle_offsets,
+                     scratch):
+    """Whether min over t of SDF(p0 + t u) >= threshold: :func:`_segment_min_sdf`'s golden section, stopped early.
+
+    It evaluates the same points in the same order, so it stops with the answer the full search gives: at a
+    point clearly below the threshold (the minimum is lower still), or once the SDF's 1-Lipschitz bound
+    proves every point of the bracket, which holds the minimum of the convex SDF, clearly above it; a near
+    tie runs to the end and is decided on the same three points as :func:`_segment_min_sdf`.
+    """
+    length = math.sqrt(ux * ux + uy * uy + uz * uz)
+    for t in (0.0, 1.0):
+        if _sdf(p0[0] + t * ux, p0[1] + t * uy, p0[2] + t * uz, kind, prm, planes, plane_offsets, triangles,
+                triangle_offsets, scratch) < threshold:
+            return False
+    low, high = 0.0, 1.0
+    left = high - _GOLDEN * (high - low)
+    right = low + _GOLDEN * (high - low)
+    f_left = _sdf(p0[0] + left * ux, p0[1] + left * uy, p0[2] + left * uz, kind, prm,
+                  planes, plane_offsets, triangles, triangle_offsets, scratch)
+    f_right = _sdf(p0[0] + right * ux, p0[1] + right * uy, p0[2] + right * uz, kind, prm,
+                   planes, plane_offsets, triangles, triangle_offsets, scratch)
+    # the margin keeps rounding from deciding a near tie that the full search, run to its end, decides
+    margin = 1e-12 * (1.0 + abs(threshold))
+    for _ in range(_SEARCH_STEPS):
+        if min(f_left, f_right) < threshold - margin:
+            return False
+        if min(f_left, f_right) - length * (high - low) > threshold + margin:
+            return True
+        if f_left <= f_right:
+            high, right, f_right = right, left, f_left
+            left = high - _GOLDEN * (high - low)
+            f_left = _sdf(p0[0] + left * ux, p0[1] + left * uy, p0[2] + left * uz, kind, prm,
+                          planes, plane_offsets, triangles, triangle_offsets, scratch)
+        else:
+            low, left, f_left = left, right, f_right
+            right = low + _GOLDEN * (high - low)
+            f_right = _sdf(p0[0] + right * ux, p0[1] + right * uy, p0[2] + right * uz, kind, prm,
+                           planes, plane_offsets, triangles, triangle_offsets, scratch)
+    middle = 0.5 * (low + high)
+    return _sdf(p0[0] + middle * ux, p0[1] + middle * uy, p0[2] + middle * uz, kind, prm, planes, plane_offsets,
+                triangles, triangle_offsets, scratch) >= threshold
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _segments_reach(starts, ends, thresholds, centers, radii, kinds, parameters, planes, plane_offsets, triangles,
+                    triangle_offsets, out):
+    """Whether each segment stays at least its threshold from every primitive, with the cheap tests first.
+
+    A primitive whose bounding sphere is at least the threshold away cannot come nearer; an end point nearer
+    than the threshold fails the segment without a search along it.
+    """
+    scratch = np.empty(3)
+    for s in range(starts.shape[0]):
+        threshold = thresholds[s]
+        ux, uy, uz = ends[s, 0] - starts[s, 0], ends[s, 1] - starts[s, 1], ends[s, 2] - starts[s, 2]
+        length_squared = ux * ux + uy * uy + uz * uz
+        reaches = True
+        for j in range(kinds.shape[0]):
+            cx, cy, cz = centers[j, 0] - starts[s, 0], centers[j, 1] - starts[s, 1], centers[j, 2] - starts[s, 2]
+            t = (cx * ux + cy * uy + cz * uz) / length_squared if length_squared > 0.0 else 0.0
+            t = min(1.0, max(0.0, t))
+            dx, dy, dz = cx - t * ux, cy - t * uy, cz - t * uz
+            if math.sqrt(dx * dx + dy * dy + dz * dz) - radii[j] >= threshold:
+                continue
+            if not _segment_reaches(starts[s], ux, uy, uz, threshold, kinds[j], parameters[j], planes,
+                                    plane_offsets, triangles, triangle_offsets, scratch):
+                reaches = False
+                break
+        out[s] = reaches
+
+
+def segments_reach(
+    world: ClearanceWorld, starts: ArrayLike, ends: ArrayLike, thresholds: ArrayLike
+) -> NDArray[np.bool_]:
+    """Whether each segment's minimum distance to the obstacles is at least its threshold.
+
+    The same answer as ``segment_distances(world, starts, ends) >= thresholds``, found with far less work
+    where most obstacles are clearly far or an end point is already too near.
+
+    Parameters
+    ----------
+    world : ClearanceWorld
+    starts, ends : (k, 3) float
+    thresholds : (k,) float
+
+    Returns
+    -------
+    reaches : (k,) bool
+    """
+    starts = np.ascontiguousarray(check_points(starts))
+    ends = np.ascontiguousarray(check_points(ends))
+    thresholds = np.ascontiguousarray(np.broadcast_to(np.asarray(thresholds, dtype=float), (len(starts),)))
+    out = np.empty(len(starts), dtype=np.bool_)
+    _segments_reach(starts, ends, thresholds, world.bounding_centers, world.bounding_radii, *world.arrays, out)
+    return out
+
+
+def point_distances(world: ClearanceWorld, points: ArrayLike) -> NDArray[np.float64]:
+    """(n,) float: each point's signed distance to the nearest obstacle (negative inside; ``inf`` without any)."""
+    distances, _ = world.signed_distance(points)
+    return distances.min(axis=1, initial=np.inf)

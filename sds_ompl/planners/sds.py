@@ -25,7 +25,7 @@ from ..core.paths import resample_path, straight_line
 from ..core.refine import search_with_refinement
 from ..core.search import SearchOptions
 from ..core.smoothing import shortcut_keeping_clearance
-from ..geometry.clearance import segment_distances
+from ..geometry.clearance import point_distances, segments_reach
 from ..geometry.primitives import obstacle_dimension
 from ..geometry.world import ObstacleGeometry
 from .base import PythonPlanner
@@ -273,6 +273,7 @@ class SDS(PythonPlanner):
         self.simplify_seed = bool(simplify_seed)
         self._ready_helpers = set()  # ids of seed or fallback planners set up already
         self._packed = None
+        self._clearance = None  # the smoothing pass's exact distances, built at its first use
         self._warned = False
         self.seed_path = seed_path
         self._runs = []
@@ -588,17 +589,23 @@ class SDS(PythonPlanner):
         points = np.asarray(points, dtype=float)
         if exact and self.smooth:
             self.last_unsmoothed_path = points
-            points = shortcut_keeping_clearance(points, self._segment_clearance,
-                                                segments_valid_function(self.getSpaceInformation()))
+            world = self._clearance_world()
+            points = shortcut_keeping_clearance(
+                points, lambda nodes: point_distances(world, nodes),
+                lambda starts, ends, thresholds: segments_reach(world, starts, ends, thresholds),
+                segments_valid_function(self.getSpaceInformation()),
+            )
         self.last_path = points
         path = array_to_path(self.getSpaceInformation(), points)
         self.getProblemDefinition().addSolutionPath(path, not exact, float(difference), self.getName())
         return ob.PlannerStatus(ob.PlannerStatus.EXACT_SOLUTION if exact else ob.PlannerStatus.APPROXIMATE_SOLUTION)
 
-    def _segment_clearance(self, starts, ends):
-        obstacles = self._obstacles
-        geometry = getattr(obstacles, "geometry", None) or ObstacleGeometry(obstacles, self.dimension)
-        return segment_distances(geometry.clearance, starts, ends)
+    def _clearance_world(self):
+        if self._clearance is None:
+            obstacles = self._obstacles
+            geometry = getattr(obstacles, "geometry", None) or ObstacleGeometry(obstacles, self.dimension)
+            self._clearance = geometry.clearance
+        return self._clearance
 
     # -- what the last run did ------------------------------------------------------------------------------
 
