@@ -95,7 +95,7 @@ def test_energy_minimum_in_collision_gives_a_valid_approximate_prefix_not_exact(
     assert not densely_collision_free(scene, planner.last_result.path)
 
 
-@pytest.mark.parametrize("scene_name", ["mesh_corner_trap", "mesh_arch"])
+@pytest.mark.parametrize("scene_name", ["mesh_corner_trap"])  # the only scene of the suite whose search fails
 def test_the_default_falls_back_on_rrtconnect_where_the_energy_minimum_collides(scene_name):
     from sds_ompl.planners import make_planner
 

@@ -3,7 +3,7 @@
 * :mod:`~sds_ompl.core.energy`: the obstacle network (eqs. 1-6) and path energy (eq. 7);
 * :mod:`~sds_ompl.core.search`: the six-direction search (eq. 8), variable step (eq. 9) and path node
   reduction (Algorithm 1), on plain arrays;
-* :mod:`~sds_ompl.core.refine`: the step-halving policy over an injected ``segments_valid``;
+* :mod:`~sds_ompl.core.refine`: the repair policy (heavier weight or half the step) over an injected ``segments_valid``;
 * :mod:`~sds_ompl.core.irrt`: the IRRT tree search over injected sampling and validity callables;
 * :mod:`~sds_ompl.core.paths`: straight line, resampling, length;
 * :mod:`~sds_ompl.core.tolerances`: every numerical tolerance, named.

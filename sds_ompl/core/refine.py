@@ -1,12 +1,13 @@
-"""The step-halving policy: search on with half the step while the converged path collides.
+"""The repair policy: search on from a converged path that collides, until it does not.
 
-The energy minimum that a coarse step converges to can sit in collision
+The energy minimum that a search converges to can sit in collision
 (Section 3.1's fixed step 0.1 ends with a node inside the cuboid): the
 network's energy is a smooth stand-in for the obstacles, not their surface.
-Halving the step lets the search move on from that minimum.  Only the
-nodes near the colliding segments start moving (a repair: the rest of the
-path has converged with the coarser step, and a node joins in as soon as a
-neighbour moves).  Validity is judged by an injected ``segments_valid``
+Each repair searches on from that minimum either with a heavier collision
+weight (``repair="weight"``: ``w_c`` times :data:`REPAIR_WEIGHT_FACTOR`,
+the default) or with half the step (``repair="step"``).  Only the nodes
+near the colliding segments start moving (the rest of the path has
+converged, and a node joins in as soon as a neighbour moves).  Validity is judged by an injected ``segments_valid``
 callable, so this module knows nothing of OMPL or of any collision library.
 """
 
@@ -19,10 +20,18 @@ from numpy.typing import ArrayLike, NDArray
 from .energy import EnergyParams, PackedObstacles
 from .search import SearchOptions, SearchResult, six_direction_search
 
-__all__ = ["REPAIR_RADIUS", "RefinedSearch", "search_with_refinement"]
+__all__ = ["REPAIR_RADIUS", "REPAIR_WEIGHT_FACTOR", "REPAIRS", "RefinedSearch", "search_with_refinement"]
 
-#: Nodes on either side of a colliding segment that a step-halving repair starts moving.  Measured on the
-#: 22 scenes of ``benchmarks/sds_vs_peers.py``: 2 gave the lowest median solve time; 5, or every node,
+#: The ways to repair a colliding minimum, see the module text.
+REPAIRS = ("weight", "step")
+#: Collision weight factor of each ``"weight"`` repair.  Measured on the 22 scenes of
+#: ``benchmarks/sds_vs_peers.py`` (search and repairs alone, medians of 5): halving the step 0.41 ms median,
+#: 0.52 ms mean, 2.06 ms at most; doubling the weight 0.36/0.41/0.87 ms; four times 0.36/0.40/0.80 ms and the
+#: largest median clearance (0.168 against 0.135); every variant solved all 22.
+REPAIR_WEIGHT_FACTOR = 4.0
+
+#: Nodes on either side of a colliding segment that a repair starts moving.  Measured on the 22 scenes of
+#: ``benchmarks/sds_vs_peers.py`` with step halving: 2 gave the lowest median solve time; 5, or every node,
 #: cost 1.3-1.4x as much and solved the same scenes.
 REPAIR_RADIUS = 2
 
@@ -34,8 +43,8 @@ class RefinedSearch:
     Attributes
     ----------
     results : list of SearchResult
-        The first search, then one per halving of the step; after a retry
-        without coarse levels, that search and its halvings.
+        The first search, then one per repair; after a retry without
+        coarse levels, that search and its repairs.
     invalid_segments : list of int
         Segments of the last path that ``segments_valid`` rejected.
     """
@@ -76,8 +85,9 @@ def search_with_refinement(
     should_stop: Callable[[], bool] | None = None,
     bounds: tuple[ArrayLike, ArrayLike] | None = None,
     retry_without_coarse: bool = False,
+    repair: str = "weight",
 ) -> RefinedSearch:
-    """Six-direction search, then up to ``refinements`` searches with half the step while the path collides.
+    """Six-direction search, then up to ``refinements`` repairs while the path collides.
 
     With ``retry_without_coarse``, a coarse-to-fine search whose path still
     collides after its refinements is followed by the full-count search from
@@ -92,8 +102,8 @@ def search_with_refinement(
         As for :func:`~sds_ompl.core.search.six_direction_search`.
     params : EnergyParams
     options : SearchOptions
-        The first search's options; each refinement halves ``step``, drops
-        node reduction and coarse levels (the path already has its full node count) and gets
+        The first search's options; each repair drops node reduction and
+        coarse levels (the path already has its full node count) and gets
         what is left of ``max_iterations``.
     segments_valid : callable
         ``(m, n) float -> (m - 1,) bool``: which segments of a path are free.
@@ -105,11 +115,17 @@ def search_with_refinement(
         The search's bounds (see :func:`~sds_ompl.core.search.six_direction_search`).
     retry_without_coarse : bool
         See above; without coarse levels in ``options`` it changes nothing.
+    repair : {"weight", "step"}
+        Each repair multiplies the collision weight by :data:`REPAIR_WEIGHT_FACTOR` (the step stays), or
+        halves the step (the weight stays).  Either way the energy is the paper's network; a weight repair
+        returns a path that minimises it with a heavier weight near the obstacles it had touched.
 
     Returns
     -------
     refined : RefinedSearch
     """
+    if repair not in REPAIRS:
+        raise ValueError(f"repair must be one of {REPAIRS}, got {repair!r}")
     attempts = [options]
     if retry_without_coarse and options.coarse_nodes:
         attempts.append(replace(options, coarse_nodes=()))
@@ -126,14 +142,21 @@ def search_with_refinement(
         results.append(result)
         invalid = _invalid(segments_valid, result.path)
         step_options = replace(attempt, node_reduction=False, coarse_nodes=())
+        repair_params = params
         for _ in range(refinements):
             if not invalid or result.status == "terminated" or (should_stop is not None and should_stop()):
                 break
             budget = options.max_iterations - sum(r.iterations for r in results)
             if budget < 1:
                 break
-            step_options = replace(step_options, step=step_options.step / 2, max_iterations=budget)
-            result = six_direction_search(result.path, energy, params, step_options, should_stop=should_stop,
+            if repair == "step":
+                step_options = replace(step_options, step=step_options.step / 2, max_iterations=budget)
+            else:
+                step_options = replace(step_options, max_iterations=budget)
+                repair_params = replace(
+                    repair_params, collision_weight=repair_params.collision_weight * REPAIR_WEIGHT_FACTOR
+                )
+            result = six_direction_search(result.path, energy, repair_params, step_options, should_stop=should_stop,
                                           bounds=bounds, moving_nodes=_near(invalid, len(result.path)))
             results.append(result)
             invalid = _invalid(segments_valid, result.path)

@@ -53,8 +53,9 @@ class PlannerSpec:
 
 _SDS_SPECS = [
     PlannerSpec("sds", "sds", sds_options={}, fallback="RRTConnect",
-                description="SDS, fixed step 0.1, coarse to fine (25 then 100 nodes), halving the step while the "
-                            "path collides, then refining RRT-Connect's path if it still collides"),
+                description="SDS, fixed step 0.1, coarse to fine (25 then 100 nodes), a heavier collision weight "
+                            "near collisions while the path collides, then refining RRT-Connect's path if it "
+                            "still collides"),
     PlannerSpec("sds-smooth", "sds", sds_options={"smooth": True}, fallback="RRTConnect",
                 description="sds, its exact path shortcut without lowering its clearance (fewer nodes)"),
     PlannerSpec("sds-0.1", "sds", sds_options={"refinements": 0, "coarse_nodes": ()},

@@ -22,7 +22,7 @@ from ompl import geometric as og
 
 from ..core.energy import EnergyParams, ObstacleEnergy, PackedObstacles, sigmoid
 from ..core.paths import resample_path, straight_line
-from ..core.refine import search_with_refinement
+from ..core.refine import REPAIRS, search_with_refinement
 from ..core.search import SearchOptions
 from ..core.smoothing import shortcut_keeping_clearance
 from ..geometry.clearance import point_distances, segments_reach
@@ -168,12 +168,16 @@ class SDS(PythonPlanner):
         Smallest variable step (default ``step / 10``).
     refinements : int
         When the converged path fails the motion validator (the energy
-        minimum of a coarse step can sit in collision, Section 3.1), search
-        on from it with half the step, up to this many times, while the
+        minimum can sit in collision, Section 3.1), repair it: search on
+        from it (see ``repair``), up to this many times, while the
         termination condition allows, moving the nodes near the colliding
         segments first.  0 gives the paper's plain scheme.  Without a
         ``fallback_planner``, a coarse-to-fine search that still collides
-        is followed by the full-count search and its own halvings.
+        is followed by the full-count search and its own repairs.
+    repair : {"weight", "step"}
+        Each repair multiplies the collision weight by
+        :data:`~sds_ompl.core.refine.REPAIR_WEIGHT_FACTOR` (4), or halves the
+        step (:func:`~sds_ompl.core.refine.search_with_refinement`).
     sphere_exponent : {2, 3} or None
     length_scale : float or None
         State units per energy model unit (see :class:`~sds_ompl.core.energy.EnergyParams`).
@@ -235,8 +239,9 @@ class SDS(PythonPlanner):
         nodes: int | None = None, temperature: float | None = None, collision_weight: float | None = None,
         variable_step: bool = False, node_reduction: bool = False, max_iterations: int = 10_000,
         tolerance: float = 1e-9, seed_path: ArrayLike | None = None, step_floor: float | None = None,
-        refinements: int = 4, sphere_exponent: int | None = None, length_scale: float | None = None,
-        node_order: str | None = None, coarse_nodes: Sequence[int] | None = None, name: str = "SDS",
+        refinements: int = 4, repair: str = "weight", sphere_exponent: int | None = None,
+        length_scale: float | None = None, node_order: str | None = None, coarse_nodes: Sequence[int] | None = None,
+        name: str = "SDS",
     ) -> None:
         super().__init__(si, name)
         if obstacles is not None and clearance_fn is not None:
@@ -262,6 +267,9 @@ class SDS(PythonPlanner):
         if not (isinstance(refinements, (int, np.integer)) and refinements >= 0):
             raise ValueError(f"refinements must be an integer >= 0, got {refinements!r}")
         self.refinements = int(refinements)
+        if repair not in REPAIRS:
+            raise ValueError(f"repair must be one of {REPAIRS}, got {repair!r}")
+        self.repair = repair
         self._obstacles = obstacles
         self._clearance_fn = clearance_fn
         self._check_obstacle_dimension()
@@ -384,7 +392,7 @@ class SDS(PythonPlanner):
             "sphere_exponent": params.sphere_exponent, "variable_step": options.variable_step,
             "node_reduction": options.node_reduction, "coarse_nodes": list(self.coarse_nodes),
             "step_floor": options.floor, "max_iterations": options.max_iterations, "tolerance": options.tolerance,
-            "refinements": self.refinements,
+            "refinements": self.refinements, "repair": self.repair,
             "energy": self.energy_source,
             "seed_planner": None if self.seed_planner is None else self.seed_planner.getName(),
             "fallback_planner": None if self.fallback_planner is None else self.fallback_planner.getName(),
@@ -495,6 +503,7 @@ class SDS(PythonPlanner):
         refined = search_with_refinement(
             initial, self._energy(), self._params, options, segments_valid_function(si), self.refinements,
             should_stop=should_stop, bounds=space_bounds(si), retry_without_coarse=self.fallback_planner is None,
+            repair=self.repair,
         )
         path, invalid = refined.last.path, refined.invalid_segments
         if not invalid and self.goal_satisfied(path[-1]):
@@ -537,7 +546,7 @@ class SDS(PythonPlanner):
         initial = resample_path(seed, params.nodes)
         refined = search_with_refinement(
             initial, energy, params, self._options, segments_valid_function(si), self.refinements,
-            should_stop=should_stop, bounds=space_bounds(si),
+            should_stop=should_stop, bounds=space_bounds(si), repair=self.repair,
         )
         self.last_results, self.last_result = refined.results, refined.last
         self.last_invalid_segments = refined.invalid_segments
@@ -621,7 +630,7 @@ class SDS(PythonPlanner):
         return self.last_results[0], {
             "iterations": self.iterations,
             "refinements": self.refinements_used,
-            "total_energy": result.final_energy,
+            "total_energy": self.final_energy,
             "path_energy": float(result.path_energy[-1]),
             "collision_energy": float(result.collision_energy[-1]),
             "nodes": len(result.path),
@@ -636,7 +645,7 @@ class SDS(PythonPlanner):
 
     @property
     def refinements_used(self) -> int | None:
-        """int or None: searches of the last run after its first (step halvings, and a retry without coarse levels)."""
+        """int or None: searches of the last run after its first (repairs, and a retry without coarse levels)."""
         return len(self.last_results) - 1 if self.last_results else None
 
     @property
@@ -646,7 +655,11 @@ class SDS(PythonPlanner):
 
     @property
     def energy_history(self) -> NDArray[np.float64] | None:
-        """(k,) float or None: total energy after each sweep of the last run (refinements appended)."""
+        """(k,) float or None: total energy after each sweep of the last run (refinements appended).
+
+        Each search's rows use its own collision weight (a weight repair's is heavier, a coarse level's
+        scaled); :attr:`final_energy` is the last path's energy with this planner's weight.
+        """
         if not self.last_results:
             return None
         return np.concatenate([self.last_results[0].total_energy] + [r.total_energy[1:] for r in self.last_results[1:]])
@@ -654,5 +667,9 @@ class SDS(PythonPlanner):
     @property
     def final_energy(self) -> float | None:
         """float or None: total energy of the last run's final path (the searched path, valid or not)."""
-        return None if self.last_result is None else self.last_result.final_energy
+        result = self.last_result
+        if result is None:
+            return None
+        # L and C are the history's own; the weight is this planner's, not a weight repair's heavier one
+        return float(result.path_energy[-1] + self._params.collision_weight * result.collision_energy[-1])
 
