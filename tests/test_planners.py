@@ -238,3 +238,40 @@ def test_array_path_round_trip():
     setup, _ = scene_setup(scene)
     points = np.random.default_rng(7).uniform(0, 10, (12, 3))
     np.testing.assert_array_equal(path_to_array(array_to_path(setup.getSpaceInformation(), points)), points)
+
+
+@pytest.mark.parametrize("repair", ["weight", "step"])
+def test_a_repaired_run_reports_the_papers_energy_of_its_path(repair):
+    scene = load_scene(SCENES / "paper_single_cuboid.yaml")  # the fixed step's minimum collides here
+    setup, planner, status, _ = solve(scene, repair=repair)
+    assert status.getStatus() == EXACT and planner.refinements_used >= 1
+    path = path_to_array(setup.getSolutionPath())
+    np.testing.assert_array_equal(path[[0, -1]], [scene.start, scene.goal])
+    assert densely_collision_free(scene, path)
+    assert planner.final_energy == pytest.approx(scene.energy().evaluate(path).total_energy, rel=1e-10)
+    assert planner.run_log[-1]["total_energy"] == planner.final_energy
+    assert planner.run_log[-1]["initial_energy"] == pytest.approx(13.18, abs=0.01)
+
+
+def test_coarse_levels_follow_the_node_count_and_the_paper_schemes_have_none():
+    from sds_ompl.planners import make_planner
+
+    scene = load_scene(SCENES / "paper_single_cuboid.yaml")
+    setup, _ = scene_setup(scene)
+    si = setup.getSpaceInformation()
+    planner = SDS(si, scene)
+    assert planner.coarse_nodes == (25,) and planner.settings()["coarse_nodes"] == [25]
+    assert planner.search_options.coarse_nodes == (25,) and planner.settings()["repair"] == "weight"
+    planner.nodes = 60
+    assert planner.coarse_nodes == (15,)
+    assert SDS(si, scene, nodes=19).coarse_nodes == ()
+    assert SDS(si, scene, node_reduction=True).coarse_nodes == ()
+    assert SDS(si, scene, coarse_nodes=(10, 30)).coarse_nodes == (10, 30)
+    for name in ("sds-0.1", "sds-0.01", "sds-var", "sds-reduce", "sds-reduce-fixed"):
+        assert make_planner(name, si, scene).coarse_nodes == (), name
+    with pytest.raises(ValueError, match="coarse_nodes must be increasing"):
+        SDS(si, scene, coarse_nodes=(30, 10))
+    with pytest.raises(ValueError, match="give one"):
+        SDS(si, scene, coarse_nodes=(25,), node_reduction=True)
+    with pytest.raises(ValueError, match="repair must be one of"):
+        SDS(si, scene, repair="louder")

@@ -25,6 +25,8 @@ SCHEMES = {
     "variable": SearchOptions(step=0.1, variable_step=True),
     "reduction": SearchOptions(step=0.1, node_reduction=True),
     "reduction+variable": SearchOptions(step=0.1, node_reduction=True, variable_step=True),
+    "coarse": SearchOptions(step=0.1, coarse_nodes=(25,)),
+    "coarse2": SearchOptions(step=0.1, coarse_nodes=(13, 40)),
 }
 
 
@@ -54,7 +56,10 @@ def test_six_directions_are_eq8_unit_moves():
 def test_no_obstacle_path_stays_straight(scheme):
     params = EnergyParams(nodes=20)
     line = straight_line((0, 0, 0), (4, 2, 1), 20)
-    result = six_direction_search(line, pack_obstacles([]), params, SCHEMES[scheme])
+    options = SCHEMES[scheme]
+    if options.coarse_nodes:
+        options = replace(options, coarse_nodes=(5, 10))  # below the 20 nodes
+    result = six_direction_search(line, pack_obstacles([]), params, options)
     direction = (line[-1] - line[0]) / np.linalg.norm(line[-1] - line[0])
     offsets = result.path - line[0]
     off_line = offsets - (offsets @ direction)[:, None] * direction
@@ -116,7 +121,7 @@ def test_reported_energies_match_the_model(multi, scheme):
     assert result.path_energy[-1] == pytest.approx(recomputed.path_energy, rel=1e-12)
 
 
-@pytest.mark.parametrize("scheme", ["fixed", "variable", "reduction"])
+@pytest.mark.parametrize("scheme", ["fixed", "variable", "reduction", "coarse"])
 def test_compiled_and_plain_engines_agree(multi, scheme):
     # The multi-obstacle scene has no mirror symmetry, so no two moves tie exactly and rounding
     # differences between the engines cannot pick different moves.
@@ -252,7 +257,10 @@ def test_evaluate_path_engines_agree(multi):
     ("options", "message"),
     [(dict(step=0.0), "step must be > 0"), (dict(step=-1.0), "step must be > 0"),
      (dict(max_iterations=0), "max_iterations must be >= 1"), (dict(tolerance=-1.0), "tolerance must be >= 0"),
-     (dict(step_floor=0.0), "step_floor must be > 0")],
+     (dict(step_floor=0.0), "step_floor must be > 0"),
+     (dict(coarse_nodes=(50, 25)), "coarse_nodes must be increasing"),
+     (dict(coarse_nodes=(2,)), "coarse_nodes must be increasing node counts >= 3"),
+     (dict(coarse_nodes=(25,), node_reduction=True), "give one")],
 )
 def test_bad_options(options, message):
     with pytest.raises(ValueError, match=message):
@@ -262,3 +270,83 @@ def test_bad_options(options, message):
 def test_bad_energy_argument():
     with pytest.raises(TypeError, match="PackedObstacles or a callable"):
         six_direction_search(straight_line((0, 0, 0), (1, 1, 1), 100), "not an energy")
+
+
+def local_minimum_violations(path, model, step, bounds):
+    """Interior nodes of which some axis move by ``step`` inside the bounds lowers ``L + w_c C``, by the model.
+
+    Written against :class:`ObstacleEnergy` and eq. (7) directly, not the search's incremental sums.
+    """
+    weight, violations = model.params.collision_weight, []
+    for i in range(1, len(path) - 1):
+        moves = path[i] + step * SIX_DIRECTIONS
+        inside = np.all((moves >= bounds[0]) & (moves <= bounds[1]), axis=1)
+        candidates = np.vstack([path[i], moves[inside]])
+        segments = ((candidates - path[i - 1]) ** 2).sum(axis=1) + ((path[i + 1] - candidates) ** 2).sum(axis=1)
+        energies = segments + weight * model.collision_energy(candidates)
+        if energies[1:].min(initial=np.inf) < energies[0] - 1e-12:
+            violations.append(i)
+    return violations
+
+
+@pytest.mark.parametrize("name", ["paper_single_cuboid", "paper_multi_obstacle", "random/random_16_002"])
+def test_coarse_to_fine_ends_in_a_minimum_of_the_papers_energy_at_the_full_count(name):
+    scene = load_scene(SCENES / f"{name}.yaml")
+    model = scene.energy()
+    line = straight_line(scene.start, scene.goal, 100)
+    bounds = (scene.low, scene.high)
+    result = six_direction_search(line, model.packed, model.params, SCHEMES["coarse"], bounds=bounds)
+    assert result.status == "converged" and len(result.phase_iterations) == 2
+    assert result.path.shape == (100, 3)
+    np.testing.assert_array_equal(result.path[[0, -1]], [scene.start, scene.goal])
+    assert np.all((result.path >= scene.low) & (result.path <= scene.high))
+    assert local_minimum_violations(result.path, model, 0.1, bounds) == []
+    assert result.initial_energy == pytest.approx(model.evaluate(line).total_energy, rel=1e-12)
+
+
+def test_coarse_levels_keep_the_step_a_fraction_of_the_spacing_and_scale_the_weight(cuboid):
+    scene, model = cuboid
+    line = straight_line(scene.start, scene.goal, 100)
+    result = six_direction_search(line, model.packed, model.params, SCHEMES["coarse2"])
+    first, second, full = result.phase_starts
+    # by hand: 99 / 12 = 8.25 and 99 / 39 = 2.538... times the step
+    assert result.step[first] == pytest.approx(0.825)
+    assert result.step[second] == pytest.approx(0.1 * 99 / 39)
+    assert result.step[full] == pytest.approx(0.1)
+    # the first row of each level is its resampled start: L by eq. (7) at its node count, C weighted by
+    # w_c * 100 * 99 / (n (n - 1)): 63.46 for 13 nodes
+    start13 = straight_line(scene.start, scene.goal, 13)
+    energy13 = model.evaluate(start13)
+    assert result.path_energy[first] == pytest.approx(energy13.path_energy)
+    assert result.total_energy[first] == pytest.approx(
+        energy13.path_energy + 0.25 * 100 * 99 / (13 * 12) * energy13.collision_energy)
+
+
+def test_coarse_levels_must_be_below_the_full_count(cuboid):
+    scene, model = cuboid
+    with pytest.raises(ValueError, match="below the full count of 100 nodes"):
+        six_direction_search(straight_line(scene.start, scene.goal, 100), model.packed, model.params,
+                             SearchOptions(coarse_nodes=(100,)))
+
+
+def test_moving_nodes_start_only_the_marked_nodes(cuboid):
+    scene, model = cuboid
+    line = straight_line(scene.start, scene.goal, 100)
+    converged = six_direction_search(line, model.packed, model.params, SCHEMES["fixed"])
+    still = six_direction_search(converged.path, model.packed, model.params, SCHEMES["fixed"],
+                                 moving_nodes=np.zeros(100, dtype=bool))
+    assert still.iterations == 0
+    np.testing.assert_array_equal(still.path, converged.path)
+    first_movable = local_minimum_violations(line, model, 0.1, (scene.low, scene.high))[0]  # the first that can move
+    moving = np.zeros(100, dtype=bool)
+    moving[first_movable] = True
+    first_sweep = replace(SCHEMES["fixed"], max_iterations=1)
+    local = six_direction_search(line, model.packed, model.params, first_sweep, moving_nodes=moving)
+    assert local.iterations == 1 and local.total_energy[1] < local.total_energy[0]
+    # in one sweep a move reaches only nodes after the marked one (visited later in the same sweep)
+    np.testing.assert_array_equal(local.path[:first_movable], line[:first_movable])
+    assert not np.array_equal(local.path[first_movable], line[first_movable])
+    with pytest.raises(ValueError, match=r"moving_nodes must be \(100,\) bool"):
+        six_direction_search(line, model.packed, model.params, SCHEMES["fixed"], moving_nodes=np.ones(99, bool))
+    with pytest.raises(ValueError, match="without coarse levels"):
+        six_direction_search(line, model.packed, model.params, SCHEMES["coarse"], moving_nodes=moving)

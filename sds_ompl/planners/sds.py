@@ -352,8 +352,8 @@ class SDS(PythonPlanner):
         """tuple of int: the coarse-to-fine levels of a search from the straight line, as in force."""
         if self._coarse_nodes is not None:
             return self._coarse_nodes
-        count = (self._params.nodes + 3) // 4
-        return (count,) if count >= 5 and not self._options.node_reduction else ()
+        nodes = self._params.nodes
+        return ((nodes + 3) // 4,) if nodes >= 20 and not self._options.node_reduction else ()
 
     @coarse_nodes.setter
     def coarse_nodes(self, value: Sequence[int] | None) -> None:
