@@ -141,11 +141,12 @@ def search_with_refinement(
         result = six_direction_search(initial_path, energy, params, attempt, should_stop=should_stop, bounds=bounds)
         results.append(result)
         invalid = _invalid(segments_valid, result.path)
-        step_options = replace(attempt, node_reduction=False, coarse_nodes=())
-        repair_params = params
+        step_options, repair_params = None, params
         for _ in range(refinements):
             if not invalid or result.status == "terminated" or (should_stop is not None and should_stop()):
                 break
+            if step_options is None:
+                step_options = replace(attempt, node_reduction=False, coarse_nodes=())
             budget = options.max_iterations - sum(r.iterations for r in results)
             if budget < 1:
                 break

@@ -484,6 +484,7 @@ class _History:
 
 
 _POLL_SECONDS = 2e-4  # work between termination checks: a solve(t) returns well within t + 1 ms
+_SECONDS_PER_NODE: dict = {}  # id(network) -> seconds a node's evaluation took in a sweep of its last phase
 _LARGEST_CHUNK = 64
 
 
@@ -550,7 +551,11 @@ def _phase_compiled(path, packed, params, options, budget, history, should_stop,
     history.start(_path_energy(nodes.path), nodes.node_q.sum(), sweep.weight, first_step)
     step = first_step
     sweeps, status = 0, "max_iterations"
-    chunk, seconds_per_sweep = 1, None  # the first chunk measures what a sweep costs on this problem
+    # The first chunk is sized by what a node's evaluation cost in this network's last phase (one sweep the
+    # first time): each chunk returns to Python to ask should_stop, so a chunk too small costs a dispatch.
+    per_node = _SECONDS_PER_NODE.get(id(network))
+    seconds_per_sweep = None if per_node is None else per_node * len(path)
+    chunk = 1 if seconds_per_sweep is None else int(min(_LARGEST_CHUNK, max(1, _POLL_SECONDS // seconds_per_sweep)))
     while sweeps < budget:
         if should_stop is not None and should_stop():
             status = "terminated"
@@ -568,6 +573,10 @@ def _phase_compiled(path, packed, params, options, budget, history, should_stop,
             latest = elapsed / done
             seconds_per_sweep = latest if seconds_per_sweep is None else max(latest, 0.5 * seconds_per_sweep)
             chunk = int(min(_LARGEST_CHUNK, max(1, _POLL_SECONDS // seconds_per_sweep)))
+    if seconds_per_sweep is not None:
+        if len(_SECONDS_PER_NODE) > 4 * _NETWORKS_KEPT:
+            _SECONDS_PER_NODE.clear()
+        _SECONDS_PER_NODE[id(network)] = seconds_per_sweep / len(path)
     return nodes.path * scale, sweeps, status
 
 
@@ -700,11 +709,12 @@ def _total_energy(path, energy, params):
     return evaluate_path(path, energy, params)[2]
 
 
+@functools.lru_cache(maxsize=64)  # both arguments are frozen dataclasses; a planner asks for the same levels each run
 def _coarse_levels(params, options):
     """(params, options) of each phase before the full count's: node reduction's half count, or the coarse levels."""
     nodes = params.nodes
     if options.node_reduction:
-        return [(replace(params, nodes=(nodes + 1) // 2), options)]
+        return ((replace(params, nodes=(nodes + 1) // 2), options),)
     levels = []
     for count in options.coarse_nodes:
         if count >= nodes:
@@ -715,7 +725,7 @@ def _coarse_levels(params, options):
             replace(params, nodes=count, collision_weight=weight),
             replace(options, step=options.step * spacing, step_floor=options.floor * spacing, coarse_nodes=()),
         ))
-    return levels
+    return tuple(levels)
 
 
 def six_direction_search(

@@ -10,6 +10,7 @@ approximate solution (OMPL's meaning: valid, short of the goal), else no
 solution.  The full search result stays on the planner for inspection.
 """
 
+import functools
 import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import replace
@@ -88,6 +89,11 @@ def _checker_clearance(si):
 
 def _overrides_clearance(checker) -> bool:
     return type(checker).clearance is not ob.StateValidityChecker.clearance
+
+
+@functools.lru_cache(maxsize=64)
+def _with_coarse_nodes(options: SearchOptions, coarse_nodes: tuple[int, ...]) -> SearchOptions:
+    return replace(options, coarse_nodes=coarse_nodes)
 
 
 class SDS(PythonPlanner):
@@ -369,7 +375,7 @@ class SDS(PythonPlanner):
     @property
     def search_options(self) -> SearchOptions:
         """SearchOptions: how a search from the straight line runs (seed paths are refined without coarse levels)."""
-        return replace(self._options, coarse_nodes=self.coarse_nodes)
+        return _with_coarse_nodes(self._options, self.coarse_nodes)
 
     @property
     def energy_source(self) -> str:
