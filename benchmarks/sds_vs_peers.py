@@ -15,7 +15,9 @@ those of ``benchmarks/sds_refiner_suite.py``). Per scene and over the suite:
 4. scaling: the cost of one full first sweep (fixed step 0.01, 100 nodes, every interior node tries its six
    moves) on random boxes at the same density around a fixed straight path: 20, 50, 100 and 200 boxes in a
    cube whose volume grows with the count, so the boxes near the path stay about as many (goal: 200 boxes cost
-   at most 2x what 20 cost).
+   at most 2x what 20 cost). Beside it, the median per node of the boxes whose energy differs between the
+   node's candidate positions by more than 1e-12 and 1e-6 (numpy, on the model): the boxes that any cull
+   keeping the chosen moves would have to keep.
 5. the kernel: fixed step 0.1 on the single cuboid, from the straight line: the points whose collision
    energy is evaluated per solve (counted on the plain engine; the script prints both engines' sweep counts,
    and ``tests/test_search.py`` checks that the two take the same moves on the multi-obstacle scene), the sigmoid evaluations (7 per point for a box: six faces and the output neuron, eqs. 1-3),
@@ -40,9 +42,9 @@ from sds_refiner_suite import run_suite, summarise_scenes
 from sds_speed import first_sweep_time, random_boxes
 
 from sds_ompl.bench.query import quiet_ompl, seed_ompl
-from sds_ompl.core.energy import EnergyParams
+from sds_ompl.core.energy import EnergyParams, ObstacleEnergy
 from sds_ompl.core.paths import straight_line
-from sds_ompl.core.search import SearchOptions, six_direction_search
+from sds_ompl.core.search import SIX_DIRECTIONS, SearchOptions, six_direction_search
 from sds_ompl.geometry.shapes import Box
 from sds_ompl.geometry.world import ObstacleGeometry
 from sds_ompl.scene import load_scene
@@ -51,6 +53,9 @@ from sds_ompl.shutdown import exit_now
 REPO = Path(__file__).resolve().parents[1]
 PEERS = ["sds", "rrtconnect", "rrtconnect+simplify"]
 SCALING_COUNTS = (20, 50, 100, 200)
+SCALING_STEP = 0.01  # the first sweep's step in sds_speed.first_sweep_time
+#: Spreads above which an obstacle counts as one that can change a node's move (goal 4's explanation).
+MATTER_THRESHOLDS = (1e-12, 1e-6)
 #: Sigmoid neurons a point passes per axis-aligned 3-D box: one per face, one output (eqs. 1-3).
 SIGMOIDS_PER_BOX = 7
 
@@ -95,6 +100,17 @@ def quality_goals(per_scene, sds_name="sds"):
     return goals
 
 
+def move_spread(model, nodes, step):
+    """(nodes, obstacles) float: how far each obstacle's energy at a node differs between its seven candidates.
+
+    An obstacle whose spread is below the gap between a node's best two candidates cannot change the move
+    it makes; one above it can. Evaluated on the model (numpy), not on the compiled sweep.
+    """
+    staying = model.obstacle_energies(nodes)
+    moved = np.stack([model.obstacle_energies(nodes + step * direction) for direction in SIX_DIRECTIONS])
+    return np.abs(np.concatenate([moved, staying[None]]) - staying[None]).max(axis=0)
+
+
 def scaling_goal(repeats, seed=2024):
     """pandas.DataFrame: first-sweep cost against box count at constant density around the path."""
     rng = np.random.default_rng(seed)
@@ -106,7 +122,11 @@ def scaling_goal(repeats, seed=2024):
         grow = (count / SCALING_COUNTS[0]) ** (1.0 / 3.0)
         boxes = [Box(center=5.0 + grow * (box.center - 5.0), size=box.size) for box in random_boxes(count, rng)]
         packed = ObstacleGeometry(boxes).energy_obstacles()
-        rows.append({"obstacles": count, "ms_first_sweep": 1e3 * first_sweep_time(packed, params, line, repeats)})
+        row = {"obstacles": count, "ms_first_sweep": 1e3 * first_sweep_time(packed, params, line, repeats)}
+        spread = move_spread(ObstacleEnergy(packed, params), line[1:-1], SCALING_STEP)
+        for threshold in MATTER_THRESHOLDS:
+            row[f"boxes_over_{threshold:g}"] = float(np.median((spread > threshold).sum(axis=1)))
+        rows.append(row)
     table = pd.DataFrame(rows)
     table["cost_vs_20"] = table["ms_first_sweep"] / table["ms_first_sweep"].iloc[0]
     return table
@@ -210,6 +230,13 @@ def report(goals, scaling, kernel, runs, sds_name="sds"):
     print("4. Scaling: one first sweep costs " + ", ".join(
         f"{row.ms_first_sweep:.3f} ms at {row.obstacles}" for row in scaling.itertuples())
         + f" boxes: {growth:.1f}x from 20 to 200 ({verdict(growth <= 2.0)}; goal <= 2x).")
+    first, last = scaling.iloc[0], scaling.iloc[-1]
+    print("   Why: the paper's box energy is not local (a box far away in one axis still varies along the other "
+          "two: sigmoid(-0.5/T) = 0.076 inside each face slab at any distance). Boxes whose energy at a node "
+          "differs between its moves by more than 1e-12, median per node: "
+          + ", ".join(f"{row['boxes_over_1e-12']:.0f} of {row['obstacles']}" for row in scaling.to_dict("records"))
+          + f"; by more than 1e-6: {first['boxes_over_1e-06']:.0f} of {first['obstacles']:.0f} to "
+          f"{last['boxes_over_1e-06']:.0f} of {last['obstacles']:.0f}. A cull that keeps every move cannot drop them.")
     print(f"5. Kernel: fixed step 0.1 on the single cuboid, {kernel['iterations_compiled']} sweeps (plain engine "
           f"{kernel['iterations_plain']}), {kernel['points_evaluated']} points evaluated, "
           f"{kernel['sigmoids']} sigmoids, {kernel['solve_ms']:.3f} ms: {kernel['ns_per_point']:.1f} ns a point, "

@@ -207,35 +207,38 @@ class ClearanceWorld:
 # --- closed-form signed distances (numba) -----------------------------------------------------------------
 
 
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _box_axis(local, half):
+    """(excess over the half extent, the coordinate clamped onto the box) of one local coordinate."""
+    return abs(local) - half, min(max(local, -half), half)
+
+
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def _box_sdf(px, py, pz, prm, out):
+    # Scalars only: this runs in the golden-section loops, where two small arrays per call cost more than the
+    # arithmetic.
     dx, dy, dz = px - prm[0], py - prm[1], pz - prm[2]
     # local = R^T d with R stored row-major in prm[3:12]
-    local = np.empty(3)
-    for i in range(3):
-        local[i] = prm[3 + i] * dx + prm[6 + i] * dy + prm[9 + i] * dz
-    outside2, largest = 0.0, -np.inf
-    clamped = np.empty(3)
-    for i in range(3):
-        half = prm[12 + i]
-        q = abs(local[i]) - half
-        if q > 0.0:
-            outside2 += q * q
-        largest = max(largest, q)
-        clamped[i] = min(max(local[i], -half), half)
+    local_x = prm[3] * dx + prm[6] * dy + prm[9] * dz
+    local_y = prm[4] * dx + prm[7] * dy + prm[10] * dz
+    local_z = prm[5] * dx + prm[8] * dy + prm[11] * dz
+    q_x, clamped_x = _box_axis(local_x, prm[12])
+    q_y, clamped_y = _box_axis(local_y, prm[13])
+    q_z, clamped_z = _box_axis(local_z, prm[14])
+    outside2 = max(q_x, 0.0) ** 2 + max(q_y, 0.0) ** 2 + max(q_z, 0.0) ** 2
     if outside2 > 0.0:
         distance = math.sqrt(outside2)
     else:
-        distance = largest
-        # inside: push the nearest face's coordinate onto that face
-        best, axis = -np.inf, 0
-        for i in range(3):
-            q = abs(local[i]) - prm[12 + i]
-            if q > best:
-                best, axis = q, i
-        clamped[axis] = prm[12 + axis] if local[axis] >= 0.0 else -prm[12 + axis]
+        # inside: push the nearest face's coordinate onto that face (the first of equals, x before y before z)
+        distance = max(q_x, q_y, q_z)
+        if q_x >= q_y and q_x >= q_z:
+            clamped_x = prm[12] if local_x >= 0.0 else -prm[12]
+        elif q_y >= q_z:
+            clamped_y = prm[13] if local_y >= 0.0 else -prm[13]
+        else:
+            clamped_z = prm[14] if local_z >= 0.0 else -prm[14]
     for j in range(3):
-        out[j] = prm[j] + prm[3 + 3 * j] * clamped[0] + prm[4 + 3 * j] * clamped[1] + prm[5 + 3 * j] * clamped[2]
+        out[j] = prm[j] + prm[3 + 3 * j] * clamped_x + prm[4 + 3 * j] * clamped_y + prm[5 + 3 * j] * clamped_z
     return distance
 
 
@@ -375,12 +378,86 @@ def _points_sdf(points, kinds, parameters, planes, plane_offsets, triangles, tri
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _segment_min_sdf(p0, p1, kind, prm, planes, plane_offsets, triangles, triangle_offsets, out):
-    """min over t in [0, 1] of SDF(p0 + t (p1 - p0)) by golden section (SDF is convex along the segment).
+def _box_segment_candidates(p0, ux, uy, uz, prm, candidates):
+    """Every t in [0, 1] where a box's SDF along the segment can be smallest; returns how many were written.
 
-    Returns (distance, t) and writes the obstacle's nearest surface point to ``out``.
+    In the box frame each coordinate is linear in t, so the SDF is piecewise: ``sqrt(sum max(q_i, 0)^2)``
+    outside and ``max q_i`` inside, with ``q_i = |p_i| - h_i``.  Its minimum (it is convex) lies at an end,
+    at a breakpoint (``p_i = 0`` or ``p_i = +-h_i``), where two inside pieces ``+-p_i - h_i`` meet, or at
+    the stationary point of an outside piece, a sum of squares over some axes with fixed signs.
+    """
+    dx, dy, dz = p0[0] - prm[0], p0[1] - prm[1], p0[2] - prm[2]
+    a = (prm[3] * dx + prm[6] * dy + prm[9] * dz, prm[4] * dx + prm[7] * dy + prm[10] * dz,
+         prm[5] * dx + prm[8] * dy + prm[11] * dz)
+    u = (prm[3] * ux + prm[6] * uy + prm[9] * uz, prm[4] * ux + prm[7] * uy + prm[10] * uz,
+         prm[5] * ux + prm[8] * uy + prm[11] * uz)
+    h = (prm[12], prm[13], prm[14])
+    count = 0
+    candidates[count], candidates[count + 1] = 0.0, 1.0
+    count += 2
+    for i in range(3):
+        if u[i] != 0.0:
+            for level in (-h[i], 0.0, h[i]):
+                candidates[count] = (level - a[i]) / u[i]
+                count += 1
+    for i in range(3):
+        for j in range(i + 1, 3):
+            for s_i in (-1.0, 1.0):
+                for s_j in (-1.0, 1.0):
+                    slope = s_i * u[i] - s_j * u[j]
+                    if slope != 0.0:
+                        candidates[count] = (h[i] - h[j] - s_i * a[i] + s_j * a[j]) / slope
+                        count += 1
+    for code in range(1, 27):  # each axis inactive, + or -: 3^3 - 1 sign patterns
+        numerator, denominator, rest = 0.0, 0.0, code
+        for i in range(3):
+            sign = rest % 3
+            rest //= 3
+            if sign:
+                s_i = 1.0 if sign == 1 else -1.0
+                numerator -= s_i * u[i] * (s_i * a[i] - h[i])
+                denominator += u[i] * u[i]
+        if denominator > 0.0:
+            candidates[count] = numerator / denominator
+            count += 1
+    return count
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _segment_min_sdf_closed(p0, ux, uy, uz, kind, prm, planes, plane_offsets, triangles, triangle_offsets, out):
+    """min over t of SDF(p0 + t u) for a box or a sphere, exactly: the SDF at every candidate t, the least kept."""
+    candidates = np.empty(64)
+    if kind == _SPHERE:
+        length_squared = ux * ux + uy * uy + uz * uz
+        along = ((prm[0] - p0[0]) * ux + (prm[1] - p0[1]) * uy + (prm[2] - p0[2]) * uz)
+        candidates[0] = along / length_squared if length_squared > 0.0 else 0.0
+        count = 1
+    else:
+        count = _box_segment_candidates(p0, ux, uy, uz, prm, candidates)
+    scratch = np.empty(3)
+    best, best_t = np.inf, 0.0
+    for c in range(count):
+        t = min(1.0, max(0.0, candidates[c]))
+        value = _sdf(p0[0] + t * ux, p0[1] + t * uy, p0[2] + t * uz, kind, prm, planes, plane_offsets, triangles,
+                     triangle_offsets, scratch)
+        if value < best:
+            best, best_t = value, t
+            out[0], out[1], out[2] = scratch[0], scratch[1], scratch[2]
+    return best, best_t
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _segment_min_sdf(p0, p1, kind, prm, planes, plane_offsets, triangles, triangle_offsets, out):
+    """min over t in [0, 1] of SDF(p0 + t (p1 - p0)) (SDF is convex along the segment).
+
+    Boxes and spheres in closed form (the least SDF over the candidate points where the minimum can lie);
+    cylinders and polytopes by golden section.  Returns (distance, t) and writes the obstacle's nearest
+    surface point to ``out``.
     """
     ux, uy, uz = p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]
+    if kind == _BOX or kind == _SPHERE:
+        return _segment_min_sdf_closed(p0, ux, uy, uz, kind, prm, planes, plane_offsets, triangles,
+                                       triangle_offsets, out)
     scratch = np.empty(3)
     low, high = 0.0, 1.0
     left = high - _GOLDEN * (high - low)
@@ -612,8 +689,15 @@ def _segments_reach(starts, ends, thresholds, centers, radii, kinds, parameters,
             dx, dy, dz = cx - t * ux, cy - t * uy, cz - t * uz
             if math.sqrt(dx * dx + dy * dy + dz * dz) - radii[j] >= threshold:
                 continue
-            if not _segment_reaches(starts[s], ux, uy, uz, threshold, kinds[j], parameters[j], planes,
-                                    plane_offsets, triangles, triangle_offsets, scratch):
+            if kinds[j] == _BOX or kinds[j] == _SPHERE:  # closed form: as cheap as the early stops
+                reaches_this = _segment_min_sdf_closed(
+                    starts[s], ux, uy, uz, kinds[j], parameters[j], planes, plane_offsets, triangles,
+                    triangle_offsets, scratch,
+                )[0] >= threshold
+            else:
+                reaches_this = _segment_reaches(starts[s], ux, uy, uz, threshold, kinds[j], parameters[j], planes,
+                                                plane_offsets, triangles, triangle_offsets, scratch)
+            if not reaches_this:
                 reaches = False
                 break
         out[s] = reaches
