@@ -25,10 +25,9 @@ __all__ = ["LADDER_GROWTH", "shortcut_keeping_clearance"]
 LADDER_GROWTH = 1.25
 
 
-def _ladder(ahead):
-    """Node offsets 1 .. ahead tried as shortcut ends: a geometric ladder, ``ahead`` itself last."""
-    steps = np.unique(np.round(LADDER_GROWTH ** np.arange(int(np.log(ahead) / np.log(LADDER_GROWTH)) + 2)))
-    return np.append(steps[steps < ahead], ahead).astype(np.int64)
+def _ladder(longest):
+    """(k,) int: node offsets tried as shortcut ends, a geometric ladder 1, 2, 3, ... up to ``longest``."""
+    return np.unique(np.round(LADDER_GROWTH ** np.arange(int(np.log(longest) / np.log(LADDER_GROWTH)) + 2)))
 
 
 def shortcut_keeping_clearance(
@@ -67,13 +66,27 @@ def shortcut_keeping_clearance(
     if not valid.all():
         return path.copy()
     nodes = np.asarray(node_clearance(path), dtype=float)
-    kept, i, last = [0], 0, len(path) - 1
+    kept = _shortcut_ends(path, nodes, segments_reach, None)
+    if not np.asarray(segments_valid(path[kept]), dtype=bool).all():
+        # the motion validator has the last word: where it refuses a shortcut, ask it at every choice
+        kept = _shortcut_ends(path, nodes, segments_reach, segments_valid)
+    return path[kept]
+
+
+def _shortcut_ends(path, nodes, segments_reach, segments_valid):
+    """list of int: the kept nodes, each the farthest ladder end from the last whose shortcut keeps its budget."""
+    last = len(path) - 1
+    ladder = _ladder(last)
+    kept, i = [0], 0
     while i < last:
-        ends = i + _ladder(last - i)
+        ahead = last - i
+        ends = i + np.append(ladder[ladder < ahead], ahead).astype(np.int64)
         budget = np.minimum.accumulate(nodes[i:])[ends - i]  # the nearest node of each run i .. end
-        reaching = ends[np.asarray(segments_reach(np.repeat(path[i][None], len(ends), axis=0), path[ends], budget))]
-        # the motion validator has the last word; the next node is always a valid end
-        j = next((int(end) for end in reaching[::-1] if end == i + 1 or segments_valid(path[[i, end]])[0]), i + 1)
+        starts = np.broadcast_to(path[i], (len(ends), path.shape[1]))
+        reaching = ends[np.asarray(segments_reach(starts, path[ends], budget), dtype=bool)][::-1]  # farthest first
+        # the next node is always a valid end: its segment is the path's own
+        j = next((int(end) for end in reaching
+                  if end == i + 1 or segments_valid is None or segments_valid(path[[i, end]])[0]), i + 1)
         kept.append(j)
         i = j
-    return path[kept]
+    return kept

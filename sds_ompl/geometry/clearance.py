@@ -424,8 +424,12 @@ def _box_segment_candidates(p0, ux, uy, uz, prm, candidates):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _segment_min_sdf_closed(p0, ux, uy, uz, kind, prm, planes, plane_offsets, triangles, triangle_offsets, out):
-    """min over t of SDF(p0 + t u) for a box or a sphere, exactly: the SDF at every candidate t, the least kept."""
+def _segment_min_sdf_closed(p0, ux, uy, uz, kind, prm, planes, plane_offsets, triangles, triangle_offsets, out,
+                            below=-np.inf):
+    """min over t of SDF(p0 + t u) for a box or a sphere, exactly: the SDF at every candidate t, the least kept.
+
+    With ``below``, the first candidate whose SDF is less is returned at once (the minimum is less too).
+    """
     candidates = np.empty(64)
     if kind == _SPHERE:
         length_squared = ux * ux + uy * uy + uz * uz
@@ -443,6 +447,8 @@ def _segment_min_sdf_closed(p0, ux, uy, uz, kind, prm, planes, plane_offsets, tr
         if value < best:
             best, best_t = value, t
             out[0], out[1], out[2] = scratch[0], scratch[1], scratch[2]
+            if best < below:
+                break
     return best, best_t
 
 
@@ -455,7 +461,7 @@ def _segment_min_sdf(p0, p1, kind, prm, planes, plane_offsets, triangles, triang
     surface point to ``out``.
     """
     ux, uy, uz = p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]
-    if kind == _BOX or kind == _SPHERE:
+    if kind in (_BOX, _SPHERE):
         return _segment_min_sdf_closed(p0, ux, uy, uz, kind, prm, planes, plane_offsets, triangles,
                                        triangle_offsets, out)
     scratch = np.empty(3)
@@ -692,7 +698,7 @@ def _segments_reach(starts, ends, thresholds, centers, radii, kinds, parameters,
             if kinds[j] == _BOX or kinds[j] == _SPHERE:  # closed form: as cheap as the early stops
                 reaches_this = _segment_min_sdf_closed(
                     starts[s], ux, uy, uz, kinds[j], parameters[j], planes, plane_offsets, triangles,
-                    triangle_offsets, scratch,
+                    triangle_offsets, scratch, threshold,
                 )[0] >= threshold
             else:
                 reaches_this = _segment_reaches(starts[s], ux, uy, uz, threshold, kinds[j], parameters[j], planes,
