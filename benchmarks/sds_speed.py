@@ -33,13 +33,14 @@ from sds_ompl.planners import SDS, scene_setup
 from sds_ompl.scene import load_scene
 
 REPO = Path(__file__).resolve().parents[1]
+#: The paper's plain schemes (no repairs, no coarse levels), then the default planner's search.
 SCHEMES = {
-    "fixed 0.1": dict(step=0.1, refinements=0),
-    "fixed 0.01": dict(step=0.01, refinements=0),
-    "variable": dict(step=0.1, variable_step=True, refinements=0),
+    "fixed 0.1": dict(step=0.1, refinements=0, coarse_nodes=()),
+    "fixed 0.01": dict(step=0.01, refinements=0, coarse_nodes=()),
+    "variable": dict(step=0.1, variable_step=True, refinements=0, coarse_nodes=()),
     "reduction": dict(step=0.1, node_reduction=True, variable_step=True, refinements=0),
     "reduction, fixed 0.1": dict(step=0.1, node_reduction=True, refinements=0),
-    "sds (refining)": dict(step=0.1),
+    "sds (coarse to fine, repairs)": dict(step=0.1),
 }
 
 

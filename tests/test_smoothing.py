@@ -32,7 +32,8 @@ def greedy_valid_path(scene, draws):
     path = [np.asarray(scene.start, dtype=float)]
     for point in [*draws, scene.goal]:
         point = np.asarray(point, dtype=float)
-        if valid(np.array([path[-1], point]))[0]:
+        repeated = any((point == earlier).all() for earlier in path)  # each node once: the test maps them back
+        if not repeated and valid(np.array([path[-1], point]))[0]:
             path.append(point)
     return np.array(path)
 
@@ -56,12 +57,8 @@ def test_smoothing_keeps_validity_end_points_and_clearance(data):
     assert valid_by_distance(scene)(smoothed).all() if len(smoothed) > 1 else True
     np.testing.assert_array_equal(smoothed[0], path[0])
     np.testing.assert_array_equal(smoothed[-1], path[-1])
-    indices, first = [], 0
-    for point in smoothed:  # a subsequence, in order (a drawn path may pass a point twice)
-        matches = np.flatnonzero((path[first:] == point).all(axis=1))
-        assert len(matches), f"{point} is not a later node of the path"
-        indices.append(first + int(matches[0]))
-        first = indices[-1] + 1
+    indices = [int(np.flatnonzero((path == point).all(axis=1))[0]) for point in smoothed]
+    assert indices == sorted(set(indices))  # a subsequence, in order
     before, after = path_clearance(scene, path), path_clearance(scene, smoothed)
     assert after.min_clearance >= before.min_clearance - 1e-12
     for (first, second), clearance in zip(zip(indices[:-1], indices[1:]), after.segment_clearance):

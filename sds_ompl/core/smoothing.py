@@ -4,10 +4,12 @@ SDS moves nodes along the coordinate axes, so its paths are staircases: OMPL's s
 large, and the path is longer than it need be.  :func:`shortcut_keeping_clearance` replaces runs of
 nodes by straight segments, greedily from the start, taking the farthest of a geometric ladder of nodes
 ahead (the next, then ever farther by :data:`LADDER_GROWTH`, and the goal) that a straight segment
-reaches (1) valid and (2) with a clearance no smaller than the smallest clearance of the segments it
-replaces.  One batch of exact segment distances per shortcut, so a 100-node path costs about as many
-batches as it keeps nodes.  So the smoothed path is never closer to the obstacles than the path was
-where it was replaced, and never invalid; it is no longer the energy's minimiser, only near it.
+reaches (1) valid and (2) no nearer to the obstacles than the nearest node of the run it replaces (so no
+nearer than the run's segments, each of which ends at one of those nodes); then again over the kept
+nodes, up to :data:`PASSES` times.  One batch of exact segment distances per shortcut, so a 100-node path
+costs about as many batches as it keeps nodes.  The smoothed path is never invalid and never closer to
+the obstacles than the path was where it was replaced; it is no longer the energy's minimiser, only near
+it.
 """
 
 from collections.abc import Callable
@@ -17,12 +19,15 @@ from numpy.typing import ArrayLike, NDArray
 
 from .paths import check_points
 
-__all__ = ["LADDER_GROWTH", "shortcut_keeping_clearance"]
+__all__ = ["LADDER_GROWTH", "PASSES", "shortcut_keeping_clearance"]
 
 #: Ratio between successive shortcut ends tried from a node (in nodes ahead): 1, 2, 3, 4, 5, 6, 8, 10, 12, ...
 #: Measured on the 22 scenes of ``benchmarks/sds_vs_peers.py`` against trying every end: the same median
 #: smoothness ratio class, a fifth of the distance batches.
 LADDER_GROWTH = 1.25
+#: Passes over the path (each over the previous pass's nodes): on the 22 scenes of ``sds_vs_peers.py`` a second
+#: pass lowered the median smoothness from 0.0051 to 0.0037 for 0.15 ms; a third rarely removes a node.
+PASSES = 3
 
 
 def _ladder(longest):
@@ -66,11 +71,17 @@ def shortcut_keeping_clearance(
     if not valid.all():
         return path.copy()
     nodes = np.asarray(node_clearance(path), dtype=float)
-    kept = _shortcut_ends(path, nodes, segments_reach, None)
-    if not np.asarray(segments_valid(path[kept]), dtype=bool).all():
-        # the motion validator has the last word: where it refuses a shortcut, ask it at every choice
-        kept = _shortcut_ends(path, nodes, segments_reach, segments_valid)
-    return path[kept]
+    for _ in range(PASSES):
+        kept = _shortcut_ends(path, nodes, segments_reach, None)
+        if not np.asarray(segments_valid(path[kept]), dtype=bool).all():
+            # the motion validator has the last word: where it refuses a shortcut, ask it at every choice
+            kept = _shortcut_ends(path, nodes, segments_reach, segments_valid)
+        if len(kept) == len(path) or len(kept) < 3:
+            return path[kept]
+        # The kept nodes are nodes of the path, so a later pass's budgets are nodes' distances again: it never
+        # comes nearer than the nodes it replaces, hence never nearer than the first path's segments there.
+        path, nodes = path[kept], nodes[kept]
+    return path
 
 
 def _shortcut_ends(path, nodes, segments_reach, segments_valid):
