@@ -350,3 +350,21 @@ def test_moving_nodes_start_only_the_marked_nodes(cuboid):
         six_direction_search(line, model.packed, model.params, SCHEMES["fixed"], moving_nodes=np.ones(99, bool))
     with pytest.raises(ValueError, match="without coarse levels"):
         six_direction_search(line, model.packed, model.params, SCHEMES["coarse"], moving_nodes=moving)
+
+
+def test_resampling_rounds_as_numpy_interp_does():
+    # The paper's schemes are chaotic near ties: a last-bit difference in a resampled path changes their sweep
+    # counts, so the compiled resampling must give numpy's values to the bit.
+    from sds_ompl.core.paths import resample_path
+
+    rng = np.random.default_rng(11)
+    for trial in range(300):
+        path = rng.normal(size=(int(rng.integers(2, 60)), int(rng.integers(1, 7))))
+        if trial % 3 == 0:
+            path = np.repeat(path, 2, axis=0)  # zero-length segments
+        nodes = int(rng.integers(2, 120))
+        arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))])
+        targets = np.linspace(0.0, arc[-1], nodes)
+        expected = np.column_stack([np.interp(targets, arc, path[:, axis]) for axis in range(path.shape[1])])
+        np.testing.assert_array_equal(resample_path(path, nodes), expected)
+    np.testing.assert_array_equal(resample_path(np.zeros((3, 2)), 4), np.zeros((4, 2)))

@@ -80,7 +80,9 @@ def resample_path(path: ArrayLike, nodes: int) -> NDArray[np.float64]:
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def _resample(path, nodes):
     # Compiled because the search resamples between its coarse-to-fine levels, where numpy's ten calls cost
-    # as much as a sweep.
+    # as much as a sweep.  It rounds as np.linspace and np.interp do (the same targets, the same slope
+    # formula), so it returns their values to the bit: the paper's schemes are chaotic enough near ties that
+    # a last-bit difference in a resampled path changes their sweep counts.
     count, dimension = path.shape
     arc = np.zeros(count)
     for i in range(1, count):
@@ -91,19 +93,20 @@ def _resample(path, nodes):
         arc[i] = arc[i - 1] + math.sqrt(squared)
     resampled = np.empty((nodes, dimension))
     total = arc[count - 1]
+    spacing = total / (nodes - 1)
     segment = 0
     for k in range(nodes):
-        target = total * k / (nodes - 1)
+        target = k * spacing if k < nodes - 1 else total
         while segment < count - 2 and arc[segment + 1] <= target:
             segment += 1
-        length = arc[segment + 1] - arc[segment]
-        t = (target - arc[segment]) / length if length > 0.0 else 0.0
-        t = min(max(t, 0.0), 1.0)
+        if target >= total or total == 0.0:
+            resampled[k] = path[count - 1] if total > 0.0 else path[0]
+            continue
+        run = arc[segment + 1] - arc[segment]
         for axis in range(dimension):
-            a = path[segment, axis]
-            resampled[k, axis] = a + t * (path[segment + 1, axis] - a)
+            slope = (path[segment + 1, axis] - path[segment, axis]) / run
+            resampled[k, axis] = slope * (target - arc[segment]) + path[segment, axis]
     resampled[0] = path[0]
-    resampled[nodes - 1] = path[count - 1]
     return resampled
 
 
