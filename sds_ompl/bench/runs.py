@@ -50,11 +50,13 @@ if TYPE_CHECKING:
 
     from ..scene.loader import Scene
 
-__all__ = ["WARM_UP_LIMIT", "run_seed", "reseed_ompl", "resident_megabytes", "SceneRunner"]
+__all__ = ["WARM_UP_LIMIT", "WARM_UP_SOLVES", "run_seed", "reseed_ompl", "resident_megabytes", "SceneRunner"]
 
-#: Seconds of the one untimed solve each planner instance makes before its first timed run (at most the
+#: Seconds of the untimed solves each planner instance makes before its first timed run (each at most the
 #: time limit): a first solve pays for allocations and cold caches that the runs after it do not.
 WARM_UP_LIMIT = 0.1
+#: Most untimed warm-up solves of a planner instance, within WARM_UP_LIMIT seconds in all.
+WARM_UP_SOLVES = 8
 
 
 def run_seed(seed: int, scene_name: str, planner: str, run: int) -> int:
@@ -221,8 +223,15 @@ class SceneRunner:
             if planner_name not in self._warm:  # the first solve of an instance is cold: not counted
                 if notify is not None:
                     notify("start")
-                setup.clear()
-                setup.solve(ob.timedPlannerTerminationCondition(min(self.time_limit, WARM_UP_LIMIT)))
+                # Several short solves, not one: the first few solves of a fresh worker run slower (caches,
+                # branch predictors), by 30-100 % for sub-millisecond SDS solves; WARM_UP_LIMIT bounds the lot.
+                warm_until = time.perf_counter() + WARM_UP_LIMIT
+                for _ in range(WARM_UP_SOLVES):
+                    setup.clear()
+                    left = warm_until - time.perf_counter()
+                    setup.solve(ob.timedPlannerTerminationCondition(max(1e-3, min(self.time_limit, left))))
+                    if time.perf_counter() >= warm_until:
+                        break
                 self._warm.add(planner_name)
             reseed_ompl(seed)
             if isinstance(planner, IRRT):

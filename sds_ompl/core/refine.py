@@ -24,13 +24,13 @@ __all__ = ["REPAIR_RADIUS", "REPAIR_WEIGHT_FACTOR", "REPAIRS", "RefinedSearch", 
 
 #: The ways to repair a colliding minimum, see the module text.
 REPAIRS = ("weight", "step")
-#: Collision weight factor of each ``"weight"`` repair.  Measured on the 22 scenes of
-#: ``benchmarks/sds_vs_peers.py`` (search and repairs alone, medians of 5): halving the step 0.41 ms median,
-#: 0.52 ms mean, 2.06 ms at most; doubling the weight 0.36/0.41/0.87 ms; four times 0.36/0.40/0.80 ms and the
-#: largest median clearance (0.168 against 0.135); every variant solved all 22.
+#: Collision weight factor of each ``"weight"`` repair.  ``benchmarks/sds_search_schemes.py`` (22 scenes,
+#: search and repairs alone): with 25 then 100 nodes, halving the step took 0.42 ms median, 0.53 ms mean,
+#: 1.99 ms at most and left a median clearance of 0.135; four times the weight 0.32/0.40/0.88 ms and 0.168;
+#: both solved all 22.
 REPAIR_WEIGHT_FACTOR = 4.0
 
-#: Nodes on either side of a colliding segment that a repair starts moving.  Measured on the 22 scenes of
+#: Nodes on either side of a colliding segment that a repair starts moving.  Tried on the 22 scenes of
 #: ``benchmarks/sds_vs_peers.py`` with step halving: 2 gave the lowest median solve time; 5, or every node,
 #: cost 1.3-1.4x as much and solved the same scenes.
 REPAIR_RADIUS = 2

@@ -159,8 +159,11 @@ class SDS(PythonPlanner):
     coarse_nodes : sequence of int or None
         Coarse-to-fine levels of a search from the straight line (see
         :class:`~sds_ompl.core.search.SearchOptions`): ``None`` is one level
-        at a quarter of ``nodes`` (25 of 100; none below 20 nodes or with
-        ``node_reduction``), ``()`` none, the paper's schemes.  Seed paths
+        at a quarter of ``nodes`` (25 of 100) with ``obstacles``, none below
+        20 nodes, with ``node_reduction`` or with a ``clearance_fn`` or the
+        checker's ``clearance()`` (on the arm's joint space a coarse level
+        doubled the joint path and the time); ``()`` none, the paper's
+        schemes.  Seed paths
         (``seed_path``, a seed or fallback planner's) are refined at the full
         count.
     max_iterations : int
@@ -359,7 +362,9 @@ class SDS(PythonPlanner):
         if self._coarse_nodes is not None:
             return self._coarse_nodes
         nodes = self._params.nodes
-        return ((nodes + 3) // 4,) if nodes >= 20 and not self._options.node_reduction else ()
+        if nodes < 20 or self._options.node_reduction or self._obstacles is None:
+            return ()
+        return ((nodes + 3) // 4,)
 
     @coarse_nodes.setter
     def coarse_nodes(self, value: Sequence[int] | None) -> None:
