@@ -10,6 +10,7 @@ approximate solution (OMPL's meaning: valid, short of the goal), else no
 solution.  The full search result stays on the planner for inspection.
 """
 
+import collections
 import functools
 import warnings
 from collections.abc import Callable, Sequence
@@ -33,7 +34,7 @@ from .base import PythonPlanner
 from .problem import array_to_path, path_to_array, segments_valid_function, set_state
 from .validity import space_bounds
 
-__all__ = ["SDS", "SDSWarning", "clearance_energy", "PAPER_STEP", "PAPER_WORKSPACE"]
+__all__ = ["SDS", "SDSWarning", "clearance_energy", "PAPER_STEP", "PAPER_WORKSPACE", "RUN_LOG_KEPT"]
 
 #: The paper's step ``delta`` (Section 3.1), in energy model units: 0.1 in its 10-unit workspace.
 PAPER_STEP = 0.1
@@ -89,6 +90,10 @@ def _checker_clearance(si):
 
 def _overrides_clearance(checker) -> bool:
     return type(checker).clearance is not ob.StateValidityChecker.clearance
+
+
+#: Runs that ``SDS.run_log`` keeps (the latest), so that a long loop of solves does not grow without bound.
+RUN_LOG_KEPT = 10_000
 
 
 @functools.lru_cache(maxsize=64)
@@ -236,8 +241,9 @@ class SDS(PythonPlanner):
         path of no higher energy), ``"start"`` (start satisfies the goal) or
         ``"none"``.
     run_log : list of dict
-        One summary per ``solve()``, kept across ``clear()`` so that the runs
-        of an ``ompl.tools.Benchmark`` can be read afterwards.
+        One summary per ``solve()`` (the latest :data:`RUN_LOG_KEPT`), kept
+        across ``clear()`` so that the runs of an ``ompl.tools.Benchmark`` can
+        be read afterwards.
     """
 
     def __init__(
@@ -293,7 +299,7 @@ class SDS(PythonPlanner):
         self._clearance = None  # the smoothing pass's exact distances, built at its first use
         self._warned = False
         self.seed_path = seed_path
-        self._runs = []
+        self._runs = collections.deque(maxlen=RUN_LOG_KEPT)
         self._forget()
 
     @staticmethod
@@ -634,11 +640,11 @@ class SDS(PythonPlanner):
         """list of dict: one summary per ``solve()`` (see the class docstring)."""
         # The initial energy is evaluated here, when asked for: after a coarse-to-fine search it costs a full
         # evaluation of the straight line, as much as a short search.
-        return [dict(summary, initial_energy=first.initial_energy) for first, summary in self._runs]
+        return [dict(summary, initial_energy=float(initial_energy_of())) for initial_energy_of, summary in self._runs]
 
     def _run_summary(self):
         result = self.last_result
-        return self.last_results[0], {
+        return self.last_results[0].initial_energy_of, {
             "iterations": self.iterations,
             "refinements": self.refinements_used,
             "total_energy": self.final_energy,
