@@ -7,8 +7,9 @@ Each repair searches on from that minimum either with a heavier collision
 weight (``repair="weight"``: ``w_c`` times :data:`REPAIR_WEIGHT_FACTOR`,
 the default) or with half the step (``repair="step"``).  Only the nodes
 near the colliding segments start moving (the rest of the path has
-converged, and a node joins in as soon as a neighbour moves).  Validity is judged by an injected ``segments_valid``
-callable, so this module knows nothing of OMPL or of any collision library.
+converged, and a node joins in as soon as a neighbour moves).  Validity
+is judged by an injected ``segments_valid`` callable, so this module knows
+nothing of OMPL or of any collision library.
 """
 
 from collections.abc import Callable
@@ -118,7 +119,7 @@ def search_with_refinement(
     repair : {"weight", "step"}
         Each repair multiplies the collision weight by :data:`REPAIR_WEIGHT_FACTOR` (the step stays), or
         halves the step (the weight stays).  Either way the energy is the paper's network; a weight repair
-        returns a path that minimises it with a heavier weight near the obstacles it had touched.
+        returns a minimum of it with the heavier weight, reached from the nodes near the collisions.
 
     Returns
     -------

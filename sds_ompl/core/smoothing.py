@@ -21,9 +21,9 @@ from .paths import check_points
 
 __all__ = ["LADDER_GROWTH", "PASSES", "shortcut_keeping_clearance"]
 
-#: Ratio between successive shortcut ends tried from a node (in nodes ahead): 1, 2, 3, 4, 5, 6, 8, 10, 12, ...
-#: Measured on the 22 scenes of ``benchmarks/sds_vs_peers.py`` against trying every end: the same median
-#: smoothness ratio class, a fifth of the distance batches.
+#: Ratio between successive shortcut ends tried from a node (in nodes ahead): 1, 2, 3, 4, 5, 6, 7, 9, 12, ...
+#: On the `sds` paths of the 22 scenes of ``benchmarks/sds_vs_peers.py`` (one pass), 1.1 gave a median
+#: smoothness of 0.0066 against 0.0051 for 1.25, in the same time (0.86 ms a path).
 LADDER_GROWTH = 1.25
 #: Passes over the path (each over the previous pass's nodes): on the 22 scenes of ``sds_vs_peers.py`` a second
 #: pass lowered the median smoothness from 0.0051 to 0.0037 for 0.15 ms; a third rarely removes a node.
