@@ -306,3 +306,25 @@ def test_a_segment_along_a_seam_of_the_corner_trap_collides():
     scene = load_scene(SCENES / "mesh_corner_trap.yaml")
     segment = np.array([[6.8539, 6.5, 6.5], [6.8539, 8.5, 6.5]])  # inside the wall, along CoACD's seam
     assert not path_clearance(scene, segment).collision_free
+
+
+@pytest.mark.parametrize("obstacle", [BOX, ROTATED_BOX, SPHERE], ids=["box", "rotated-box", "sphere"])
+def test_closed_form_segment_distance_is_the_minimum_along_the_segment(obstacle):
+    """Boxes and spheres are minimised along a segment in closed form: no sample of the segment is nearer,
+    and the nearest sample is within the samples' spacing (the SDF is 1-Lipschitz)."""
+    scene = scene_with(obstacle)
+    world = scene.geometry.clearance
+    rng = np.random.default_rng(3)
+    starts = rng.uniform(-4.0, 4.0, (300, 3))
+    ends = starts + rng.normal(0.0, 3.0, (300, 3))
+    ends[:20] = -starts[:20]  # through the middle
+    ends[20:40] = starts[20:40] + rng.normal(0.0, 1e-3, (20, 3))  # short ones
+    closed = segment_distances(world, starts, ends)
+    samples = 4001
+    fractions = np.linspace(0.0, 1.0, samples)
+    for start, end, distance in zip(starts, ends, closed):
+        along = start + fractions[:, None] * (end - start)
+        sampled = world.signed_distance(along)[0].min(axis=1)
+        spacing = np.linalg.norm(end - start) / (samples - 1)
+        assert distance <= sampled.min() + 1e-12
+        assert distance >= sampled.min() - spacing - 1e-12

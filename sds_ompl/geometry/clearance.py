@@ -215,8 +215,6 @@ def _box_axis(local, half):
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def _box_sdf(px, py, pz, prm, out):
-    # Scalars only: this runs in the golden-section loops, where two small arrays per call cost more than the
-    # arithmetic.
     dx, dy, dz = px - prm[0], py - prm[1], pz - prm[2]
     # local = R^T d with R stored row-major in prm[3:12]
     local_x = prm[3] * dx + prm[6] * dy + prm[9] * dz
