@@ -79,10 +79,18 @@ def reseed_ompl(seed: int) -> None:
         ou.setLogLevel(level)
 
 
+_STATM = {}  # pid -> an open descriptor of /proc/self/statm (a forked child opens its own)
+
+
 def resident_megabytes() -> float:
     """float: this process's resident memory in MB (OMPL's ``getProcessMemoryUsage``); 0 where unknown."""
+    # Read after every run: one pread of a descriptor kept open, rather than opening the file each time,
+    # which made the next sub-millisecond SDS solve about 8 % slower.
     try:
-        pages = int(Path("/proc/self/statm").read_text().split()[1])
+        descriptor = _STATM.get(os.getpid())
+        if descriptor is None:
+            descriptor = _STATM[os.getpid()] = os.open("/proc/self/statm", os.O_RDONLY)
+        pages = int(os.pread(descriptor, 128, 0).split()[1])
     except (OSError, ValueError, IndexError):
         return 0.0
     return pages * os.sysconf("SC_PAGE_SIZE") / (1024.0 * 1024.0)
