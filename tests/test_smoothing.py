@@ -45,15 +45,17 @@ def split_segments(path, parts):
     return np.vstack([*pieces, path[-1:]])
 
 
-@given(st.data())
-def test_smoothing_keeps_validity_end_points_and_clearance(data):
+@pytest.mark.parametrize("scope", ["run", "path"])
+@given(data=st.data())
+def test_smoothing_keeps_validity_end_points_and_clearance(scope, data):
     scene = SCENES[data.draw(st.sampled_from(sorted(SCENES)))]
     coordinate = st.floats(0.0, 10.0, allow_nan=False)
     draws = data.draw(st.lists(st.tuples(coordinate, coordinate, coordinate), min_size=1, max_size=12))
     path = greedy_valid_path(scene, draws)
     path = split_segments(path, data.draw(st.integers(1, 8)))  # denser, same polyline: more to shortcut
     assert valid_by_distance(scene)(path).all()
-    smoothed = shortcut_keeping_clearance(path, *distances_of(scene), valid_by_distance(scene))
+    smoothed = shortcut_keeping_clearance(path, *distances_of(scene), valid_by_distance(scene), scope=scope,
+                                          segment_clearance=lambda s, e: segment_distances(scene.geometry.clearance, s, e))
     assert valid_by_distance(scene)(smoothed).all() if len(smoothed) > 1 else True
     np.testing.assert_array_equal(smoothed[0], path[0])
     np.testing.assert_array_equal(smoothed[-1], path[-1])
@@ -61,8 +63,9 @@ def test_smoothing_keeps_validity_end_points_and_clearance(data):
     assert indices == sorted(set(indices))  # a subsequence, in order
     before, after = path_clearance(scene, path), path_clearance(scene, smoothed)
     assert after.min_clearance >= before.min_clearance - 1e-12
-    for (first, second), clearance in zip(zip(indices[:-1], indices[1:]), after.segment_clearance):
-        assert clearance >= before.segment_clearance[first:second].min() - 1e-12  # never closer where replaced
+    if scope == "run":
+        for (first, second), clearance in zip(zip(indices[:-1], indices[1:]), after.segment_clearance):
+            assert clearance >= before.segment_clearance[first:second].min() - 1e-12  # never closer where replaced
     assert path_length(smoothed) <= path_length(path) + 1e-9
 
 
@@ -122,3 +125,32 @@ def test_point_distances_are_the_nearest_obstacles_signed_distance():
     np.testing.assert_allclose(point_distances(world, points), world.signed_distance(points)[0].min(axis=1))
     zero_length = segment_distances(world, points, points)
     np.testing.assert_allclose(point_distances(world, points), zero_length, atol=1e-9)
+
+
+def test_the_path_scope_needs_the_segment_distances_and_a_known_scope():
+    path = np.array([[0.0, 0, 0], [1, 0, 0], [2, 0, 0]])
+    callables = (lambda points: np.ones(len(points)), lambda starts, ends, thresholds: np.ones(len(starts), bool),
+                 lambda points: np.ones(len(points) - 1, bool))
+    with pytest.raises(ValueError, match="needs segment_clearance"):
+        shortcut_keeping_clearance(path, *callables, scope="path")
+    with pytest.raises(ValueError, match="scope must be one of"):
+        shortcut_keeping_clearance(path, *callables, scope="everywhere")
+
+
+@pytest.mark.parametrize("seed", sorted(SCENES))
+def test_the_paths_minimum_asks_only_segments_that_could_be_below_it_and_is_exact(seed):
+    from sds_ompl.core.smoothing import _path_minimum
+
+    scene = SCENES[seed]
+    world = scene.geometry.clearance
+    path = greedy_valid_path(scene, np.random.default_rng(seed).uniform(0.0, 10.0, (12, 3)))
+    path = split_segments(path, 10)
+    asked = []
+
+    def counted(starts, ends):
+        asked.append(len(starts))
+        return segment_distances(world, starts, ends)
+
+    minimum = _path_minimum(path, point_distances(world, path), counted)
+    assert minimum == segment_distances(world, path[:-1], path[1:]).min()
+    assert sum(asked) < len(path) - 1  # the node distances ruled some segments out

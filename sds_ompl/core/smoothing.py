@@ -19,7 +19,10 @@ from numpy.typing import ArrayLike, NDArray
 
 from .paths import check_points
 
-__all__ = ["LADDER_GROWTH", "PASSES", "shortcut_keeping_clearance"]
+__all__ = ["LADDER_GROWTH", "PASSES", "SCOPES", "shortcut_keeping_clearance"]
+
+#: What a shortcut must keep: the clearance of the run it replaces, or the whole path's minimum.
+SCOPES = ("run", "path")
 
 #: Ratio between successive shortcut ends tried from a node (in nodes ahead): 1, 2, 3, 4, 5, 6, 7, 9, 12, ...
 #: On the `sds` paths of the 22 scenes of ``benchmarks/sds_vs_peers.py`` (one pass), 1.1 gave a median
@@ -40,12 +43,18 @@ def shortcut_keeping_clearance(
     node_clearance: Callable[[NDArray[np.float64]], NDArray[np.float64]],
     segments_reach: Callable[[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]], NDArray[np.bool_]],
     segments_valid: Callable[[NDArray[np.float64]], NDArray[np.bool_]],
+    scope: str = "run",
+    segment_clearance: Callable[[NDArray[np.float64], NDArray[np.float64]], NDArray[np.float64]] | None = None,
 ) -> NDArray[np.float64]:
-    """Shortcut a valid path without lowering its clearance where it is shortcut.
+    """Shortcut a valid path without lowering its clearance where it is shortcut, or anywhere below its own.
 
-    A shortcut from node ``i`` to node ``j`` must stay at least as far from the obstacles as the nearest of
-    the nodes ``i .. j``: never nearer than the segments it replaces, whose distance is at most their end
-    nodes'.
+    ``scope="run"``: a shortcut from node ``i`` to node ``j`` must stay at least as far from the obstacles
+    as the nearest of the nodes ``i .. j``: never nearer than the segments it replaces, whose distance is
+    at most their end nodes'.  ``scope="path"``: every shortcut must stay at least as far as the path's
+    own minimum clearance over its segments, so the smoothed path's minimum clearance is never below the
+    path's; shortcuts may then pass nearer to an obstacle than the part they replace did, down to that
+    minimum, which leaves fewer and longer segments (on the 22 scenes of ``sds_vs_peers.py``, median
+    smoothness 0.0019 against 0.0037 for ``"run"``).
 
     Parameters
     ----------
@@ -58,12 +67,20 @@ def shortcut_keeping_clearance(
         distance to the obstacles is at least its threshold.
     segments_valid : callable
         ``(m, n) -> (m - 1,) bool``: which segments of a polyline are valid (the motion validator).
+    scope : {"run", "path"}
+    segment_clearance : callable or None
+        ``(starts (k, n), ends (k, n)) -> (k,)``: each segment's minimum distance to the obstacles; needed
+        for ``scope="path"`` (asked only for the segments that the node distances cannot rule out).
 
     Returns
     -------
     smoothed : (p, n) float
         A subsequence of ``path`` with the same end points; ``path`` itself when it is invalid.
     """
+    if scope not in SCOPES:
+        raise ValueError(f"scope must be one of {SCOPES}, got {scope!r}")
+    if scope == "path" and segment_clearance is None:
+        raise ValueError('scope="path" needs segment_clearance, the segments\' exact distances')
     path = check_points(path, dimension=None)
     if len(path) < 3:
         return path.copy()
@@ -71,6 +88,8 @@ def shortcut_keeping_clearance(
     if not valid.all():
         return path.copy()
     nodes = np.asarray(node_clearance(path), dtype=float)
+    if scope == "path":
+        nodes = np.full(len(path), _path_minimum(path, nodes, segment_clearance))
     for _ in range(PASSES):
         kept = _shortcut_ends(path, nodes, segments_reach, None)
         if not np.asarray(segments_valid(path[kept]), dtype=bool).all():
@@ -78,10 +97,26 @@ def shortcut_keeping_clearance(
             kept = _shortcut_ends(path, nodes, segments_reach, segments_valid)
         if len(kept) == len(path) or len(kept) < 3:
             return path[kept]
-        # The kept nodes are nodes of the path, so a later pass's budgets are nodes' distances again: it never
-        # comes nearer than the nodes it replaces, hence never nearer than the first path's segments there.
+        # The kept nodes are nodes of the path, so a later pass's budgets are nodes' distances again (or the
+        # first path's minimum): it never comes nearer than the first path's segments there (or anywhere).
         path, nodes = path[kept], nodes[kept]
     return path
+
+
+def _path_minimum(path, nodes, segment_clearance):
+    """float: the path's minimum distance over its segments, asking only for segments that could be below it.
+
+    The distance is 1-Lipschitz, so a segment of length ``l`` between nodes at distances ``a`` and ``b``
+    stays at least ``(a + b - l) / 2`` away; the nearest node is an upper bound of the minimum.
+    """
+    lengths = np.linalg.norm(np.diff(path, axis=0), axis=1)
+    lower = 0.5 * (nodes[:-1] + nodes[1:] - lengths)
+    nearest_node = float(nodes.min())
+    candidates = np.flatnonzero(lower < nearest_node)
+    if not len(candidates):
+        return nearest_node
+    exact = np.asarray(segment_clearance(path[candidates], path[candidates + 1]), dtype=float)
+    return min(nearest_node, float(exact.min()))
 
 
 def _shortcut_ends(path, nodes, segments_reach, segments_valid):

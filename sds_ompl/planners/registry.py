@@ -57,7 +57,7 @@ _SDS_SPECS = [
                             "near collisions while the path collides, then refining RRT-Connect's path if it "
                             "still collides"),
     PlannerSpec("sds-smooth", "sds", sds_options={"smooth": True}, fallback="RRTConnect",
-                description="sds, its exact path shortcut without lowering its clearance (fewer nodes)"),
+                description="sds, its exact path shortcut never below its minimum clearance (fewer nodes)"),
     PlannerSpec("sds-0.1", "sds", sds_options={"refinements": 0, "coarse_nodes": ()},
                 description="paper scheme: fixed step 0.1"),
     PlannerSpec("sds-0.01", "sds", sds_options={"model_step": 0.01, "refinements": 0, "coarse_nodes": ()},

@@ -26,8 +26,8 @@ from ..core.energy import EnergyParams, ObstacleEnergy, PackedObstacles, sigmoid
 from ..core.paths import resample_path, straight_line
 from ..core.refine import REPAIRS, search_with_refinement
 from ..core.search import SearchOptions
-from ..core.smoothing import shortcut_keeping_clearance
-from ..geometry.clearance import point_distances, segments_reach
+from ..core.smoothing import SCOPES, shortcut_keeping_clearance
+from ..geometry.clearance import point_distances, segment_distances, segments_reach
 from ..geometry.primitives import obstacle_dimension
 from ..geometry.world import ObstacleGeometry
 from .base import PythonPlanner
@@ -135,10 +135,14 @@ class SDS(PythonPlanner):
         lies in collision): this planner then runs on the same problem within what is left of the
         termination condition, and SDS refines its path as with ``seed_planner``.  The registry's ``sds``
         falls back on RRT-Connect.
-    smooth : bool
-        Shortcut the exact path before returning it, never closer to the obstacles than the segments it
-        replaces (:func:`sds_ompl.core.smoothing.shortcut_keeping_clearance`): fewer nodes, a shorter and
-        smoother path, no longer the energy's minimiser; ``last_unsmoothed_path`` keeps SDS's own.
+    smooth : bool or {"path", "run"}
+        Shortcut the exact path before returning it
+        (:func:`sds_ompl.core.smoothing.shortcut_keeping_clearance`): ``True``
+        or ``"path"`` never below the path's own minimum clearance, ``"run"``
+        never nearer to the obstacles than the nodes each shortcut replaces
+        (stricter, less smooth).  Fewer nodes, a shorter and smoother path,
+        no longer the energy's minimiser; ``last_unsmoothed_path`` keeps
+        SDS's own.
         Needs ``obstacles`` in 3-D (their exact segment distances).
     simplify_seed : bool
         Shortcut the seed's path with OMPL's ``PathSimplifier`` (within the
@@ -249,7 +253,7 @@ class SDS(PythonPlanner):
     def __init__(
         self, si: ob.SpaceInformation, obstacles: Any = None, *, clearance_fn: Callable | None = None,
         seed_planner: ob.Planner | None = None, simplify_seed: bool = False, step: float | None = None,
-        fallback_planner: ob.Planner | None = None, smooth: bool = False,
+        fallback_planner: ob.Planner | None = None, smooth: bool | str = False,
         model_step: float = PAPER_STEP,
         nodes: int | None = None, temperature: float | None = None, collision_weight: float | None = None,
         variable_step: bool = False, node_reduction: bool = False, max_iterations: int = 10_000,
@@ -290,7 +294,9 @@ class SDS(PythonPlanner):
         self._check_obstacle_dimension()
         self.seed_planner = seed_planner
         self.fallback_planner = fallback_planner
-        self.smooth = bool(smooth)
+        if smooth not in (False, True, *SCOPES):
+            raise ValueError(f"smooth must be False, True or one of {SCOPES}, got {smooth!r}")
+        self.smooth = "path" if smooth is True else smooth
         if self.smooth and (obstacles is None or isinstance(obstacles, PackedObstacles) or self.dimension != 3):
             raise ValueError("smooth=True needs obstacles in 3-D: the pass keeps their exact segment distances")
         self.simplify_seed = bool(simplify_seed)
@@ -619,7 +625,8 @@ class SDS(PythonPlanner):
             points = shortcut_keeping_clearance(
                 points, lambda nodes: point_distances(world, nodes),
                 lambda starts, ends, thresholds: segments_reach(world, starts, ends, thresholds),
-                segments_valid_function(self.getSpaceInformation()),
+                segments_valid_function(self.getSpaceInformation()), scope=self.smooth,
+                segment_clearance=lambda starts, ends: segment_distances(world, starts, ends),
             )
         self.last_path = points
         path = array_to_path(self.getSpaceInformation(), points)
