@@ -275,3 +275,14 @@ def test_coarse_levels_follow_the_node_count_and_the_paper_schemes_have_none():
         SDS(si, scene, coarse_nodes=(25,), node_reduction=True)
     with pytest.raises(ValueError, match="repair must be one of"):
         SDS(si, scene, repair="louder")
+
+
+def test_smooth_takes_true_false_or_a_scope_and_nothing_else():
+    scene = load_scene(SCENES / "paper_single_cuboid.yaml")
+    setup, _ = scene_setup(scene)
+    si = setup.getSpaceInformation()
+    assert [SDS(si, scene, smooth=value).smooth for value in (True, False, "run", "path")] == [
+        "path", False, "run", "path"]
+    for value in (1, 0, "yes"):
+        with pytest.raises(ValueError, match="smooth must be False, True or one of"):
+            SDS(si, scene, smooth=value)

@@ -294,9 +294,11 @@ class SDS(PythonPlanner):
         self._check_obstacle_dimension()
         self.seed_planner = seed_planner
         self.fallback_planner = fallback_planner
-        if smooth not in (False, True, *SCOPES):
+        if isinstance(smooth, (bool, np.bool_)):
+            smooth = "path" if smooth else False
+        elif smooth not in SCOPES:  # 1 or 0 are refused too: True or False say what they mean
             raise ValueError(f"smooth must be False, True or one of {SCOPES}, got {smooth!r}")
-        self.smooth = "path" if smooth is True else smooth
+        self.smooth = smooth
         if self.smooth and (obstacles is None or isinstance(obstacles, PackedObstacles) or self.dimension != 3):
             raise ValueError("smooth=True needs obstacles in 3-D: the pass keeps their exact segment distances")
         self.simplify_seed = bool(simplify_seed)
