@@ -451,18 +451,27 @@ def _segment_min_sdf_closed(p0, ux, uy, uz, kind, prm, planes, plane_offsets, tr
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _segment_min_sdf(p0, p1, kind, prm, planes, plane_offsets, triangles, triangle_offsets, out):
-    """min over t in [0, 1] of SDF(p0 + t (p1 - p0)) (SDF is convex along the segment).
+def _golden_min_sdf(p0, ux, uy, uz, kind, prm, planes, plane_offsets, triangles, triangle_offsets, out, threshold):
+    """(min over t of SDF(p0 + t u), its t) by golden section, or, with a finite ``threshold``, stopped early.
 
-    Boxes and spheres in closed form (the least SDF over the candidate points where the minimum can lie);
-    cylinders and polytopes by golden section.  Returns (distance, t) and writes the obstacle's nearest
-    surface point to ``out``.
+    The full search (``threshold = -inf``) runs every step and takes the least of the ends and the bracket's
+    middle.  With a threshold it evaluates the same points in the same order and stops with the comparison
+    the full search would give: at a point clearly below the threshold (the minimum is lower still; that
+    SDF is returned), or once the SDF's 1-Lipschitz bound proves every point of the bracket, which holds the
+    minimum of the convex SDF, clearly above it (that bound is returned); a near tie runs to the end.  The
+    ends are tried first then.  ``out`` gets the nearest surface point only from a full search.
     """
-    ux, uy, uz = p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]
-    if kind in (_BOX, _SPHERE):
-        return _segment_min_sdf_closed(p0, ux, uy, uz, kind, prm, planes, plane_offsets, triangles,
-                                       triangle_offsets, out)
     scratch = np.empty(3)
+    early = threshold > -np.inf
+    if early:
+        for t in (0.0, 1.0):
+            value = _sdf(p0[0] + t * ux, p0[1] + t * uy, p0[2] + t * uz, kind, prm, planes, plane_offsets,
+                         triangles, triangle_offsets, scratch)
+            if value < threshold:
+                return value, t
+    length = math.sqrt(ux * ux + uy * uy + uz * uz)
+    # the margin keeps rounding from deciding a near tie that the full search, run to its end, decides
+    margin = 1e-12 * (1.0 + abs(threshold)) if early else 0.0
     low, high = 0.0, 1.0
     left = high - _GOLDEN * (high - low)
     right = low + _GOLDEN * (high - low)
@@ -471,6 +480,12 @@ def _segment_min_sdf(p0, p1, kind, prm, planes, plane_offsets, triangles, triang
     f_right = _sdf(p0[0] + right * ux, p0[1] + right * uy, p0[2] + right * uz, kind, prm,
                    planes, plane_offsets, triangles, triangle_offsets, scratch)
     for _ in range(_SEARCH_STEPS):
+        if early:
+            nearer = min(f_left, f_right)
+            if nearer < threshold - margin:
+                return nearer, left if f_left <= f_right else right
+            if nearer - length * (high - low) > threshold + margin:
+                return nearer - length * (high - low), 0.5 * (low + high)
         if f_left <= f_right:
             high, right, f_right = right, left, f_left
             left = high - _GOLDEN * (high - low)
@@ -489,6 +504,22 @@ def _segment_min_sdf(p0, p1, kind, prm, planes, plane_offsets, triangles, triang
             best, best_t = value, t
             out[0], out[1], out[2] = scratch[0], scratch[1], scratch[2]
     return best, best_t
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _segment_min_sdf(p0, p1, kind, prm, planes, plane_offsets, triangles, triangle_offsets, out):
+    """min over t in [0, 1] of SDF(p0 + t (p1 - p0)) (SDF is convex along the segment).
+
+    Boxes and spheres in closed form (the least SDF over the candidate points where the minimum can lie);
+    cylinders and polytopes by golden section.  Returns (distance, t) and writes the obstacle's nearest
+    surface point to ``out``.
+    """
+    ux, uy, uz = p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]
+    if kind in (_BOX, _SPHERE):
+        return _segment_min_sdf_closed(p0, ux, uy, uz, kind, prm, planes, plane_offsets, triangles,
+                                       triangle_offsets, out)
+    return _golden_min_sdf(p0, ux, uy, uz, kind, prm, planes, plane_offsets, triangles, triangle_offsets, out,
+                           -np.inf)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -576,6 +607,16 @@ def path_clearance(scene_or_world, path: ArrayLike) -> PathClearance:
     return clearance_from_distances(path, distances, parameters_t, nearest, world.owners)
 
 
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _sphere_bound(start, ux, uy, uz, length_squared, center, radius):
+    """A lower bound of a segment's distance to whatever its bounding sphere (``center``, ``radius``) holds."""
+    cx, cy, cz = center[0] - start[0], center[1] - start[1], center[2] - start[2]
+    t = (cx * ux + cy * uy + cz * uz) / length_squared if length_squared > 0.0 else 0.0
+    t = min(1.0, max(0.0, t))
+    dx, dy, dz = cx - t * ux, cy - t * uy, cz - t * uz
+    return math.sqrt(dx * dx + dy * dy + dz * dz) - radius
+
+
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def _segments_sdf(starts, ends, centers, radii, kinds, parameters, planes, plane_offsets, triangles,
                   triangle_offsets, out):
@@ -590,11 +631,7 @@ def _segments_sdf(starts, ends, centers, radii, kinds, parameters, planes, plane
         ux, uy, uz = ends[s, 0] - starts[s, 0], ends[s, 1] - starts[s, 1], ends[s, 2] - starts[s, 2]
         length_squared = ux * ux + uy * uy + uz * uz
         for j in range(kinds.shape[0]):
-            cx, cy, cz = centers[j, 0] - starts[s, 0], centers[j, 1] - starts[s, 1], centers[j, 2] - starts[s, 2]
-            t = (cx * ux + cy * uy + cz * uz) / length_squared if length_squared > 0.0 else 0.0
-            t = min(1.0, max(0.0, t))
-            dx, dy, dz = cx - t * ux, cy - t * uy, cz - t * uz
-            lower[j] = math.sqrt(dx * dx + dy * dy + dz * dz) - radii[j]
+            lower[j] = _sphere_bound(starts[s], ux, uy, uz, length_squared, centers[j], radii[j])
         best = np.inf
         for j in np.argsort(lower):
             if lower[j] >= best:
@@ -629,50 +666,6 @@ def segment_distances(world: ClearanceWorld, starts: ArrayLike, ends: ArrayLike)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _segment_reaches(p0, ux, uy, uz, threshold, kind, prm, planes, plane_offsets, triangles, triangle_offsets,
-                     scratch):
-    """Whether min over t of SDF(p0 + t u) >= threshold: :func:`_segment_min_sdf`'s golden section, stopped early.
-
-    It evaluates the same points in the same order, so it stops with the answer the full search gives: at a
-    point clearly below the threshold (the minimum is lower still), or once the SDF's 1-Lipschitz bound
-    proves every point of the bracket, which holds the minimum of the convex SDF, clearly above it; a near
-    tie runs to the end and is decided on the same three points as :func:`_segment_min_sdf`.
-    """
-    length = math.sqrt(ux * ux + uy * uy + uz * uz)
-    for t in (0.0, 1.0):
-        if _sdf(p0[0] + t * ux, p0[1] + t * uy, p0[2] + t * uz, kind, prm, planes, plane_offsets, triangles,
-                triangle_offsets, scratch) < threshold:
-            return False
-    low, high = 0.0, 1.0
-    left = high - _GOLDEN * (high - low)
-    right = low + _GOLDEN * (high - low)
-    f_left = _sdf(p0[0] + left * ux, p0[1] + left * uy, p0[2] + left * uz, kind, prm,
-                  planes, plane_offsets, triangles, triangle_offsets, scratch)
-    f_right = _sdf(p0[0] + right * ux, p0[1] + right * uy, p0[2] + right * uz, kind, prm,
-                   planes, plane_offsets, triangles, triangle_offsets, scratch)
-    # the margin keeps rounding from deciding a near tie that the full search, run to its end, decides
-    margin = 1e-12 * (1.0 + abs(threshold))
-    for _ in range(_SEARCH_STEPS):
-        if min(f_left, f_right) < threshold - margin:
-            return False
-        if min(f_left, f_right) - length * (high - low) > threshold + margin:
-            return True
-        if f_left <= f_right:
-            high, right, f_right = right, left, f_left
-            left = high - _GOLDEN * (high - low)
-            f_left = _sdf(p0[0] + left * ux, p0[1] + left * uy, p0[2] + left * uz, kind, prm,
-                          planes, plane_offsets, triangles, triangle_offsets, scratch)
-        else:
-            low, left, f_left = left, right, f_right
-            right = low + _GOLDEN * (high - low)
-            f_right = _sdf(p0[0] + right * ux, p0[1] + right * uy, p0[2] + right * uz, kind, prm,
-                           planes, plane_offsets, triangles, triangle_offsets, scratch)
-    middle = 0.5 * (low + high)
-    return _sdf(p0[0] + middle * ux, p0[1] + middle * uy, p0[2] + middle * uz, kind, prm, planes, plane_offsets,
-                triangles, triangle_offsets, scratch) >= threshold
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy")
 def _segments_reach(starts, ends, thresholds, centers, radii, kinds, parameters, planes, plane_offsets, triangles,
                     triangle_offsets, out):
     """Whether each segment stays at least its threshold from every primitive, with the cheap tests first.
@@ -687,11 +680,7 @@ def _segments_reach(starts, ends, thresholds, centers, radii, kinds, parameters,
         length_squared = ux * ux + uy * uy + uz * uz
         reaches = True
         for j in range(kinds.shape[0]):
-            cx, cy, cz = centers[j, 0] - starts[s, 0], centers[j, 1] - starts[s, 1], centers[j, 2] - starts[s, 2]
-            t = (cx * ux + cy * uy + cz * uz) / length_squared if length_squared > 0.0 else 0.0
-            t = min(1.0, max(0.0, t))
-            dx, dy, dz = cx - t * ux, cy - t * uy, cz - t * uz
-            if math.sqrt(dx * dx + dy * dy + dz * dz) - radii[j] >= threshold:
+            if _sphere_bound(starts[s], ux, uy, uz, length_squared, centers[j], radii[j]) >= threshold:
                 continue
             if kinds[j] == _BOX or kinds[j] == _SPHERE:  # closed form: as cheap as the early stops
                 reaches_this = _segment_min_sdf_closed(
@@ -699,8 +688,9 @@ def _segments_reach(starts, ends, thresholds, centers, radii, kinds, parameters,
                     triangle_offsets, scratch, threshold,
                 )[0] >= threshold
             else:
-                reaches_this = _segment_reaches(starts[s], ux, uy, uz, threshold, kinds[j], parameters[j], planes,
-                                                plane_offsets, triangles, triangle_offsets, scratch)
+                reaches_this = _golden_min_sdf(starts[s], ux, uy, uz, kinds[j], parameters[j], planes,
+                                               plane_offsets, triangles, triangle_offsets, scratch, threshold,
+                                               )[0] >= threshold
             if not reaches_this:
                 reaches = False
                 break
