@@ -304,7 +304,7 @@ class SDS(PythonPlanner):
         self.simplify_seed = bool(simplify_seed)
         self._ready_helpers = set()  # ids of seed or fallback planners set up already
         self._packed = None
-        self._clearance = None  # the smoothing pass's exact distances, built at its first use
+        self._geometry = None  # the obstacles' geometry, built at its first use (energy packing, smoothing)
         self._warned = False
         self.seed_path = seed_path
         self._runs = collections.deque(maxlen=RUN_LOG_KEPT)
@@ -440,8 +440,7 @@ class SDS(PythonPlanner):
                 if isinstance(obstacles, PackedObstacles):
                     self._packed = obstacles
                 else:
-                    geometry = getattr(obstacles, "geometry", None) or ObstacleGeometry(obstacles, self.dimension)
-                    self._packed = geometry.energy_obstacles(params.length_scale)
+                    self._packed = self._obstacle_geometry().energy_obstacles(params.length_scale)
             return self._packed
         if self._clearance_fn is not None:
             return clearance_energy(self._clearance_fn, params.temperature, params.length_scale)
@@ -635,12 +634,15 @@ class SDS(PythonPlanner):
         self.getProblemDefinition().addSolutionPath(path, not exact, float(difference), self.getName())
         return ob.PlannerStatus(ob.PlannerStatus.EXACT_SOLUTION if exact else ob.PlannerStatus.APPROXIMATE_SOLUTION)
 
-    def _clearance_world(self):
-        if self._clearance is None:
+    def _obstacle_geometry(self):
+        """ObstacleGeometry of the obstacles (a scene's own, or built once from the shapes): energy and distances."""
+        if self._geometry is None:
             obstacles = self._obstacles
-            geometry = getattr(obstacles, "geometry", None) or ObstacleGeometry(obstacles, self.dimension)
-            self._clearance = geometry.clearance
-        return self._clearance
+            self._geometry = getattr(obstacles, "geometry", None) or ObstacleGeometry(obstacles, self.dimension)
+        return self._geometry
+
+    def _clearance_world(self):
+        return self._obstacle_geometry().clearance
 
     # -- what the last run did ------------------------------------------------------------------------------
 
