@@ -159,7 +159,8 @@ def search_with_refinement(
                     repair_params, collision_weight=repair_params.collision_weight * REPAIR_WEIGHT_FACTOR
                 )
             result = six_direction_search(result.path, energy, repair_params, step_options, should_stop=should_stop,
-                                          bounds=bounds, moving_nodes=_near(invalid, len(result.path)))
+                                          bounds=bounds, moving_nodes=_near(invalid, len(result.path)),
+                                          warm_start=result)
             results.append(result)
             invalid = _invalid(segments_valid, result.path)
         if not invalid:

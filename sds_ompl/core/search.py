@@ -25,6 +25,8 @@ import numba
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .culled_sweep import CullCounts, cull_sweep, culled_nodes, run_culled_sweeps
+from .culling import obstacle_index
 from .energy import EnergyParams, ObstacleEnergy, PackedObstacles, cylinder_radial_neuron, sigmoid_scalar, sphere_output
 from .paths import check_points, resample_path
 
@@ -99,6 +101,12 @@ class SearchOptions:
         segment), which lets a vectorised collision energy evaluate half
         the path in one call.  ``None``: sequential for the compiled network,
         red-black for a callable energy.
+    cull : bool
+        Certified culling (:mod:`sds_ompl.core.culled_sweep`): each node
+        evaluates only the obstacles that can change its move and the same
+        moves are taken; the history then records ``L`` per sweep, not ``C``
+        or ``E`` (NaN), and the final path's energies are evaluated when read.
+        The compiled network with a fixed step only (else ignored).
     """
 
     step: float = 0.1
@@ -109,6 +117,7 @@ class SearchOptions:
     tolerance: float = 1e-9
     node_order: str | None = None
     coarse_nodes: tuple = ()
+    cull: bool = False
 
     def __post_init__(self):
         problems = []
@@ -164,6 +173,8 @@ class SearchResult:
         Sweeps per phase: one entry, or one per coarse level or node-reduction phase and one at the full count.
     phase_starts : tuple of int
         History row where each phase starts.
+    cull_counts : CullCounts or None
+        With ``SearchOptions.cull``: what the culled sweeps did, all phases together.
     """
 
     path: np.ndarray
@@ -176,16 +187,26 @@ class SearchResult:
     initial_energy_of: Callable[[], float] = field(repr=False)
     phase_iterations: tuple = field(default_factory=tuple)
     phase_starts: tuple = field(default_factory=tuple)
+    cull_counts: CullCounts | None = None
+    final_energies_of: Callable[[], tuple[float, float, float]] | None = field(default=None, repr=False)
+    cull_state: tuple | None = field(default=None, repr=False)
 
     @functools.cached_property
     def initial_energy(self) -> float:
         """float: ``E`` of the initial path at the full node count."""
         return float(self.initial_energy_of())
 
+    @functools.cached_property
+    def final_energies(self) -> tuple[float, float, float]:
+        """(L, C, E) of the final path with the last phase's weight (evaluated here after a culled phase)."""
+        if np.isnan(self.total_energy[-1]) and self.final_energies_of is not None:
+            return tuple(float(value) for value in self.final_energies_of())
+        return float(self.path_energy[-1]), float(self.collision_energy[-1]), float(self.total_energy[-1])
+
     @property
     def final_energy(self) -> float:
         """float: ``E`` of the final path."""
-        return float(self.total_energy[-1])
+        return self.final_energies[2]
 
     def iterations_to_fraction(self, fraction: float = 0.5) -> tuple[int, float] | tuple[None, None]:
         """First sweep of the last phase whose ``E`` is at most ``fraction`` of the initial ``E`` (Table 1).
@@ -475,6 +496,15 @@ class _History:
         self.rows_of = _HistoryRows(*(np.empty(capacity + 1) for _ in range(4)))
         self.total, self.path, self.collision, self.step = self.rows_of
         self.rows = 0
+        self.cull_counts = None
+        self.cull_state = None  # (network, step, CulledNodes) of the last culled phase
+
+    def add_counts(self, counts):
+        """Add a culled phase's counts (``CulledNodes.counts``)."""
+        total = np.array(counts, dtype=np.int64)
+        if self.cull_counts is not None:
+            total += np.array(self.cull_counts)
+        self.cull_counts = CullCounts(*(int(value) for value in total))
 
     def start(self, length_energy, collision, weight, step):
         row = self.rows
@@ -489,6 +519,7 @@ _LARGEST_CHUNK = 64
 
 
 _NETWORKS: dict = {}  # id(packed) -> (packed, temperature, exponent, network); see _network
+_INDICES: dict = {}  # id(network) -> (network, ObstacleIndex)
 _NETWORKS_KEPT = 16
 
 
@@ -508,6 +539,18 @@ def _network(packed, params):
         _NETWORKS.pop(next(iter(_NETWORKS)))
     _NETWORKS[id(packed)] = (packed, params.temperature, params.sphere_exponent, network)
     return network
+
+
+def _obstacle_index(network):
+    """The culled sweep's :class:`~sds_ompl.core.culling.ObstacleIndex` of a network, kept as the network is."""
+    entry = _INDICES.get(id(network))
+    if entry is not None and entry[0] is network:
+        return entry[1]
+    index = obstacle_index(network)
+    if len(_INDICES) >= _NETWORKS_KEPT:
+        _INDICES.pop(next(iter(_INDICES)))
+    _INDICES[id(network)] = (network, index)
+    return index
 
 
 def _build_network(packed, params):
@@ -577,6 +620,44 @@ def _phase_compiled(path, packed, params, options, budget, history, should_stop,
         if len(_SECONDS_PER_NODE) > 4 * _NETWORKS_KEPT:
             _SECONDS_PER_NODE.clear()
         _SECONDS_PER_NODE[id(network)] = seconds_per_sweep / len(path)
+    return nodes.path * scale, sweeps, status
+
+
+def _phase_culled(path, packed, params, options, budget, history, should_stop, bounds, moving=None, warm=None):
+    """The compiled sweep with certified culling (:mod:`sds_ompl.core.culled_sweep`): the moves of
+    :func:`_phase_compiled`, its history's ``C`` and ``E`` left NaN."""
+    scale = params.length_scale
+    network = _network(packed, params)
+    index = _obstacle_index(network)
+    step = options.step / scale
+    carried = None
+    if warm is not None and warm[0] is network and warm[1] == step:
+        carried = warm[2]
+    nodes = culled_nodes(np.ascontiguousarray(path / scale), network, step, carried)
+    if moving is not None:
+        nodes.dirty[:] = moving
+    low, high = bounds if bounds is not None else (np.full(3, -np.inf), np.full(3, np.inf))
+    sweep = cull_sweep(network, step, float(options.tolerance), float(params.collision_weight),
+                       np.asarray(low, dtype=float) / scale, np.asarray(high, dtype=float) / scale)
+    history.start(_path_energy(nodes.path), np.nan, sweep.weight, step)
+    sweeps, status, chunk = 0, "max_iterations", 1
+    while sweeps < budget:
+        if should_stop is not None and should_stop():
+            status = "terminated"
+            break
+        chunk = min(chunk, budget - sweeps)
+        started = time.perf_counter()
+        done, converged = run_culled_sweeps(nodes, network, index, sweep, history.rows_of, history.rows, chunk)
+        elapsed = time.perf_counter() - started
+        sweeps += done
+        history.rows += done
+        if converged:
+            status = "converged"
+            break
+        if done:
+            chunk = int(min(_LARGEST_CHUNK, max(1, _POLL_SECONDS // (elapsed / done))))
+    history.add_counts(nodes.counts)
+    history.cull_state = (network, step, nodes)
     return nodes.path * scale, sweeps, status
 
 
@@ -675,7 +756,7 @@ def _engine(energy, params, options, dimension):
         if energy.dimension != dimension:
             raise ValueError(f"the obstacles are {energy.dimension}-D but the path is {dimension}-D")
         if dimension == 3 and options.node_order in (None, "sequential"):
-            return _phase_compiled, energy
+            return (_phase_culled if options.cull and not options.variable_step else _phase_compiled), energy
         return _phase_callable, ObstacleEnergy(energy, params).collision_energy
     if not callable(energy):
         raise TypeError("energy must be PackedObstacles or a callable (k, n) -> (k,)")
@@ -695,7 +776,7 @@ def evaluate_path(
     """
     path = check_points(path, dimension=None)
     run_phase, energy = _engine(energy, params, SearchOptions(node_order="sequential"), path.shape[1])
-    if run_phase is _phase_compiled:
+    if run_phase in (_phase_compiled, _phase_culled):
         model_path = np.ascontiguousarray(path / params.length_scale)
         node_q = _initial_nodes(model_path, _network(energy, params)).node_q
     else:
@@ -736,6 +817,7 @@ def six_direction_search(
     should_stop: Callable[[], bool] | None = None,
     bounds: tuple[ArrayLike, ArrayLike] | None = None,
     moving_nodes: ArrayLike | None = None,
+    warm_start: "SearchResult | None" = None,
 ) -> SearchResult:
     """Minimise ``E = L + w_c * C`` over a path by six-direction search.
 
@@ -769,6 +851,11 @@ def six_direction_search(
         what those moves reach.  The full count's nodes; not with coarse
         levels or node reduction, and a variable step that changes
         evaluates every node again.
+    warm_start : SearchResult or None
+        An earlier search over the same obstacles (a repair's predecessor):
+        with ``options.cull`` and the same step and node count, its nodes'
+        obstacle lists are reused (they hold wherever a node stays near its
+        anchor), so that its first sweep costs no new anchors.
 
     Returns
     -------
@@ -807,14 +894,18 @@ def six_direction_search(
         path = resample_path(path, nodes)
     if status == "converged" and budget > 0:
         phase_starts.append(history.rows)
+        warm = getattr(warm_start, "cull_state", None) if run_phase is _phase_culled else None
+        extra = {"warm": warm} if warm is not None else {}
         path, sweeps, status = run_phase(
-            path, phase_energy, params, options, budget, history, should_stop, bounds, moving_nodes
+            path, phase_energy, params, options, budget, history, should_stop, bounds, moving_nodes, **extra
         )
         phases.append(sweeps)
     elif status == "converged":
         status = "max_iterations"
     rows = history.rows
-    if levels:  # the first row is a smaller node count's: evaluate the full count's start if it is asked for
+    # The first row is a smaller node count's, or a culled phase's without E: evaluate the full count's start
+    # if it is asked for
+    if levels or np.isnan(history.total[0]):
         initial_energy_of = functools.partial(_total_energy, full_path, energy, params)
     else:
         initial_energy_of = functools.partial(float, history.total[0])
@@ -829,4 +920,7 @@ def six_direction_search(
         initial_energy_of=initial_energy_of,
         phase_iterations=tuple(phases),
         phase_starts=tuple(phase_starts),
+        cull_counts=history.cull_counts,
+        final_energies_of=functools.partial(evaluate_path, path, energy, params),
+        cull_state=history.cull_state,
     )

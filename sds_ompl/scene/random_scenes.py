@@ -9,7 +9,10 @@ import yaml
 from ..files import write_text_atomic
 from .loader import scene_from_dict
 
-__all__ = ["random_scene_document", "write_random_scene"]
+__all__ = ["random_scene_document", "write_random_scene", "constant_density_side", "constant_density_scene_document"]
+
+#: The paper-scale world that :func:`constant_density_scene_document` grows from: 12 obstacles in a 10-unit cube.
+DENSITY_OBSTACLES, DENSITY_SIDE = 12, 10.0
 
 
 def random_scene_document(
@@ -81,3 +84,30 @@ def write_random_scene(
     document = random_scene_document(seed, obstacles, name)
     write_text_atomic(path, yaml.safe_dump(document, sort_keys=False, default_flow_style=None))
     return document
+
+
+def constant_density_side(obstacles: int) -> float:
+    """float: the cube's edge that holds ``obstacles`` at the density of 12 in the paper's 10-unit cube.
+
+    ``10 * (obstacles / 12) ** (1 / 3)``: 10 at 12 obstacles, 27.1 at 240, 34.2 at 480.
+    """
+    if obstacles < 1:
+        raise ValueError(f"obstacles must be >= 1, got {obstacles}")
+    return DENSITY_SIDE * (obstacles / DENSITY_OBSTACLES) ** (1.0 / 3.0)
+
+
+def constant_density_scene_document(seed: int, obstacles: int, name: str | None = None) -> dict[str, Any]:
+    """A random scene whose world grows with its obstacle count at a fixed density (for scaling studies).
+
+    The obstacles are those of :func:`random_scene_document` (a third each of boxes, spheres and vertical
+    cylinders, sized 0.6 to 2.4), in a cube of edge :func:`constant_density_side`; start and goal are opposite
+    corners, 0.5 inside the bounds.  ``benchmarks/sds_scaling.py`` plans on these at 12 to 480 obstacles.
+
+    Returns
+    -------
+    document : dict
+        Named ``dense_{obstacles}_{seed}`` unless ``name`` is given.
+    """
+    return random_scene_document(
+        seed, obstacles, name or f"dense_{obstacles}_{seed}", size=round(constant_density_side(obstacles), 4)
+    )
