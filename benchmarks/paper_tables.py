@@ -67,7 +67,7 @@ CALIBRATIONS = {
 def run_scheme(scene, scheme, calibration, repeats):
     """Solve with one plain scheme (no refinement, no coarse levels); returns the row and the planner's last result."""
     setup, checker, planner = prepared_setup(
-        scene, lambda si: SDS(si, scene, refinements=0, coarse_nodes=(), **SCHEMES[scheme], **calibration))
+        scene, lambda si: SDS(si, scene, refinements=0, coarse_nodes=(), cull=False, **SCHEMES[scheme], **calibration))
     times = timed_solves(setup, repeats, time_limit=60.0)
     result = planner.last_result
     # Where the search converged, not the valid prefix an approximate solution returns: the paper's figures

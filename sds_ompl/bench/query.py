@@ -105,6 +105,7 @@ def warm_up(scene: "Scene", checker: SceneValidityChecker) -> None:
     line = straight_line(scene.start, scene.goal, 5)
     packed = scene.geometry.energy_obstacles(params.length_scale)
     six_direction_search(line, packed, params, SearchOptions(max_iterations=2, coarse_nodes=(3,)))  # + resampling
+    six_direction_search(line, packed, params, SearchOptions(max_iterations=2, cull=True))  # the culled sweep
     checker.world.point_valid(scene.start)
     checker.world.segment_valid(scene.start, scene.goal)
     checker.world.segments_valid(line)

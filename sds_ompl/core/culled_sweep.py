@@ -27,7 +27,9 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
-from .culling import CULL, REMOTE_GAP, CullTolerances, box_spreads, obstacle_spreads, remote_spread
+from .culling import (
+    CULL, FAR_GAP, CullTolerances, box_spreads, obstacle_spreads, sphere_spreads, upright_cylinder_spreads,
+)
 from .energy import cylinder_radial_neuron, sigmoid_scalar, sphere_output
 
 __all__ = ["CulledNodes", "CullCounts", "CullSweep", "culled_nodes", "cull_sweep", "run_culled_sweeps"]
@@ -46,6 +48,7 @@ class CulledNodes(NamedTuple):
     counts: np.ndarray  # (7,) int64: see CullCounts
     scratch: np.ndarray  # (2, F + 1): a polytope's exponentials and neurons at the node
     spread: np.ndarray  # (3,)
+    gaps: np.ndarray  # (3,)
     tier_buffers: np.ndarray  # (3, J) int64
     before: np.ndarray  # (N, 3): the path at the start of the sweep
 
@@ -74,7 +77,7 @@ class CullSweep(NamedTuple):
     half_width: float  # rho + step
     tiers: np.ndarray  # (3,)
     margin: float
-    remote_gap: float
+    far_gap: float
     move_factor: float  # exp(-step / T): an axis-aligned face's exponential after a step into it
 
 
@@ -98,7 +101,7 @@ def culled_nodes(model_path, network, step, carried=None):
         path=model_path, dirty=np.ones(n, dtype=np.bool_), anchor=np.full((n, 3), np.nan),
         kept=np.empty((n, obstacles), dtype=np.int64), tier_ends=np.zeros((n, 3), dtype=np.int64),
         left=np.zeros((n, 3, 3)), factors=factors, counts=np.zeros(7, dtype=np.int64),
-        scratch=np.empty((2, faces + 1)), spread=np.empty(3), tier_buffers=np.empty((3, obstacles), dtype=np.int64),
+        scratch=np.empty((2, faces + 1)), spread=np.empty(3), gaps=np.empty(3), tier_buffers=np.empty((3, obstacles), dtype=np.int64),
         before=np.empty((n, 3)),
     )
 
@@ -108,7 +111,7 @@ def cull_sweep(network, step, tolerance, weight, low, high, tolerances: CullTole
     drift = tolerances.drift_steps * step
     return CullSweep(
         float(step), float(tolerance), float(weight), low, high, float(drift), float(drift + step),
-        np.array(tolerances.tiers, dtype=float), float(tolerances.margin), float(REMOTE_GAP),
+        np.array(tolerances.tiers, dtype=float), float(tolerances.margin), float(FAR_GAP),
         float(math.exp(-step * network.inverse_t)),
     )
 
@@ -117,9 +120,10 @@ def cull_sweep(network, step, tolerance, weight, low, high, tolerances: CullTole
 def _anchor(nodes, i, network, index, sweep):
     """Make node ``i``'s tiers and left-out bounds for the cube round its position."""
     x, y, z = nodes.path[i, 0], nodes.path[i, 1], nodes.path[i, 2]
-    h, gap, step, inverse_t = sweep.half_width, sweep.remote_gap, sweep.step, network.inverse_t
-    tiers, spread, buffers = sweep.tiers, nodes.spread, nodes.tier_buffers
-    lowest = tiers[2]
+    h, far, step, inverse_t = sweep.half_width, sweep.far_gap, sweep.step, network.inverse_t
+    tiers, spread, buffers, gaps = sweep.tiers, nodes.spread, nodes.tier_buffers, nodes.gaps
+    first_cylinder = index.kinds.shape[0] - network.cylinders.shape[0]
+    first_sphere = first_cylinder - network.spheres.shape[0]
     size_0 = size_1 = size_2 = 0
     left = nodes.left
     for t in range(3):
@@ -127,19 +131,18 @@ def _anchor(nodes, i, network, index, sweep):
             left[i, t, a] = 0.0
     for j in range(nodes.kept.shape[1]):
         kind = index.kinds[j]
-        if kind != 0:
-            gx = max(index.low[j, 0] - (x + h), (x - h) - index.high[j, 0])
-            gy = max(index.low[j, 1] - (y + h), (y - h) - index.high[j, 1])
-            gz = max(index.low[j, 2] - (z + h), (z - h) - index.high[j, 2])
-            nearest = min(gx, min(gy, gz))
-            if nearest >= gap:
-                bound = remote_spread(kind, nearest, step, inverse_t)
-                for t in range(3):
-                    for a in range(3):
-                        left[i, t, a] += bound
-                continue
-        if kind == 1:
-            largest = box_spreads(x, y, z, index.low, index.high, j, h, step, inverse_t, lowest, spread)
+        if kind == 1 or kind == 3:
+            gaps[0] = max(index.low[j, 0] - (x + h), (x - h) - index.high[j, 0])
+            gaps[1] = max(index.low[j, 1] - (y + h), (y - h) - index.high[j, 1])
+            gaps[2] = max(index.low[j, 2] - (z + h), (z - h) - index.high[j, 2])
+            if kind == 1:
+                largest = box_spreads(x, y, z, index.low, index.high, j, gaps, h, step, inverse_t, far, spread)
+            else:
+                largest = upright_cylinder_spreads(x, y, z, network.cylinders, j - first_cylinder, index.low,
+                                                   index.high, j, gaps, h, step, inverse_t, far, spread)
+        elif kind == 2:
+            largest = sphere_spreads(x, y, z, network.spheres, j - first_sphere, network.exponent, h, step,
+                                     inverse_t, spread)
         else:
             largest = obstacle_spreads(x, y, z, j, network, index.plane_norms, h, step, spread)
         if largest > tiers[0]:
@@ -150,7 +153,7 @@ def _anchor(nodes, i, network, index, sweep):
             buffers[1, size_1] = j
             size_1 += 1
             tier = 1
-        elif largest > lowest:
+        elif largest > tiers[2]:
             buffers[2, size_2] = j
             size_2 += 1
             tier = 2
@@ -195,66 +198,69 @@ def _add_box_changes(x, y, z, low, high, j, inverse_t, into, away, change):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def _add_obstacle_changes(x, y, z, j, network, nodes, step, change):
-    """``change[d] += o_j(candidate d) - o_j(x, y, z)`` for the six moves (eq. 5, model units)."""
-    offsets, inverse_t, planes, factors = network.offsets, network.inverse_t, network.neuron_planes, nodes.factors
-    polytopes = offsets.shape[0] - 1
-    spheres = network.spheres.shape[0]
-    if j < polytopes:
-        first, last = offsets[j], offsets[j + 1]
-        exponentials, neurons = nodes.scratch[0], nodes.scratch[1]
-        neuron_sum = 0.0
-        for k in range(first, last):
-            signed = planes[k, 0] * x + planes[k, 1] * y + planes[k, 2] * z + planes[k, 3]
-            exponential = math.exp(-signed * inverse_t)
-            neuron = 1.0 / (1.0 + exponential)
-            exponentials[k - first] = exponential
-            neurons[k - first] = neuron
-            neuron_sum += neuron
-        threshold = last - first - 0.5
-        here = sigmoid_scalar((neuron_sum - threshold) * inverse_t)
-        for d in range(6):
-            moved_sum = 0.0
-            for k in range(first, last):
-                factor = factors[d, k]
-                moved_sum += neurons[k - first] if factor == 1.0 else 1.0 / (1.0 + exponentials[k - first] * factor)
-            change[d] += sigmoid_scalar((moved_sum - threshold) * inverse_t) - here
-    elif j < polytopes + spheres:
-        s = j - polytopes
-        here = sphere_output(x, y, z, network.spheres, s, inverse_t, network.exponent)
-        for d in range(6):
-            delta = step if d % 2 == 0 else -step
-            axis = d // 2
-            cx = x + delta if axis == 0 else x
-            cy = y + delta if axis == 1 else y
-            cz = z + delta if axis == 2 else z
-            change[d] += sphere_output(cx, cy, cz, network.spheres, s, inverse_t, network.exponent) - here
-    else:
-        c = j - polytopes - spheres
-        base, top = offsets[polytopes] + 2 * c, offsets[polytopes] + 2 * c + 1
-        signed_base = planes[base, 0] * x + planes[base, 1] * y + planes[base, 2] * z + planes[base, 3]
-        signed_top = planes[top, 0] * x + planes[top, 1] * y + planes[top, 2] * z + planes[top, 3]
-        base_exponential, top_exponential = math.exp(-signed_base * inverse_t), math.exp(-signed_top * inverse_t)
-        base_neuron, top_neuron = 1.0 / (1.0 + base_exponential), 1.0 / (1.0 + top_exponential)
-        radial = cylinder_radial_neuron(x, y, z, network.cylinders, c, inverse_t)
-        here = sigmoid_scalar((radial + base_neuron + top_neuron - 2.5) * inverse_t)
-        for d in range(6):
-            delta = step if d % 2 == 0 else -step
-            axis = d // 2
-            cx = x + delta if axis == 0 else x
-            cy = y + delta if axis == 1 else y
-            cz = z + delta if axis == 2 else z
-            base_factor, top_factor = factors[d, base], factors[d, top]
-            moved_base = base_neuron if base_factor == 1.0 else 1.0 / (1.0 + base_exponential * base_factor)
-            moved_top = top_neuron if top_factor == 1.0 else 1.0 / (1.0 + top_exponential * top_factor)
-            moved_radial = cylinder_radial_neuron(cx, cy, cz, network.cylinders, c, inverse_t)
-            change[d] += sigmoid_scalar((moved_radial + moved_base + moved_top - 2.5) * inverse_t) - here
+def _add_sphere_changes(x, y, z, spheres, s, inverse_t, exponent, step, change):
+    """``change[d] += o(candidate d) - o(x, y, z)`` of sphere ``s`` (eqs. 4-5)."""
+    here = sphere_output(x, y, z, spheres, s, inverse_t, exponent)
+    change[0] += sphere_output(x + step, y, z, spheres, s, inverse_t, exponent) - here
+    change[1] += sphere_output(x - step, y, z, spheres, s, inverse_t, exponent) - here
+    change[2] += sphere_output(x, y + step, z, spheres, s, inverse_t, exponent) - here
+    change[3] += sphere_output(x, y - step, z, spheres, s, inverse_t, exponent) - here
+    change[4] += sphere_output(x, y, z + step, spheres, s, inverse_t, exponent) - here
+    change[5] += sphere_output(x, y, z - step, spheres, s, inverse_t, exponent) - here
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def _point_energy(x, y, z, network, nodes):
+def _add_cylinder_changes(x, y, z, cylinders, c, planes, caps, factors, inverse_t, step, change):
+    """``change[d] += o(candidate d) - o(x, y, z)`` of cylinder ``c``, whose cap planes are rows ``caps`` and
+    ``caps + 1`` of ``planes``."""
+    base, top = caps, caps + 1
+    signed_base = planes[base, 0] * x + planes[base, 1] * y + planes[base, 2] * z + planes[base, 3]
+    signed_top = planes[top, 0] * x + planes[top, 1] * y + planes[top, 2] * z + planes[top, 3]
+    base_exponential, top_exponential = math.exp(-signed_base * inverse_t), math.exp(-signed_top * inverse_t)
+    base_neuron, top_neuron = 1.0 / (1.0 + base_exponential), 1.0 / (1.0 + top_exponential)
+    radial = cylinder_radial_neuron(x, y, z, cylinders, c, inverse_t)
+    here = sigmoid_scalar((radial + base_neuron + top_neuron - 2.5) * inverse_t)
+    for d in range(6):
+        delta = step if d % 2 == 0 else -step
+        axis = d // 2
+        cx = x + delta if axis == 0 else x
+        cy = y + delta if axis == 1 else y
+        cz = z + delta if axis == 2 else z
+        base_factor, top_factor = factors[d, base], factors[d, top]
+        moved_base = base_neuron if base_factor == 1.0 else 1.0 / (1.0 + base_exponential * base_factor)
+        moved_top = top_neuron if top_factor == 1.0 else 1.0 / (1.0 + top_exponential * top_factor)
+        moved_radial = cylinder_radial_neuron(cx, cy, cz, cylinders, c, inverse_t) if axis != 2 else radial
+        change[d] += sigmoid_scalar((moved_radial + moved_base + moved_top - 2.5) * inverse_t) - here
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _add_polytope_changes(x, y, z, first, last, planes, factors, inverse_t, scratch, change):
+    """``change[d] += o(candidate d) - o(x, y, z)`` of the convex obstacle of planes ``first:last`` (eqs. 3, 5).
+
+    Array arguments only: a call that passes the sweep's named tuples counts references to each of their
+    arrays, which costs more than this obstacle's arithmetic.
+    """
+    neuron_sum = 0.0
+    for k in range(first, last):
+        signed = planes[k, 0] * x + planes[k, 1] * y + planes[k, 2] * z + planes[k, 3]
+        exponential = math.exp(-signed * inverse_t)
+        neuron = 1.0 / (1.0 + exponential)
+        scratch[0, k - first] = exponential
+        scratch[1, k - first] = neuron
+        neuron_sum += neuron
+    threshold = last - first - 0.5
+    here = sigmoid_scalar((neuron_sum - threshold) * inverse_t)
+    for d in range(6):
+        moved_sum = 0.0
+        for k in range(first, last):
+            factor = factors[d, k]
+            moved_sum += scratch[1, k - first] if factor == 1.0 else 1.0 / (1.0 + scratch[0, k - first] * factor)
+        change[d] += sigmoid_scalar((moved_sum - threshold) * inverse_t) - here
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _point_energy(x, y, z, offsets, planes, spheres, cylinders, inverse_t, exponent):
     """Eq. (6) at one point over every obstacle, from scratch (model units)."""
-    offsets, inverse_t, planes = network.offsets, network.inverse_t, network.neuron_planes
     polytopes = offsets.shape[0] - 1
     q = 0.0
     for j in range(polytopes):
@@ -263,12 +269,12 @@ def _point_energy(x, y, z, network, nodes):
             neuron_sum += sigmoid_scalar((planes[k, 0] * x + planes[k, 1] * y + planes[k, 2] * z + planes[k, 3])
                                          * inverse_t)
         q += sigmoid_scalar((neuron_sum - (offsets[j + 1] - offsets[j] - 0.5)) * inverse_t)
-    for s in range(network.spheres.shape[0]):
-        q += sphere_output(x, y, z, network.spheres, s, inverse_t, network.exponent)
+    for s in range(spheres.shape[0]):
+        q += sphere_output(x, y, z, spheres, s, inverse_t, exponent)
     caps = offsets[polytopes]
-    for c in range(network.cylinders.shape[0]):
+    for c in range(cylinders.shape[0]):
         base, top = caps + 2 * c, caps + 2 * c + 1
-        neuron_sum = cylinder_radial_neuron(x, y, z, network.cylinders, c, inverse_t)
+        neuron_sum = cylinder_radial_neuron(x, y, z, cylinders, c, inverse_t)
         neuron_sum += sigmoid_scalar((planes[base, 0] * x + planes[base, 1] * y + planes[base, 2] * z
                                       + planes[base, 3]) * inverse_t)
         neuron_sum += sigmoid_scalar((planes[top, 0] * x + planes[top, 1] * y + planes[top, 2] * z
@@ -314,11 +320,22 @@ def _path_energy(path):
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _add_changes(x, y, z, j, network, index, nodes, sweep, change):
-    if index.kinds[j] == 1:
+    """``change[d] += o_j(candidate d) - o_j(x, y, z)`` of obstacle ``j`` for the six moves (eq. 5)."""
+    kind = index.kinds[j]
+    polytopes = network.offsets.shape[0] - 1
+    if kind == 1:
         _add_box_changes(x, y, z, index.low, index.high, j, network.inverse_t, sweep.move_factor,
                          1.0 / sweep.move_factor, change)
+    elif j < polytopes:
+        _add_polytope_changes(x, y, z, network.offsets[j], network.offsets[j + 1], network.neuron_planes,
+                              nodes.factors, network.inverse_t, nodes.scratch, change)
+    elif j < polytopes + network.spheres.shape[0]:
+        _add_sphere_changes(x, y, z, network.spheres, j - polytopes, network.inverse_t, network.exponent,
+                            sweep.step, change)
     else:
-        _add_obstacle_changes(x, y, z, j, network, nodes, sweep.step, change)
+        c = j - polytopes - network.spheres.shape[0]
+        _add_cylinder_changes(x, y, z, network.cylinders, c, network.neuron_planes, network.offsets[polytopes] + 2 * c,
+                              nodes.factors, network.inverse_t, sweep.step, change)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
@@ -333,9 +350,10 @@ def _gains(x, y, z, path, i, here, weight, step, change, gains):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _exact_choice(x, y, z, path, i, here, network, nodes, step, weight, allowed):
+def _exact_choice(x, y, z, path, i, here, offsets, planes, spheres, cylinders, inverse_t, exponent, step, weight,
+                  allowed):
     """(move or -1, its gain) over every obstacle, as the uncut sweep decides (the first of equal bests)."""
-    q_here = _point_energy(x, y, z, network, nodes)
+    q_here = _point_energy(x, y, z, offsets, planes, spheres, cylinders, inverse_t, exponent)
     choice, best_gain = -1, 0.0
     for d in range(6):
         if not allowed[d]:
@@ -346,7 +364,8 @@ def _exact_choice(x, y, z, path, i, here, network, nodes, step, weight, allowed)
         cy = y + delta if axis == 1 else y
         cz = z + delta if axis == 2 else z
         gain = (_segment_energy(cx, cy, cz, path, i) - here
-                + weight * (_point_energy(cx, cy, cz, network, nodes) - q_here))
+                + weight * (_point_energy(cx, cy, cz, offsets, planes, spheres, cylinders, inverse_t, exponent)
+                            - q_here))
         if gain < best_gain:
             choice, best_gain = d, gain
     return choice, best_gain
@@ -400,7 +419,9 @@ def run_culled_sweeps(nodes, network, index, sweep, history, first, max_sweeps):
             if choice == -2:
                 counts[4] += 1
                 counts[6] += nodes.kept.shape[1]
-                choice, best_gain = _exact_choice(x, y, z, path, i, here, network, nodes, step, weight, allowed)
+                choice, best_gain = _exact_choice(
+                    x, y, z, path, i, here, network.offsets, network.neuron_planes, network.spheres,
+                    network.cylinders, network.inverse_t, network.exponent, step, weight, allowed)
                 if choice >= 0:
                     decrease_low -= best_gain
                     decrease_high -= best_gain
@@ -427,9 +448,12 @@ def run_culled_sweeps(nodes, network, index, sweep, history, first, max_sweeps):
             for i in range(1, n - 1):
                 if path[i, 0] != nodes.before[i, 0] or path[i, 1] != nodes.before[i, 1] or (
                         path[i, 2] != nodes.before[i, 2]):
-                    collision_change += _point_energy(path[i, 0], path[i, 1], path[i, 2], network, nodes)
-                    collision_change -= _point_energy(nodes.before[i, 0], nodes.before[i, 1], nodes.before[i, 2],
-                                                      network, nodes)
+                    collision_change += _point_energy(
+                        path[i, 0], path[i, 1], path[i, 2], network.offsets, network.neuron_planes, network.spheres,
+                        network.cylinders, network.inverse_t, network.exponent)
+                    collision_change -= _point_energy(
+                        nodes.before[i, 0], nodes.before[i, 1], nodes.before[i, 2], network.offsets,
+                        network.neuron_planes, network.spheres, network.cylinders, network.inverse_t, network.exponent)
             if _path_energy(nodes.before) - length_energy - weight * collision_change <= sweep.tolerance:
                 return done, True
     return done, False

@@ -49,14 +49,15 @@ import numpy as np
 __all__ = [
     "CullTolerances",
     "CULL",
-    "REMOTE_GAP",
+    "FAR_GAP",
     "SIGMOID_UPPER_TABLE",
     "sigmoid_upper",
     "ObstacleIndex",
     "obstacle_index",
     "obstacle_spreads",
     "box_spreads",
-    "remote_spread",
+    "sphere_spreads",
+    "upright_cylinder_spreads",
 ]
 
 
@@ -84,8 +85,8 @@ class CullTolerances(NamedTuple):
 
 #: The tolerances the default ``sds`` uses.
 CULL = CullTolerances()
-#: Gap (model units) beyond which an obstacle's bounding box makes it remote (see the module text).
-REMOTE_GAP = 1.5
+#: Gap (model units) from which a face pair's bound is read from the gap alone (see :func:`box_spreads`).
+FAR_GAP = 1.0
 
 _TABLE_STEPS = 4  # table entries per unit of the sigmoid's argument
 _TABLE_SIZE = 1024
@@ -121,7 +122,7 @@ class ObstacleIndex(NamedTuple):
     Attributes
     ----------
     kinds : (J,) int64
-        1 axis-aligned box, 2 sphere (exponent 2), 3 cylinder along z, 0 any other (always bounded in full).
+        1 axis-aligned box, 2 sphere, 3 cylinder along z, 0 any other convex obstacle.
     low, high : (J, 3) float
         Axis-aligned bounding boxes (model units); unused for kind 0.
     plane_norms : (P + 2C,) float
@@ -159,10 +160,9 @@ def obstacle_index(network) -> ObstacleIndex:
                 highs[axis] = min(highs[axis], sigma)
         if np.all(np.isfinite(lows)) and np.all(np.isfinite(highs)):
             kinds[j], low[j], high[j] = _KIND_BOX, lows, highs
-    if network.exponent == 2:
-        for s in range(spheres):
-            centre, radius, j = network.spheres[s, :3], network.spheres[s, 3], polytopes + s
-            kinds[j], low[j], high[j] = _KIND_SPHERE, centre - radius, centre + radius
+    for s in range(spheres):
+        centre, radius, j = network.spheres[s, :3], network.spheres[s, 3], polytopes + s
+        kinds[j], low[j], high[j] = _KIND_SPHERE, centre - radius, centre + radius
     for c in range(cylinders):
         base, axis, radius, height = (network.cylinders[c, :3], network.cylinders[c, 3:6], network.cylinders[c, 6],
                                       network.cylinders[c, 7])
@@ -177,28 +177,17 @@ def obstacle_index(network) -> ObstacleIndex:
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def remote_spread(kind, gap, step, inverse_t):
-    """The spread bound of a remote obstacle of ``kind`` whose bounding box is ``gap`` or more from the cube
-    along every axis (see the module text).
+def _face_pair(position, low, high, half_width, gap, far, inverse_t):
+    """(upper bound of the two neurons' sum, of their two curvatures) of an axis-aligned box's (or a cylinder's
+    caps') faces on one axis, over the cube of half-width ``half_width`` round ``position``.
 
-    Every neuron of such an obstacle is at least ``gap`` from its threshold over the whole cube, and at least
-    two (box: three) of them are on their low side.
+    ``gap`` is the cube's distance to ``[low, high]`` along the axis; at ``far`` or more, one neuron is
+    below ``sigmoid(-gap / T)`` and both curvatures too (the other face is farther still), which one table
+    read bounds.
     """
-    epsilon = sigmoid_upper(-gap * inverse_t)  # bounds both u (1 - u) and an outside neuron's value
-    change = 2.0 * step * inverse_t * epsilon  # two plane neurons of the moved axis, each far from its threshold
-    if kind == _KIND_BOX:
-        high = sigmoid_upper((3.0 * epsilon - 2.5) * inverse_t)  # three faces at most 1, three at most epsilon
-        return min(high, min(high, 0.25) * inverse_t * change)
-    if kind == _KIND_SPHERE:
-        # |p_a - c_a| >= r + gap on all three axes: r**2 - |p - c|**2 <= -3 gap**2
-        return sigmoid_upper((-3.0 * gap * gap - 0.5) * inverse_t)
-    high = sigmoid_upper((2.0 * epsilon - 1.5) * inverse_t)  # a cylinder: one cap at most 1, two neurons epsilon
-    return min(high, min(high, 0.25) * inverse_t * change)
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def _face_pair(position, low, high, half_width, inverse_t):
-    """(upper bound of the two neurons' sum, of their two curvatures) of an axis-aligned box's faces on one axis."""
+    if gap >= far:
+        epsilon = sigmoid_upper(-gap * inverse_t)
+        return 1.0 + epsilon, 2.0 * epsilon
     above, below = position - low, high - position  # signed distances inside the faces w = +e_a and w = -e_a
     neurons = sigmoid_upper((above + half_width) * inverse_t) + sigmoid_upper((below + half_width) * inverse_t)
     curvature = (_curvature_upper(above - half_width, above + half_width, inverse_t)
@@ -207,28 +196,69 @@ def _face_pair(position, low, high, half_width, inverse_t):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def box_spreads(x, y, z, low, high, j, half_width, step, inverse_t, negligible, out):
-    """:func:`obstacle_spreads` of the axis-aligned box ``[low[j], high[j]]`` in closed form; returns the largest.
-
-    When the output's upper bound is below ``negligible`` it is the bound on every axis (no slope is needed).
-    Rows are indexed here, not sliced by the caller: a slice is an array object whose reference counting
-    costs more than this arithmetic.
-    """
-    neurons_x, curvature_x = _face_pair(x, low[j, 0], high[j, 0], half_width, inverse_t)
-    neurons_y, curvature_y = _face_pair(y, low[j, 1], high[j, 1], half_width, inverse_t)
-    neurons_z, curvature_z = _face_pair(z, low[j, 2], high[j, 2], half_width, inverse_t)
-    output_high = sigmoid_upper((neurons_x + neurons_y + neurons_z - 5.5) * inverse_t)
-    if output_high <= negligible:
-        out[0] = out[1] = out[2] = output_high
-        return output_high
-    slope = min(output_high, 0.25) * inverse_t * step * inverse_t
-    out[0] = min(output_high, slope * curvature_x)
-    out[1] = min(output_high, slope * curvature_y)
-    out[2] = min(output_high, slope * curvature_z)
+def _output_spreads(neuron_sum_high, threshold, change_x, change_y, change_z, inverse_t, out):
+    """Eq. (5)'s output bound from its input's upper bound and the input's change per axis; returns the largest."""
+    output_high = sigmoid_upper((neuron_sum_high - threshold) * inverse_t)
+    slope = min(output_high, 0.25) * inverse_t
+    out[0] = min(output_high, slope * change_x)
+    out[1] = min(output_high, slope * change_y)
+    out[2] = min(output_high, slope * change_z)
     return max(out[0], max(out[1], out[2]))
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def box_spreads(x, y, z, low, high, j, gaps, half_width, step, inverse_t, far, out):
+    """:func:`obstacle_spreads` of the axis-aligned box ``[low[j], high[j]]`` in closed form; returns the largest.
+
+    ``gaps`` (3,): the cube's distance to the box along each axis.  Rows are indexed here, not sliced by the
+    caller: a slice is an array object whose reference counting costs more than this arithmetic.
+    """
+    neurons_x, curvature_x = _face_pair(x, low[j, 0], high[j, 0], half_width, gaps[0], far, inverse_t)
+    neurons_y, curvature_y = _face_pair(y, low[j, 1], high[j, 1], half_width, gaps[1], far, inverse_t)
+    neurons_z, curvature_z = _face_pair(z, low[j, 2], high[j, 2], half_width, gaps[2], far, inverse_t)
+    per_curvature = step * inverse_t
+    return _output_spreads(neurons_x + neurons_y + neurons_z, 5.5, per_curvature * curvature_x,
+                           per_curvature * curvature_y, per_curvature * curvature_z, inverse_t, out)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def upright_cylinder_spreads(x, y, z, cylinders, c, low, high, j, gaps, half_width, step, inverse_t, far, out):
+    """:func:`obstacle_spreads` of cylinder ``c`` (network row; ``j`` its obstacle row), whose axis is +-z.
+
+    The radial neuron: at ``far`` or more from the bounding box along x or y, the radial distance exceeds
+    ``r`` by that much over the whole cube; else it is bounded from ``rho`` at the centre (1-Lipschitz).
+    The caps are a box's faces on z.
+    """
+    side_gap = max(gaps[0], gaps[1])
+    per_curvature = step * inverse_t
+    if side_gap >= far:
+        radial_high = sigmoid_upper(-side_gap * inverse_t)
+        radial_change = per_curvature * radial_high
+    else:
+        dx, dy = x - cylinders[c, 0], y - cylinders[c, 1]
+        reach = half_width * math.sqrt(2.0)  # the radial distance changes with x and y only
+        radius_gap = cylinders[c, 6] - math.sqrt(dx * dx + dy * dy)
+        radial_high = sigmoid_upper((radius_gap + reach) * inverse_t)
+        radial_change = per_curvature * _curvature_upper(radius_gap - reach, radius_gap + reach, inverse_t)
+    caps, caps_curvature = _face_pair(z, low[j, 2], high[j, 2], half_width, gaps[2], far, inverse_t)
+    return _output_spreads(radial_high + caps, 2.5, radial_change, radial_change, per_curvature * caps_curvature,
+                           inverse_t, out)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def sphere_spreads(x, y, z, spheres, s, exponent, half_width, step, inverse_t, out):
+    """:func:`obstacle_spreads` of sphere ``s`` (eq. 4's quadratic neuron); returns the largest."""
+    cx, cy, cz, radius = spheres[s, 0], spheres[s, 1], spheres[s, 2], spheres[s, 3]
+    power = radius * radius * radius if exponent == 3 else radius * radius
+    dx, dy, dz = abs(x - cx), abs(y - cy), abs(z - cz)
+    gx, gy, gz = max(dx - half_width, 0.0), max(dy - half_width, 0.0), max(dz - half_width, 0.0)
+    # the neuron's change over a move: |2 delta (p_a - c_a) + delta**2| with |p_a - c_a| <= d_a + h
+    return _output_spreads(power - (gx * gx + gy * gy + gz * gz), 0.5,
+                           2.0 * step * (dx + half_width) + step * step, 2.0 * step * (dy + half_width) + step * step,
+                           2.0 * step * (dz + half_width) + step * step, inverse_t, out)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def _polytope_spreads(x, y, z, first, last, planes, norms, half_width, step, inverse_t, out):
     neuron_high = 0.0
     change_x = change_y = change_z = 0.0
@@ -248,7 +278,7 @@ def _polytope_spreads(x, y, z, first, last, planes, norms, half_width, step, inv
     out[2] = min(output_high, output_slope * change_z)
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def obstacle_spreads(x, y, z, j, network, norms, half_width, step, out):
     """Write ``beta_a(j)``, ``a = x, y, z``, into ``out`` (3,) for the cube of half-width ``half_width`` at
     ``(x, y, z)`` and axis moves of ``step`` (model units); returns the largest.

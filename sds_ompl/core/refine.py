@@ -12,8 +12,9 @@ is judged by an injected ``segments_valid`` callable, so this module knows
 nothing of OMPL or of any collision library.
 """
 
+import time
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -48,10 +49,16 @@ class RefinedSearch:
         coarse levels, that search and its repairs.
     invalid_segments : list of int
         Segments of the last path that ``segments_valid`` rejected.
+    search_seconds : list of float
+        Wall time of each search in ``results``.
+    check_seconds : float
+        Wall time of every ``segments_valid`` call together.
     """
 
     results: list[SearchResult]
     invalid_segments: list[int]
+    search_seconds: list[float] = field(default_factory=list)
+    check_seconds: float = 0.0
 
     @property
     def last(self) -> SearchResult:
@@ -74,6 +81,25 @@ def _near(segments, nodes):
 
 def _invalid(segments_valid, path):
     return [int(i) for i in np.flatnonzero(~np.asarray(segments_valid(path), dtype=bool))]
+
+
+class _Clock:
+    """Wall time of the searches and of the validity checks of one refined run."""
+
+    def __init__(self):
+        self.search_seconds, self.check_seconds = [], 0.0
+
+    def search(self, *args, **kwargs):
+        started = time.perf_counter()
+        result = six_direction_search(*args, **kwargs)
+        self.search_seconds.append(time.perf_counter() - started)
+        return result
+
+    def invalid(self, segments_valid, path):
+        started = time.perf_counter()
+        invalid = _invalid(segments_valid, path)
+        self.check_seconds += time.perf_counter() - started
+        return invalid
 
 
 def search_with_refinement(
@@ -130,7 +156,7 @@ def search_with_refinement(
     attempts = [options]
     if retry_without_coarse and options.coarse_nodes:
         attempts.append(replace(options, coarse_nodes=()))
-    results = []
+    results, clock = [], _Clock()
     for attempt in attempts:
         if results and (results[-1].status == "terminated" or (should_stop is not None and should_stop())):
             break
@@ -139,9 +165,9 @@ def search_with_refinement(
             break
         if budget != attempt.max_iterations:
             attempt = replace(attempt, max_iterations=budget)
-        result = six_direction_search(initial_path, energy, params, attempt, should_stop=should_stop, bounds=bounds)
+        result = clock.search(initial_path, energy, params, attempt, should_stop=should_stop, bounds=bounds)
         results.append(result)
-        invalid = _invalid(segments_valid, result.path)
+        invalid = clock.invalid(segments_valid, result.path)
         step_options, repair_params = None, params
         for _ in range(refinements):
             if not invalid or result.status == "terminated" or (should_stop is not None and should_stop()):
@@ -158,11 +184,10 @@ def search_with_refinement(
                 repair_params = replace(
                     repair_params, collision_weight=repair_params.collision_weight * REPAIR_WEIGHT_FACTOR
                 )
-            result = six_direction_search(result.path, energy, repair_params, step_options, should_stop=should_stop,
-                                          bounds=bounds, moving_nodes=_near(invalid, len(result.path)),
-                                          warm_start=result)
+            result = clock.search(result.path, energy, repair_params, step_options, should_stop=should_stop,
+                                  bounds=bounds, moving_nodes=_near(invalid, len(result.path)), warm_start=result)
             results.append(result)
-            invalid = _invalid(segments_valid, result.path)
+            invalid = clock.invalid(segments_valid, result.path)
         if not invalid:
             break
-    return RefinedSearch(results, invalid)
+    return RefinedSearch(results, invalid, clock.search_seconds, clock.check_seconds)

@@ -58,18 +58,22 @@ _SDS_SPECS = [
                             "still collides"),
     PlannerSpec("sds-smooth", "sds", sds_options={"smooth": True}, fallback="RRTConnect",
                 description="sds, its exact path shortcut never below its minimum clearance (fewer nodes)"),
-    PlannerSpec("sds-0.1", "sds", sds_options={"refinements": 0, "coarse_nodes": ()},
+    # The paper's schemes search uncut (cull=False), so that their histories record E sweep by sweep (Table 1).
+    PlannerSpec("sds-0.1", "sds", sds_options={"refinements": 0, "coarse_nodes": (), "cull": False},
                 description="paper scheme: fixed step 0.1"),
-    PlannerSpec("sds-0.01", "sds", sds_options={"model_step": 0.01, "refinements": 0, "coarse_nodes": ()},
+    PlannerSpec("sds-0.01", "sds", sds_options={"model_step": 0.01, "refinements": 0, "coarse_nodes": (),
+                                                "cull": False},
                 description="paper scheme: fixed step 0.01"),
-    PlannerSpec("sds-var", "sds", sds_options={"variable_step": True, "refinements": 0, "coarse_nodes": ()},
+    PlannerSpec("sds-var", "sds", sds_options={"variable_step": True, "refinements": 0, "coarse_nodes": (),
+                                               "cull": False},
                 description="paper scheme: variable step, eq. (9), delta_0 = 0.1"),
     # Table 2's node-reduction row read as Algorithm 1 on top of the variable step, the scheme the paper compares
     # it with: it avoids the cuboid and beats variable step's energy, as Table 2 says. The reading on the fixed
     # step matches only the row's 80 iterations and ends inside the cuboid (README, Tables 1-2).
-    PlannerSpec("sds-reduce", "sds", sds_options={"node_reduction": True, "variable_step": True, "refinements": 0},
+    PlannerSpec("sds-reduce", "sds", sds_options={"node_reduction": True, "variable_step": True, "refinements": 0,
+                                                  "cull": False},
                 description="paper scheme: path node reduction, Algorithm 1, on the variable step"),
-    PlannerSpec("sds-reduce-fixed", "sds", sds_options={"node_reduction": True, "refinements": 0},
+    PlannerSpec("sds-reduce-fixed", "sds", sds_options={"node_reduction": True, "refinements": 0, "cull": False},
                 description="path node reduction, Algorithm 1, on the fixed step 0.1 (the other reading)"),
     PlannerSpec("irrt", "irrt", description="the paper's comparison planner: improved RRT (sds_ompl.irrt)"),
 ]

@@ -12,6 +12,7 @@ solution.  The full search result stays on the planner for inspection.
 
 import collections
 import functools
+import time
 import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import replace
@@ -34,7 +35,7 @@ from .base import PythonPlanner
 from .problem import array_to_path, path_to_array, segments_valid_function, set_state
 from .validity import space_bounds
 
-__all__ = ["SDS", "SDSWarning", "clearance_energy", "PAPER_STEP", "PAPER_WORKSPACE", "RUN_LOG_KEPT"]
+__all__ = ["SDS", "SDSWarning", "clearance_energy", "PAPER_STEP", "PAPER_WORKSPACE", "RUN_LOG_KEPT", "TIME_SPLIT"]
 
 #: The paper's step ``delta`` (Section 3.1), in energy model units: 0.1 in its 10-unit workspace.
 PAPER_STEP = 0.1
@@ -91,6 +92,11 @@ def _checker_clearance(si):
 def _overrides_clearance(checker) -> bool:
     return type(checker).clearance is not ob.StateValidityChecker.clearance
 
+
+#: The parts of :attr:`SDS.last_time_split`, in seconds: the first search from the straight line, the repairs
+#: after it, the motion validator's checks of their paths, and the fallback planner with the refinement of its
+#: path (everything of a run that falls back after its own search failed); ``total`` is the whole ``plan``.
+TIME_SPLIT = ("search", "repairs", "checks", "fallback", "total")
 
 #: Runs that ``SDS.run_log`` keeps (the latest), so that a long loop of solves does not grow without bound.
 RUN_LOG_KEPT = 10_000
@@ -205,6 +211,13 @@ class SDS(PythonPlanner):
         See :class:`~sds_ompl.core.search.SearchOptions`: ``None`` is the
         paper's sequential order with the compiled network (3-D obstacles),
         red-black with any vectorised energy.
+    cull : bool
+        Certified culling with the compiled network and a fixed step
+        (:mod:`sds_ompl.core.culled_sweep`): the same moves, each node
+        evaluating only the obstacles that can change its move.  The
+        searches' histories then hold ``L`` per sweep but not ``C`` or ``E``
+        (NaN; :attr:`final_energy` is evaluated when read); ``False`` records
+        them, as the paper's schemes in the registry do (Table 1 reads them).
     name : str
 
     Energy parameters left at ``None`` come from the scene's ``energy:``
@@ -237,6 +250,9 @@ class SDS(PythonPlanner):
         With ``smooth``: the exact path before the smoothing pass.
     last_path : (m, n) float or None
         The path the last run returned.
+    last_time_split : dict of str to float
+        Seconds of the last run by part (see :data:`TIME_SPLIT`); what ``total`` has beyond the parts is
+        the planner's own Python (goals, states, smoothing, solution paths).
     last_returned : str or None
         Which path the last run returned: ``"search"`` (the whole searched
         path, exact), ``"prefix"`` (its valid part, approximate), ``"refined"``
@@ -260,7 +276,7 @@ class SDS(PythonPlanner):
         tolerance: float = 1e-9, seed_path: ArrayLike | None = None, step_floor: float | None = None,
         refinements: int = 4, repair: str = "weight", sphere_exponent: int | None = None,
         length_scale: float | None = None, node_order: str | None = None, coarse_nodes: Sequence[int] | None = None,
-        name: str = "SDS",
+        cull: bool = True, name: str = "SDS",
     ) -> None:
         super().__init__(si, name)
         if obstacles is not None and clearance_fn is not None:
@@ -280,7 +296,8 @@ class SDS(PythonPlanner):
         self._model_step = float(model_step)
         step = self._model_step * self._params.length_scale if step is None else step
         self._options = SearchOptions(
-            step, variable_step, step_floor, node_reduction, max_iterations, tolerance, node_order
+            step=step, variable_step=variable_step, step_floor=step_floor, node_reduction=node_reduction,
+            max_iterations=max_iterations, tolerance=tolerance, node_order=node_order, cull=bool(cull),
         )
         self.coarse_nodes = coarse_nodes
         if not (isinstance(refinements, (int, np.integer)) and refinements >= 0):
@@ -308,6 +325,7 @@ class SDS(PythonPlanner):
         self._warned = False
         self.seed_path = seed_path
         self._runs = collections.deque(maxlen=RUN_LOG_KEPT)
+        self._split = self.last_time_split = dict.fromkeys(TIME_SPLIT, 0.0)
         self._forget()
 
     @staticmethod
@@ -421,7 +439,7 @@ class SDS(PythonPlanner):
             "energy": self.energy_source,
             "seed_planner": None if self.seed_planner is None else self.seed_planner.getName(),
             "fallback_planner": None if self.fallback_planner is None else self.fallback_planner.getName(),
-            "smooth": self.smooth,
+            "smooth": self.smooth, "cull": options.cull,
         }
 
     # -- the planner interface ------------------------------------------------------------------------------
@@ -469,6 +487,8 @@ class SDS(PythonPlanner):
     def plan(self, ptc: ob.PlannerTerminationCondition) -> ob.PlannerStatus:
         """Search from the straight line (or the seed path) to each goal until exact or ``ptc`` fires.
 
+        :attr:`last_time_split` says where the time went.
+
         Returns
         -------
         status : ompl.base.PlannerStatus
@@ -479,6 +499,14 @@ class SDS(PythonPlanner):
             prefix; ``INVALID_START``, ``INVALID_GOAL`` or
             ``UNRECOGNIZED_GOAL_TYPE`` without a query.
         """
+        started = time.perf_counter()
+        self._split = dict.fromkeys(TIME_SPLIT, 0.0)
+        status = self._plan(ptc)
+        self._split["total"] = time.perf_counter() - started
+        self.last_time_split = self._split
+        return status
+
+    def _plan(self, ptc):
         self._forget()
         query, failure = self.query()
         if failure is not None:
@@ -501,10 +529,13 @@ class SDS(PythonPlanner):
                 break
         difference, path, exact, results, invalid = best
         if not exact and self.fallback_planner is not None and not should_stop():
+            fallback_started = time.perf_counter()
             seed = self._seed_path(query, ptc, self.fallback_planner)
             if seed is not None:
                 self.used_fallback = True
-                return self._refine_seed(seed, should_stop)
+                status = self._refine_seed(seed, should_stop)
+                self._split["fallback"] = time.perf_counter() - fallback_started
+                return status
         self.last_results, self.last_result, self.last_invalid_segments = results, results[-1], invalid
         self._runs.append(self._run_summary())
         if path is None:
@@ -529,6 +560,9 @@ class SDS(PythonPlanner):
             should_stop=should_stop, bounds=space_bounds(si), retry_without_coarse=self.fallback_planner is None,
             repair=self.repair,
         )
+        self._split["search"] += refined.search_seconds[0] if refined.search_seconds else 0.0
+        self._split["repairs"] += sum(refined.search_seconds[1:])
+        self._split["checks"] += refined.check_seconds
         path, invalid = refined.last.path, refined.invalid_segments
         if not invalid and self.goal_satisfied(path[-1]):
             return 0.0, path, True, refined.results, invalid
@@ -649,18 +683,23 @@ class SDS(PythonPlanner):
     @property
     def run_log(self) -> list[dict[str, Any]]:
         """list of dict: one summary per ``solve()`` (see the class docstring)."""
-        # The initial energy is evaluated here, when asked for: after a coarse-to-fine search it costs a full
-        # evaluation of the straight line, as much as a short search.
-        return [dict(summary, initial_energy=float(initial_energy_of())) for initial_energy_of, summary in self._runs]
+        # The energies are evaluated here, when asked for: after a coarse-to-fine search the initial one costs a
+        # full evaluation of the straight line, and after a culled search the final one a full evaluation of the
+        # path, each as much as a short search.
+        return [dict(summary, initial_energy=float(initial_energy_of()), **energies_of())
+                for initial_energy_of, energies_of, summary in self._runs]
 
     def _run_summary(self):
         result = self.last_result
-        return self.last_results[0].initial_energy_of, {
+        weight = self._params.collision_weight
+
+        def energies_of():
+            length, collision, _ = result.final_energies
+            return {"total_energy": length + weight * collision, "path_energy": length, "collision_energy": collision}
+
+        return self.last_results[0].initial_energy_of, energies_of, {
             "iterations": self.iterations,
             "refinements": self.refinements_used,
-            "total_energy": self.final_energy,
-            "path_energy": float(result.path_energy[-1]),
-            "collision_energy": float(result.collision_energy[-1]),
             "nodes": len(result.path),
             "search_status": result.status,
             "invalid_segments": len(self.last_invalid_segments),
@@ -698,6 +737,7 @@ class SDS(PythonPlanner):
         result = self.last_result
         if result is None:
             return None
-        # L and C are the history's own; the weight is this planner's, not a weight repair's heavier one
-        return float(result.path_energy[-1] + self._params.collision_weight * result.collision_energy[-1])
+        # L and C are the last search's own; the weight is this planner's, not a weight repair's heavier one
+        length, collision, _ = result.final_energies
+        return float(length + self._params.collision_weight * collision)
 

@@ -1,0 +1,244 @@
+"""The default ``sds`` against RRT-Connect + simplification as the world grows at a fixed obstacle density.
+
+Scenes: :func:`sds_ompl.scene.constant_density_scene_document` (a third each of boxes, spheres and vertical
+cylinders sized as ``sds-ompl scene random`` draws them, in a cube of edge ``10 (N / 12) ** (1/3)``, start and
+goal at opposite corners), ``--seeds`` seeds (default 5) for each obstacle count ``N`` of ``--counts`` (default
+12, 48, 120, 240, 480). On each scene, in one process and with the scene's shared exact validity checker and
+motion validator, ``sds`` (the registry's default: ``SDS(si, scene)`` with its RRT-Connect fallback) and
+``rrtconnect+simplify`` (OMPL's RRT-Connect, then ``PathSimplifier.simplify`` of a copy of its path, timed
+with it) each get ``--runs`` runs (default 5) after a warm-up run that is not counted; the time of a run is
+``time.perf_counter()`` around ``SimpleSetup.solve`` with the thread-free termination condition (and the
+simplification), as in ``benchmarks/sds_refiner_suite.py``.
+
+Per run: exact (the planner's status, and the path free by the exact clearance of every whole segment,
+``sds_ompl.geometry.clearance.path_clearance``), minimum clearance, length, and for ``sds`` where its time
+went (``SDS.last_time_split``: the first search, the repairs, the motion validator's checks, the fallback
+on RRT-Connect; ``python`` is the rest of the solve) and whether its own search gave the path.
+
+Per ``N`` it prints the medians over every run of the ``N``'s scenes, the ratio of the medians (and the range
+of the per-scene ratios), and the five goals of the issue:
+
+1. time: ``sds`` at most the peer's time at every ``N`` (the aim), at most 2x (the floor);
+2. success: ``sds`` exact on every scene where the peer is, by its own search on at least 90 % of the runs;
+3. quality: median minimum clearance at least 2x the peer's, length within 5 % of it, at every ``N``;
+4. the paper's scale: ``benchmarks/sds_vs_peers.py``'s suite median time ratio at most 1 (``--no-suite``
+   skips it);
+5. the paper's plain schemes (``sds-0.1``, ``sds-0.01``, ``sds-var``, ``sds-reduce``, ``sds-reduce-fixed``):
+   on both paper scenes the registry's planner (which searches uncut) and the same options with culling give
+   the same path and sweep count, so Tables 1-3 (``benchmarks/paper_tables.py``) do not move.
+
+Writes ``runs.csv`` (every run), ``scaling.csv`` (a row per ``N``) and ``schemes.csv`` (goal 5) to ``--out``
+(default ``results/sds_scaling``).
+"""
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from ompl import base as ob
+from ompl import geometric as og
+
+from sds_ompl.bench.query import prepared_setup, quiet_ompl, seed_ompl, status_name
+from sds_ompl.core.paths import path_length
+from sds_ompl.geometry.clearance import path_clearance
+from sds_ompl.planners import SDS, path_to_array
+from sds_ompl.planners.registry import PLANNERS
+from sds_ompl.planners.sds import TIME_SPLIT
+from sds_ompl.scene import constant_density_scene_document, load_scene, scene_from_dict
+from sds_ompl.shutdown import exit_now
+
+REPO = Path(__file__).resolve().parents[1]
+COUNTS = (12, 48, 120, 240, 480)
+PAPER_SCHEMES = ("sds-0.1", "sds-0.01", "sds-var", "sds-reduce", "sds-reduce-fixed")
+SIMPLIFY_SECONDS = 1.0
+PARTS = [part for part in TIME_SPLIT if part != "total"]
+
+
+def measured_runs(scene, planner_name, runs, time_limit):
+    """The counted runs of one planner on one scene (rows of ``runs.csv``)."""
+    simplify = planner_name == "rrtconnect+simplify"
+    setup, checker, planner = prepared_setup(scene, "rrtconnect" if simplify else planner_name)
+    simplifier = og.PathSimplifier(setup.getSpaceInformation()) if simplify else None
+    rows = []
+    for run in range(runs + 1):
+        setup.clear()
+        started = time.perf_counter()
+        status = setup.solve(ob.timedPlannerTerminationCondition(float(time_limit)))
+        path = None
+        if simplifier is not None and setup.haveSolutionPath():
+            path = og.PathGeometric(setup.getSolutionPath())
+            simplifier.simplify(path, SIMPLIFY_SECONDS)
+        elapsed = time.perf_counter() - started
+        if run == 0:
+            continue  # warm-up
+        row = {"scene": scene.name, "obstacles": len(scene.obstacles), "planner": planner_name, "run": run,
+               "status": status_name(status), "time_ms": 1e3 * elapsed, "exact": False, "min_clearance": np.nan,
+               "length": np.nan}
+        if path is None and setup.haveSolutionPath():
+            path = setup.getSolutionPath()
+        if path is not None:
+            points = path_to_array(path)
+            clearance = path_clearance(scene, points)
+            row.update(exact=row["status"] == "exact" and bool(clearance.collision_free),
+                       min_clearance=float(clearance.min_clearance), length=path_length(points))
+        if isinstance(planner, SDS):
+            split = planner.last_time_split
+            row.update({f"{part}_ms": 1e3 * split[part] for part in PARTS})
+            row["python_ms"] = row["time_ms"] - sum(row[f"{part}_ms"] for part in PARTS)
+            row["own_search"] = planner.last_returned == "search"
+            row["sweeps"] = planner.iterations
+            row["repairs"] = planner.refinements_used
+        rows.append(row)
+    return rows
+
+
+def scaling_rows(runs):
+    """pandas.DataFrame: a row per obstacle count (medians over every run of its scenes)."""
+    rows = []
+    for count, group in runs.groupby("obstacles"):
+        sds, peer = group[group.planner == "sds"], group[group.planner == "rrtconnect+simplify"]
+        per_scene = group.groupby(["scene", "planner"])["time_ms"].median().unstack()
+        scene_ratios = per_scene["sds"] / per_scene["rrtconnect+simplify"]
+        peer_exact_scenes = peer.groupby("scene")["exact"].all()
+        sds_exact_scenes = sds.groupby("scene")["exact"].all()
+        sds_exact, peer_exact = sds[sds.exact], peer[peer.exact]
+        row = {
+            "obstacles": count, "side": round(float(10.0 * (count / 12) ** (1 / 3)), 1), "scenes": len(per_scene),
+            "sds_ms": sds.time_ms.median(), "peer_ms": peer.time_ms.median(),
+            "scene_ratio_min": scene_ratios.min(), "scene_ratio_max": scene_ratios.max(),
+            "sds_exact_runs": int(sds.exact.sum()), "peer_exact_runs": int(peer.exact.sum()), "runs": len(sds),
+            "missed_scenes": int((peer_exact_scenes & ~sds_exact_scenes.reindex(peer_exact_scenes.index,
+                                                                                fill_value=False)).sum()),
+            "own_search_runs": int(sds.own_search.sum()), "fallback_runs": int((sds.fallback_ms > 0).sum()),
+            "sds_clearance": sds_exact.min_clearance.median(), "peer_clearance": peer_exact.min_clearance.median(),
+            "sds_length": sds_exact.length.median(), "peer_length": peer_exact.length.median(),
+            "sweeps": sds.sweeps.median(), "repairs": sds.repairs.median(),
+        }
+        row.update({f"{part}_ms": sds[f"{part}_ms"].median() for part in [*PARTS, "python"]})
+        rows.append(row)
+    table = pd.DataFrame(rows)
+    table["time_ratio"] = table.sds_ms / table.peer_ms
+    table["clearance_ratio"] = table.sds_clearance / table.peer_clearance
+    table["length_ratio"] = table.sds_length / table.peer_length
+    return table
+
+
+def paper_schemes():
+    """pandas.DataFrame: goal 5, each paper scheme's registry planner (uncut) against the same options culled."""
+    rows = []
+    for file in ("paper_single_cuboid.yaml", "paper_multi_obstacle.yaml"):
+        scene = load_scene(REPO / "scenes" / file)
+        for name in PAPER_SCHEMES:
+            outcomes = []
+            for cull in (False, True):
+                options = {**PLANNERS[name].sds_options, "cull": cull}
+                setup, checker, planner = prepared_setup(scene, lambda si, options=options: SDS(si, scene, **options))
+                setup.solve(ob.timedPlannerTerminationCondition(10.0))
+                outcomes.append((planner.iterations, planner.last_result.path, planner.final_energy))
+            (sweeps, path, energy), (culled_sweeps, culled_path, culled_energy) = outcomes
+            rows.append({"scene": scene.name, "scheme": name, "sweeps": sweeps, "culled_sweeps": culled_sweeps,
+                         "same_path": bool(np.array_equal(path, culled_path)), "final_energy": energy,
+                         "culled_final_energy": culled_energy})
+    return pd.DataFrame(rows)
+
+
+def suite_ratio(runs, time_limit):
+    """Goal 4: ``sds_vs_peers.py``'s suite median time ratio of ``sds`` to ``rrtconnect+simplify``."""
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from sds_refiner_suite import run_suite, summarise_scenes
+    from sds_vs_peers import quality_goals, suite_files
+
+    goals = quality_goals(summarise_scenes(run_suite(suite_files(), ["sds", "rrtconnect", "rrtconnect+simplify"],
+                                                     runs, time_limit)))
+    return float(goals.iloc[-1]["time_ratio"])
+
+
+def verdict(met):
+    return "met" if met else "NOT met"
+
+
+def report(table, schemes, suite):
+    print("| obstacles N | world side | sds ms | RRT-C + simplify ms | ratio (scenes) | exact sds / peer "
+          "| own search / fallback | min clearance sds / peer (ratio) | length sds / peer (ratio) |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for row in table.itertuples():
+        print(f"| {row.obstacles} | {row.side} | {row.sds_ms:.2f} | {row.peer_ms:.2f} | {row.time_ratio:.2f}x "
+              f"({row.scene_ratio_min:.2f}-{row.scene_ratio_max:.2f}) | {row.sds_exact_runs} / {row.peer_exact_runs} "
+              f"of {row.runs} | {row.own_search_runs} / {row.fallback_runs} | {row.sds_clearance:.3f} / "
+              f"{row.peer_clearance:.3f} ({row.clearance_ratio:.2f}x) | {row.sds_length:.2f} / {row.peer_length:.2f} "
+              f"({row.length_ratio:.3f}x) |")
+    print("\nWhere sds's time goes (medians over its runs, ms; python: the rest of the solve), and its medians of "
+          "sweeps and repairs:\n")
+    print("| obstacles N | first search | repairs | checks | fallback | python | sweeps | repairs |")
+    print("|---|---|---|---|---|---|---|---|")
+    for row in table.itertuples():
+        print(f"| {row.obstacles} | {row.search_ms:.2f} | {row.repairs_ms:.2f} | {row.checks_ms:.2f} "
+              f"| {row.fallback_ms:.2f} | {row.python_ms:.2f} | {row.sweeps:.0f} | {row.repairs:.0f} |")
+    worst = float(table.time_ratio.max())
+    print()
+    print(f"1. Time: the aim (<= 1x at every N) {verdict(worst <= 1.0)}, the floor (<= 2x) {verdict(worst <= 2.0)}; "
+          + ", ".join(f"{row.time_ratio:.2f}x at {row.obstacles}" for row in table.itertuples()) + ".")
+    own_share = table.own_search_runs.sum() / table.runs.sum()
+    missed = int(table.missed_scenes.sum())
+    print(f"2. Success: {verdict(missed == 0 and own_share >= 0.9)}; sds misses {missed} scenes the peer solves; "
+          f"its own search gives {100 * own_share:.0f} % of the runs (goal >= 90 %), the fallback ran in "
+          f"{int(table.fallback_runs.sum())} of {int(table.runs.sum())}.")
+    clearance_met = bool((table.clearance_ratio >= 2.0).all())
+    length_met = bool((table.length_ratio <= 1.05).all())
+    print(f"3. Quality: clearance {verdict(clearance_met)} ("
+          + ", ".join(f"{value:.2f}x" for value in table.clearance_ratio) + f"), length {verdict(length_met)} ("
+          + ", ".join(f"{value:.3f}x" for value in table.length_ratio) + ").")
+    if suite is None:
+        print("4. The paper's scale: not run (--no-suite).")
+    else:
+        print(f"4. The paper's scale: {verdict(suite <= 1.0)}; sds_vs_peers suite median {suite:.2f}x (goal <= 1).")
+    same = bool(schemes.same_path.all() and (schemes.sweeps == schemes.culled_sweeps).all())
+    print(f"5. The paper's schemes: {verdict(same)}; uncut and culled give the same path and sweeps on "
+          f"{int(schemes.same_path.sum())} of {len(schemes)} (scheme, scene) pairs; sweeps "
+          + ", ".join(f"{row.scheme} {row.sweeps}" for row in schemes.itertuples()) + ".")
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--counts", default=",".join(map(str, COUNTS)),
+                        help="obstacle counts, comma-separated (default 12,48,120,240,480)")
+    parser.add_argument("--seeds", type=int, default=5, help="scenes per count (seeds 0, 1, ...; default 5)")
+    parser.add_argument("--runs", type=int, default=5, help="counted runs per scene and planner (default 5)")
+    parser.add_argument("--time-limit", type=float, default=5.0, help="seconds per solve (default 5)")
+    parser.add_argument("--seed", type=int, default=1, help="OMPL's seed, once per process (default 1)")
+    parser.add_argument("--no-suite", action="store_true", help="skip goal 4 (the sds_vs_peers suite)")
+    parser.add_argument("--out", type=Path, default=Path("results/sds_scaling"),
+                        help="folder for runs.csv, scaling.csv and schemes.csv (default results/sds_scaling)")
+    args = parser.parse_args(argv)
+    try:
+        counts = [int(value) for value in args.counts.split(",")]
+    except ValueError:
+        parser.error(f"--counts must be comma-separated integers, got {args.counts!r}")
+    if min(counts) < 1 or args.seeds < 1 or args.runs < 1 or not args.time_limit > 0:
+        parser.error("--counts, --seeds and --runs must be >= 1 and --time-limit > 0")
+    quiet_ompl()
+    seed_ompl(args.seed)
+    rows = []
+    for count in counts:
+        for seed in range(args.seeds):
+            scene = scene_from_dict(constant_density_scene_document(seed, count))
+            for name in ("sds", "rrtconnect+simplify"):
+                rows.extend(measured_runs(scene, name, args.runs, args.time_limit))
+            print(f"{scene.name}: done", file=sys.stderr, flush=True)
+    runs = pd.DataFrame(rows)
+    table = scaling_rows(runs)
+    schemes = paper_schemes()
+    suite = None if args.no_suite else suite_ratio(args.runs, args.time_limit)
+    args.out.mkdir(parents=True, exist_ok=True)
+    runs.to_csv(args.out / "runs.csv", index=False)
+    table.to_csv(args.out / "scaling.csv", index=False)
+    schemes.to_csv(args.out / "schemes.csv", index=False)
+    report(table, schemes, suite)
+    return 0
+
+
+if __name__ == "__main__":
+    exit_now(main())  # skips the teardown, whose nanobind "leaked" lines would bury the output
