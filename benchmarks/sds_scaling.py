@@ -135,7 +135,8 @@ def paper_schemes():
             outcomes = []
             for cull in (False, True):
                 options = {**PLANNERS[name].sds_options, "cull": cull}
-                setup, checker, planner = prepared_setup(scene, lambda si, options=options: SDS(si, scene, **options))
+                setup, checker, planner = prepared_setup(
+                    scene, lambda si, options=options, scene=scene: SDS(si, scene, **options))
                 setup.solve(ob.timedPlannerTerminationCondition(10.0))
                 outcomes.append((planner.iterations, planner.last_result.path, planner.final_energy))
             (sweeps, path, energy), (culled_sweeps, culled_path, culled_energy) = outcomes

@@ -328,3 +328,23 @@ def test_closed_form_segment_distance_is_the_minimum_along_the_segment(obstacle)
         spacing = np.linalg.norm(end - start) / (samples - 1)
         assert distance <= sampled.min() + 1e-12
         assert distance >= sampled.min() - spacing - 1e-12
+
+
+@pytest.mark.parametrize("name", ["paper_multi_obstacle", "paper_rv2f_cylinder", "mesh_arch", "mesh_corner_trap",
+                                  "random/random_30_004"])
+def test_bounding_sphere_cull_of_the_batch_segment_test_changes_no_answer(name):
+    """segments_valid (bounding spheres first) answers as segment_valid, one segment at a time, does."""
+    scene = load_scene(SCENES / f"{name}.yaml")
+    world = CollisionWorld(scene)
+    rng = np.random.default_rng(3)
+    low, high = scene.low, scene.high
+    hits = 0
+    for _ in range(40):
+        path = rng.uniform(low, high, (rng.integers(2, 30), 3))
+        path[1::3] = path[0::3][: len(path[1::3])] + rng.normal(scale=0.05 * (high - low), size=(len(path[1::3]), 3))
+        path = np.clip(path, low, high)
+        batch = world.segments_valid(path)
+        single = np.array([world.segment_valid(a, b) for a, b in zip(path[:-1], path[1:])])
+        assert np.array_equal(batch, single)
+        hits += int((~batch).sum())
+    assert hits > 0  # some segments do collide, so the cull was put to the test

@@ -22,13 +22,22 @@ whose bounds straddle the tolerance.
 """
 
 import math
+import threading
 from typing import NamedTuple
 
 import numba
 import numpy as np
 
 from .culling import (
-    CULL, FAR_GAP, CullTolerances, box_spreads, obstacle_spreads, sphere_spreads, upright_cylinder_spreads,
+    CULL,
+    FAR_GAP,
+    REMOTE_GAP,
+    CullTolerances,
+    box_spreads,
+    obstacle_spreads,
+    remote_spreads,
+    sphere_spreads,
+    upright_cylinder_spreads,
 )
 from .energy import cylinder_radial_neuron, sigmoid_scalar, sphere_output
 
@@ -42,14 +51,18 @@ class CulledNodes(NamedTuple):
     dirty: np.ndarray  # (N,) bool, as in the uncut sweep
     anchor: np.ndarray  # (N, 3); NaN: not anchored yet
     kept: np.ndarray  # (N, J) int64: the tiers' obstacles, tier after tier
-    tier_ends: np.ndarray  # (N, 3) int64: where each tier ends in kept[i]
-    left: np.ndarray  # (N, 3, 3): spread bounds, per axis, of every obstacle after tier t
+    tier_ends: np.ndarray  # (N, T) int64: where each tier ends in kept[i]
+    left: np.ndarray  # (N, T, 3): spread bounds, per axis, of every obstacle after tier t
     factors: np.ndarray  # (7, P + 2C): exp(-delta w_k[axis] / T) of each move, then ones
     counts: np.ndarray  # (7,) int64: see CullCounts
     scratch: np.ndarray  # (2, F + 1): a polytope's exponentials and neurons at the node
     spread: np.ndarray  # (3,)
     gaps: np.ndarray  # (3,)
-    tier_buffers: np.ndarray  # (3, J) int64
+    tier_buffers: np.ndarray  # (T, J) int64
+    tier_sizes: np.ndarray  # (T + 1,) int64: obstacles per tier, then of no tier
+    tier_sums: np.ndarray  # (T + 1, 3): their spread bounds summed per axis
+    changes: np.ndarray  # (N, T, 6): the collision-energy changes of each move, through tier t, at the node
+    tiers_done: np.ndarray  # (N,) int64: tiers whose changes hold for the node's position
     before: np.ndarray  # (N, 3): the path at the start of the sweep
 
 
@@ -58,8 +71,7 @@ class CullCounts(NamedTuple):
 
     evaluations: int  # node evaluations
     first_tier: int  # settled on the first tier
-    second_tier: int  # settled once the second tier was added
-    third_tier: int  # settled once the third tier was added
+    later_tiers: int  # settled once later tiers were added
     full: int  # evaluated on every obstacle
     anchors: int  # anchor scans
     evaluated_obstacles: int  # obstacle evaluations (each: the node and its six candidates)
@@ -75,21 +87,26 @@ class CullSweep(NamedTuple):
     high: np.ndarray
     drift: float  # rho
     half_width: float  # rho + step
-    tiers: np.ndarray  # (3,)
+    tiers: np.ndarray  # (T,): the tolerances' tiers over the collision weight (spread units)
     margin: float
     far_gap: float
+    remote_gap: float
+    remote: np.ndarray  # (4,): remote_spreads per kind
     move_factor: float  # exp(-step / T): an axis-aligned face's exponential after a step into it
 
 
-def culled_nodes(model_path, network, step, carried=None):
-    """Fresh :class:`CulledNodes` for a path (model units) and the move factors of ``step``.
+_WORKSPACES: dict = {}  # (thread, id(network), step, nodes) -> (network, CulledNodes, remote spreads, move factor)
+_WORKSPACES_KEPT = 16
 
-    ``carried``: the nodes of an earlier phase with the same network, step and node count, whose anchors and
-    obstacle lists stay valid (they depend on the anchors, not on the path).
-    """
-    n = len(model_path)
-    if carried is not None and len(carried.path) == n:
-        return carried._replace(path=model_path, dirty=np.ones(n, dtype=np.bool_), counts=np.zeros(7, dtype=np.int64))
+
+def _workspace(network, step, n):
+    """The arrays of a culled phase, kept per thread, network, step and node count: a planner runs the same
+    phases solve after solve, and allocating them (and the move factors' exponentials) costs as much as
+    a short phase's sweeps."""
+    key = (threading.get_ident(), id(network), step, n)
+    entry = _WORKSPACES.get(key)
+    if entry is not None and entry[0] is network:
+        return entry[1:]
     planes = len(network.neuron_planes)
     obstacles = len(network.offsets) - 1 + len(network.spheres) + len(network.cylinders)
     faces = int(np.max(np.diff(network.offsets), initial=0))
@@ -97,22 +114,58 @@ def culled_nodes(model_path, network, step, carried=None):
     for d in range(6):
         signed = step if d % 2 == 0 else -step
         factors[d] = np.exp(-signed * network.neuron_planes[:, d // 2] * network.inverse_t)
-    return CulledNodes(
-        path=model_path, dirty=np.ones(n, dtype=np.bool_), anchor=np.full((n, 3), np.nan),
-        kept=np.empty((n, obstacles), dtype=np.int64), tier_ends=np.zeros((n, 3), dtype=np.int64),
-        left=np.zeros((n, 3, 3)), factors=factors, counts=np.zeros(7, dtype=np.int64),
-        scratch=np.empty((2, faces + 1)), spread=np.empty(3), gaps=np.empty(3), tier_buffers=np.empty((3, obstacles), dtype=np.int64),
+    nodes = CulledNodes(
+        path=np.empty((n, 3)), dirty=np.ones(n, dtype=np.bool_), anchor=np.full((n, 3), np.nan),
+        kept=np.empty((n, obstacles), dtype=np.int64), tier_ends=np.zeros((n, len(CULL.tiers)), dtype=np.int64),
+        left=np.zeros((n, len(CULL.tiers), 3)), factors=factors, counts=np.zeros(6, dtype=np.int64),
+        scratch=np.empty((2, faces + 1)), spread=np.empty(3), gaps=np.empty(3),
+        tier_buffers=np.empty((len(CULL.tiers), obstacles), dtype=np.int64),
+        tier_sizes=np.zeros(len(CULL.tiers) + 1, dtype=np.int64), tier_sums=np.zeros((len(CULL.tiers) + 1, 3)),
         before=np.empty((n, 3)),
+        changes=np.empty((n, len(CULL.tiers), 6)), tiers_done=np.zeros(n, dtype=np.int64),
     )
+    drift = CULL.drift_steps * step
+    fixed = (nodes, remote_spreads(drift + step, step, network.inverse_t, network.exponent),
+             float(math.exp(-step * network.inverse_t)))
+    if len(_WORKSPACES) >= _WORKSPACES_KEPT:
+        _WORKSPACES.pop(next(iter(_WORKSPACES)))
+    _WORKSPACES[key] = (network, *fixed)
+    return fixed
 
 
-def cull_sweep(network, step, tolerance, weight, low, high, tolerances: CullTolerances = CULL) -> CullSweep:
-    """The :class:`CullSweep` of a phase (model units)."""
+def culled_nodes(model_path, network, step, carried=None):
+    """:class:`CulledNodes` for a path (model units), unanchored, with the move factors of ``step``.
+
+    ``carried``: the nodes of an earlier phase with the same network, step and node count, whose anchors and
+    obstacle lists stay valid (they depend on the anchors, not on the path): a repair's first sweep then
+    makes no anchors.
+    """
+    n = len(model_path)
+    nodes = _workspace(network, step, n)[0] if carried is None or len(carried.path) != n else carried
+    if nodes is carried:  # a node's changes hold where it has not moved since
+        nodes.tiers_done[np.any(nodes.path != model_path, axis=1)] = 0
+    else:
+        nodes.anchor[:] = np.nan
+        nodes.tiers_done[:] = 0
+    nodes.path[:] = model_path
+    nodes.dirty[:] = True
+    nodes.counts[:] = 0
+    return nodes
+
+
+def cull_sweep(network, step, tolerance, weight, low, high, nodes, tolerances: CullTolerances = CULL) -> CullSweep:
+    """The :class:`CullSweep` of a phase of ``nodes`` path nodes (model units)."""
     drift = tolerances.drift_steps * step
+    if tolerances is CULL:
+        _, remote, move_factor = _workspace(network, step, nodes)
+    else:
+        remote = remote_spreads(drift + step, step, network.inverse_t, network.exponent)
+        move_factor = float(math.exp(-step * network.inverse_t))
     return CullSweep(
         float(step), float(tolerance), float(weight), low, high, float(drift), float(drift + step),
-        np.array(tolerances.tiers, dtype=float), float(tolerances.margin), float(FAR_GAP),
-        float(math.exp(-step * network.inverse_t)),
+        np.array(tolerances.tiers, dtype=float) / max(float(weight), 1e-300), float(tolerances.margin),
+        float(FAR_GAP), float(REMOTE_GAP),
+        remote, move_factor,
     )
 
 
@@ -122,57 +175,62 @@ def _anchor(nodes, i, network, index, sweep):
     x, y, z = nodes.path[i, 0], nodes.path[i, 1], nodes.path[i, 2]
     h, far, step, inverse_t = sweep.half_width, sweep.far_gap, sweep.step, network.inverse_t
     tiers, spread, buffers, gaps = sweep.tiers, nodes.spread, nodes.tier_buffers, nodes.gaps
-    first_cylinder = index.kinds.shape[0] - network.cylinders.shape[0]
-    first_sphere = first_cylinder - network.spheres.shape[0]
-    size_0 = size_1 = size_2 = 0
+    kinds, low, high, norms = index.kinds, index.low, index.high, index.plane_norms
+    spheres, cylinders, exponent = network.spheres, network.cylinders, network.exponent
+    first_cylinder = kinds.shape[0] - cylinders.shape[0]
+    first_sphere = first_cylinder - spheres.shape[0]
+    remote_gap, remote = sweep.remote_gap, sweep.remote
+    count = tiers.shape[0]
+    sizes, sums = nodes.tier_sizes, nodes.tier_sums
+    remote_bound = 0.0
     left = nodes.left
-    for t in range(3):
-        for a in range(3):
-            left[i, t, a] = 0.0
-    for j in range(nodes.kept.shape[1]):
-        kind = index.kinds[j]
+    for t in range(count + 1):
+        sizes[t] = 0
+        sums[t, 0] = sums[t, 1] = sums[t, 2] = 0.0
+    for j in range(kinds.shape[0]):
+        kind = kinds[j]
+        if kind != 0:
+            gaps[0] = max(low[j, 0] - (x + h), (x - h) - high[j, 0])
+            gaps[1] = max(low[j, 1] - (y + h), (y - h) - high[j, 1])
+            gaps[2] = max(low[j, 2] - (z + h), (z - h) - high[j, 2])
+            if min(gaps[0], min(gaps[1], gaps[2])) >= remote_gap and remote[kind] < math.inf:
+                remote_bound += remote[kind]
+                continue
         if kind == 1 or kind == 3:
-            gaps[0] = max(index.low[j, 0] - (x + h), (x - h) - index.high[j, 0])
-            gaps[1] = max(index.low[j, 1] - (y + h), (y - h) - index.high[j, 1])
-            gaps[2] = max(index.low[j, 2] - (z + h), (z - h) - index.high[j, 2])
             if kind == 1:
-                largest = box_spreads(x, y, z, index.low, index.high, j, gaps, h, step, inverse_t, far, spread)
+                largest = box_spreads(x, y, z, low, high, j, gaps, h, step, inverse_t, far, spread)
             else:
-                largest = upright_cylinder_spreads(x, y, z, network.cylinders, j - first_cylinder, index.low,
-                                                   index.high, j, gaps, h, step, inverse_t, far, spread)
+                largest = upright_cylinder_spreads(x, y, z, cylinders, j - first_cylinder, low, high, j, gaps, h,
+                                                   step, inverse_t, far, spread)
         elif kind == 2:
-            largest = sphere_spreads(x, y, z, network.spheres, j - first_sphere, network.exponent, h, step,
-                                     inverse_t, spread)
+            largest = sphere_spreads(x, y, z, spheres, j - first_sphere, exponent, h, step, inverse_t, spread)
         else:
-            largest = obstacle_spreads(x, y, z, j, network, index.plane_norms, h, step, spread)
-        if largest > tiers[0]:
-            buffers[0, size_0] = j
-            size_0 += 1
-            continue
-        if largest > tiers[1]:
-            buffers[1, size_1] = j
-            size_1 += 1
-            tier = 1
-        elif largest > tiers[2]:
-            buffers[2, size_2] = j
-            size_2 += 1
-            tier = 2
-        else:
-            tier = 3
-        for t in range(tier):  # an obstacle of tier 3 (dropped) is left out by every tier
-            for a in range(3):
-                left[i, t, a] += spread[a]
-    for m in range(size_0):
-        nodes.kept[i, m] = buffers[0, m]
-    for m in range(size_1):
-        nodes.kept[i, size_0 + m] = buffers[1, m]
-    for m in range(size_2):
-        nodes.kept[i, size_0 + size_1 + m] = buffers[2, m]
-    nodes.tier_ends[i, 0] = size_0
-    nodes.tier_ends[i, 1] = size_0 + size_1
-    nodes.tier_ends[i, 2] = size_0 + size_1 + size_2
+            largest = obstacle_spreads(x, y, z, j, network, norms, h, step, spread)
+        tier = 0  # count: no tier, left out by every tier
+        while tier < count and not largest > tiers[tier]:
+            tier += 1
+        if tier < count:
+            buffers[tier, sizes[tier]] = j
+        sizes[tier] += 1
+        sums[tier, 0] += spread[0]
+        sums[tier, 1] += spread[1]
+        sums[tier, 2] += spread[2]
+    # what tier t leaves out: the later tiers, the obstacles of no tier and the remote ones
+    left_x = left_y = left_z = remote_bound
+    for t in range(count - 1, -1, -1):
+        left_x += sums[t + 1, 0]
+        left_y += sums[t + 1, 1]
+        left_z += sums[t + 1, 2]
+        left[i, t, 0], left[i, t, 1], left[i, t, 2] = left_x, left_y, left_z
+    end = 0
+    for t in range(count):
+        for m in range(sizes[t]):
+            nodes.kept[i, end + m] = buffers[t, m]
+        end += sizes[t]
+        nodes.tier_ends[i, t] = end
     nodes.anchor[i, 0], nodes.anchor[i, 1], nodes.anchor[i, 2] = x, y, z
-    nodes.counts[5] += 1
+    nodes.tiers_done[i] = 0
+    nodes.counts[4] += 1
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
@@ -319,23 +377,24 @@ def _path_energy(path):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def _add_changes(x, y, z, j, network, index, nodes, sweep, change):
-    """``change[d] += o_j(candidate d) - o_j(x, y, z)`` of obstacle ``j`` for the six moves (eq. 5)."""
-    kind = index.kinds[j]
-    polytopes = network.offsets.shape[0] - 1
-    if kind == 1:
-        _add_box_changes(x, y, z, index.low, index.high, j, network.inverse_t, sweep.move_factor,
-                         1.0 / sweep.move_factor, change)
+def _add_changes(x, y, z, j, kinds, low, high, offsets, planes, spheres, cylinders, factors, scratch, inverse_t,
+                 exponent, step, into, away, change):
+    """``change[d] += o_j(candidate d) - o_j(x, y, z)`` of obstacle ``j`` for the six moves (eq. 5).
+
+    Arrays come one by one, taken out of the sweep's named tuples once per call of the sweep: each read of an
+    array from a named tuple counts a reference, which costs more than an obstacle's arithmetic.
+    """
+    polytopes = offsets.shape[0] - 1
+    if kinds[j] == 1:
+        _add_box_changes(x, y, z, low, high, j, inverse_t, into, away, change)
     elif j < polytopes:
-        _add_polytope_changes(x, y, z, network.offsets[j], network.offsets[j + 1], network.neuron_planes,
-                              nodes.factors, network.inverse_t, nodes.scratch, change)
-    elif j < polytopes + network.spheres.shape[0]:
-        _add_sphere_changes(x, y, z, network.spheres, j - polytopes, network.inverse_t, network.exponent,
-                            sweep.step, change)
+        _add_polytope_changes(x, y, z, offsets[j], offsets[j + 1], planes, factors, inverse_t, scratch, change)
+    elif j < polytopes + spheres.shape[0]:
+        _add_sphere_changes(x, y, z, spheres, j - polytopes, inverse_t, exponent, step, change)
     else:
-        c = j - polytopes - network.spheres.shape[0]
-        _add_cylinder_changes(x, y, z, network.cylinders, c, network.neuron_planes, network.offsets[polytopes] + 2 * c,
-                              nodes.factors, network.inverse_t, sweep.step, change)
+        c = j - polytopes - spheres.shape[0]
+        _add_cylinder_changes(x, y, z, cylinders, c, planes, offsets[polytopes] + 2 * c, factors, inverse_t, step,
+                              change)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
@@ -378,8 +437,15 @@ def run_culled_sweeps(nodes, network, index, sweep, history, first, max_sweeps):
     Returns (sweeps that changed the path, converged flag).
     """
     path, dirty, counts = nodes.path, nodes.dirty, nodes.counts
+    anchors, kept, tier_ends, left, before = nodes.anchor, nodes.kept, nodes.tier_ends, nodes.left, nodes.before
+    changes, tiers_done = nodes.changes, nodes.tiers_done
+    kinds, low, high = index.kinds, index.low, index.high
+    offsets, planes, spheres, cylinders = network.offsets, network.neuron_planes, network.spheres, network.cylinders
+    factors, scratch, inverse_t, exponent = nodes.factors, nodes.scratch, network.inverse_t, network.exponent
+    bounds_low, bounds_high = sweep.low, sweep.high
+    into, away = sweep.move_factor, 1.0 / sweep.move_factor
     n = path.shape[0]
-    step, weight, margin = sweep.step, sweep.weight, sweep.margin
+    step, weight, margin, drift = sweep.step, sweep.weight, sweep.margin, sweep.drift
     gains = np.empty(6)
     change = np.empty(6)
     allowed = np.empty(6, dtype=np.bool_)
@@ -387,41 +453,48 @@ def run_culled_sweeps(nodes, network, index, sweep, history, first, max_sweeps):
     while done < max_sweeps:
         moved = 0
         decrease_low = decrease_high = 0.0
-        nodes.before[:, :] = path
+        before[:, :] = path
         for i in range(1, n - 1):
             if not dirty[i]:
                 continue
             x, y, z = path[i, 0], path[i, 1], path[i, 2]
-            if not (abs(x - nodes.anchor[i, 0]) <= sweep.drift and abs(y - nodes.anchor[i, 1]) <= sweep.drift
-                    and abs(z - nodes.anchor[i, 2]) <= sweep.drift):
+            if not (abs(x - anchors[i, 0]) <= drift and abs(y - anchors[i, 1]) <= drift
+                    and abs(z - anchors[i, 2]) <= drift):
                 _anchor(nodes, i, network, index, sweep)  # also when unanchored (NaN compares False)
             counts[0] += 1
             here = _segment_energy(x, y, z, path, i)
             for d in range(6):
                 moved_to = path[i, d // 2] + (step if d % 2 == 0 else -step)
-                allowed[d] = sweep.low[d // 2] <= moved_to <= sweep.high[d // 2]
+                allowed[d] = bounds_low[d // 2] <= moved_to <= bounds_high[d // 2]
                 change[d] = 0.0
             choice, start = -2, 0
-            for tier in range(3):
-                end = nodes.tier_ends[i, tier]
-                for m in range(start, end):
-                    _add_changes(x, y, z, nodes.kept[i, m], network, index, nodes, sweep, change)
-                counts[6] += end - start
+            for tier in range(tier_ends.shape[1]):
+                end = tier_ends[i, tier]
+                if tier < tiers_done[i]:  # the node has not moved since: only its segments changed
+                    for d in range(6):
+                        change[d] = changes[i, tier, d]
+                else:
+                    for m in range(start, end):
+                        _add_changes(x, y, z, kept[i, m], kinds, low, high, offsets, planes, spheres, cylinders,
+                                     factors, scratch, inverse_t, exponent, step, into, away, change)
+                    counts[5] += end - start
+                    for d in range(6):
+                        changes[i, tier, d] = change[d]
+                    tiers_done[i] = tier + 1
                 start = end
                 _gains(x, y, z, path, i, here, weight, step, change, gains)
-                choice = _certified_choice(gains, allowed, nodes.left, i, tier, weight, margin)
+                choice = _certified_choice(gains, allowed, left, i, tier, weight, margin)
                 if choice != -2:
-                    counts[1 + tier] += 1
+                    counts[1 if tier == 0 else 2] += 1
                     if choice >= 0:
-                        decrease_low -= gains[choice] + weight * nodes.left[i, tier, choice // 2]
-                        decrease_high -= gains[choice] - weight * nodes.left[i, tier, choice // 2]
+                        decrease_low -= gains[choice] + weight * left[i, tier, choice // 2]
+                        decrease_high -= gains[choice] - weight * left[i, tier, choice // 2]
                     break
             if choice == -2:
-                counts[4] += 1
-                counts[6] += nodes.kept.shape[1]
-                choice, best_gain = _exact_choice(
-                    x, y, z, path, i, here, network.offsets, network.neuron_planes, network.spheres,
-                    network.cylinders, network.inverse_t, network.exponent, step, weight, allowed)
+                counts[3] += 1
+                counts[5] += kept.shape[1]
+                choice, best_gain = _exact_choice(x, y, z, path, i, here, offsets, planes, spheres, cylinders,
+                                                  inverse_t, exponent, step, weight, allowed)
                 if choice >= 0:
                     decrease_low -= best_gain
                     decrease_high -= best_gain
@@ -429,6 +502,7 @@ def run_culled_sweeps(nodes, network, index, sweep, history, first, max_sweeps):
                 dirty[i] = False
                 continue
             path[i, choice // 2] += step if choice % 2 == 0 else -step
+            tiers_done[i] = 0
             dirty[i - 1] = True
             dirty[i + 1] = True
             moved += 1
@@ -446,14 +520,11 @@ def run_culled_sweeps(nodes, network, index, sweep, history, first, max_sweeps):
         if decrease_low <= sweep.tolerance:  # the bounds straddle the tolerance: the moved nodes in full
             collision_change = 0.0
             for i in range(1, n - 1):
-                if path[i, 0] != nodes.before[i, 0] or path[i, 1] != nodes.before[i, 1] or (
-                        path[i, 2] != nodes.before[i, 2]):
-                    collision_change += _point_energy(
-                        path[i, 0], path[i, 1], path[i, 2], network.offsets, network.neuron_planes, network.spheres,
-                        network.cylinders, network.inverse_t, network.exponent)
-                    collision_change -= _point_energy(
-                        nodes.before[i, 0], nodes.before[i, 1], nodes.before[i, 2], network.offsets,
-                        network.neuron_planes, network.spheres, network.cylinders, network.inverse_t, network.exponent)
-            if _path_energy(nodes.before) - length_energy - weight * collision_change <= sweep.tolerance:
+                if path[i, 0] != before[i, 0] or path[i, 1] != before[i, 1] or path[i, 2] != before[i, 2]:
+                    collision_change += _point_energy(path[i, 0], path[i, 1], path[i, 2], offsets, planes, spheres,
+                                                      cylinders, inverse_t, exponent)
+                    collision_change -= _point_energy(before[i, 0], before[i, 1], before[i, 2], offsets, planes,
+                                                      spheres, cylinders, inverse_t, exponent)
+            if _path_energy(before) - length_energy - weight * collision_change <= sweep.tolerance:
                 return done, True
     return done, False

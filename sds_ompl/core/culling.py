@@ -50,6 +50,9 @@ __all__ = [
     "CullTolerances",
     "CULL",
     "FAR_GAP",
+    "REMOTE_GAP",
+    "remote_spreads",
+    "spread_bounds",
     "SIGMOID_UPPER_TABLE",
     "sigmoid_upper",
     "ObstacleIndex",
@@ -66,10 +69,11 @@ class CullTolerances(NamedTuple):
 
     Attributes
     ----------
-    tiers : (3,) float
-        Decreasing spread bounds: a node evaluates the obstacles above the
-        first, and while its move is not certified, those above the next;
-        the bounds of the obstacles below the last are only summed.
+    tiers : tuple of float
+        Decreasing bounds of ``w_c`` times an obstacle's spread (energy
+        units): a node evaluates the obstacles above the first, and while its
+        move is not certified, those above the next; the bounds of the
+        obstacles below the last are only summed.
     drift_steps : float
         ``rho`` in steps: a node re-anchors when it has moved more than this
         many steps from its anchor along any axis.
@@ -78,7 +82,7 @@ class CullTolerances(NamedTuple):
         the uncut sweep's energies carry rounding errors of about 1e-14.
     """
 
-    tiers: tuple = (1e-2, 1e-4, 1e-10)
+    tiers: tuple = (2.5e-3, 2.5e-4, 2.5e-5, 2.5e-7, 2.5e-11)
     drift_steps: float = 2.0
     margin: float = 1e-9
 
@@ -87,18 +91,21 @@ class CullTolerances(NamedTuple):
 CULL = CullTolerances()
 #: Gap (model units) from which a face pair's bound is read from the gap alone (see :func:`box_spreads`).
 FAR_GAP = 1.0
+#: Gap (model units) from which an obstacle is remote along every axis: one bound per kind serves them all
+#: (:func:`remote_spreads`), so that the anchor's scan spends a few comparisons on each.
+REMOTE_GAP = 3.0
 
 _TABLE_STEPS = 4  # table entries per unit of the sigmoid's argument
 _TABLE_SIZE = 1024
-#: ``SIGMOID_UPPER_TABLE[k] = sigmoid(-k / 4)``.
-SIGMOID_UPPER_TABLE = 1.0 / (1.0 + np.exp(np.arange(_TABLE_SIZE) / _TABLE_STEPS))
+#: ``SIGMOID_UPPER_TABLE[k] = sigmoid(-k / 4)``, rounded up by 1e-14 so that rounding cannot make it a lower bound.
+SIGMOID_UPPER_TABLE = np.minimum(1.0 / (1.0 + np.exp(np.arange(_TABLE_SIZE) / _TABLE_STEPS)) * (1.0 + 1e-14), 1.0)
 
 _KIND_OTHER, _KIND_BOX, _KIND_SPHERE, _KIND_CYLINDER = 0, 1, 2, 3
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def sigmoid_upper(x):
-    """An upper bound of ``sigmoid(x)`` from :data:`SIGMOID_UPPER_TABLE` (exact at multiples of 1/4, <= 1)."""
+    """An upper bound of ``sigmoid(x)`` from :data:`SIGMOID_UPPER_TABLE` (within 1e-14 at multiples of 1/4)."""
     if x >= 0.0:
         return 1.0
     k = -x * _TABLE_STEPS
@@ -256,6 +263,55 @@ def sphere_spreads(x, y, z, spheres, s, exponent, half_width, step, inverse_t, o
     return _output_spreads(power - (gx * gx + gy * gy + gz * gz), 0.5,
                            2.0 * step * (dx + half_width) + step * step, 2.0 * step * (dy + half_width) + step * step,
                            2.0 * step * (dz + half_width) + step * step, inverse_t, out)
+
+
+def spread_bounds(network, index: ObstacleIndex, center, half_width: float, step: float) -> np.ndarray:
+    """(J, 3) float: the bound ``beta_a(j)`` of every obstacle for the cube of half-width ``half_width`` round
+    ``center`` (3,) and axis moves of ``step`` (model units), as the culled sweep's anchors compute it (remote
+    obstacles get their own bound, not :func:`remote_spreads`'s shared one).
+
+    ``network`` is :func:`sds_ompl.core.network.build_network`'s; ``index`` its :func:`obstacle_index`.
+    """
+    x, y, z = (float(value) for value in center)
+    bounds, out, gaps = np.empty((len(index.kinds), 3)), np.empty(3), np.empty(3)
+    first_sphere = len(network.offsets) - 1
+    first_cylinder = first_sphere + len(network.spheres)
+    for j, kind in enumerate(index.kinds):
+        gaps[:] = np.maximum(index.low[j] - (np.array([x, y, z]) + half_width),
+                             (np.array([x, y, z]) - half_width) - index.high[j])
+        if kind == _KIND_BOX:
+            box_spreads(x, y, z, index.low, index.high, j, gaps, half_width, step, network.inverse_t, FAR_GAP, out)
+        elif kind == _KIND_CYLINDER:
+            upright_cylinder_spreads(x, y, z, network.cylinders, j - first_cylinder, index.low, index.high, j, gaps,
+                                     half_width, step, network.inverse_t, FAR_GAP, out)
+        elif kind == _KIND_SPHERE:
+            sphere_spreads(x, y, z, network.spheres, j - first_sphere, network.exponent, half_width, step,
+                           network.inverse_t, out)
+        else:
+            obstacle_spreads(x, y, z, j, network, index.plane_norms, half_width, step, out)
+        bounds[j] = out
+    return bounds
+
+
+def remote_spreads(half_width, step, inverse_t, exponent, gap=REMOTE_GAP) -> np.ndarray:
+    """(4,) float: per kind of :class:`ObstacleIndex`, the largest spread of an obstacle whose bounding box is
+    ``gap`` or more from the cube along every axis (``inf`` where no such bound is made: kind 0, and spheres
+    with the exponent 3, whose ``r**3`` can outgrow the gap).
+
+    The face-pair and radial bounds fall as the gaps grow, so the bound at ``gap`` on all three axes holds for
+    any larger gaps.
+    """
+    out, gaps = np.empty(3), np.full(3, float(gap))
+    unit = np.array([[0.0, 0.0, 0.0]]), np.array([[1.0, 1.0, 1.0]])  # the far face pairs read only the gaps
+    bounds = np.full(4, np.inf)
+    bounds[_KIND_BOX] = box_spreads(0.0, 0.0, 0.0, *unit, 0, gaps, half_width, step, inverse_t, gap, out)
+    cylinder = np.array([[0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0]])
+    bounds[_KIND_CYLINDER] = upright_cylinder_spreads(0.0, 0.0, 0.0, cylinder, 0, *unit, 0, gaps, half_width, step,
+                                                      inverse_t, gap, out)
+    if exponent == 2:
+        # |p_a - c_a| >= r + gap on all three axes over the cube: r**2 - |p - c|**2 <= -3 gap**2
+        bounds[_KIND_SPHERE] = 1.0 / (1.0 + math.exp((3.0 * gap * gap + 0.5) * inverse_t))
+    return bounds
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")

@@ -26,8 +26,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .culled_sweep import CullCounts, cull_sweep, culled_nodes, run_culled_sweeps
-from .culling import obstacle_index
 from .energy import EnergyParams, ObstacleEnergy, PackedObstacles, cylinder_radial_neuron, sigmoid_scalar, sphere_output
+from .network import NETWORKS_KEPT, network_of, obstacle_index_of
 from .paths import check_points, resample_path
 
 __all__ = [
@@ -287,17 +287,6 @@ def supplement_nodes(path: ArrayLike, nodes: int) -> NDArray[np.float64]:
 _UNMOVED = 6  # row of the move factors that holds ones: the node's own energy
 
 
-class _Network(NamedTuple):
-    """The packed obstacles in the layout the compiled sweep wants (model units)."""
-
-    neuron_planes: np.ndarray  # (P + 2C, 4): face planes, then each cylinder's two caps
-    offsets: np.ndarray  # (J + 1,) int64: obstacle j owns neuron_planes[offsets[j]:offsets[j + 1]]
-    spheres: np.ndarray  # (S, 4)
-    cylinders: np.ndarray  # (C, 8)
-    inverse_t: float
-    exponent: int
-
-
 class _Nodes(NamedTuple):
     """Per-node state of the compiled sweep, updated in place."""
 
@@ -518,55 +507,6 @@ _SECONDS_PER_NODE: dict = {}  # id(network) -> seconds a node's evaluation took 
 _LARGEST_CHUNK = 64
 
 
-_NETWORKS: dict = {}  # id(packed) -> (packed, temperature, exponent, network); see _network
-_INDICES: dict = {}  # id(network) -> (network, ObstacleIndex)
-_NETWORKS_KEPT = 16
-
-
-def _network(packed, params):
-    """The compiled sweep's :class:`_Network` for packed obstacles (model units).
-
-    Kept for the last few obstacle sets (a planner searches the same obstacles
-    again and again, and building it costs as much as a short search's sweeps);
-    the entry holds the packed obstacles themselves, so a reused ``id`` of a
-    freed object cannot hit it.
-    """
-    entry = _NETWORKS.get(id(packed))
-    if entry is not None and entry[0] is packed and entry[1:3] == (params.temperature, params.sphere_exponent):
-        return entry[3]
-    network = _build_network(packed, params)
-    if len(_NETWORKS) >= _NETWORKS_KEPT:
-        _NETWORKS.pop(next(iter(_NETWORKS)))
-    _NETWORKS[id(packed)] = (packed, params.temperature, params.sphere_exponent, network)
-    return network
-
-
-def _obstacle_index(network):
-    """The culled sweep's :class:`~sds_ompl.core.culling.ObstacleIndex` of a network, kept as the network is."""
-    entry = _INDICES.get(id(network))
-    if entry is not None and entry[0] is network:
-        return entry[1]
-    index = obstacle_index(network)
-    if len(_INDICES) >= _NETWORKS_KEPT:
-        _INDICES.pop(next(iter(_INDICES)))
-    _INDICES[id(network)] = (network, index)
-    return index
-
-
-def _build_network(packed, params):
-    caps = []
-    for base_x, base_y, base_z, axis_x, axis_y, axis_z, _, height in packed.cylinders:
-        axis = np.array([axis_x, axis_y, axis_z])
-        offset = axis @ (base_x, base_y, base_z)
-        caps.append([*axis, -offset])
-        caps.append([*(-axis), offset + height])
-    neuron_planes = np.ascontiguousarray(np.concatenate([packed.planes, np.array(caps).reshape(-1, 4)]))
-    return _Network(
-        neuron_planes, packed.plane_offsets, packed.spheres, packed.cylinders,
-        1.0 / params.temperature, int(params.sphere_exponent),
-    )
-
-
 def _initial_nodes(model_path, network):
     """Node energies, plane exponentials and neurons, and move factors (moves unset) in model units."""
     n, planes = len(model_path), len(network.neuron_planes)
@@ -580,7 +520,7 @@ def _initial_nodes(model_path, network):
 
 def _phase_compiled(path, packed, params, options, budget, history, should_stop, bounds, moving=None):
     scale = params.length_scale
-    network = _network(packed, params)
+    network = network_of(packed, params)
     nodes = _initial_nodes(np.ascontiguousarray(path / scale), network)
     if moving is not None:
         nodes.dirty[:] = moving
@@ -617,7 +557,7 @@ def _phase_compiled(path, packed, params, options, budget, history, should_stop,
             seconds_per_sweep = latest if seconds_per_sweep is None else max(latest, 0.5 * seconds_per_sweep)
             chunk = int(min(_LARGEST_CHUNK, max(1, _POLL_SECONDS // seconds_per_sweep)))
     if seconds_per_sweep is not None:
-        if len(_SECONDS_PER_NODE) > 4 * _NETWORKS_KEPT:
+        if len(_SECONDS_PER_NODE) > 4 * NETWORKS_KEPT:
             _SECONDS_PER_NODE.clear()
         _SECONDS_PER_NODE[id(network)] = seconds_per_sweep / len(path)
     return nodes.path * scale, sweeps, status
@@ -627,20 +567,26 @@ def _phase_culled(path, packed, params, options, budget, history, should_stop, b
     """The compiled sweep with certified culling (:mod:`sds_ompl.core.culled_sweep`): the moves of
     :func:`_phase_compiled`, its history's ``C`` and ``E`` left NaN."""
     scale = params.length_scale
-    network = _network(packed, params)
-    index = _obstacle_index(network)
+    network = network_of(packed, params)
+    index = obstacle_index_of(network)
     step = options.step / scale
     carried = None
     if warm is not None and warm[0] is network and warm[1] == step:
         carried = warm[2]
-    nodes = culled_nodes(np.ascontiguousarray(path / scale), network, step, carried)
+    nodes = culled_nodes(path / scale, network, step, carried)
     if moving is not None:
         nodes.dirty[:] = moving
     low, high = bounds if bounds is not None else (np.full(3, -np.inf), np.full(3, np.inf))
     sweep = cull_sweep(network, step, float(options.tolerance), float(params.collision_weight),
-                       np.asarray(low, dtype=float) / scale, np.asarray(high, dtype=float) / scale)
+                       np.asarray(low, dtype=float) / scale, np.asarray(high, dtype=float) / scale, len(path))
     history.start(_path_energy(nodes.path), np.nan, sweep.weight, step)
-    sweeps, status, chunk = 0, "max_iterations", 1
+    sweeps, status = 0, "max_iterations"
+    # As in _phase_compiled, the first chunk is sized by this network's last culled phase: each chunk returns
+    # to Python to ask should_stop, and passing the sweep's arrays back in costs tens of microseconds.
+    key = ("culled", id(network))
+    per_node = _SECONDS_PER_NODE.get(key)
+    seconds_per_sweep = None if per_node is None else per_node * len(path)
+    chunk = 1 if seconds_per_sweep is None else int(min(_LARGEST_CHUNK, max(1, _POLL_SECONDS // seconds_per_sweep)))
     while sweeps < budget:
         if should_stop is not None and should_stop():
             status = "terminated"
@@ -651,11 +597,16 @@ def _phase_culled(path, packed, params, options, budget, history, should_stop, b
         elapsed = time.perf_counter() - started
         sweeps += done
         history.rows += done
+        latest = elapsed / max(done, 1)  # a converged chunk ends with a sweep that moved nothing
+        seconds_per_sweep = latest if seconds_per_sweep is None else max(latest, 0.5 * seconds_per_sweep)
         if converged:
             status = "converged"
             break
-        if done:
-            chunk = int(min(_LARGEST_CHUNK, max(1, _POLL_SECONDS // (elapsed / done))))
+        chunk = int(min(_LARGEST_CHUNK, max(1, _POLL_SECONDS // seconds_per_sweep)))
+    if seconds_per_sweep is not None:
+        if len(_SECONDS_PER_NODE) > 4 * NETWORKS_KEPT:
+            _SECONDS_PER_NODE.clear()
+        _SECONDS_PER_NODE[key] = seconds_per_sweep / len(path)
     history.add_counts(nodes.counts)
     history.cull_state = (network, step, nodes)
     return nodes.path * scale, sweeps, status
@@ -778,7 +729,7 @@ def evaluate_path(
     run_phase, energy = _engine(energy, params, SearchOptions(node_order="sequential"), path.shape[1])
     if run_phase in (_phase_compiled, _phase_culled):
         model_path = np.ascontiguousarray(path / params.length_scale)
-        node_q = _initial_nodes(model_path, _network(energy, params)).node_q
+        node_q = _initial_nodes(model_path, network_of(energy, params)).node_q
     else:
         node_q = np.asarray(energy(path), dtype=float)
     length_energy = float((np.diff(path, axis=0) ** 2).sum()) / params.length_scale**2

@@ -41,6 +41,7 @@ __all__ = [
     "point_inside_nd",
     "segment_hits_nd",
     "segments_hit_nd",
+    "segments_hit_world_near",
 ]
 
 
@@ -138,6 +139,67 @@ def point_inside_world(world, x, y, z, depth):
     return False
 
 
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _polytope_hit(world, offsets_at, planes_at, j, x0, y0, z0, ux, uy, uz, depth):
+    """Each half-space of polytope ``j`` clips the segment's parameter interval; a part left is a hit."""
+    first, last = int(world[offsets_at + j]), int(world[offsets_at + j + 1])
+    low, high = 0.0, 1.0
+    for k in range(first, last):
+        row = planes_at + 4 * k
+        s0 = world[row] * x0 + world[row + 1] * y0 + world[row + 2] * z0 + world[row + 3] - depth
+        rate = world[row] * ux + world[row + 1] * uy + world[row + 2] * uz
+        low, high = _clip(low, high, s0, rate)
+        if low >= high:
+            return False
+    return low < high
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _sphere_hit(world, spheres_at, j, x0, y0, z0, ux, uy, uz, depth):
+    row = spheres_at + 4 * j
+    cx, cy, cz, radius = world[row], world[row + 1], world[row + 2], world[row + 3] - depth
+    if radius <= 0.0:
+        return False
+    length2 = ux * ux + uy * uy + uz * uz
+    t = 0.0
+    if length2 > 0.0:
+        t = min(1.0, max(0.0, ((cx - x0) * ux + (cy - y0) * uy + (cz - z0) * uz) / length2))
+    dx, dy, dz = x0 + t * ux - cx, y0 + t * uy - cy, z0 + t * uz - cz
+    return dx * dx + dy * dy + dz * dz < radius * radius
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _cylinder_hit(world, cylinders_at, j, x0, y0, z0, ux, uy, uz, depth):
+    row = cylinders_at + 8 * j
+    bx, by, bz = world[row], world[row + 1], world[row + 2]
+    ax, ay, az = world[row + 3], world[row + 4], world[row + 5]
+    radius, height = world[row + 6] - depth, world[row + 7]
+    if radius <= 0.0:
+        return False
+    # axial(t) = a0 + t * a_rate must lie in (depth, height - depth)
+    dx, dy, dz = x0 - bx, y0 - by, z0 - bz
+    a0 = dx * ax + dy * ay + dz * az
+    a_rate = ux * ax + uy * ay + uz * az
+    low, high = 0.0, 1.0
+    if a_rate == 0.0:
+        if not (depth < a0 < height - depth):
+            return False
+    else:
+        t_a, t_b = (depth - a0) / a_rate, (height - depth - a0) / a_rate
+        low, high = max(low, min(t_a, t_b)), min(high, max(t_a, t_b))
+        if low >= high:
+            return False
+    # radial vector r(t) = r0 + t * r_rate; minimise |r(t)|^2 on [low, high]
+    r0x, r0y, r0z = dx - a0 * ax, dy - a0 * ay, dz - a0 * az
+    rrx, rry, rrz = ux - a_rate * ax, uy - a_rate * ay, uz - a_rate * az
+    rate2 = rrx * rrx + rry * rry + rrz * rrz
+    t = low
+    if rate2 > 0.0:
+        t = min(high, max(low, -(r0x * rrx + r0y * rry + r0z * rrz) / rate2))
+    px, py, pz = r0x + t * rrx, r0y + t * rry, r0z + t * rrz
+    return px * px + py * py + pz * pz < radius * radius
+
+
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def segment_hits_world(world, x0, y0, z0, x1, y1, z1, depth):
     """True when some point of the segment is deeper than ``depth`` inside an obstacle.
@@ -148,60 +210,46 @@ def segment_hits_world(world, x0, y0, z0, x1, y1, z1, depth):
     n_polytopes, n_spheres, n_cylinders, offsets_at, planes_at, spheres_at, cylinders_at = _layout(world)
     ux, uy, uz = x1 - x0, y1 - y0, z1 - z0
     for j in range(n_polytopes):
-        first, last = int(world[offsets_at + j]), int(world[offsets_at + j + 1])
-        low, high = 0.0, 1.0
-        for k in range(first, last):
-            row = planes_at + 4 * k
-            s0 = world[row] * x0 + world[row + 1] * y0 + world[row + 2] * z0 + world[row + 3] - depth
-            rate = world[row] * ux + world[row + 1] * uy + world[row + 2] * uz
-            low, high = _clip(low, high, s0, rate)
-            if low >= high:
-                break
-        if low < high:
+        if _polytope_hit(world, offsets_at, planes_at, j, x0, y0, z0, ux, uy, uz, depth):
             return True
     for j in range(n_spheres):
-        row = spheres_at + 4 * j
-        cx, cy, cz, radius = world[row], world[row + 1], world[row + 2], world[row + 3] - depth
-        if radius <= 0.0:
-            continue
-        length2 = ux * ux + uy * uy + uz * uz
-        t = 0.0
-        if length2 > 0.0:
-            t = min(1.0, max(0.0, ((cx - x0) * ux + (cy - y0) * uy + (cz - z0) * uz) / length2))
-        dx, dy, dz = x0 + t * ux - cx, y0 + t * uy - cy, z0 + t * uz - cz
-        if dx * dx + dy * dy + dz * dz < radius * radius:
+        if _sphere_hit(world, spheres_at, j, x0, y0, z0, ux, uy, uz, depth):
             return True
-    for j in range(n_cylinders):
-        row = cylinders_at + 8 * j
-        bx, by, bz = world[row], world[row + 1], world[row + 2]
-        ax, ay, az = world[row + 3], world[row + 4], world[row + 5]
-        radius, height = world[row + 6] - depth, world[row + 7]
-        if radius <= 0.0:
-            continue
-        # axial(t) = a0 + t * a_rate must lie in (depth, height - depth)
-        dx, dy, dz = x0 - bx, y0 - by, z0 - bz
-        a0 = dx * ax + dy * ay + dz * az
-        a_rate = ux * ax + uy * ay + uz * az
-        low, high = 0.0, 1.0
-        if a_rate == 0.0:
-            if not (depth < a0 < height - depth):
-                continue
-        else:
-            t_a, t_b = (depth - a0) / a_rate, (height - depth - a0) / a_rate
-            low, high = max(low, min(t_a, t_b)), min(high, max(t_a, t_b))
-            if low >= high:
-                continue
-        # radial vector r(t) = r0 + t * r_rate; minimise |r(t)|^2 on [low, high]
-        r0x, r0y, r0z = dx - a0 * ax, dy - a0 * ay, dz - a0 * az
-        rrx, rry, rrz = ux - a_rate * ax, uy - a_rate * ay, uz - a_rate * az
-        rate2 = rrx * rrx + rry * rry + rrz * rrz
-        t = low
-        if rate2 > 0.0:
-            t = min(high, max(low, -(r0x * rrx + r0y * rry + r0z * rrz) / rate2))
-        px, py, pz = r0x + t * rrx, r0y + t * rry, r0z + t * rrz
-        if px * px + py * py + pz * pz < radius * radius:
+    for j in range(n_cylinders):  # noqa: SIM110 - numba compiles no generator expression for any()
+        if _cylinder_hit(world, cylinders_at, j, x0, y0, z0, ux, uy, uz, depth):
             return True
     return False
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def segments_hit_world_near(world, centers, radii, path, depth, out):
+    """:func:`segments_hit_world` with a bounding-sphere cull: obstacle ``j`` (the world's order) is tested
+    only where the segment passes within ``radii[j] - depth`` of ``centers[j]``; same answers.
+
+    ``centers`` (k, 3) and ``radii`` (k,) must hold each obstacle as packed in ``world`` (margin included).
+    """
+    n_polytopes, n_spheres, n_cylinders, offsets_at, planes_at, spheres_at, cylinders_at = _layout(world)
+    for i in range(path.shape[0] - 1):
+        x0, y0, z0 = path[i, 0], path[i, 1], path[i, 2]
+        ux, uy, uz = path[i + 1, 0] - x0, path[i + 1, 1] - y0, path[i + 1, 2] - z0
+        length2 = ux * ux + uy * uy + uz * uz
+        hit = False
+        for j in range(n_polytopes + n_spheres + n_cylinders):
+            cx, cy, cz = centers[j, 0] - x0, centers[j, 1] - y0, centers[j, 2] - z0
+            t = 0.0 if length2 == 0.0 else min(1.0, max(0.0, (cx * ux + cy * uy + cz * uz) / length2))
+            dx, dy, dz = cx - t * ux, cy - t * uy, cz - t * uz
+            reach = radii[j] - depth
+            if dx * dx + dy * dy + dz * dz > reach * reach:
+                continue
+            if j < n_polytopes:
+                hit = _polytope_hit(world, offsets_at, planes_at, j, x0, y0, z0, ux, uy, uz, depth)
+            elif j < n_polytopes + n_spheres:
+                hit = _sphere_hit(world, spheres_at, j - n_polytopes, x0, y0, z0, ux, uy, uz, depth)
+            else:
+                hit = _cylinder_hit(world, cylinders_at, j - n_polytopes - n_spheres, x0, y0, z0, ux, uy, uz, depth)
+            if hit:
+                break
+        out[i] = hit
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")

@@ -99,6 +99,20 @@ class ObstacleGeometry:
             self._worlds[key] = pack_world(self.primitives, key)
         return self._worlds[key]
 
+    def collision_spheres(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """(k, 3) centres and (k,) radii of spheres that hold each obstacle of ``collision_world(0)``, in its
+        order (convex polytopes, then spheres, then cylinders); 3-D."""
+        key = "spheres"
+        if key not in self._worlds:
+            kinds = [shape.kind for _, shape in self.primitives]
+            order = ([j for j, kind in enumerate(kinds) if kind not in ("sphere", "cylinder")]
+                     + [j for j, kind in enumerate(kinds) if kind == "sphere"]
+                     + [j for j, kind in enumerate(kinds) if kind == "cylinder"])
+            clearance = self.clearance
+            self._worlds[key] = (np.ascontiguousarray(clearance.bounding_centers[order].reshape(-1, 3)),
+                                 clearance.bounding_radii[order])
+        return self._worlds[key]
+
     @cached_property
     def clearance(self) -> ClearanceWorld:
         """ClearanceWorld: the signed-distance kernels' world."""

@@ -30,6 +30,7 @@ from ..geometry.intersection import (
     segment_hits_nd,
     segments_hit_nd,
     segments_hit_world,
+    segments_hit_world_near,
 )
 from ..geometry.world import ObstacleGeometry
 
@@ -123,7 +124,10 @@ class CollisionWorld:
         """(m - 1,) bool: :meth:`segment_valid` of each segment of a polyline ``path`` (m, n)."""
         path = np.ascontiguousarray(check_points(path, self.dimension))
         hits = np.empty(max(len(path) - 1, 0), dtype=np.bool_)
-        if self.dimension == 3:
+        if self.dimension == 3 and self.margin == 0.0:
+            # a face offset by a margin can move a polytope's corner by more than the margin: cull only without
+            segments_hit_world_near(self.world, *self.geometry.collision_spheres(), path, CONTACT_DEPTH, hits)
+        elif self.dimension == 3:
             segments_hit_world(self.world, path, CONTACT_DEPTH, hits)
         else:
             segments_hit_nd(*self.world_nd, path, CONTACT_DEPTH, hits)

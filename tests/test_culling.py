@@ -1,0 +1,198 @@
+"""Certified culling: the bounds hold, and the culled sweep takes the uncut sweep's moves."""
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+from conftest import SCENES
+
+from sds_ompl.core.culling import (
+    REMOTE_GAP,
+    SIGMOID_UPPER_TABLE,
+    obstacle_index,
+    remote_spreads,
+    sigmoid_upper,
+    spread_bounds,
+)
+from sds_ompl.core.energy import EnergyParams, ObstacleEnergy, sigmoid
+from sds_ompl.core.network import build_network
+from sds_ompl.core.paths import straight_line
+from sds_ompl.core.refine import search_with_refinement
+from sds_ompl.core.search import SIX_DIRECTIONS, SearchOptions, six_direction_search
+from sds_ompl.geometry.shapes import Box, Cylinder, Sphere
+from sds_ompl.geometry.world import ObstacleGeometry
+from sds_ompl.scene import constant_density_scene_document, load_scene, scene_from_dict
+
+PAPER_SCENES = ["paper_single_cuboid.yaml", "paper_multi_obstacle.yaml"]
+
+
+def test_sigmoid_upper_bounds_the_sigmoid_and_is_exact_at_quarters():
+    x = np.linspace(-300.0, 10.0, 200_001)
+    upper = np.array([sigmoid_upper(value) for value in x[::7]])
+    assert np.all(upper >= sigmoid(x[::7]))
+    assert np.all(upper <= 1.0)
+    quarters = -np.arange(1, 400) / 4.0  # sigmoid_upper(x) is 1 for x >= 0
+    assert np.allclose([sigmoid_upper(value) for value in quarters], sigmoid(quarters), rtol=2e-14, atol=0)
+    assert sigmoid_upper(-1e6) == SIGMOID_UPPER_TABLE[-1] > 0.0
+
+
+def _shapes(rng):
+    """A box, a sphere, an upright cylinder, a rotated box (a general polytope) and a tilted cylinder."""
+    quaternion = rng.normal(size=4)
+    tilt = 0.3  # radians about y
+    return [
+        Box(center=rng.uniform(3, 7, 3), size=rng.uniform(0.6, 2.4, 3)),
+        Sphere(center=rng.uniform(3, 7, 3), radius=rng.uniform(0.3, 1.2)),
+        Cylinder(base=rng.uniform(3, 7, 3), radius=rng.uniform(0.3, 1.2), height=rng.uniform(0.6, 3.0)),
+        Box(center=rng.uniform(3, 7, 3), size=rng.uniform(0.6, 2.4, 3), rotation=quaternion / np.linalg.norm(quaternion)),
+        Cylinder(base=rng.uniform(3, 7, 3), radius=0.8, height=2.0,
+                 rotation=np.array([np.cos(tilt / 2), 0.0, np.sin(tilt / 2), 0.0])),
+    ]
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_spread_bounds_hold_for_every_kind_of_obstacle(seed):
+    """Sampled |o_j(p + delta e_a) - o_j(p)| over the cube never exceeds the bound beta_a(j)."""
+    rng = np.random.default_rng(seed)
+    params = EnergyParams()
+    geometry = ObstacleGeometry(_shapes(rng))
+    packed = geometry.energy_obstacles()
+    network = build_network(packed, params)
+    index = obstacle_index(network)
+    assert sorted(index.kinds) == [0, 0, 1, 2, 3]  # the rotated box and the tilted cylinder are bounded in full
+    model = ObstacleEnergy(packed, params)
+    step, drift = 0.1, 0.2
+    for center in rng.uniform(0.0, 10.0, (12, 3)):
+        bounds = spread_bounds(network, index, center, drift + step, step)
+        points = center + rng.uniform(-drift, drift, (400, 3))
+        here = model.obstacle_energies(points)
+        for axis in range(3):
+            for sign in (1.0, -1.0):
+                moved = model.obstacle_energies(points + sign * step * np.eye(3)[axis])
+                spread = np.abs(moved - here).max(axis=0)
+                assert np.all(spread <= bounds[:, axis] * (1 + 1e-9) + 1e-15), (center, axis, spread, bounds[:, axis])
+
+
+def test_remote_bound_holds_for_obstacles_far_along_every_axis():
+    rng = np.random.default_rng(7)
+    params = EnergyParams()
+    shapes = [Box(center=(5, 5, 5), size=(2.4, 1.0, 0.6)), Sphere(center=(5, 5, 5), radius=1.2),
+              Cylinder(base=(5, 5, 4), radius=1.2, height=2.4)]
+    packed = ObstacleGeometry(shapes).energy_obstacles()
+    network = build_network(packed, params)
+    index = obstacle_index(network)
+    model = ObstacleEnergy(packed, params)
+    step, drift = 0.1, 0.2
+    remote = remote_spreads(drift + step, step, network.inverse_t, network.exponent)
+    for j, kind in enumerate(index.kinds):
+        corner = index.high[j] + drift + step + REMOTE_GAP  # the cube's nearest corner is REMOTE_GAP away per axis
+        points = corner + drift + rng.uniform(-drift, drift, (400, 3)) + rng.uniform(0, 3, (1, 3))
+        here = model.obstacle_energies(points)[:, j]
+        spread = max(np.abs(model.obstacle_energies(points + step * direction)[:, j] - here).max()
+                     for direction in SIX_DIRECTIONS)
+        assert spread <= remote[kind], (kind, spread, remote[kind])
+
+
+def _dense_scene(count, seed):
+    return scene_from_dict(constant_density_scene_document(seed, count))
+
+
+def _both(scene, options):
+    params = scene.energy_params()
+    packed = scene.geometry.energy_obstacles(params.length_scale)
+    line = straight_line(scene.start, scene.goal, params.nodes)
+    bounds = (scene.low, scene.high)
+    uncut = six_direction_search(line, packed, params, options, bounds=bounds)
+    culled = six_direction_search(line, packed, params, replace(options, cull=True), bounds=bounds)
+    return uncut, culled
+
+
+@pytest.mark.parametrize("coarse", [(), (25,)], ids=["single", "coarse"])
+@pytest.mark.parametrize("scene_name", [*PAPER_SCENES, "dense_12", "dense_48", "dense_120", "dense_240"])
+def test_culled_sweep_takes_the_uncut_sweeps_moves(scene_name, coarse):
+    if scene_name.startswith("dense"):
+        scenes = [_dense_scene(int(scene_name.split("_")[1]), seed) for seed in range(3)]
+    else:
+        scenes = [load_scene(SCENES / scene_name)]
+    for scene in scenes:
+        uncut, culled = _both(scene, SearchOptions(step=0.1, coarse_nodes=coarse))
+        assert culled.phase_iterations == uncut.phase_iterations
+        assert np.array_equal(culled.path, uncut.path), scene.name
+        assert culled.status == uncut.status
+        # the culled history holds L only; the final energies are evaluated in full when read
+        assert np.isnan(culled.total_energy[-1])
+        assert np.array_equal(culled.path_energy, uncut.path_energy)
+        assert culled.final_energy == pytest.approx(uncut.final_energy, rel=1e-12)
+        assert culled.initial_energy == pytest.approx(uncut.initial_energy, rel=1e-12)
+        counts = culled.cull_counts
+        assert counts.evaluations == counts.first_tier + counts.later_tiers + counts.full
+
+
+def test_culled_repairs_take_the_uncut_repairs_moves():
+    """The weight repairs (which reuse the anchors of the search before them) move as uncut repairs do."""
+    for seed in range(3):
+        scene = _dense_scene(120, seed)
+        params = scene.energy_params()
+        packed = scene.geometry.energy_obstacles(params.length_scale)
+        line = straight_line(scene.start, scene.goal, params.nodes)
+        world = scene.geometry  # any deterministic stand-in for a validator: fail near the first obstacle's centre
+        centre = world.clearance.bounding_centers[0]
+
+        def segments_valid(path, centre=centre):
+            return np.linalg.norm(0.5 * (path[1:] + path[:-1]) - centre, axis=1) > 1.5
+
+        options = SearchOptions(step=0.1, coarse_nodes=(25,))
+        runs = [search_with_refinement(line, packed, params, replace(options, cull=cull), segments_valid, 3,
+                                       bounds=(scene.low, scene.high)) for cull in (False, True)]
+        assert len(runs[0].results) == len(runs[1].results)
+        for uncut, culled in zip(runs[0].results, runs[1].results):
+            assert np.array_equal(uncut.path, culled.path)
+            assert uncut.iterations == culled.iterations
+
+
+def test_culling_needs_far_fewer_obstacle_evaluations_in_a_large_world():
+    """The point of culling, counted (not timed): at 480 obstacles a node evaluates a few per cent of them."""
+    scene = _dense_scene(480, 0)
+    _, culled = _both(scene, SearchOptions(step=0.1))
+    counts = culled.cull_counts
+    per_evaluation = counts.evaluated_obstacles / counts.evaluations
+    assert per_evaluation < 0.1 * len(scene.obstacles)
+    assert counts.full <= 0.01 * counts.evaluations
+
+
+def _inside_any(points, document):
+    """(m,) bool: points strictly inside one of the scene document's boxes, spheres or upright cylinders."""
+    inside = np.zeros(len(points), dtype=bool)
+    for spec in document["obstacles"]:
+        if spec["type"] == "box":
+            inside |= np.all((points > spec["min"]) & (points < spec["max"]), axis=1)
+        elif spec["type"] == "sphere":
+            inside |= np.linalg.norm(points - spec["center"], axis=1) < spec["radius"]
+        else:
+            base = np.asarray(spec["base"])
+            radial = np.linalg.norm(points[:, :2] - base[:2], axis=1)
+            inside |= (radial < spec["radius"]) & (points[:, 2] > base[2]) & (points[:, 2] < base[2] + spec["height"])
+    return inside
+
+
+@pytest.mark.parametrize("count", [12, 120, 480])
+def test_default_sds_is_exact_and_free_by_a_dense_check_of_its_own(count):
+    """Every segment of the default sds's exact path, sampled every 1 mm, is outside every obstacle."""
+    from ompl import base as ob
+
+    from sds_ompl.bench.query import prepared_setup
+    from sds_ompl.planners import path_to_array
+
+    for seed in range(2):
+        document = constant_density_scene_document(seed, count)
+        scene = scene_from_dict(document)
+        setup, checker, planner = prepared_setup(scene, "sds")
+        status = setup.solve(ob.timedPlannerTerminationCondition(10.0))
+        assert status.getStatus() == ob.PlannerStatus.EXACT_SOLUTION
+        path = path_to_array(setup.getSolutionPath())
+        assert np.allclose(path[0], scene.start) and np.allclose(path[-1], scene.goal)
+        for first, second in zip(path[:-1], path[1:]):
+            samples = np.linspace(0.0, 1.0, max(2, int(np.ceil(np.linalg.norm(second - first) / 1e-3)) + 1))
+            points = first + samples[:, None] * (second - first)
+            assert not _inside_any(points, document).any(), (scene.name, first, second)
+            assert np.all((points >= scene.low) & (points <= scene.high))
