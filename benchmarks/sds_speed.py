@@ -70,11 +70,12 @@ def scheme_table(repeats):
     return pd.DataFrame(rows)
 
 
-def first_sweep_time(packed, params, line, repeats):
+def first_sweep_time(packed, params, line, repeats, cull=False):
     """Median seconds of a search of one sweep: the energies of every node, then one sweep in which
     every interior node tries all six moves (later sweeps skip the nodes whose neighbourhood is unchanged,
-    so the first sweep is the full cost)."""
-    options = SearchOptions(step=0.01, max_iterations=1)
+    so the first sweep is the full cost); with ``cull``, the culled sweep's (each node's anchor, then its
+    tiers of obstacles)."""
+    options = SearchOptions(step=0.01, max_iterations=1, cull=cull)
     six_direction_search(line, packed, params, options)
     times = []
     for _ in range(repeats):

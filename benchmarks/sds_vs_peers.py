@@ -122,13 +122,15 @@ def scaling_goal(repeats, seed=2024):
         grow = (count / SCALING_COUNTS[0]) ** (1.0 / 3.0)
         boxes = [Box(center=5.0 + grow * (box.center - 5.0), size=box.size) for box in random_boxes(count, rng)]
         packed = ObstacleGeometry(boxes).energy_obstacles()
-        row = {"obstacles": count, "ms_first_sweep": 1e3 * first_sweep_time(packed, params, line, repeats)}
+        row = {"obstacles": count, "ms_first_sweep": 1e3 * first_sweep_time(packed, params, line, repeats),
+               "ms_first_sweep_culled": 1e3 * first_sweep_time(packed, params, line, repeats, cull=True)}
         spread = move_spread(ObstacleEnergy(packed, params), line[1:-1], SCALING_STEP)
         for threshold in MATTER_THRESHOLDS:
             row[f"boxes_over_{threshold:g}"] = float(np.median((spread > threshold).sum(axis=1)))
         rows.append(row)
     table = pd.DataFrame(rows)
     table["cost_vs_20"] = table["ms_first_sweep"] / table["ms_first_sweep"].iloc[0]
+    table["culled_cost_vs_20"] = table["ms_first_sweep_culled"] / table["ms_first_sweep_culled"].iloc[0]
     return table
 
 
@@ -226,17 +228,21 @@ def report(goals, scaling, kernel, runs, sds_name="sds"):
     print(f"3. Quality (suite medians): clearance {suite['clearance_ratio']:.2f}x ({verdict(quality[0])}), "
           f"length {suite['length_ratio']:.3f}x ({verdict(quality[1])}), smoothness "
           f"{suite['smoothness_ratio']:.1f}x ({verdict(quality[2])}).")
-    growth = float(scaling["cost_vs_20"].iloc[-1])
-    print("4. Scaling: one first sweep costs " + ", ".join(
-        f"{row.ms_first_sweep:.3f} ms at {row.obstacles}" for row in scaling.itertuples())
-        + f" boxes: {growth:.1f}x from 20 to 200 ({verdict(growth <= 2.0)}; goal <= 2x).")
+    growth = float(scaling["culled_cost_vs_20"].iloc[-1])
+    print("4. Scaling: one first sweep of the culled engine (the default sds's) costs " + ", ".join(
+        f"{row.ms_first_sweep_culled:.3f} ms at {row.obstacles}" for row in scaling.itertuples())
+        + f" boxes: {growth:.1f}x from 20 to 200 ({verdict(growth <= 2.0)}; goal <= 2x); uncut "
+        + ", ".join(f"{row.ms_first_sweep:.3f}" for row in scaling.itertuples())
+        + f" ms ({float(scaling['cost_vs_20'].iloc[-1]):.1f}x).")
     first, last = scaling.iloc[0], scaling.iloc[-1]
-    print("   Why: the paper's box energy is not local (a box far away in one axis still varies along the other "
-          "two: sigmoid(-0.5/T) = 0.076 inside each face slab at any distance). Boxes whose energy at a node "
-          "differs between its moves by more than 1e-12, median per node: "
+    print("   Why it still grows: the paper's box energy is not local (a box far away in one axis still varies "
+          "along the other two: sigmoid(-0.5/T) = 0.076 inside each face slab at any distance). Boxes whose "
+          "energy at a node differs between its moves by more than 1e-12, median per node: "
           + ", ".join(f"{row['boxes_over_1e-12']:.0f} of {row['obstacles']}" for row in scaling.to_dict("records"))
           + f"; by more than 1e-6: {first['boxes_over_1e-06']:.0f} of {first['obstacles']:.0f} to "
-          f"{last['boxes_over_1e-06']:.0f} of {last['obstacles']:.0f}. A cull that keeps every move cannot drop them.")
+          f"{last['boxes_over_1e-06']:.0f} of {last['obstacles']:.0f}. The culled sweep bounds every box's "
+          "spread and evaluates only those that could change a move, but each node's anchor still bounds every "
+          "box near one of its face slabs.")
     print(f"5. Kernel: fixed step 0.1 on the single cuboid, {kernel['iterations_compiled']} sweeps (plain engine "
           f"{kernel['iterations_plain']}), {kernel['points_evaluated']} points evaluated, "
           f"{kernel['sigmoids']} sigmoids, {kernel['solve_ms']:.3f} ms: {kernel['ns_per_point']:.1f} ns a point, "

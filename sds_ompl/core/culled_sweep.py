@@ -153,8 +153,23 @@ def culled_nodes(model_path, network, step, carried=None):
     return nodes
 
 
+_SWEEPS: dict = {}  # the phase's arguments -> (network, CullSweep); a planner runs the same phases again and again
+
+
 def cull_sweep(network, step, tolerance, weight, low, high, nodes, tolerances: CullTolerances = CULL) -> CullSweep:
     """The :class:`CullSweep` of a phase of ``nodes`` path nodes (model units)."""
+    key = (id(network), step, tolerance, weight, low.tobytes(), high.tobytes(), nodes, tolerances)
+    entry = _SWEEPS.get(key)
+    if entry is not None and entry[0] is network:
+        return entry[1]
+    sweep = _new_cull_sweep(network, step, tolerance, weight, low, high, nodes, tolerances)
+    if len(_SWEEPS) >= _WORKSPACES_KEPT:
+        _SWEEPS.pop(next(iter(_SWEEPS)))
+    _SWEEPS[key] = (network, sweep)
+    return sweep
+
+
+def _new_cull_sweep(network, step, tolerance, weight, low, high, nodes, tolerances):
     drift = tolerances.drift_steps * step
     if tolerances is CULL:
         _, remote, move_factor = _workspace(network, step, nodes)
