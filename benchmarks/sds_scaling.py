@@ -58,11 +58,15 @@ PARTS = [part for part in TIME_SPLIT if part != "total"]
 
 
 def measured_runs(scene, planner_name, runs, time_limit):
-    """The counted runs of one planner on one scene (rows of ``runs.csv``)."""
+    """The counted runs of one planner on one scene (rows of ``runs.csv``).
+
+    Every run is solved first and measured afterwards, as the harness does: measuring a path between solves
+    slows the next solve (``sds_ompl.bench.runs``).
+    """
     simplify = planner_name == "rrtconnect+simplify"
     setup, checker, planner = prepared_setup(scene, "rrtconnect" if simplify else planner_name)
     simplifier = og.PathSimplifier(setup.getSpaceInformation()) if simplify else None
-    rows = []
+    solved = []
     for run in range(runs + 1):
         setup.clear()
         started = time.perf_counter()
@@ -74,16 +78,11 @@ def measured_runs(scene, planner_name, runs, time_limit):
         elapsed = time.perf_counter() - started
         if run == 0:
             continue  # warm-up
+        if path is None and setup.haveSolutionPath():
+            path = setup.getSolutionPath()
         row = {"scene": scene.name, "obstacles": len(scene.obstacles), "planner": planner_name, "run": run,
                "status": status_name(status), "time_ms": 1e3 * elapsed, "exact": False, "min_clearance": np.nan,
                "length": np.nan}
-        if path is None and setup.haveSolutionPath():
-            path = setup.getSolutionPath()
-        if path is not None:
-            points = path_to_array(path)
-            clearance = path_clearance(scene, points)
-            row.update(exact=row["status"] == "exact" and bool(clearance.collision_free),
-                       min_clearance=float(clearance.min_clearance), length=path_length(points))
         if isinstance(planner, SDS):
             split = planner.last_time_split
             row.update({f"{part}_ms": 1e3 * split[part] for part in PARTS})
@@ -91,6 +90,14 @@ def measured_runs(scene, planner_name, runs, time_limit):
             row["own_search"] = planner.last_returned == "search"
             row["sweeps"] = planner.iterations
             row["repairs"] = planner.refinements_used
+            row["culled"] = planner.cull
+        solved.append((row, None if path is None else path_to_array(path)))
+    rows = []
+    for row, points in solved:
+        if points is not None:
+            clearance = path_clearance(scene, points)
+            row.update(exact=row["status"] == "exact" and bool(clearance.collision_free),
+                       min_clearance=float(clearance.min_clearance), length=path_length(points))
         rows.append(row)
     return rows
 

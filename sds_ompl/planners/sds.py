@@ -35,7 +35,10 @@ from .base import PythonPlanner
 from .problem import array_to_path, path_to_array, segments_valid_function, set_state
 from .validity import space_bounds
 
-__all__ = ["SDS", "SDSWarning", "clearance_energy", "PAPER_STEP", "PAPER_WORKSPACE", "RUN_LOG_KEPT", "TIME_SPLIT"]
+__all__ = [
+    "SDS", "SDSWarning", "clearance_energy", "CULL_FROM_OBSTACLES", "PAPER_STEP", "PAPER_WORKSPACE", "RUN_LOG_KEPT",
+    "TIME_SPLIT",
+]
 
 #: The paper's step ``delta`` (Section 3.1), in energy model units: 0.1 in its 10-unit workspace.
 PAPER_STEP = 0.1
@@ -105,6 +108,17 @@ RUN_LOG_KEPT = 10_000
 @functools.lru_cache(maxsize=64)
 def _with_coarse_nodes(options: SearchOptions, coarse_nodes: tuple[int, ...]) -> SearchOptions:
     return replace(options, coarse_nodes=coarse_nodes)
+
+
+@functools.lru_cache(maxsize=64)
+def _with_cull(options: SearchOptions, cull: bool) -> SearchOptions:
+    return replace(options, cull=cull)
+
+
+#: With ``cull=None`` SDS culls from this many obstacles on.  Measured here on constant-density scenes
+#: (``benchmarks/sds_scaling.py``'s, the search alone): at 12 obstacles culling costs 1.3-2.0x the uncut
+#: sweep's time, at 48 0.5-0.8x, at 480 0.25-0.35x; on the paper's scenes (1 and 3 obstacles) about 1.4x.
+CULL_FROM_OBSTACLES = 16
 
 
 class SDS(PythonPlanner):
@@ -211,13 +225,15 @@ class SDS(PythonPlanner):
         See :class:`~sds_ompl.core.search.SearchOptions`: ``None`` is the
         paper's sequential order with the compiled network (3-D obstacles),
         red-black with any vectorised energy.
-    cull : bool
+    cull : bool or None
         Certified culling with the compiled network and a fixed step
         (:mod:`sds_ompl.core.culled_sweep`): the same moves, each node
         evaluating only the obstacles that can change its move.  The
         searches' histories then hold ``L`` per sweep but not ``C`` or ``E``
         (NaN; :attr:`final_energy` is evaluated when read); ``False`` records
         them, as the paper's schemes in the registry do (Table 1 reads them).
+        ``None``: culling from :data:`CULL_FROM_OBSTACLES` obstacles on (below
+        it, anchoring each node costs more than evaluating every obstacle).
     name : str
 
     Energy parameters left at ``None`` come from the scene's ``energy:``
@@ -276,7 +292,7 @@ class SDS(PythonPlanner):
         tolerance: float = 1e-9, seed_path: ArrayLike | None = None, step_floor: float | None = None,
         refinements: int = 4, repair: str = "weight", sphere_exponent: int | None = None,
         length_scale: float | None = None, node_order: str | None = None, coarse_nodes: Sequence[int] | None = None,
-        cull: bool = True, name: str = "SDS",
+        cull: bool | None = None, name: str = "SDS",
     ) -> None:
         super().__init__(si, name)
         if obstacles is not None and clearance_fn is not None:
@@ -297,8 +313,11 @@ class SDS(PythonPlanner):
         step = self._model_step * self._params.length_scale if step is None else step
         self._options = SearchOptions(
             step=step, variable_step=variable_step, step_floor=step_floor, node_reduction=node_reduction,
-            max_iterations=max_iterations, tolerance=tolerance, node_order=node_order, cull=bool(cull),
+            max_iterations=max_iterations, tolerance=tolerance, node_order=node_order,
         )
+        if cull is not None and not isinstance(cull, (bool, np.bool_)):
+            raise ValueError(f"cull must be None, True or False, got {cull!r}")
+        self._cull = cull
         self.coarse_nodes = coarse_nodes
         if not (isinstance(refinements, (int, np.integer)) and refinements >= 0):
             raise ValueError(f"refinements must be an integer >= 0, got {refinements!r}")
@@ -412,7 +431,27 @@ class SDS(PythonPlanner):
     @property
     def search_options(self) -> SearchOptions:
         """SearchOptions: how a search from the straight line runs (seed paths are refined without coarse levels)."""
-        return _with_coarse_nodes(self._options, self.coarse_nodes)
+        return _with_coarse_nodes(self.refine_options, self.coarse_nodes)
+
+    @property
+    def refine_options(self) -> SearchOptions:
+        """SearchOptions: how a seed path (``seed_path``, a seed or fallback planner's) is refined."""
+        return _with_cull(self._options, self.cull)
+
+    @property
+    def cull(self) -> bool:
+        """bool: whether the searches cull (see the ``cull`` parameter), as in force for these obstacles."""
+        if self._cull is not None:
+            return bool(self._cull)
+        if self._obstacles is None:
+            return False
+        return self._energy().obstacle_count >= CULL_FROM_OBSTACLES
+
+    @cull.setter
+    def cull(self, value: bool | None) -> None:
+        if value is not None and not isinstance(value, (bool, np.bool_)):
+            raise ValueError(f"cull must be None, True or False, got {value!r}")
+        self._cull = value
 
     @property
     def energy_source(self) -> str:
@@ -439,7 +478,7 @@ class SDS(PythonPlanner):
             "energy": self.energy_source,
             "seed_planner": None if self.seed_planner is None else self.seed_planner.getName(),
             "fallback_planner": None if self.fallback_planner is None else self.fallback_planner.getName(),
-            "smooth": self.smooth, "cull": options.cull,
+            "smooth": self.smooth, "cull": self.cull,
         }
 
     # -- the planner interface ------------------------------------------------------------------------------
@@ -551,7 +590,7 @@ class SDS(PythonPlanner):
         if self.seed_path is not None:
             initial = np.array(self.seed_path, dtype=float)
             initial[0], initial[-1] = start, goal
-            options = self._options
+            options = self.refine_options
         else:
             initial = straight_line(start, goal, self._params.nodes)
             options = self.search_options
@@ -603,7 +642,7 @@ class SDS(PythonPlanner):
         energy, params = self._energy(), self._params
         initial = resample_path(seed, params.nodes)
         refined = search_with_refinement(
-            initial, energy, params, self._options, segments_valid_function(si), self.refinements,
+            initial, energy, params, self.refine_options, segments_valid_function(si), self.refinements,
             should_stop=should_stop, bounds=space_bounds(si), repair=self.repair,
         )
         self.last_results, self.last_result = refined.results, refined.last
