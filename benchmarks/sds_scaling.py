@@ -57,14 +57,15 @@ SIMPLIFY_SECONDS = 1.0
 PARTS = [part for part in TIME_SPLIT if part != "total"]
 
 
-def measured_runs(scene, planner_name, runs, time_limit):
-    """The counted runs of one planner on one scene (rows of ``runs.csv``).
+def measured_runs(scene, planner_name, runs, time_limit, sds_options=None):
+    """The counted runs of one planner on one scene (rows of ``runs.csv``); ``sds_options`` go to ``sds``.
 
     Every run is solved first and measured afterwards, as the harness does: measuring a path between solves
     slows the next solve (``sds_ompl.bench.runs``).
     """
     simplify = planner_name == "rrtconnect+simplify"
-    setup, checker, planner = prepared_setup(scene, "rrtconnect" if simplify else planner_name)
+    setup, checker, planner = prepared_setup(scene, "rrtconnect" if simplify else planner_name,
+                                             **({} if simplify else sds_options or {}))
     simplifier = og.PathSimplifier(setup.getSpaceInformation()) if simplify else None
     solved = []
     for run in range(runs + 1):
@@ -227,6 +228,9 @@ def main(argv=None):
     parser.add_argument("--time-limit", type=float, default=5.0, help="seconds per solve (default 5)")
     parser.add_argument("--seed", type=int, default=1, help="OMPL's seed, once per process (default 1)")
     parser.add_argument("--no-suite", action="store_true", help="skip goal 4 (the sds_vs_peers suite)")
+    parser.add_argument("--coarse-nodes", type=int, default=None, metavar="N",
+                        help="give sds one coarse level of N nodes (default: the planner's own levels: none when "
+                             "it culls, 25 of 100 when it does not)")
     parser.add_argument("--out", type=Path, default=Path("results/sds_scaling"),
                         help="folder for runs.csv, scaling.csv and schemes.csv (default results/sds_scaling)")
     args = parser.parse_args(argv)
@@ -236,14 +240,17 @@ def main(argv=None):
         parser.error(f"--counts must be comma-separated integers, got {args.counts!r}")
     if min(counts) < 1 or args.seeds < 1 or args.runs < 1 or not args.time_limit > 0:
         parser.error("--counts, --seeds and --runs must be >= 1 and --time-limit > 0")
+    if args.coarse_nodes is not None and not 3 <= args.coarse_nodes < 100:
+        parser.error(f"--coarse-nodes must be from 3 to 99, got {args.coarse_nodes}")
     quiet_ompl()
     seed_ompl(args.seed)
     rows = []
     for count in counts:
         for seed in range(args.seeds):
             scene = scene_from_dict(constant_density_scene_document(seed, count))
+            sds_options = {} if args.coarse_nodes is None else {"coarse_nodes": (args.coarse_nodes,)}
             for name in ("sds", "rrtconnect+simplify"):
-                rows.extend(measured_runs(scene, name, args.runs, args.time_limit))
+                rows.extend(measured_runs(scene, name, args.runs, args.time_limit, sds_options))
             print(f"{scene.name}: done", file=sys.stderr, flush=True)
     runs = pd.DataFrame(rows)
     table = scaling_rows(runs)

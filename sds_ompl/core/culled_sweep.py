@@ -34,6 +34,7 @@ from .culling import (
     REMOTE_GAP,
     CullTolerances,
     box_spreads,
+    is_remote,
     obstacle_spreads,
     remote_spreads,
     sphere_spreads,
@@ -208,7 +209,7 @@ def _anchor(nodes, i, network, index, sweep):
             gaps[0] = max(low[j, 0] - (x + h), (x - h) - high[j, 0])
             gaps[1] = max(low[j, 1] - (y + h), (y - h) - high[j, 1])
             gaps[2] = max(low[j, 2] - (z + h), (z - h) - high[j, 2])
-            if min(gaps[0], min(gaps[1], gaps[2])) >= remote_gap and remote[kind] < math.inf:
+            if remote[kind] < math.inf and is_remote(kind, gaps[0], gaps[1], gaps[2], remote_gap):
                 remote_bound += remote[kind]
                 continue
         if kind == 1 or kind == 3:

@@ -52,6 +52,7 @@ __all__ = [
     "FAR_GAP",
     "REMOTE_GAP",
     "remote_spreads",
+    "is_remote",
     "spread_bounds",
     "SIGMOID_UPPER_TABLE",
     "sigmoid_upper",
@@ -294,12 +295,14 @@ def spread_bounds(network, index: ObstacleIndex, center, half_width: float, step
 
 
 def remote_spreads(half_width, step, inverse_t, exponent, gap=REMOTE_GAP) -> np.ndarray:
-    """(4,) float: per kind of :class:`ObstacleIndex`, the largest spread of an obstacle whose bounding box is
-    ``gap`` or more from the cube along every axis (``inf`` where no such bound is made: kind 0, and spheres
-    with the exponent 3, whose ``r**3`` can outgrow the gap).
+    """(4,) float: per kind of :class:`ObstacleIndex`, the largest spread of a *remote* obstacle (``inf`` where
+    no such bound is made: kind 0, and spheres with the exponent 3, whose ``r**3`` can outgrow the gap).
 
-    The face-pair and radial bounds fall as the gaps grow, so the bound at ``gap`` on all three axes holds for
-    any larger gaps.
+    Remote, by the gaps ``g_x, g_y, g_z`` between the cube and the obstacle's bounding box: a box with all
+    three at least ``gap`` (three face neurons at most ``sigmoid(-gap / T)``); a sphere with any one (then
+    ``r**2 - |p - c|**2 <= -gap**2``); an upright cylinder with ``g_z`` and the larger of ``g_x`` and ``g_y``
+    (the radial neuron and a cap below ``sigmoid(-gap / T)``).  The face-pair and radial bounds fall as the
+    gaps grow, so the bound at ``gap`` holds for any larger gaps.
     """
     out, gaps = np.empty(3), np.full(3, float(gap))
     unit = np.array([[0.0, 0.0, 0.0]]), np.array([[1.0, 1.0, 1.0]])  # the far face pairs read only the gaps
@@ -309,9 +312,20 @@ def remote_spreads(half_width, step, inverse_t, exponent, gap=REMOTE_GAP) -> np.
     bounds[_KIND_CYLINDER] = upright_cylinder_spreads(0.0, 0.0, 0.0, cylinder, 0, *unit, 0, gaps, half_width, step,
                                                       inverse_t, gap, out)
     if exponent == 2:
-        # |p_a - c_a| >= r + gap on all three axes over the cube: r**2 - |p - c|**2 <= -3 gap**2
-        bounds[_KIND_SPHERE] = 1.0 / (1.0 + math.exp((3.0 * gap * gap + 0.5) * inverse_t))
+        bounds[_KIND_SPHERE] = 1.0 / (1.0 + math.exp((gap * gap + 0.5) * inverse_t))
     return bounds
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def is_remote(kind, gap_x, gap_y, gap_z, gap):
+    """bool: whether an obstacle of ``kind`` with these bounding-box gaps is remote (:func:`remote_spreads`)."""
+    if kind == _KIND_BOX:
+        return min(gap_x, min(gap_y, gap_z)) >= gap
+    if kind == _KIND_SPHERE:
+        return max(gap_x, max(gap_y, gap_z)) >= gap
+    if kind == _KIND_CYLINDER:
+        return max(gap_x, gap_y) >= gap and gap_z >= gap
+    return False
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
