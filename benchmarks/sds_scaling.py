@@ -229,8 +229,7 @@ def main(argv=None):
     parser.add_argument("--seed", type=int, default=1, help="OMPL's seed, once per process (default 1)")
     parser.add_argument("--no-suite", action="store_true", help="skip goal 4 (the sds_vs_peers suite)")
     parser.add_argument("--coarse-nodes", type=int, default=None, metavar="N",
-                        help="give sds one coarse level of N nodes (default: the planner's own levels: none when "
-                             "it culls, 25 of 100 when it does not)")
+                        help="give sds one coarse level of N nodes, 0 for none (default: the planner's own, 25)")
     parser.add_argument("--out", type=Path, default=Path("results/sds_scaling"),
                         help="folder for runs.csv, scaling.csv and schemes.csv (default results/sds_scaling)")
     args = parser.parse_args(argv)
@@ -240,15 +239,16 @@ def main(argv=None):
         parser.error(f"--counts must be comma-separated integers, got {args.counts!r}")
     if min(counts) < 1 or args.seeds < 1 or args.runs < 1 or not args.time_limit > 0:
         parser.error("--counts, --seeds and --runs must be >= 1 and --time-limit > 0")
-    if args.coarse_nodes is not None and not 3 <= args.coarse_nodes < 100:
-        parser.error(f"--coarse-nodes must be from 3 to 99, got {args.coarse_nodes}")
+    if args.coarse_nodes is not None and args.coarse_nodes != 0 and not 3 <= args.coarse_nodes < 100:
+        parser.error(f"--coarse-nodes must be 0 or from 3 to 99, got {args.coarse_nodes}")
     quiet_ompl()
     seed_ompl(args.seed)
     rows = []
     for count in counts:
         for seed in range(args.seeds):
             scene = scene_from_dict(constant_density_scene_document(seed, count))
-            sds_options = {} if args.coarse_nodes is None else {"coarse_nodes": (args.coarse_nodes,)}
+            sds_options = {} if args.coarse_nodes is None else {
+                "coarse_nodes": (args.coarse_nodes,) if args.coarse_nodes else ()}
             for name in ("sds", "rrtconnect+simplify"):
                 rows.extend(measured_runs(scene, name, args.runs, args.time_limit, sds_options))
             print(f"{scene.name}: done", file=sys.stderr, flush=True)

@@ -53,9 +53,9 @@ class PlannerSpec:
 
 _SDS_SPECS = [
     PlannerSpec("sds", "sds", sds_options={}, fallback="RRTConnect",
-                description="SDS, fixed step 0.1, culled from 16 obstacles on (else coarse to fine, 25 then 100 "
-                            "nodes), a heavier collision weight near collisions while the path collides, then "
-                            "refining RRT-Connect's path if it still collides"),
+                description="SDS, fixed step 0.1, coarse to fine (25 then 100 nodes), culled from 16 obstacles on, "
+                            "a heavier collision weight near collisions while the path collides, then refining "
+                            "RRT-Connect's path if it still collides"),
     PlannerSpec("sds-smooth", "sds", sds_options={"smooth": True}, fallback="RRTConnect",
                 description="sds, its exact path shortcut never below its minimum clearance (fewer nodes)"),
     # The paper's schemes search uncut (cull=False), so that their histories record E sweep by sweep (Table 1).

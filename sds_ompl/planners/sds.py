@@ -188,13 +188,13 @@ class SDS(PythonPlanner):
     coarse_nodes : sequence of int or None
         Coarse-to-fine levels of a search from the straight line (see
         :class:`~sds_ompl.core.search.SearchOptions`): ``None`` is one level
-        at a quarter of ``nodes`` (25 of 100) with ``obstacles`` searched
-        uncut, none when the search culls (its first sweep at every level
-        anchors every node; ``benchmarks/sds_scaling.py --coarse-nodes 25``
-        measures the alternative), below 20 nodes, with ``node_reduction``
-        or with a ``clearance_fn`` or the checker's ``clearance()`` (on the
-        arm's joint space a coarse level doubled the joint path and the
-        time); ``()`` none, the paper's schemes.  Seed paths
+        at a quarter of ``nodes`` (25 of 100) with ``obstacles``, none below
+        20 nodes, with ``node_reduction`` or with a ``clearance_fn`` or the
+        checker's ``clearance()`` (on the arm's joint space a coarse level
+        doubled the joint path and the time); ``()`` none, the paper's
+        schemes.  With culling too the coarse level pays: without it the
+        single level's repairs cost more than the level saves at 240 and
+        480 obstacles (``benchmarks/sds_scaling.py --coarse-nodes``).  Seed paths
         (``seed_path``, a seed or fallback planner's) are refined at the full
         count.
     max_iterations : int
@@ -415,7 +415,7 @@ class SDS(PythonPlanner):
         if self._coarse_nodes is not None:
             return self._coarse_nodes
         nodes = self._params.nodes
-        if nodes < 20 or self._options.node_reduction or self._obstacles is None or self.cull:
+        if nodes < 20 or self._options.node_reduction or self._obstacles is None:
             return ()
         return ((nodes + 3) // 4,)
 
