@@ -33,6 +33,7 @@ from .culling import (
     FAR_GAP,
     REMOTE_GAP,
     CullTolerances,
+    ObstacleIndex,
     box_spreads,
     is_remote,
     obstacle_spreads,
@@ -41,8 +42,9 @@ from .culling import (
     upright_cylinder_spreads,
 )
 from .energy import cylinder_radial_neuron, sigmoid_scalar, sphere_output
+from .network import Network
 
-__all__ = ["CulledNodes", "CullCounts", "CullSweep", "culled_nodes", "cull_sweep", "run_culled_sweeps"]
+__all__ = ["CulledNodes", "CullCounts", "CullSweep", "culled_nodes", "cull_sweep", "run_culled", "run_culled_sweeps"]
 
 
 class CulledNodes(NamedTuple):
@@ -544,3 +546,35 @@ def run_culled_sweeps(nodes, network, index, sweep, history, first, max_sweeps):
             if _path_energy(before) - length_energy - weight * collision_change <= sweep.tolerance:
                 return done, True
     return done, False
+
+
+class _Rows(NamedTuple):
+    """History rows (the search's own named tuple, which this module cannot import)."""
+
+    total: np.ndarray
+    path: np.ndarray
+    collision: np.ndarray
+    step: np.ndarray
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _run_unpacked(path, dirty, anchor, kept, tier_ends, left, factors, counts, scratch, spread, gaps, tier_buffers,
+                  tier_sizes, tier_sums, before, changes, tiers_done, neuron_planes, offsets, spheres, cylinders,
+                  inverse_t, exponent, kinds, low, high, plane_norms, step, tolerance, weight, bounds_low, bounds_high,
+                  drift, half_width, tiers, margin, far_gap, remote_gap, remote, move_factor, total, path_rows,
+                  collision, step_rows, first, max_sweeps):
+    nodes = CulledNodes(path, dirty, anchor, kept, tier_ends, left, factors, counts, scratch, spread, gaps,
+                        tier_buffers, tier_sizes, tier_sums, before, changes, tiers_done)
+    network = Network(neuron_planes, offsets, spheres, cylinders, inverse_t, exponent)
+    index = ObstacleIndex(kinds, low, high, plane_norms)
+    sweep = CullSweep(step, tolerance, weight, bounds_low, bounds_high, drift, half_width, tiers, margin, far_gap,
+                      remote_gap, remote, move_factor)
+    return run_culled_sweeps(nodes, network, index, sweep, _Rows(total, path_rows, collision, step_rows), first,
+                             max_sweeps)
+
+
+def run_culled(nodes, network, index, sweep, history, first, max_sweeps):
+    """:func:`run_culled_sweeps` called with every array as an argument of its own: numba unboxes a named tuple
+    of arrays several times slower than the same arrays one by one (20 us against 7 us a call here), and a
+    phase calls it once per 0.2 ms of sweeps."""
+    return _run_unpacked(*nodes, *network, *index, *sweep, *history, first, max_sweeps)

@@ -25,7 +25,7 @@ import numba
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .culled_sweep import CullCounts, cull_sweep, culled_nodes, run_culled_sweeps
+from .culled_sweep import CullCounts, cull_sweep, culled_nodes, run_culled
 from .energy import EnergyParams, ObstacleEnergy, PackedObstacles, cylinder_radial_neuron, sigmoid_scalar, sphere_output
 from .network import NETWORKS_KEPT, network_of, obstacle_index_of
 from .paths import check_points, resample_path
@@ -485,15 +485,17 @@ class _History:
         self.rows_of = _HistoryRows(*(np.empty(capacity + 1) for _ in range(4)))
         self.total, self.path, self.collision, self.step = self.rows_of
         self.rows = 0
-        self.cull_counts = None
+        self.counts = None
         self.cull_state = None  # (network, step, CulledNodes) of the last culled phase
 
     def add_counts(self, counts):
         """Add a culled phase's counts (``CulledNodes.counts``)."""
-        total = np.array(counts, dtype=np.int64)
-        if self.cull_counts is not None:
-            total += np.array(self.cull_counts)
-        self.cull_counts = CullCounts(*(int(value) for value in total))
+        self.counts = counts.copy() if self.counts is None else self.counts + counts
+
+    @property
+    def cull_counts(self):
+        """CullCounts or None: every culled phase's counts together."""
+        return None if self.counts is None else CullCounts(*self.counts.tolist())
 
     def start(self, length_energy, collision, weight, step):
         row = self.rows
@@ -593,7 +595,7 @@ def _phase_culled(path, packed, params, options, budget, history, should_stop, b
             break
         chunk = min(chunk, budget - sweeps)
         started = time.perf_counter()
-        done, converged = run_culled_sweeps(nodes, network, index, sweep, history.rows_of, history.rows, chunk)
+        done, converged = run_culled(nodes, network, index, sweep, history.rows_of, history.rows, chunk)
         elapsed = time.perf_counter() - started
         sweeps += done
         history.rows += done
