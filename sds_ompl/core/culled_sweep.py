@@ -1,17 +1,20 @@
 """The compiled six-direction sweep with certified culling (:mod:`sds_ompl.core.culling`): same moves, less work.
 
 Each node keeps an *anchor* (its position when its obstacle lists were
-made) and, from :func:`~sds_ompl.core.culling.obstacle_spreads` over the cube
-of half-width ``rho + delta`` round the anchor, two lists: the *first tier*
-(spread bound above :attr:`CullTolerances.first_tier`) and the *kept*
-obstacles (above :attr:`CullTolerances.kept`), with the summed bounds of what
-each list leaves out, per axis.  A node is evaluated on its first tier; its
-candidates' energy gains are then known within ``w_c`` times the left-out
-bound of each candidate's axis.  When the best candidate (staying put
-included) beats every other by more than both bounds and the margin, it is
-the uncut sweep's choice too; otherwise the kept list is added, and if that
-still does not separate them the node is evaluated on every obstacle.  A node
-that drifts more than ``rho`` from its anchor is anchored again.
+made) and, from the spread bounds of :mod:`sds_ompl.core.culling` over the
+cube of half-width ``rho + delta`` round the anchor, *tiers*: the obstacles
+whose ``w_c`` times bound exceeds each of :attr:`CullTolerances.tiers` in
+turn, with the summed bounds, per axis, of everything each tier leaves out
+(later tiers, obstacles of no tier, remote obstacles).  A node is evaluated
+on its first tier; its candidates' energy gains are then known within
+``w_c`` times the left-out bound of each candidate's axis.  When the best
+candidate (staying put included) beats every other by more than both bounds
+and the margin, it is the uncut sweep's choice too; otherwise the next tier is
+added, and if the last still does not separate them the node is evaluated on
+every obstacle, as the uncut sweep would.  A node that drifts more than
+``rho`` from its anchor is anchored again; while it does not move, its
+candidates' energy changes are kept (a neighbour's move changes only its
+segments).
 
 Only differences are computed, so a culled phase records the path energy
 ``L`` of each sweep exactly but not ``C`` or ``E`` (NaN in the history); the
@@ -41,7 +44,9 @@ from .culling import (
     sphere_spreads,
     upright_cylinder_spreads,
 )
-from .energy import cylinder_radial_neuron, sigmoid_scalar, sphere_output
+from .energy import axis_move, cylinder_radial_neuron, sigmoid_scalar, sphere_output
+from .energy import node_segments_energy as _segment_energy
+from .energy import path_energy_compiled as _path_energy
 from .network import Network
 
 __all__ = ["CulledNodes", "CullCounts", "CullSweep", "culled_nodes", "cull_sweep", "run_culled", "run_culled_sweeps"]
@@ -297,15 +302,11 @@ def _add_cylinder_changes(x, y, z, cylinders, c, planes, caps, factors, inverse_
     radial = cylinder_radial_neuron(x, y, z, cylinders, c, inverse_t)
     here = sigmoid_scalar((radial + base_neuron + top_neuron - 2.5) * inverse_t)
     for d in range(6):
-        delta = step if d % 2 == 0 else -step
-        axis = d // 2
-        cx = x + delta if axis == 0 else x
-        cy = y + delta if axis == 1 else y
-        cz = z + delta if axis == 2 else z
+        cx, cy, cz = axis_move(x, y, z, d, step)
         base_factor, top_factor = factors[d, base], factors[d, top]
         moved_base = base_neuron if base_factor == 1.0 else 1.0 / (1.0 + base_exponential * base_factor)
         moved_top = top_neuron if top_factor == 1.0 else 1.0 / (1.0 + top_exponential * top_factor)
-        moved_radial = cylinder_radial_neuron(cx, cy, cz, cylinders, c, inverse_t) if axis != 2 else radial
+        moved_radial = cylinder_radial_neuron(cx, cy, cz, cylinders, c, inverse_t) if d < 4 else radial
         change[d] += sigmoid_scalar((moved_radial + moved_base + moved_top - 2.5) * inverse_t) - here
 
 
@@ -360,14 +361,6 @@ def _point_energy(x, y, z, offsets, planes, spheres, cylinders, inverse_t, expon
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def _segment_energy(x, y, z, path, i):
-    ax, ay, az = path[i - 1, 0], path[i - 1, 1], path[i - 1, 2]
-    bx, by, bz = path[i + 1, 0], path[i + 1, 1], path[i + 1, 2]
-    return ((x - ax) * (x - ax) + (y - ay) * (y - ay) + (z - az) * (z - az)
-            + (bx - x) * (bx - x) + (by - y) * (by - y) + (bz - z) * (bz - z))
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _certified_choice(gains, allowed, left, i, tier, weight, margin):
     """The move (-1: stay) whose gain beats every other option's by more than the bounds ``left[i, tier]`` of
     what was left out, or -2."""
@@ -382,16 +375,6 @@ def _certified_choice(gains, allowed, left, i, tier, weight, margin):
         if allowed[d] and d != best and not gains[d] - weight * left[i, tier, d // 2] > best_upper + margin:
             return -2
     return best
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _path_energy(path):
-    total = 0.0
-    for i in range(path.shape[0] - 1):
-        for axis in range(3):
-            d = path[i + 1, axis] - path[i, axis]
-            total += d * d
-    return total
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
@@ -418,11 +401,7 @@ def _add_changes(x, y, z, j, kinds, low, high, offsets, planes, spheres, cylinde
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _gains(x, y, z, path, i, here, weight, step, change, gains):
     for d in range(6):
-        delta = step if d % 2 == 0 else -step
-        axis = d // 2
-        cx = x + delta if axis == 0 else x
-        cy = y + delta if axis == 1 else y
-        cz = z + delta if axis == 2 else z
+        cx, cy, cz = axis_move(x, y, z, d, step)
         gains[d] = _segment_energy(cx, cy, cz, path, i) - here + weight * change[d]
 
 
@@ -435,11 +414,7 @@ def _exact_choice(x, y, z, path, i, here, offsets, planes, spheres, cylinders, i
     for d in range(6):
         if not allowed[d]:
             continue
-        delta = step if d % 2 == 0 else -step
-        axis = d // 2
-        cx = x + delta if axis == 0 else x
-        cy = y + delta if axis == 1 else y
-        cz = z + delta if axis == 2 else z
+        cx, cy, cz = axis_move(x, y, z, d, step)
         gain = (_segment_energy(cx, cy, cz, path, i) - here
                 + weight * (_point_energy(cx, cy, cz, offsets, planes, spheres, cylinders, inverse_t, exponent)
                             - q_here))

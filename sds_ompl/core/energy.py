@@ -47,6 +47,9 @@ __all__ = [
     "sigmoid_scalar",
     "sphere_output",
     "cylinder_radial_neuron",
+    "path_energy_compiled",
+    "node_segments_energy",
+    "axis_move",
 ]
 
 
@@ -381,3 +384,32 @@ def cylinder_radial_neuron(x, y, z, cylinders, j, inverse_t):
     ry = dy - axial * cylinders[j, 4]
     rz = dz - axial * cylinders[j, 5]
     return sigmoid_scalar((cylinders[j, 6] - math.sqrt(rx * rx + ry * ry + rz * rz)) * inverse_t)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def path_energy_compiled(path):
+    """Eq. (7), ``L``, of a (m, 3) path, for compiled kernels."""
+    total = 0.0
+    for i in range(path.shape[0] - 1):
+        for axis in range(3):
+            d = path[i + 1, axis] - path[i, axis]
+            total += d * d
+    return total
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def node_segments_energy(x, y, z, path, i):
+    """Eq. (7)'s two terms that involve node ``i`` of a (m, 3) path placed at ``(x, y, z)``."""
+    ax, ay, az = path[i - 1, 0], path[i - 1, 1], path[i - 1, 2]
+    bx, by, bz = path[i + 1, 0], path[i + 1, 1], path[i + 1, 2]
+    before = (x - ax) * (x - ax) + (y - ay) * (y - ay) + (z - az) * (z - az)
+    after = (bx - x) * (bx - x) + (by - y) * (by - y) + (bz - z) * (bz - z)
+    return before + after
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def axis_move(x, y, z, d, step):
+    """The point moved by move ``d`` of eq. (8) (0: +x, 1: -x, 2: +y, 3: -y, 4: +z, 5: -z) of ``step``."""
+    delta = step if d % 2 == 0 else -step
+    axis = d // 2
+    return x + delta if axis == 0 else x, y + delta if axis == 1 else y, z + delta if axis == 2 else z

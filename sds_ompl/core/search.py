@@ -26,7 +26,16 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .culled_sweep import CullCounts, cull_sweep, culled_nodes, run_culled
-from .energy import EnergyParams, ObstacleEnergy, PackedObstacles, cylinder_radial_neuron, sigmoid_scalar, sphere_output
+from .energy import (
+    EnergyParams,
+    ObstacleEnergy,
+    PackedObstacles,
+    cylinder_radial_neuron,
+    sigmoid_scalar,
+    sphere_output,
+)
+from .energy import node_segments_energy as _segment_energy
+from .energy import path_energy_compiled as _path_energy
 from .network import NETWORKS_KEPT, network_of, obstacle_index_of
 from .paths import check_points, resample_path
 
@@ -361,26 +370,6 @@ def _energy_from_exponentials(x, y, z, nodes, i, d, network):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _path_energy(path):
-    total = 0.0
-    for i in range(path.shape[0] - 1):
-        for axis in range(3):
-            d = path[i + 1, axis] - path[i, axis]
-            total += d * d
-    return total
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def _segment_energy(x, y, z, path, i):
-    """Eq. (7)'s two terms that involve node ``i`` placed at ``(x, y, z)``."""
-    ax, ay, az = path[i - 1, 0], path[i - 1, 1], path[i - 1, 2]
-    bx, by, bz = path[i + 1, 0], path[i + 1, 1], path[i + 1, 2]
-    before = (x - ax) * (x - ax) + (y - ay) * (y - ay) + (z - az) * (z - az)
-    after = (bx - x) * (bx - x) + (by - y) * (by - y) + (bz - z) * (bz - z)
-    return before + after
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy")
 def _run_sweeps(nodes, network, sweep, history, previous_step, first, max_sweeps):
     """Run up to ``max_sweeps`` sweeps in model units, writing history rows from ``first``.
 
@@ -520,6 +509,36 @@ def _initial_nodes(model_path, network):
     return nodes
 
 
+class _Chunks:
+    """How many sweeps a compiled phase runs between two termination checks.
+
+    Each chunk returns to Python to ask ``should_stop`` (about every :data:`_POLL_SECONDS` of work), and each
+    return costs a dispatch (some microseconds; tens with the culled sweep's arrays), so the first chunk is
+    sized by what a node's evaluation cost in this network's last phase of the same engine (one sweep the
+    first time), and later ones by this phase's own sweeps.
+    """
+
+    def __init__(self, key, nodes):
+        self.key, self.nodes = key, nodes
+        per_node = _SECONDS_PER_NODE.get(key)
+        self.seconds_per_sweep = None if per_node is None else per_node * nodes
+
+    def size(self, left):
+        if self.seconds_per_sweep is None:
+            return min(1, left)
+        return min(left, int(min(_LARGEST_CHUNK, max(1, _POLL_SECONDS // self.seconds_per_sweep))))
+
+    def record(self, elapsed, done):
+        latest = elapsed / max(done, 1)  # a converged chunk ends with a sweep that moved nothing
+        self.seconds_per_sweep = latest if self.seconds_per_sweep is None else max(latest, 0.5 * self.seconds_per_sweep)
+
+    def close(self):
+        if self.seconds_per_sweep is not None:
+            if len(_SECONDS_PER_NODE) > 4 * NETWORKS_KEPT:
+                _SECONDS_PER_NODE.clear()
+            _SECONDS_PER_NODE[self.key] = self.seconds_per_sweep / self.nodes
+
+
 def _phase_compiled(path, packed, params, options, budget, history, should_stop, bounds, moving=None):
     scale = params.length_scale
     network = network_of(packed, params)
@@ -536,32 +555,21 @@ def _phase_compiled(path, packed, params, options, budget, history, should_stop,
     history.start(_path_energy(nodes.path), nodes.node_q.sum(), sweep.weight, first_step)
     step = first_step
     sweeps, status = 0, "max_iterations"
-    # The first chunk is sized by what a node's evaluation cost in this network's last phase (one sweep the
-    # first time): each chunk returns to Python to ask should_stop, so a chunk too small costs a dispatch.
-    per_node = _SECONDS_PER_NODE.get(id(network))
-    seconds_per_sweep = None if per_node is None else per_node * len(path)
-    chunk = 1 if seconds_per_sweep is None else int(min(_LARGEST_CHUNK, max(1, _POLL_SECONDS // seconds_per_sweep)))
+    chunks = _Chunks(id(network), len(path))
     while sweeps < budget:
         if should_stop is not None and should_stop():
             status = "terminated"
             break
-        chunk = min(chunk, budget - sweeps)
+        chunk = chunks.size(budget - sweeps)
         started = time.perf_counter()
         done, converged, step = _run_sweeps(nodes, network, sweep, history.rows_of, step, history.rows, chunk)
-        elapsed = time.perf_counter() - started
+        chunks.record(time.perf_counter() - started, done)
         sweeps += done
         history.rows += done
         if converged:
             status = "converged"
             break
-        if done:
-            latest = elapsed / done
-            seconds_per_sweep = latest if seconds_per_sweep is None else max(latest, 0.5 * seconds_per_sweep)
-            chunk = int(min(_LARGEST_CHUNK, max(1, _POLL_SECONDS // seconds_per_sweep)))
-    if seconds_per_sweep is not None:
-        if len(_SECONDS_PER_NODE) > 4 * NETWORKS_KEPT:
-            _SECONDS_PER_NODE.clear()
-        _SECONDS_PER_NODE[id(network)] = seconds_per_sweep / len(path)
+    chunks.close()
     return nodes.path * scale, sweeps, status
 
 
@@ -583,32 +591,21 @@ def _phase_culled(path, packed, params, options, budget, history, should_stop, b
                        np.asarray(low, dtype=float) / scale, np.asarray(high, dtype=float) / scale, len(path))
     history.start(_path_energy(nodes.path), np.nan, sweep.weight, step)
     sweeps, status = 0, "max_iterations"
-    # As in _phase_compiled, the first chunk is sized by this network's last culled phase: each chunk returns
-    # to Python to ask should_stop, and passing the sweep's arrays back in costs tens of microseconds.
-    key = ("culled", id(network))
-    per_node = _SECONDS_PER_NODE.get(key)
-    seconds_per_sweep = None if per_node is None else per_node * len(path)
-    chunk = 1 if seconds_per_sweep is None else int(min(_LARGEST_CHUNK, max(1, _POLL_SECONDS // seconds_per_sweep)))
+    chunks = _Chunks(("culled", id(network)), len(path))
     while sweeps < budget:
         if should_stop is not None and should_stop():
             status = "terminated"
             break
-        chunk = min(chunk, budget - sweeps)
+        chunk = chunks.size(budget - sweeps)
         started = time.perf_counter()
         done, converged = run_culled(nodes, network, index, sweep, history.rows_of, history.rows, chunk)
-        elapsed = time.perf_counter() - started
+        chunks.record(time.perf_counter() - started, done)
         sweeps += done
         history.rows += done
-        latest = elapsed / max(done, 1)  # a converged chunk ends with a sweep that moved nothing
-        seconds_per_sweep = latest if seconds_per_sweep is None else max(latest, 0.5 * seconds_per_sweep)
         if converged:
             status = "converged"
             break
-        chunk = int(min(_LARGEST_CHUNK, max(1, _POLL_SECONDS // seconds_per_sweep)))
-    if seconds_per_sweep is not None:
-        if len(_SECONDS_PER_NODE) > 4 * NETWORKS_KEPT:
-            _SECONDS_PER_NODE.clear()
-        _SECONDS_PER_NODE[key] = seconds_per_sweep / len(path)
+    chunks.close()
     history.add_counts(nodes.counts)
     history.cull_state = (network, step, nodes)
     return nodes.path * scale, sweeps, status
