@@ -222,19 +222,25 @@ def segment_hits_world(world, x0, y0, z0, x1, y1, z1, depth):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def segments_hit_world_near(world, centers, radii, path, depth, out):
+def segments_hit_world_near(world, centers, radii, by_x, sorted_x, path, depth, out):
     """:func:`segments_hit_world` with a bounding-sphere cull: obstacle ``j`` (the world's order) is tested
     only where the segment passes within ``radii[j] - depth`` of ``centers[j]``; same answers.
 
-    ``centers`` (k, 3) and ``radii`` (k,) must hold each obstacle as packed in ``world`` (margin included).
+    ``centers`` (k, 3) and ``radii`` (k,) must hold each obstacle as packed in ``world`` (margin included);
+    ``by_x`` (k,) int64 orders them by ``centers[:, 0]`` and ``sorted_x`` (k,) holds those, so that a segment
+    looks only at the spheres whose centre is within the largest radius of its x range.
     """
     n_polytopes, n_spheres, n_cylinders, offsets_at, planes_at, spheres_at, cylinders_at = _layout(world)
+    largest = radii.max() - depth if radii.shape[0] else 0.0
     for i in range(path.shape[0] - 1):
         x0, y0, z0 = path[i, 0], path[i, 1], path[i, 2]
         ux, uy, uz = path[i + 1, 0] - x0, path[i + 1, 1] - y0, path[i + 1, 2] - z0
         length2 = ux * ux + uy * uy + uz * uz
+        first = np.searchsorted(sorted_x, min(x0, x0 + ux) - largest)
+        last = np.searchsorted(sorted_x, max(x0, x0 + ux) + largest, side="right")
         hit = False
-        for j in range(n_polytopes + n_spheres + n_cylinders):
+        for m in range(first, last):
+            j = by_x[m]
             cx, cy, cz = centers[j, 0] - x0, centers[j, 1] - y0, centers[j, 2] - z0
             t = 0.0 if length2 == 0.0 else min(1.0, max(0.0, (cx * ux + cy * uy + cz * uz) / length2))
             dx, dy, dz = cx - t * ux, cy - t * uy, cz - t * uz

@@ -99,9 +99,10 @@ class ObstacleGeometry:
             self._worlds[key] = pack_world(self.primitives, key)
         return self._worlds[key]
 
-    def collision_spheres(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        """(k, 3) centres and (k,) radii of spheres that hold each obstacle of ``collision_world(0)``, in its
-        order (convex polytopes, then spheres, then cylinders); 3-D."""
+    def collision_spheres(self) -> tuple[NDArray[np.float64], ...]:
+        """Spheres that hold each obstacle of ``collision_world(0)``, in its order (convex polytopes, then
+        spheres, then cylinders; 3-D): (k, 3) centres, (k,) radii, the (k,) order of the centres' x and those
+        x, sorted (:func:`~sds_ompl.geometry.intersection.segments_hit_world_near`)."""
         key = "spheres"
         if key not in self._worlds:
             kinds = [shape.kind for _, shape in self.primitives]
@@ -109,8 +110,10 @@ class ObstacleGeometry:
                      + [j for j, kind in enumerate(kinds) if kind == "sphere"]
                      + [j for j, kind in enumerate(kinds) if kind == "cylinder"])
             clearance = self.clearance
-            self._worlds[key] = (np.ascontiguousarray(clearance.bounding_centers[order].reshape(-1, 3)),
-                                 clearance.bounding_radii[order])
+            centers = np.ascontiguousarray(clearance.bounding_centers[order].reshape(-1, 3))
+            by_x = np.argsort(centers[:, 0], kind="stable").astype(np.int64)
+            radii = np.ascontiguousarray(clearance.bounding_radii[order])
+            self._worlds[key] = (centers, radii, by_x, np.ascontiguousarray(centers[by_x, 0]))
         return self._worlds[key]
 
     @cached_property
