@@ -331,16 +331,22 @@ def is_remote(kind, gap_x, gap_y, gap_z, gap):
     return False
 
 
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _plane_bound(x, y, z, planes, norms, k, half_width, step, inverse_t):
+    """(upper bound of plane neuron ``k`` over the cube, of its change per unit of ``|w_a|`` over a move)."""
+    signed = planes[k, 0] * x + planes[k, 1] * y + planes[k, 2] * z + planes[k, 3]
+    reach = half_width * norms[k]
+    low, high = signed - reach, signed + reach
+    return sigmoid_upper(high * inverse_t), step * inverse_t * _curvature_upper(low, high, inverse_t)
+
+
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def _polytope_spreads(x, y, z, first, last, planes, norms, half_width, step, inverse_t, out):
     neuron_high = 0.0
     change_x = change_y = change_z = 0.0
     for k in range(first, last):
-        signed = planes[k, 0] * x + planes[k, 1] * y + planes[k, 2] * z + planes[k, 3]
-        reach = half_width * norms[k]
-        low, high = signed - reach, signed + reach
-        neuron_high += sigmoid_upper(high * inverse_t)
-        slope = step * inverse_t * _curvature_upper(low, high, inverse_t)
+        neuron, slope = _plane_bound(x, y, z, planes, norms, k, half_width, step, inverse_t)
+        neuron_high += neuron
         change_x += abs(planes[k, 0]) * slope
         change_y += abs(planes[k, 1]) * slope
         change_z += abs(planes[k, 2]) * slope
@@ -390,11 +396,8 @@ def obstacle_spreads(x, y, z, j, network, norms, half_width, step, out):
         caps = offsets[polytopes] + 2 * c
         planes = network.neuron_planes
         for k in range(caps, caps + 2):
-            signed = planes[k, 0] * x + planes[k, 1] * y + planes[k, 2] * z + planes[k, 3]
-            cap_reach = half_width * norms[k]
-            cap_low, cap_high = signed - cap_reach, signed + cap_reach
-            neuron_high += sigmoid_upper(cap_high * inverse_t)
-            slope = step * inverse_t * _curvature_upper(cap_low, cap_high, inverse_t)
+            neuron, slope = _plane_bound(x, y, z, planes, norms, k, half_width, step, inverse_t)
+            neuron_high += neuron
             change_x += abs(planes[k, 0]) * slope
             change_y += abs(planes[k, 1]) * slope
             change_z += abs(planes[k, 2]) * slope
