@@ -12,6 +12,7 @@ is judged by an injected ``segments_valid`` callable, so this module knows
 nothing of OMPL or of any collision library.
 """
 
+import functools
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
@@ -81,6 +82,13 @@ def _near(segments, nodes):
 
 def _invalid(segments_valid, path):
     return [int(i) for i in np.flatnonzero(~np.asarray(segments_valid(path), dtype=bool))]
+
+
+@functools.lru_cache(maxsize=256)
+def _replaced(value, **changes):
+    """``dataclasses.replace`` of frozen options or parameters, kept: each replace validates them again, and a
+    repaired solve asks for the same few, solve after solve."""
+    return replace(value, **changes)
 
 
 class _Clock:
@@ -155,7 +163,7 @@ def search_with_refinement(
         raise ValueError(f"repair must be one of {REPAIRS}, got {repair!r}")
     attempts = [options]
     if retry_without_coarse and options.coarse_nodes:
-        attempts.append(replace(options, coarse_nodes=()))
+        attempts.append(_replaced(options, coarse_nodes=()))
     results, clock = [], _Clock()
     for attempt in attempts:
         if results and (results[-1].status == "terminated" or (should_stop is not None and should_stop())):
@@ -164,7 +172,7 @@ def search_with_refinement(
         if budget < 1:
             break
         if budget != attempt.max_iterations:
-            attempt = replace(attempt, max_iterations=budget)
+            attempt = _replaced(attempt, max_iterations=budget)
         result = clock.search(initial_path, energy, params, attempt, should_stop=should_stop, bounds=bounds)
         results.append(result)
         invalid = clock.invalid(segments_valid, result.path)
@@ -173,15 +181,15 @@ def search_with_refinement(
             if not invalid or result.status == "terminated" or (should_stop is not None and should_stop()):
                 break
             if step_options is None:
-                step_options = replace(attempt, node_reduction=False, coarse_nodes=())
+                step_options = _replaced(attempt, node_reduction=False, coarse_nodes=())
             budget = options.max_iterations - sum(r.iterations for r in results)
             if budget < 1:
                 break
             if repair == "step":
-                step_options = replace(step_options, step=step_options.step / 2, max_iterations=budget)
+                step_options = _replaced(step_options, step=step_options.step / 2, max_iterations=budget)
             else:
-                step_options = replace(step_options, max_iterations=budget)
-                repair_params = replace(
+                step_options = _replaced(step_options, max_iterations=budget)
+                repair_params = _replaced(
                     repair_params, collision_weight=repair_params.collision_weight * REPAIR_WEIGHT_FACTOR
                 )
             result = clock.search(result.path, energy, repair_params, step_options, should_stop=should_stop,
