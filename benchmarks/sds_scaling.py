@@ -237,10 +237,17 @@ def main(argv=None):
         counts = [int(value) for value in args.counts.split(",")]
     except ValueError:
         parser.error(f"--counts must be comma-separated integers, got {args.counts!r}")
-    if min(counts) < 1 or args.seeds < 1 or args.runs < 1 or not args.time_limit > 0:
-        parser.error("--counts, --seeds and --runs must be >= 1 and --time-limit > 0")
+    for option, value in (("--counts", min(counts)), ("--seeds", args.seeds), ("--runs", args.runs)):
+        if value < 1:
+            parser.error(f"{option} must be >= 1, got {value}")
+    if not args.time_limit > 0 or not np.isfinite(args.time_limit):
+        parser.error(f"--time-limit must be a number > 0, got {args.time_limit}")
     if args.coarse_nodes is not None and args.coarse_nodes != 0 and not 3 <= args.coarse_nodes < 100:
         parser.error(f"--coarse-nodes must be 0 or from 3 to 99, got {args.coarse_nodes}")
+    try:  # before the runs, so that a folder that cannot be made costs no benchmark
+        args.out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        parser.error(f"--out {args.out}: cannot make the folder ({error.strerror})")
     quiet_ompl()
     seed_ompl(args.seed)
     rows = []
@@ -256,7 +263,6 @@ def main(argv=None):
     table = scaling_rows(runs)
     schemes = paper_schemes()
     suite = None if args.no_suite else suite_ratio(args.runs, args.time_limit)
-    args.out.mkdir(parents=True, exist_ok=True)
     runs.to_csv(args.out / "runs.csv", index=False)
     table.to_csv(args.out / "scaling.csv", index=False)
     schemes.to_csv(args.out / "schemes.csv", index=False)

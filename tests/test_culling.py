@@ -196,3 +196,23 @@ def test_default_sds_is_exact_and_free_by_a_dense_check_of_its_own(count):
             points = first + samples[:, None] * (second - first)
             assert not _inside_any(points, document).any(), (scene.name, first, second)
             assert np.all((points >= scene.low) & (points <= scene.high))
+
+
+def test_cull_reports_what_is_in_force():
+    """On from CULL_FROM_OBSTACLES obstacles by default, off wherever it cannot apply, whatever was asked."""
+    from sds_ompl.planners import CULL_FROM_OBSTACLES, SDS, scene_setup
+
+    few = load_scene(SCENES / "paper_multi_obstacle.yaml")
+    many = _dense_scene(CULL_FROM_OBSTACLES, 0)
+    cases = [
+        (few, {}, False), (few, {"cull": True}, True), (many, {}, True), (many, {"cull": False}, False),
+        (many, {"variable_step": True, "cull": True}, False), (many, {"node_order": "red-black"}, False),
+    ]
+    for scene, options, expected in cases:
+        setup, checker = scene_setup(scene)
+        planner = SDS(setup.getSpaceInformation(), scene, **options)
+        assert planner.cull is expected, options
+        assert planner.settings()["cull"] is expected
+    setup, checker = scene_setup(many)
+    with pytest.raises(ValueError, match="cull must be None, True or False"):
+        SDS(setup.getSpaceInformation(), many, cull="yes")

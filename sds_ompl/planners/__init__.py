@@ -11,7 +11,7 @@ from .base import PythonPlanner
 from .irrt import IRRT
 from .problem import array_to_path, invalid_segments, path_to_array, scene_setup, scene_space, set_state
 from .registry import PLANNERS, PlannerSpec, make_planner, planner_names, register_planner
-from .sds import SDS, SDSWarning, clearance_energy
+from .sds import CULL_FROM_OBSTACLES, SDS, SDSWarning, clearance_energy
 from .validity import (
     CollisionWorld,
     ExactMotionValidator,
@@ -26,6 +26,7 @@ __all__ = [
     "SDS",
     "SDSWarning",
     "clearance_energy",
+    "CULL_FROM_OBSTACLES",
     "array_to_path",
     "invalid_segments",
     "path_to_array",

@@ -236,6 +236,9 @@ class SDS(PythonPlanner):
         them, as the paper's schemes in the registry do (Table 1 reads them).
         ``None``: culling from :data:`CULL_FROM_OBSTACLES` obstacles on (below
         it, anchoring each node costs more than evaluating every obstacle).
+        Where culling cannot apply (a variable step, red-black order, other
+        dimensions, a ``clearance_fn`` or the checker's ``clearance()``)
+        ``True`` is ignored; :attr:`cull` says what is in force.
     name : str
 
     Energy parameters left at ``None`` come from the scene's ``energy:``
@@ -442,12 +445,17 @@ class SDS(PythonPlanner):
 
     @property
     def cull(self) -> bool:
-        """bool: whether the searches cull (see the ``cull`` parameter), as in force for these obstacles."""
-        if self._cull is not None:
-            return bool(self._cull)
-        if self._obstacles is None:
+        """bool: whether the searches cull (see the ``cull`` parameter), as in force for this planner.
+
+        False wherever culling cannot apply, whatever ``cull`` asked for: it needs the compiled 3-D
+        network (``obstacles`` in 3-D, sequential node order) and a fixed step.
+        """
+        options = self._options
+        applicable = (self._obstacles is not None and self.dimension == 3 and not options.variable_step
+                      and options.node_order in (None, "sequential"))
+        if not applicable or self._cull is False:
             return False
-        return self._energy().obstacle_count >= CULL_FROM_OBSTACLES
+        return self._cull is True or self._energy().obstacle_count >= CULL_FROM_OBSTACLES
 
     @cull.setter
     def cull(self, value: bool | None) -> None:
@@ -766,7 +774,10 @@ class SDS(PythonPlanner):
         """(k,) float or None: total energy after each sweep of the last run (refinements appended).
 
         Each search's rows use its own collision weight (a weight repair's is heavier, a coarse level's
-        scaled); :attr:`final_energy` is the last path's energy with this planner's weight.
+        scaled); a later search's first row (its starting path, the one before's last) is not repeated.
+        A culled search (:attr:`cull`) records no ``E`` per sweep: its rows are NaN, and its ``L`` per sweep
+        is in ``last_results[k].path_energy``.  :attr:`final_energy` is the last path's energy with this
+        planner's weight, evaluated in full after a culled search.
         """
         if not self.last_results:
             return None
