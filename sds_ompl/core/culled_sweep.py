@@ -97,13 +97,12 @@ class CullSweep(NamedTuple):
     half_width: float  # rho + step
     tiers: np.ndarray  # (T,): the tolerances' tiers over the collision weight (spread units)
     margin: float
-    far_gap: float
     remote_gap: float
     remote: np.ndarray  # (4,): remote_spreads per kind
     move_factor: float  # exp(-step / T): an axis-aligned face's exponential after a step into it
 
 
-_WORKSPACES: dict = {}  # (thread, id(network), step, nodes) -> (network, CulledNodes, remote spreads, move factor)
+_WORKSPACES: dict = {}  # (thread, id(network), step, nodes) -> (network, CulledNodes)
 _WORKSPACES_KEPT = 16
 
 
@@ -114,7 +113,7 @@ def _workspace(network, step, n):
     key = (threading.get_ident(), id(network), step, n)
     entry = _WORKSPACES.get(key)
     if entry is not None and entry[0] is network:
-        return entry[1:]
+        return entry[1]
     planes = len(network.neuron_planes)
     obstacles = len(network.offsets) - 1 + len(network.spheres) + len(network.cylinders)
     faces = int(np.max(np.diff(network.offsets), initial=0))
@@ -132,13 +131,10 @@ def _workspace(network, step, n):
         before=np.empty((n, 3)),
         changes=np.empty((n, len(CULL.tiers), 6)), tiers_done=np.zeros(n, dtype=np.int64),
     )
-    drift = CULL.drift_steps * step
-    fixed = (nodes, remote_spreads(drift + step, step, network.inverse_t, network.exponent),
-             float(math.exp(-step * network.inverse_t)))
     if len(_WORKSPACES) >= _WORKSPACES_KEPT:
         _WORKSPACES.pop(next(iter(_WORKSPACES)))
-    _WORKSPACES[key] = (network, *fixed)
-    return fixed
+    _WORKSPACES[key] = (network, nodes)
+    return nodes
 
 
 def culled_nodes(model_path, network, step, carried=None):
@@ -149,7 +145,7 @@ def culled_nodes(model_path, network, step, carried=None):
     makes no anchors.
     """
     n = len(model_path)
-    nodes = _workspace(network, step, n)[0] if carried is None or len(carried.path) != n else carried
+    nodes = _workspace(network, step, n) if carried is None or len(carried.path) != n else carried
     if nodes is carried:  # a node's changes hold where it has not moved since
         nodes.tiers_done[np.any(nodes.path != model_path, axis=1)] = 0
     else:
@@ -161,34 +157,30 @@ def culled_nodes(model_path, network, step, carried=None):
     return nodes
 
 
-_SWEEPS: dict = {}  # the phase's arguments -> (network, CullSweep); a planner runs the same phases again and again
+_SWEEPS: dict = {}  # the phase's arguments -> (network, CullSweep)
 
 
-def cull_sweep(network, step, tolerance, weight, low, high, nodes, tolerances: CullTolerances = CULL) -> CullSweep:
-    """The :class:`CullSweep` of a phase of ``nodes`` path nodes (model units)."""
-    key = (id(network), step, tolerance, weight, low.tobytes(), high.tobytes(), nodes, tolerances)
+def cull_sweep(network, step, tolerance, weight, low, high, tolerances: CullTolerances = CULL) -> CullSweep:
+    """The :class:`CullSweep` of a phase (model units), kept: its remote bounds and move factor cost
+    exponentials, and a planner runs the same phases solve after solve."""
+    key = (id(network), step, tolerance, weight, low.tobytes(), high.tobytes(), tolerances)
     entry = _SWEEPS.get(key)
     if entry is not None and entry[0] is network:
         return entry[1]
-    sweep = _new_cull_sweep(network, step, tolerance, weight, low, high, nodes, tolerances)
+    sweep = _new_cull_sweep(network, step, tolerance, weight, low, high, tolerances)
     if len(_SWEEPS) >= _WORKSPACES_KEPT:
         _SWEEPS.pop(next(iter(_SWEEPS)))
     _SWEEPS[key] = (network, sweep)
     return sweep
 
 
-def _new_cull_sweep(network, step, tolerance, weight, low, high, nodes, tolerances):
+def _new_cull_sweep(network, step, tolerance, weight, low, high, tolerances):
     drift = tolerances.drift_steps * step
-    if tolerances is CULL:
-        _, remote, move_factor = _workspace(network, step, nodes)
-    else:
-        remote = remote_spreads(drift + step, step, network.inverse_t, network.exponent)
-        move_factor = float(math.exp(-step * network.inverse_t))
     return CullSweep(
         float(step), float(tolerance), float(weight), low, high, float(drift), float(drift + step),
         np.array(tolerances.tiers, dtype=float) / max(float(weight), 1e-300), float(tolerances.margin),
-        float(FAR_GAP), float(REMOTE_GAP),
-        remote, move_factor,
+        float(REMOTE_GAP), remote_spreads(drift + step, step, network.inverse_t, network.exponent),
+        float(math.exp(-step * network.inverse_t)),
     )
 
 
@@ -196,12 +188,11 @@ def _new_cull_sweep(network, step, tolerance, weight, low, high, nodes, toleranc
 def _anchor(nodes, i, network, index, sweep):
     """Make node ``i``'s tiers and left-out bounds for the cube round its position."""
     x, y, z = nodes.path[i, 0], nodes.path[i, 1], nodes.path[i, 2]
-    h, far, step, inverse_t = sweep.half_width, sweep.far_gap, sweep.step, network.inverse_t
+    h, step, inverse_t = sweep.half_width, sweep.step, network.inverse_t
+    first_sphere = network.offsets.shape[0] - 1  # polytopes, then spheres, then cylinders
     tiers, spread, buffers, gaps = sweep.tiers, nodes.spread, nodes.tier_buffers, nodes.gaps
     kinds, low, high, norms = index.kinds, index.low, index.high, index.plane_norms
     spheres, cylinders, exponent = network.spheres, network.cylinders, network.exponent
-    first_cylinder = kinds.shape[0] - cylinders.shape[0]
-    first_sphere = first_cylinder - spheres.shape[0]
     remote_gap, remote = sweep.remote_gap, sweep.remote
     count = tiers.shape[0]
     sizes, sums = nodes.tier_sizes, nodes.tier_sums
@@ -212,23 +203,24 @@ def _anchor(nodes, i, network, index, sweep):
         sums[t, 0] = sums[t, 1] = sums[t, 2] = 0.0
     for j in range(kinds.shape[0]):
         kind = kinds[j]
-        if kind != 0:
+        if kind == 0:
+            largest = obstacle_spreads(x, y, z, j, network, norms, h, step, spread)
+        else:
             gaps[0] = max(low[j, 0] - (x + h), (x - h) - high[j, 0])
             gaps[1] = max(low[j, 1] - (y + h), (y - h) - high[j, 1])
             gaps[2] = max(low[j, 2] - (z + h), (z - h) - high[j, 2])
             if remote[kind] < math.inf and is_remote(kind, gaps[0], gaps[1], gaps[2], remote_gap):
                 remote_bound += remote[kind]
                 continue
-        if kind == 1 or kind == 3:
+            # the kinds' closed forms dispatched here, not through a shared inlined helper: that cost the anchor
+            # 1.6x (measured), and spread_bounds repeats this dispatch in Python for the tests
             if kind == 1:
-                largest = box_spreads(x, y, z, low, high, j, gaps, h, step, inverse_t, far, spread)
+                largest = box_spreads(x, y, z, low, high, j, gaps, h, step, inverse_t, FAR_GAP, spread)
+            elif kind == 3:
+                largest = upright_cylinder_spreads(x, y, z, cylinders, j - first_sphere - spheres.shape[0], low,
+                                                   high, j, gaps, h, step, inverse_t, FAR_GAP, spread)
             else:
-                largest = upright_cylinder_spreads(x, y, z, cylinders, j - first_cylinder, low, high, j, gaps, h,
-                                                   step, inverse_t, far, spread)
-        elif kind == 2:
-            largest = sphere_spreads(x, y, z, spheres, j - first_sphere, exponent, h, step, inverse_t, spread)
-        else:
-            largest = obstacle_spreads(x, y, z, j, network, norms, h, step, spread)
+                largest = sphere_spreads(x, y, z, spheres, j - first_sphere, exponent, h, step, inverse_t, spread)
         tier = 0  # count: no tier, left out by every tier
         while tier < count and not largest > tiers[tier]:
             tier += 1
@@ -536,14 +528,14 @@ class _Rows(NamedTuple):
 def _run_unpacked(path, dirty, anchor, kept, tier_ends, left, factors, counts, scratch, spread, gaps, tier_buffers,
                   tier_sizes, tier_sums, before, changes, tiers_done, neuron_planes, offsets, spheres, cylinders,
                   inverse_t, exponent, kinds, low, high, plane_norms, step, tolerance, weight, bounds_low, bounds_high,
-                  drift, half_width, tiers, margin, far_gap, remote_gap, remote, move_factor, total, path_rows,
+                  drift, half_width, tiers, margin, remote_gap, remote, move_factor, total, path_rows,
                   collision, step_rows, first, max_sweeps):
     nodes = CulledNodes(path, dirty, anchor, kept, tier_ends, left, factors, counts, scratch, spread, gaps,
                         tier_buffers, tier_sizes, tier_sums, before, changes, tiers_done)
     network = Network(neuron_planes, offsets, spheres, cylinders, inverse_t, exponent)
     index = ObstacleIndex(kinds, low, high, plane_norms)
-    sweep = CullSweep(step, tolerance, weight, bounds_low, bounds_high, drift, half_width, tiers, margin, far_gap,
-                      remote_gap, remote, move_factor)
+    sweep = CullSweep(step, tolerance, weight, bounds_low, bounds_high, drift, half_width, tiers, margin, remote_gap,
+                      remote, move_factor)
     return run_culled_sweeps(nodes, network, index, sweep, _Rows(total, path_rows, collision, step_rows), first,
                              max_sweeps)
 

@@ -539,6 +539,27 @@ class _Chunks:
             _SECONDS_PER_NODE[self.key] = self.seconds_per_sweep / self.nodes
 
 
+def _run_chunked(run_chunk, key, nodes, budget, history, should_stop):
+    """(sweeps, status) of a compiled phase: ``run_chunk(chunk) -> (done, converged)`` runs up to ``chunk``
+    sweeps and writes their history rows, between checks of ``should_stop`` (see :class:`_Chunks`)."""
+    sweeps, status = 0, "max_iterations"
+    chunks = _Chunks(key, nodes)
+    while sweeps < budget:
+        if should_stop is not None and should_stop():
+            status = "terminated"
+            break
+        started = time.perf_counter()
+        done, converged = run_chunk(chunks.size(budget - sweeps))
+        chunks.record(time.perf_counter() - started, done)
+        sweeps += done
+        history.rows += done
+        if converged:
+            status = "converged"
+            break
+    chunks.close()
+    return sweeps, status
+
+
 def _phase_compiled(path, packed, params, options, budget, history, should_stop, bounds, moving=None):
     scale = params.length_scale
     network = network_of(packed, params)
@@ -553,23 +574,13 @@ def _phase_compiled(path, packed, params, options, budget, history, should_stop,
     )
     first_step = max(nodes.node_q.max(initial=0.0) * step0, floor) if options.variable_step else step0
     history.start(_path_energy(nodes.path), nodes.node_q.sum(), sweep.weight, first_step)
-    step = first_step
-    sweeps, status = 0, "max_iterations"
-    chunks = _Chunks(id(network), len(path))
-    while sweeps < budget:
-        if should_stop is not None and should_stop():
-            status = "terminated"
-            break
-        chunk = chunks.size(budget - sweeps)
-        started = time.perf_counter()
-        done, converged, step = _run_sweeps(nodes, network, sweep, history.rows_of, step, history.rows, chunk)
-        chunks.record(time.perf_counter() - started, done)
-        sweeps += done
-        history.rows += done
-        if converged:
-            status = "converged"
-            break
-    chunks.close()
+    step = [first_step]  # the variable step carries over from chunk to chunk
+
+    def run_chunk(chunk):
+        done, converged, step[0] = _run_sweeps(nodes, network, sweep, history.rows_of, step[0], history.rows, chunk)
+        return done, converged
+
+    sweeps, status = _run_chunked(run_chunk, id(network), len(path), budget, history, should_stop)
     return nodes.path * scale, sweeps, status
 
 
@@ -588,24 +599,12 @@ def _phase_culled(path, packed, params, options, budget, history, should_stop, b
         nodes.dirty[:] = moving
     low, high = bounds if bounds is not None else (np.full(3, -np.inf), np.full(3, np.inf))
     sweep = cull_sweep(network, step, float(options.tolerance), float(params.collision_weight),
-                       np.asarray(low, dtype=float) / scale, np.asarray(high, dtype=float) / scale, len(path))
+                       np.asarray(low, dtype=float) / scale, np.asarray(high, dtype=float) / scale)
     history.start(_path_energy(nodes.path), np.nan, sweep.weight, step)
-    sweeps, status = 0, "max_iterations"
-    chunks = _Chunks(("culled", id(network)), len(path))
-    while sweeps < budget:
-        if should_stop is not None and should_stop():
-            status = "terminated"
-            break
-        chunk = chunks.size(budget - sweeps)
-        started = time.perf_counter()
-        done, converged = run_culled(nodes, network, index, sweep, history.rows_of, history.rows, chunk)
-        chunks.record(time.perf_counter() - started, done)
-        sweeps += done
-        history.rows += done
-        if converged:
-            status = "converged"
-            break
-    chunks.close()
+    sweeps, status = _run_chunked(
+        lambda chunk: run_culled(nodes, network, index, sweep, history.rows_of, history.rows, chunk),
+        ("culled", id(network)), len(path), budget, history, should_stop,
+    )
     history.add_counts(nodes.counts)
     history.cull_state = (network, step, nodes)
     return nodes.path * scale, sweeps, status
