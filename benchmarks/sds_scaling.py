@@ -228,6 +228,8 @@ def main(argv=None):
     parser.add_argument("--time-limit", type=float, default=5.0, help="seconds per solve (default 5)")
     parser.add_argument("--seed", type=int, default=1, help="OMPL's seed, once per process (default 1)")
     parser.add_argument("--no-suite", action="store_true", help="skip goal 4 (the sds_vs_peers suite)")
+    parser.add_argument("--no-cull", action="store_true",
+                        help="run sds with cull=False (every sweep evaluates every obstacle), for comparison")
     parser.add_argument("--coarse-nodes", type=int, default=None, metavar="N",
                         help="give sds one coarse level of N nodes, 0 for none (default: the planner's own, 25)")
     parser.add_argument("--out", type=Path, default=Path("results/sds_scaling"),
@@ -256,6 +258,8 @@ def main(argv=None):
             scene = scene_from_dict(constant_density_scene_document(seed, count))
             sds_options = {} if args.coarse_nodes is None else {
                 "coarse_nodes": (args.coarse_nodes,) if args.coarse_nodes else ()}
+            if args.no_cull:
+                sds_options["cull"] = False
             for name in ("sds", "rrtconnect+simplify"):
                 rows.extend(measured_runs(scene, name, args.runs, args.time_limit, sds_options))
             print(f"{scene.name}: done", file=sys.stderr, flush=True)
