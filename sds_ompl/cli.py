@@ -23,11 +23,17 @@ __all__ = ["main", "build_parser"]
 
 EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130
+#: Something failed that no input check foresaw (a bug): one line says what, ``SDS_OMPL_TRACEBACK=1`` shows where.
+EXIT_INTERNAL_ERROR = 1
 #: ``plan`` found no exact solution (an approximate one, or none); ``arm check``: the arm cannot follow the path.
 EXIT_NOT_EXACT = 3
 
 
-def _number(kind, minimum=None, strict=False, label="value"):
+#: The largest seed OMPL's ``RNG.setSeed`` takes (an unsigned 64-bit integer).
+OMPL_SEED_MAX = 2**64 - 1
+
+
+def _number(kind, minimum=None, strict=False, label="value", maximum=None):
     def parse(text):
         try:
             value = kind(text)
@@ -38,6 +44,8 @@ def _number(kind, minimum=None, strict=False, label="value"):
         if minimum is not None and (value <= minimum if strict else value < minimum):
             relation = ">" if strict else ">="
             raise argparse.ArgumentTypeError(f"{label} must be {relation} {minimum}, got {text}")
+        if maximum is not None and value > maximum:
+            raise argparse.ArgumentTypeError(f"{label} must be <= {maximum}, got {text}")
         return value
 
     return parse
@@ -123,18 +131,20 @@ def _cmd_plan(args):
     if args.json:
         print(json.dumps(report))
     else:
+        iterations = "-" if report["iterations"] is None else report["iterations"]
+        origin = report["returned"] + (" (fallback)" if report.get("fallback") else "")
+        print(
+            f"{scene.name}: {report['planner']}: {report['status']} in {report['time_s'] * 1e3:.2f} ms, "
+            f"path from {origin}, {iterations} iterations, {report['nodes']} waypoints, length "
+            f"{report['path_length']:.4f} {scene.units}, energy {report['initial_energy']:.4f} -> "
+            f"{'-' if report['final_energy'] is None else format(report['final_energy'], '.4f')}"
+        )
         if args.check_arm and report.get("arm"):
             arm = report["arm"]
             verdict = "can follow the path" if arm["feasible"] else f"cannot follow the path: {arm['reason']}"
             clearance = "none (no obstacles)" if arm["min_link_clearance"] is None else \
                 f"{arm['min_link_clearance']:.2f} mm"
             print(f"arm: {verdict}; min link clearance {clearance}, traversal {arm['traversal_time_s']:.3f} s")
-        print(
-            f"{scene.name}: {report['planner']}: {report['status']} in {report['time_s'] * 1e3:.2f} ms, "
-            f"{report['iterations']} iterations, {report['nodes']} waypoints, length {report['path_length']:.4f} "
-            f"{scene.units}, energy {report['initial_energy']:.4f} -> "
-            f"{'-' if report['final_energy'] is None else format(report['final_energy'], '.4f')}"
-        )
     return 0 if report["status"] == "exact" else EXIT_NOT_EXACT
 
 
@@ -314,9 +324,16 @@ def default_bench_scenes() -> list[Path]:
     raise InputError("scenes/", "", "no paper_*.yaml scenes found; name the scene files to benchmark")
 
 
+class _OneLineParser(argparse.ArgumentParser):
+    """An argument parser whose errors are one line, like the commands' own (``--help`` shows the usage)."""
+
+    def error(self, message):
+        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """argparse.ArgumentParser: the whole command line."""
-    parser = argparse.ArgumentParser(
+    parser = _OneLineParser(
         prog="sds-ompl",
         description="Six-Direction Search (Li et al., Sensors 2024) beside OMPL's planners: scene files, the "
                     "paper's energy, planning, exact clearance, benchmarks and the RV-2F-D arm.",
@@ -357,7 +374,8 @@ def build_parser() -> argparse.ArgumentParser:
                       help="SDS path nodes (default: the scene's, else 100)")
     plan.add_argument("--time-limit", type=_number(float, 0, strict=True, label="--time-limit"), default=5.0,
                       help="seconds (default 5)")
-    plan.add_argument("--seed", type=_number(int, 0, label="--seed"), default=None, help="OMPL random seed")
+    plan.add_argument("--seed", type=_number(int, 0, label="--seed", maximum=OMPL_SEED_MAX), default=None,
+                      help=f"OMPL random seed, 0 to {OMPL_SEED_MAX}")
     plan.add_argument("--out", default=None, metavar="PATH.csv", help="write the waypoints as CSV (x,y,z)")
     plan.add_argument("--json", action="store_true", help="print one JSON object")
     plan.add_argument("--check-arm", action="store_true",
@@ -435,10 +453,20 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"sds-ompl: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
-        print("sds-ompl: interrupted; every finished scene is on disk (bench --resume continues)", file=sys.stderr)
+        if args.handler is _cmd_bench:
+            print("sds-ompl: interrupted; every finished scene is on disk (bench --resume continues)",
+                  file=sys.stderr)
+        else:  # every file the other commands write goes through a temporary file and a rename
+            print("sds-ompl: interrupted; no file was left half-written", file=sys.stderr)
         return EXIT_INTERRUPTED
     except BrokenPipeError:
         return 0
+    except Exception as error:  # the one place that turns a bug into one line rather than a traceback
+        if os.environ.get("SDS_OMPL_TRACEBACK"):
+            raise
+        print(f"sds-ompl: internal error: {type(error).__name__}: {error} (SDS_OMPL_TRACEBACK=1 shows where; "
+              "please report it)", file=sys.stderr)
+        return EXIT_INTERNAL_ERROR
 
 
 def console_main() -> NoReturn:

@@ -245,3 +245,89 @@ def test_top_level_help_is_plain_text(capsys):
         main(["--help"])
     text = capsys.readouterr().out
     assert "``" not in text and "Exit status: 0" in text
+
+
+# --- bad input never ends in a traceback: one line on stderr and exit status 2, for every subcommand -------------
+
+CUBOID = str(SCENES / "paper_single_cuboid.yaml")
+
+
+def _bad_files(folder):
+    """Files of the kinds users get wrong, written fresh for each test."""
+    files = {
+        "missing": folder / "missing.yaml",
+        "not_yaml": folder / "not_yaml.yaml",
+        "typo_key": folder / "typo_key.yaml",
+        "bad_csv": folder / "bad.csv",
+        "good_csv": folder / "good.csv",
+        "a_file": folder / "a_file",
+    }
+    files["not_yaml"].write_text("name: [unclosed\n")
+    files["typo_key"].write_text((SCENES / "paper_multi_obstacle.yaml").read_text().replace("center:", "centre:", 1))
+    files["bad_csv"].write_text("x,y,z\n1,2\n")
+    files["good_csv"].write_text("x,y,z\n0,0,0\n1,1,1\n")
+    files["a_file"].write_text("")
+    return {name: str(path) for name, path in files.items()}
+
+
+BAD_INPUTS = [
+    ("no command", []),
+    ("unknown command", ["fly"]),
+    ("scene check: missing file", ["scene", "check", "{missing}"]),
+    ("scene check: not YAML", ["scene", "check", "{not_yaml}"]),
+    ("scene check: a typo'd key", ["scene", "check", "{typo_key}"]),
+    ("scene random: seed not a number", ["scene", "random", "--seed", "x"]),
+    ("scene random: negative obstacles", ["scene", "random", "--seed", "1", "--obstacles", "-3"]),
+    ("scene random: unwritable out", ["scene", "random", "--seed", "1", "--out", "{a_file}/x.yaml"]),
+    ("energy: missing file", ["energy", "{missing}"]),
+    ("energy: two nodes", ["energy", CUBOID, "--nodes", "2"]),
+    ("plan: missing file", ["plan", "{missing}"]),
+    ("plan: unknown planner", ["plan", CUBOID, "--planner", "nope"]),
+    ("plan: seed beyond OMPL's range", ["plan", CUBOID, "--seed", "18446744073709551616"]),
+    ("plan: negative seed", ["plan", CUBOID, "--seed", "-1"]),
+    ("plan: zero time limit", ["plan", CUBOID, "--time-limit", "0"]),
+    ("plan: step with an OMPL planner", ["plan", CUBOID, "--planner", "rrt", "--step", "0.1"]),
+    ("plan: unwritable out", ["plan", CUBOID, "--out", "{a_file}/path.csv"]),
+    ("plan: arm check without a robot", ["plan", CUBOID, "--check-arm"]),
+    ("clearance: missing path", ["clearance", CUBOID, "{missing}"]),
+    ("clearance: short CSV row", ["clearance", CUBOID, "{bad_csv}"]),
+    ("arm check: no robot block", ["arm", "check", CUBOID, "{good_csv}"]),
+    ("arm fk: five angles", ["arm", "fk", "0", "0", "0", "0", "0"]),
+    ("arm fk: not a number", ["arm", "fk", "a", "0", "0", "0", "0", "0"]),
+    ("arm ik: two coordinates", ["arm", "ik", "1", "2"]),
+    ("bench: missing file", ["bench", "{missing}", "--out", "{folder}/out"]),
+    ("bench: unknown planner", ["bench", CUBOID, "--planners", "nope", "--out", "{folder}/out"]),
+    ("bench: zero runs", ["bench", CUBOID, "--runs", "0", "--out", "{folder}/out"]),
+    ("bench: out is a file", ["bench", CUBOID, "--runs", "1", "--planners", "rrt", "--out", "{a_file}"]),
+]
+
+
+@pytest.mark.parametrize(("case", "argv"), BAD_INPUTS, ids=[case for case, _ in BAD_INPUTS])
+def test_bad_input_is_one_line_and_exit_2(case, argv, tmp_path, capsys):
+    files = _bad_files(tmp_path)
+    argv = [word.format(folder=tmp_path, **files) for word in argv]
+    try:
+        status = main(argv)
+    except SystemExit as exit_:
+        status = exit_.code
+    err = capsys.readouterr().err
+    assert status == 2, (case, err)
+    lines = [line for line in err.splitlines() if line.strip()]
+    assert len(lines) == 1 and "Traceback" not in err, (case, err)
+    assert lines[0].startswith("sds-ompl"), lines
+
+
+def test_a_typo_d_key_names_the_typo_and_the_missing_key(tmp_path, capsys):
+    files = _bad_files(tmp_path)
+    assert main(["scene", "check", files["typo_key"]]) == 2
+    err = capsys.readouterr().err
+    assert "centre" in err and "center" in err, err
+
+
+def test_plan_start_equal_to_goal_is_a_one_state_exact_solution(tmp_path, capsys):
+    scene = tmp_path / "here.yaml"
+    scene.write_text((SCENES / "paper_single_cuboid.yaml").read_text().replace("goal: [10, 10, 10]", "goal: [0, 0, 0]"))
+    assert main(["plan", str(scene), "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert (report["status"], report["returned"], report["nodes"]) == ("exact", "start", 1)
+    assert report["path"] == [[0.0, 0.0, 0.0]]

@@ -15,6 +15,8 @@ from ompl import base as ob
 from ompl import geometric as og
 
 from sds_ompl import SDS
+from sds_ompl.bench.user_worlds import signed_distances, user_world
+from sds_ompl.bench.user_worlds import user_setup as user_worlds_setup
 from sds_ompl.geometry import Box, Sphere
 from sds_ompl.planners import ExactMotionValidator, ExactValidityChecker, path_to_array
 from sds_ompl.planners.sds import SDSWarning
@@ -140,21 +142,23 @@ def test_user_obstacles_in_n_dimensions_give_exact_valid_paths(dimension):
     assert planner.iterations > 0 and len(path) == 100  # it had to move round the box
 
 
-@pytest.mark.parametrize("refine", [False, True], ids=["plain", "refiner"])
-def test_a_box_centred_on_the_line_in_seven_dimensions(refine):
-    # Centred on the straight line, the box leaves plain SDS no preferred side, and in 7-D the paper's energy
-    # (T = 0.2, w_c = 0.25) may then converge inside it: plain SDS returns a followable path either way (exact,
-    # or the valid prefix); refining RRT-Connect's path is exact.
+@pytest.mark.parametrize("how", ["default", "refiner", "no fallback"])
+def test_a_box_centred_on_the_line_in_seven_dimensions(how):
+    # Centred on the straight line, the box leaves SDS's descent no preferred side, and in 7-D the paper's energy
+    # (T = 0.2, w_c = 0.25) may then converge inside it: SDS(si) falls back on RRT-Connect and is exact, as is
+    # refining RRT-Connect's path; without a fallback it returns a followable path (exact, or the valid prefix).
     world = BoxWorld(7, middle_box(7))
     start, goal = np.full(7, 0.1), np.full(7, 0.9)
     setup, _ = user_setup(world, start, goal, exact_motion=True)
     si = setup.getSpaceInformation()
-    planner = SDS(si, obstacles=world.shapes(), seed_planner=og.RRTConnect(si) if refine else None)
+    options = {"refiner": {"seed_planner": og.RRTConnect(si)}, "no fallback": {"fallback_planner": None}}
+    planner = SDS(si, obstacles=world.shapes(), **options.get(how, {}))
     setup.setPlanner(planner)
     status = setup.solve(ob.timedPlannerTerminationCondition(5.0))
-    if refine:
+    if how != "no fallback":
         check_exact(setup, world, start, goal, status)
-        assert planner.last_seed_path is not None and planner.last_returned in ("refined", "seed")
+        assert planner.last_returned in ("search", "refined", "seed")
+        assert how == "default" or planner.last_seed_path is not None
         return
     assert status.getStatus() in (EXACT, APPROXIMATE)
     path = path_to_array(setup.getSolutionPath(), 7)
@@ -387,17 +391,20 @@ def wall_with_a_hole():
     ])
 
 
-@pytest.mark.parametrize("name", ["plain", "refiner"])
+@pytest.mark.parametrize("name", ["default", "refiner", "no fallback"])
 def test_the_wall_with_a_hole(name):
     world = wall_with_a_hole()
     start, goal = [0.1, 0.3, 0.3], [0.9, 0.3, 0.3]
     setup, _ = user_setup(world, start, goal, exact_motion=True)
     si = setup.getSpaceInformation()
-    seed = og.RRTConnect(si) if name == "refiner" else None
-    planner = SDS(si, obstacles=world.shapes(), seed_planner=seed)
+    options = {"refiner": {"seed_planner": og.RRTConnect(si)}, "no fallback": {"fallback_planner": None}}
+    planner = SDS(si, obstacles=world.shapes(), **options.get(name, {}))
     setup.setPlanner(planner)
     status = setup.solve(ob.timedPlannerTerminationCondition(5.0))
-    if name == "plain":
+    if name == "default":
+        check_exact(setup, world, start, goal, status)
+        assert planner.used_fallback and planner.last_returned in ("refined", "seed")
+    elif name == "no fallback":
         assert status.getStatus() == APPROXIMATE
         path = path_to_array(setup.getSolutionPath())
         np.testing.assert_allclose(path[0], start)
@@ -432,3 +439,82 @@ def test_approximate_solutions_are_valid_and_the_refiner_never_worsens_its_seed(
             assert status.getStatus() == EXACT
             seed_energy = planner.path_energy(planner.last_seed_path)
             assert planner.path_energy(path) <= seed_energy + 1e-12
+
+
+# --- the worlds users reported, with their own Python checker (sds_ompl.bench.user_worlds) -------------------
+
+
+def free_of(world, points):
+    """(k,) bool: points outside every box and ball of a UserWorld, by hand (no package geometry)."""
+    points = np.atleast_2d(points)
+    free = np.ones(len(points), dtype=bool)
+    for box in world.boxes:
+        free &= ~np.all(np.abs(points - box.center) <= box.size / 2, axis=1)
+    for ball in world.spheres:
+        free &= ((points - ball.center) ** 2).sum(axis=1) > ball.radius**2
+    return free
+
+
+def densely_free(world, path, spacing=1e-3):
+    for first, second in zip(path[:-1], path[1:]):
+        count = max(2, int(np.ceil(np.linalg.norm(second - first) / spacing)) + 1)
+        if not free_of(world, first + np.linspace(0, 1, count)[:, None] * (second - first)).all():
+            return False
+    return True
+
+
+def energy_source(world, source):
+    """SDS keywords for one energy source: the shapes, a NumPy clearance_fn, or the checker's clearance()."""
+    if source == "shapes":
+        return {"obstacles": world.shapes}
+    if source == "clearance_fn":
+        return {"clearance_fn": lambda points: signed_distances(world, points)}
+    return {}
+
+
+@pytest.mark.parametrize("source", ["shapes", "clearance_fn", "checker"])
+@pytest.mark.parametrize("name", ["2d", "7d", "wall"])
+def test_plain_sds_of_a_user_is_exact_where_rrt_connect_is(name, source):
+    world = user_world(name)
+    setup, checker = user_worlds_setup(world)
+    planner = SDS(setup.getSpaceInformation(), **energy_source(world, source))
+    setup.setPlanner(planner)
+    status = setup.solve(ob.timedPlannerTerminationCondition(30.0))
+    assert status.getStatus() == EXACT, (planner.last_returned, planner.used_fallback)
+    path = path_to_array(setup.getSolutionPath(), world.dimension)
+    np.testing.assert_allclose(path[[0, -1]], [world.start, world.goal], atol=1e-9)
+    assert np.all(path >= world.low) and np.all(path <= world.high)
+    assert densely_free(world, path)
+    assert planner.settings()["fallback_planner"] == "RRTConnect"
+
+
+def test_a_named_or_no_fallback_and_a_bad_one():
+    setup, _ = user_worlds_setup(user_world("2d"))
+    si = setup.getSpaceInformation()
+    assert SDS(si, fallback_planner="RRT").settings()["fallback_planner"] == "RRT"
+    assert SDS(si, fallback_planner=None).settings()["fallback_planner"] is None
+    with pytest.raises(ValueError, match=r"fallback_planner must be .*'RRTConnect'.* got 'NoSuchPlanner'"):
+        SDS(si, fallback_planner="NoSuchPlanner")
+
+
+SLOW_CALL_SECONDS = 2e-4  # the issue's slow checker: 0.2 ms a call
+CONTRACT_SLACK_SECONDS = 0.05  # generous for a shared machine; benchmarks/time_limits.py measures the real figure
+
+
+@pytest.mark.parametrize("source", ["shapes", "clearance_fn", "checker"])
+@pytest.mark.parametrize("name", ["2d", "3d", "7d"])
+def test_a_slow_checker_does_not_hold_sds_past_its_termination_condition(name, source):
+    world = user_world(name)
+    setup, checker = user_worlds_setup(world, SLOW_CALL_SECONDS)
+    planner = SDS(setup.getSpaceInformation(), **energy_source(world, source))
+    setup.setPlanner(planner)
+    setup.setup()  # loads the compiled kernels, as a user's first solve would
+    for limit in (0.002, 0.02):
+        setup.clear()
+        started = time.perf_counter()
+        status = setup.solve(ob.timedPlannerTerminationCondition(limit))
+        assert time.perf_counter() - started < limit + CONTRACT_SLACK_SECONDS, (limit, planner.last_time_split)
+        if setup.haveSolutionPath():  # what it returns has been checked: valid as far as it goes
+            path = path_to_array(setup.getSolutionPath(), world.dimension)
+            assert densely_free(world, path)
+            assert status.getStatus() != EXACT or np.allclose(path[-1], world.goal)

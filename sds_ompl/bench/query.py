@@ -256,7 +256,9 @@ def measure_path(
         return measured
     path = np.asarray(path, dtype=float)
     clearance = path_clearance(scene, path)
-    energy = model.evaluate(path if len(path) == params.nodes else resample_path(path, params.nodes))
+    # a one-state path (start in the goal) scores as the path that stays there
+    scored = path if len(path) > 1 else np.repeat(path, 2, axis=0)
+    energy = model.evaluate(scored if len(scored) == params.nodes else resample_path(scored, params.nodes))
     measured.update(
         path=path, path_length=path_length(path), nodes=len(path),
         min_clearance=float(clearance.min_clearance), collision_free=bool(clearance.collision_free),
@@ -307,6 +309,7 @@ def plan(
         path's ``total_energy``), ``returned`` (SDS: ``search``, ``prefix``,
         ``refined``, ``seed``, ``start`` or ``none``, see
         :attr:`sds_ompl.SDS.last_returned`; otherwise ``path`` or ``none``),
+        ``fallback`` (SDS's own search failed and its fallback planner's path was refined or returned),
         ``checker`` and ``motion_validator``.
     """
     if seed is not None:
@@ -319,12 +322,13 @@ def plan(
     measured = measure_run(scene, setup, planner)
     path = measured.get("path", np.zeros((0, 3)))
     initial_energy, final_energy = measured["initial_energy"], measured.get("total_energy")
-    returned = "path" if len(path) else "none"
+    returned, fallback = "path" if len(path) else "none", False
+    if isinstance(planner, SDS) and planner.last_returned is not None:
+        returned, fallback = planner.last_returned, bool(planner.used_fallback)
     if isinstance(planner, SDS) and planner.last_result is not None:
         # the search's own energies, whichever path was returned (its valid prefix when it collides), from the
         # path it started from (the seed planner's for a refiner)
         initial_energy, final_energy = planner.initial_energy, planner.final_energy
-        returned = planner.last_returned
     return {
         "status": measured.get("status") or status_name(status),
         "planner": planner_name,
@@ -335,6 +339,7 @@ def plan(
         "initial_energy": float(initial_energy),
         "final_energy": final_energy,
         "returned": returned,
+        "fallback": fallback,
         "path_length": measured.get("path_length", 0.0),
         "nodes": int(len(path)),
         "min_clearance": measured.get("min_clearance"),

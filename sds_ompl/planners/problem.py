@@ -96,13 +96,25 @@ def array_to_path(si: ob.SpaceInformation, points: ArrayLike) -> og.PathGeometri
     return path
 
 
-def segments_valid_function(si: ob.SpaceInformation) -> Callable[[ArrayLike], NDArray[np.bool_]]:
-    """``(m, 3) float -> (m - 1,) bool``: which segments of a polyline the space information accepts.
+def segments_valid_function(
+    si: ob.SpaceInformation, should_stop: Callable[[], bool] | None = None
+) -> Callable[[ArrayLike], NDArray[np.bool_]]:
+    """``(m, n) float -> (m - 1,) bool``: which segments of a polyline the space information accepts.
 
     A segment counts as valid when both its states are valid and the motion
     validator accepts the motion (so an invalid start or goal fails too).
     An :class:`ExactMotionValidator` is asked for all segments in one
-    compiled call; any other validator is asked segment by segment.
+    compiled call; any other validator is asked segment by segment, each
+    state once, in order along the path.
+
+    Parameters
+    ----------
+    si : ompl.base.SpaceInformation
+    should_stop : callable or None
+        Asked before each segment that a Python validator checks: once it
+        returns True, the segments not checked yet count as invalid, so a
+        slow checker cannot hold a planner past its termination condition
+        and what is reported valid has been checked.
     """
     validator = si.getMotionValidator()
     if isinstance(validator, ExactMotionValidator):
@@ -110,11 +122,19 @@ def segments_valid_function(si: ob.SpaceInformation) -> Callable[[ArrayLike], ND
     first, second = si.allocState(), si.allocState()
 
     def segments_valid(points):
-        valid = np.empty(max(len(points) - 1, 0), dtype=bool)
-        for i in range(len(points) - 1):
+        valid = np.zeros(max(len(points) - 1, 0), dtype=bool)
+        if not len(valid) or (should_stop is not None and should_stop()):
+            return valid
+        set_state(second, points[0])
+        second_valid = si.isValid(second)
+        for i in range(len(valid)):
+            if i and should_stop is not None and should_stop():
+                break
+            first_valid = second_valid
             set_state(first, points[i])
             set_state(second, points[i + 1])
-            valid[i] = si.isValid(first) and si.isValid(second) and si.checkMotion(first, second)
+            second_valid = si.isValid(second)
+            valid[i] = first_valid and second_valid and si.checkMotion(first, second)
         return valid
 
     return segments_valid

@@ -36,8 +36,6 @@ class PlannerSpec:
         Keyword arguments of :class:`sds_ompl.planners.SDS` (a ``model_step``
         is in energy model units: SDS scales it by the energy's length scale).
     description : str
-    fallback : str
-        The ``ompl.geometric`` class of an SDS spec's fallback planner (``SDS(fallback_planner=...)``).
     factory : callable or None
         ``factory(si, scene) -> ompl.base.Planner``, for ``kind == "custom"`` (:func:`register_planner`).
     """
@@ -47,33 +45,33 @@ class PlannerSpec:
     ompl_class: str = ""
     sds_options: dict[str, Any] = field(default_factory=dict)
     description: str = ""
-    fallback: str = ""
     factory: Callable[..., ob.Planner] | None = None
 
 
+#: What makes an SDS the paper's plain scheme: no fallback, no repairs, every obstacle evaluated.
+_PLAIN = {"fallback_planner": None, "refinements": 0, "cull": False}
 _SDS_SPECS = [
-    PlannerSpec("sds", "sds", sds_options={}, fallback="RRTConnect",
+    # sds and sds-smooth are SDS(si, scene) with its own defaults (RRT-Connect as the fallback, DEFAULT_FALLBACK);
+    # the paper's schemes and the refiners have no fallback, so that each is what its name says.
+    PlannerSpec("sds", "sds", sds_options={},
                 description="SDS, fixed step 0.1, coarse to fine (25 then 100 nodes), culled from 16 obstacles on, "
                             "a heavier collision weight near collisions while the path collides, then refining "
                             "RRT-Connect's path if it still collides"),
-    PlannerSpec("sds-smooth", "sds", sds_options={"smooth": True}, fallback="RRTConnect",
+    PlannerSpec("sds-smooth", "sds", sds_options={"smooth": True},
                 description="sds, its exact path shortcut never below its minimum clearance (fewer nodes)"),
     # The paper's schemes search uncut (cull=False), so that their histories record E sweep by sweep (Table 1).
-    PlannerSpec("sds-0.1", "sds", sds_options={"refinements": 0, "coarse_nodes": (), "cull": False},
+    PlannerSpec("sds-0.1", "sds", sds_options={**_PLAIN, "coarse_nodes": ()},
                 description="paper scheme: fixed step 0.1"),
-    PlannerSpec("sds-0.01", "sds", sds_options={"model_step": 0.01, "refinements": 0, "coarse_nodes": (),
-                                                "cull": False},
+    PlannerSpec("sds-0.01", "sds", sds_options={**_PLAIN, "model_step": 0.01, "coarse_nodes": ()},
                 description="paper scheme: fixed step 0.01"),
-    PlannerSpec("sds-var", "sds", sds_options={"variable_step": True, "refinements": 0, "coarse_nodes": (),
-                                               "cull": False},
+    PlannerSpec("sds-var", "sds", sds_options={**_PLAIN, "variable_step": True, "coarse_nodes": ()},
                 description="paper scheme: variable step, eq. (9), delta_0 = 0.1"),
     # Table 2's node-reduction row read as Algorithm 1 on top of the variable step, the scheme the paper compares
     # it with: it avoids the cuboid and beats variable step's energy, as Table 2 says. The reading on the fixed
     # step matches only the row's 80 iterations and ends inside the cuboid (README, Tables 1-2).
-    PlannerSpec("sds-reduce", "sds", sds_options={"node_reduction": True, "variable_step": True, "refinements": 0,
-                                                  "cull": False},
+    PlannerSpec("sds-reduce", "sds", sds_options={**_PLAIN, "node_reduction": True, "variable_step": True},
                 description="paper scheme: path node reduction, Algorithm 1, on the variable step"),
-    PlannerSpec("sds-reduce-fixed", "sds", sds_options={"node_reduction": True, "refinements": 0, "cull": False},
+    PlannerSpec("sds-reduce-fixed", "sds", sds_options={**_PLAIN, "node_reduction": True},
                 description="path node reduction, Algorithm 1, on the fixed step 0.1 (the other reading)"),
     PlannerSpec("irrt", "irrt", description="the paper's comparison planner: improved RRT (sds_ompl.irrt)"),
 ]
@@ -169,7 +167,6 @@ def make_planner(name: str, si: ob.SpaceInformation, scene: "Scene", **sds_overr
     options = dict(spec.sds_options)
     if spec.kind == "sds-refiner":
         options["seed_planner"] = getattr(og, spec.ompl_class)(si)
-    if spec.fallback:
-        options["fallback_planner"] = getattr(og, spec.fallback)(si)
+        options["fallback_planner"] = None
     options.update({key: value for key, value in sds_overrides.items() if value is not None})
     return SDS(si, scene, name=spec.name, **options)

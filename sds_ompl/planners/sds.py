@@ -26,7 +26,7 @@ from ompl import geometric as og
 from ..core.energy import EnergyParams, ObstacleEnergy, PackedObstacles, sigmoid
 from ..core.paths import resample_path, straight_line
 from ..core.refine import REPAIRS, search_with_refinement
-from ..core.search import SearchOptions
+from ..core.search import SearchOptions, six_direction_search
 from ..core.smoothing import SCOPES, shortcut_keeping_clearance
 from ..geometry.clearance import point_distances, segment_distances, segments_reach
 from ..geometry.primitives import obstacle_dimension
@@ -36,10 +36,13 @@ from .problem import array_to_path, path_to_array, segments_valid_function, set_
 from .validity import space_bounds
 
 __all__ = [
-    "SDS", "SDSWarning", "clearance_energy", "CULL_FROM_OBSTACLES", "PAPER_STEP", "PAPER_WORKSPACE", "RUN_LOG_KEPT",
+    "SDS", "SDSWarning", "clearance_energy", "CULL_FROM_OBSTACLES", "DEFAULT_FALLBACK", "PAPER_STEP",
+    "PAPER_WORKSPACE", "RUN_LOG_KEPT",
     "TIME_SPLIT",
 ]
 
+#: The fallback planner ``SDS(si)`` builds when none is given: an ``ompl.geometric`` class name.
+DEFAULT_FALLBACK = "RRTConnect"
 #: The paper's step ``delta`` (Section 3.1), in energy model units: 0.1 in its 10-unit workspace.
 PAPER_STEP = 0.1
 #: The paper's workspace is 10 model units wide; without a scene, ``length_scale`` maps the largest extent
@@ -150,11 +153,14 @@ class SDS(PythonPlanner):
         valid and of no higher energy, else the seed's path: never a worse or
         invalid path than the seed.  Without a seed solution SDS plans from
         the straight line as usual.
-    fallback_planner : ompl.base.Planner or None
+    fallback_planner : ompl.base.Planner, str or None
         Used only when the search from the straight line ends without an exact path (the energy's minimum
         lies in collision): this planner then runs on the same problem within what is left of the
-        termination condition, and SDS refines its path as with ``seed_planner``.  The registry's ``sds``
-        falls back on RRT-Connect.
+        termination condition, and SDS refines its path as with ``seed_planner``.  A string names an
+        ``ompl.geometric`` planner class, built here on ``si``; the default, :data:`DEFAULT_FALLBACK`, is
+        RRT-Connect, so ``SDS(si)`` is exact wherever RRT-Connect is, as the registry's ``sds`` is.
+        ``None``: no fallback, the paper's plain scheme (a search in collision then returns the valid
+        prefix as an approximate solution).
     smooth : bool or {"path", "run"}
         Shortcut the exact path before returning it
         (:func:`sds_ompl.core.smoothing.shortcut_keeping_clearance`): ``True``
@@ -290,7 +296,7 @@ class SDS(PythonPlanner):
     def __init__(
         self, si: ob.SpaceInformation, obstacles: Any = None, *, clearance_fn: Callable | None = None,
         seed_planner: ob.Planner | None = None, simplify_seed: bool = False, step: float | None = None,
-        fallback_planner: ob.Planner | None = None, smooth: bool | str = False,
+        fallback_planner: ob.Planner | str | None = DEFAULT_FALLBACK, smooth: bool | str = False,
         model_step: float = PAPER_STEP,
         nodes: int | None = None, temperature: float | None = None, collision_weight: float | None = None,
         variable_step: bool = False, node_reduction: bool = False, max_iterations: int = 10_000,
@@ -334,7 +340,7 @@ class SDS(PythonPlanner):
         self._clearance_fn = clearance_fn
         self._check_obstacle_dimension()
         self.seed_planner = seed_planner
-        self.fallback_planner = fallback_planner
+        self.fallback_planner = self._helper_planner(si, fallback_planner)
         if isinstance(smooth, (bool, np.bool_)):
             smooth = "path" if smooth else False
         elif smooth not in SCOPES:  # 1 or 0 are refused too: True or False say what they mean
@@ -345,12 +351,24 @@ class SDS(PythonPlanner):
         self.simplify_seed = bool(simplify_seed)
         self._ready_helpers = set()  # ids of seed or fallback planners set up already
         self._packed = None
+        self._collision_fn = None  # (source key, callable) of a clearance-based energy
+        self._kernels_run_on = None  # the PackedObstacles that setup() ran the compiled search on once
         self._geometry = None  # the obstacles' geometry, built at its first use (energy packing, smoothing)
         self._warned = False
         self.seed_path = seed_path
         self._runs = collections.deque(maxlen=RUN_LOG_KEPT)
         self._split = self.last_time_split = dict.fromkeys(TIME_SPLIT, 0.0)
         self._forget()
+
+    @staticmethod
+    def _helper_planner(si, planner):
+        if planner is None or isinstance(planner, ob.Planner):
+            return planner
+        if isinstance(planner, str) and isinstance(getattr(og, planner, None), type) and issubclass(
+                getattr(og, planner), ob.Planner):
+            return getattr(og, planner)(si)
+        raise ValueError(f"fallback_planner must be an ompl.base.Planner, the name of an ompl.geometric planner "
+                         f"class (such as {DEFAULT_FALLBACK!r}) or None, got {planner!r}")
 
     @staticmethod
     def _bounds_scale(si):
@@ -386,6 +404,7 @@ class SDS(PythonPlanner):
     def _replace_params(self, **changes):
         self._params = replace(self._params, **changes)
         self._packed = None
+        self._collision_fn = None  # (source key, callable) of a clearance-based energy
 
     def _replace_options(self, **changes):
         self._options = replace(self._options, **changes)
@@ -494,9 +513,17 @@ class SDS(PythonPlanner):
     # -- the planner interface ------------------------------------------------------------------------------
 
     def setup(self) -> None:
-        """Configure: pack the energy network (no search happens here)."""
+        """Configure: pack the energy network and load its compiled kernels (no search of the problem)."""
         super().setup()
-        self._energy()
+        energy = self._energy()
+        if isinstance(energy, PackedObstacles) and self._kernels_run_on is not energy:
+            # numba loads a kernel from its disk cache at its first call (0.2-0.7 s in a process): here, not in
+            # the first solve's termination condition
+            low, high = space_bounds(self.getSpaceInformation())
+            line = straight_line(np.where(np.isfinite(low), low, 0.0), np.where(np.isfinite(high), high, 1.0), 8)
+            six_direction_search(line, energy, replace(self._params, nodes=8),
+                                 replace(self.search_options, coarse_nodes=(), max_iterations=1))
+            self._kernels_run_on = energy
 
     def _energy(self):
         """The search's energy: packed obstacles, or a vectorised collision-energy callable."""
@@ -509,6 +536,16 @@ class SDS(PythonPlanner):
                 else:
                     self._packed = self._obstacle_geometry().energy_obstacles(params.length_scale)
             return self._packed
+        source = self._clearance_fn
+        if source is None:
+            source = self.getSpaceInformation().getStateValidityChecker()
+        key = (id(source), params.temperature, params.length_scale)
+        if self._collision_fn is None or self._collision_fn[0] != key:  # one callable: its slice size is kept
+            self._collision_fn = (key, self._new_collision_fn())
+        return self._collision_fn[1]
+
+    def _new_collision_fn(self):
+        params = self._params
         if self._clearance_fn is not None:
             return clearance_energy(self._clearance_fn, params.temperature, params.length_scale)
         si = self.getSpaceInformation()
@@ -605,7 +642,7 @@ class SDS(PythonPlanner):
             initial = straight_line(start, goal, self._params.nodes)
             options = self.search_options
         refined = search_with_refinement(
-            initial, self._energy(), self._params, options, segments_valid_function(si), self.refinements,
+            initial, self._energy(), self._params, options, segments_valid_function(si, should_stop), self.refinements,
             should_stop=should_stop, bounds=space_bounds(si), retry_without_coarse=self.fallback_planner is None,
             repair=self.repair,
         )
@@ -641,7 +678,7 @@ class SDS(PythonPlanner):
             solution = og.PathGeometric(solution)
             og.PathSimplifier(si).simplify(solution, ptc)
         path = path_to_array(solution, self.dimension)
-        if len(path) < 2 or not segments_valid_function(si)(path).all():
+        if len(path) < 2:  # an exact solution's motions passed this space information's validator already
             return None
         self.last_seed_path = path
         return path
@@ -652,18 +689,30 @@ class SDS(PythonPlanner):
         energy, params = self._energy(), self._params
         initial = resample_path(seed, params.nodes)
         refined = search_with_refinement(
-            initial, energy, params, self.refine_options, segments_valid_function(si), self.refinements,
+            initial, energy, params, self.refine_options, segments_valid_function(si, should_stop), self.refinements,
             should_stop=should_stop, bounds=space_bounds(si), repair=self.repair,
         )
         self.last_results, self.last_result = refined.results, refined.last
         self.last_invalid_segments = refined.invalid_segments
-        seed_energy = self.path_energy(seed)
-        refined_energy = self.path_energy(refined.last.path)
         valid = not refined.invalid_segments and self.goal_satisfied(refined.last.path[-1])
-        keep = valid and refined_energy <= seed_energy
+        keep = valid and not np.array_equal(refined.last.path, initial) and self._no_higher_energy(refined, initial)
         self._runs.append(self._run_summary())
         self.last_returned = "refined" if keep else "seed"
         return self._add(refined.last.path if keep else seed, exact=True)
+
+    def _no_higher_energy(self, refined, seed):
+        """Whether the refined path's ``E`` (this planner's weight) is at most that of ``seed``, the first
+        search's start: evaluated with the compiled network, read from the searches' histories with a
+        callable energy, whose evaluation can cost more than the termination condition leaves."""
+        if isinstance(self._energy(), PackedObstacles):
+            return self.path_energy(refined.last.path) <= self.path_energy(seed)
+        weight = self._params.collision_weight
+        first = refined.results[0]
+        seed_energy = first.path_energy[0] + weight * first.collision_energy[0]
+        for result in reversed(refined.results):  # a search stopped before it moved ends where the one before did
+            if not np.isnan(result.collision_energy[-1]):
+                return bool(result.path_energy[-1] + weight * result.collision_energy[-1] <= seed_energy)
+        return False  # NaN throughout: stopped before any energy was known, so the seed stays
 
     def path_energy(self, path: ArrayLike) -> float:
         """float: ``E`` of a path resampled to ``nodes``, with the energy this planner minimises."""

@@ -5,6 +5,7 @@ converts between them.  Every problem is raised as :class:`SceneError` naming
 the file and the field.
 """
 
+import difflib
 import json
 import math
 import os
@@ -178,6 +179,11 @@ def _schema_message(error):
         return error.message.replace("Additional properties are not allowed", "unknown field")
     if error.validator == "enum" and error.path and error.path[-1] == "type":
         return f"unknown obstacle type {error.instance!r}; expected one of box, sphere, cylinder, convex, mesh"
+    if error.validator == "required" and isinstance(error.instance, dict):
+        missing = next((key for key in error.validator_value if key not in error.instance), None)
+        typo = difflib.get_close_matches(missing, [str(key) for key in error.instance], n=1) if missing else []
+        if typo:
+            return f"{error.message}; {typo[0]!r} is not a field: did you mean {missing!r}?"
     if error.validator == "exclusiveMinimum":
         return f"must be > {error.validator_value}, got {error.instance}"
     if error.validator == "minimum":
