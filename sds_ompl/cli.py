@@ -179,12 +179,17 @@ def _cmd_arm_fk(args):
 
     from .robots import RV2F  # noqa: PLC0415 - the arm loads only for the arm commands
 
+    arm = RV2F()
     q = np.radians(args.q) if args.degrees else np.array(args.q, dtype=float)
-    pose = RV2F().fk(q)
+    pose = arm.fk(q)
     report = {"q": list(args.q), "unit": "deg" if args.degrees else "rad", "position_mm": pose[:3, 3].tolist(),
-              "rotation": pose[:3, :3].tolist(), "within_limits": bool(RV2F().within_limits(q))}
+              "rotation": pose[:3, :3].tolist(), "within_limits": bool(arm.within_limits(q))}
+    outside = [f"J{joint + 1}" for joint in range(6) if not arm.within_limits(
+        np.where(np.arange(6) == joint, q, np.clip(0.0, arm.lower, arm.upper)))]
+    limits = "within the joint ranges" if not outside else f"outside the joint ranges: {', '.join(outside)}"
     print(json.dumps(report) if args.json else
-          f"flange at {np.round(pose[:3, 3], 3).tolist()} mm; rotation {np.round(pose[:3, :3], 6).tolist()}")
+          f"flange at {np.round(pose[:3, 3], 3).tolist()} mm; rotation {np.round(pose[:3, :3], 6).tolist()}; "
+          f"{limits}")
     return 0
 
 

@@ -61,7 +61,7 @@ def test_sds_solves_paper_scenes_exactly(paper_scene, options):
 def test_plain_scheme_that_collides_returns_its_valid_prefix_as_approximate():
     # Fixed step 0.1 without refinement converges with nodes inside the cuboid (0.35 deep with the default calibration, see the README).
     scene = load_scene(SCENES / "paper_single_cuboid.yaml")
-    setup, planner, status, _ = solve(scene, refinements=0)
+    setup, planner, status, _ = solve(scene, refinements=0, fallback_planner=None)
     assert status.getStatus() == APPROXIMATE
     assert not setup.haveExactSolutionPath()
     first_invalid = planner.last_invalid_segments[0]
@@ -85,7 +85,7 @@ def wall_scene():
 
 def test_energy_minimum_in_collision_gives_a_valid_approximate_prefix_not_exact():
     scene = wall_scene()
-    setup, planner, status, _ = solve(scene)
+    setup, planner, status, _ = solve(scene, fallback_planner=None)
     assert status.getStatus() == APPROXIMATE
     assert not setup.haveExactSolutionPath()
     path = path_to_array(setup.getSolutionPath())
@@ -100,13 +100,13 @@ def test_the_default_falls_back_on_rrtconnect_where_the_energy_minimum_collides(
     from sds_ompl.planners import make_planner
 
     scene = load_scene(SCENES / f"{scene_name}.yaml")
-    _, plain, plain_status, _ = solve(scene, refinements=4)  # the default's search, without its fallback
+    _, plain, plain_status, _ = solve(scene, fallback_planner=None)  # the default's search, without its fallback
     assert plain_status.getStatus() != EXACT
     setup, checker = scene_setup(scene)
-    planner = make_planner("sds", setup.getSpaceInformation(), scene)
-    setup.setPlanner(planner)
-    status = setup.solve(ob.timedPlannerTerminationCondition(10.0))
-    assert status.getStatus() == EXACT and planner.used_fallback
+    for planner in (make_planner("sds", setup.getSpaceInformation(), scene), SDS(setup.getSpaceInformation(), scene)):
+        setup.setPlanner(planner)  # the registry's sds and a user's SDS(si, scene) are one default
+        status = setup.solve(ob.timedPlannerTerminationCondition(10.0))
+        assert status.getStatus() == EXACT and planner.used_fallback
     path = path_to_array(setup.getSolutionPath())
     np.testing.assert_array_equal(path[0], scene.start)
     np.testing.assert_array_equal(path[-1], scene.goal)

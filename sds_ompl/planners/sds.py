@@ -695,15 +695,16 @@ class SDS(PythonPlanner):
         self.last_results, self.last_result = refined.results, refined.last
         self.last_invalid_segments = refined.invalid_segments
         valid = not refined.invalid_segments and self.goal_satisfied(refined.last.path[-1])
-        keep = valid and not np.array_equal(refined.last.path, initial) and self._no_higher_energy(refined, initial)
+        keep = valid and not np.array_equal(refined.last.path, initial) and self._no_higher_energy(refined, seed)
         self._runs.append(self._run_summary())
         self.last_returned = "refined" if keep else "seed"
         return self._add(refined.last.path if keep else seed, exact=True)
 
     def _no_higher_energy(self, refined, seed):
-        """Whether the refined path's ``E`` (this planner's weight) is at most that of ``seed``, the first
-        search's start: evaluated with the compiled network, read from the searches' histories with a
-        callable energy, whose evaluation can cost more than the termination condition leaves."""
+        """Whether the refined path's ``E`` (this planner's weight) is at most the seed's, as :meth:`path_energy`
+        scores them with the compiled network; with a callable energy, whose evaluation can cost more than the
+        termination condition leaves, read from the searches' histories (the first search's start is the
+        seed resampled, as :meth:`path_energy` resamples it)."""
         if isinstance(self._energy(), PackedObstacles):
             return self.path_energy(refined.last.path) <= self.path_energy(seed)
         weight = self._params.collision_weight
