@@ -1,6 +1,7 @@
 """End-to-end command-line behaviour."""
 
 import json
+import shutil
 
 import numpy as np
 import pytest
@@ -331,3 +332,43 @@ def test_plan_start_equal_to_goal_is_a_one_state_exact_solution(tmp_path, capsys
     report = json.loads(capsys.readouterr().out)
     assert (report["status"], report["returned"], report["nodes"]) == ("exact", "start", 1)
     assert report["path"] == [[0.0, 0.0, 0.0]]
+
+
+def test_a_campaign_interrupted_before_any_scene_finished_says_it_holds_no_results(tmp_path, capsys):
+    out = tmp_path / "campaign"
+    assert main(["bench", CUBOID, "--planners", "rrtconnect", "--runs", "1", "--out", str(out)]) == 0
+    for item in out.iterdir():  # what an interrupt before the first scene's end leaves
+        if item.name not in ("campaign.json", "environment.json"):
+            shutil.rmtree(item) if item.is_dir() else item.unlink()
+    capsys.readouterr()
+    assert main(["bench", CUBOID, "--planners", "rrtconnect", "--runs", "1", "--out", str(out)]) == 2
+    assert "interrupted before any scene finished, so it holds no results" in capsys.readouterr().err
+    assert main(["bench", CUBOID, "--planners", "rrtconnect", "--runs", "1", "--out", str(out), "--resume"]) == 0
+
+
+def test_ctrl_c_in_plan_has_its_own_message(monkeypatch, capsys):
+    import sds_ompl.bench.query as query
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(query, "plan", interrupted)
+    assert main(["plan", CUBOID]) == 130
+    err = capsys.readouterr().err
+    assert err.strip() == "sds-ompl: interrupted; no file was left half-written"
+
+
+def test_an_unforeseen_error_is_one_line_with_exit_1(monkeypatch, capsys):
+    import sds_ompl.bench.query as query
+
+    def broken(*args, **kwargs):
+        raise ZeroDivisionError("a bug")
+
+    monkeypatch.setattr(query, "plan", broken)
+    monkeypatch.delenv("SDS_OMPL_TRACEBACK", raising=False)
+    assert main(["plan", CUBOID]) == 1
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and "internal error: ZeroDivisionError: a bug" in err
+    monkeypatch.setenv("SDS_OMPL_TRACEBACK", "1")
+    with pytest.raises(ZeroDivisionError, match="a bug"):
+        main(["plan", CUBOID])

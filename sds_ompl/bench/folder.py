@@ -43,6 +43,12 @@ def _differences(recorded, wanted):
     return differences
 
 
+def _holds_results(out_dir):
+    """Whether a campaign folder holds any scene's finished runs (its parts, or the merged tables)."""
+    parts = out_dir / "parts"
+    return (out_dir / "runs.csv").exists() or (parts.is_dir() and any(parts.glob("*.csv")))
+
+
 def prepare_folder(out_dir, description: dict, resume: bool = False, overwrite: bool = False) -> None:
     """Make ``out_dir`` this campaign's folder, or raise :class:`CampaignFolderError`.
 
@@ -85,6 +91,12 @@ def prepare_folder(out_dir, description: dict, resume: bool = False, overwrite: 
                 f"{out_dir} holds another campaign, so --resume cannot continue it ({'; '.join(differences)}); "
                 "use --overwrite to replace it, or another --out"
             )
+    elif present and not _holds_results(out_dir):
+        raise CampaignFolderError(
+            f"{out_dir} holds a campaign that was interrupted before any scene finished, so it holds no results "
+            f"({', '.join(present[:4])}); use --resume to run that campaign, --overwrite to replace it, or "
+            "another --out"
+        )
     elif present:
         raise CampaignFolderError(
             f"{out_dir} already holds a campaign's results ({', '.join(present[:4])}"
