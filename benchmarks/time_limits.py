@@ -1,39 +1,110 @@
-"""How promptly the package's Python planners return when their termination condition fires.
+"""How far past its termination condition a solve returns: SDS in a user's own OMPL code, and on the paper's scenes.
 
-For SDS (a step of 1 % of the default, so that it never converges first) and
-IRRT on each of the paper's scenes, each limit gets ``--repeats`` solves with
-``ob.timedPlannerTerminationCondition(limit)`` after a warm-up; the script
-prints the median and largest wall time of ``SimpleSetup.solve`` and how far
-past the limit they are.  SDS polls the condition every 64 sweeps, IRRT once
-per sample.  Timings live here, not in the tests.
+OMPL's contract is that ``solve(ptc)`` returns soon after ``ptc`` fires; the
+goal here is a median within 1 ms and a worst case within 5 ms.  Every solve
+uses the thread-free ``ob.timedPlannerTerminationCondition(limit)`` and is
+timed with ``time.perf_counter()`` around ``SimpleSetup.solve``, after one
+warm-up solve that is not counted; the overshoot is that time minus the
+limit (negative when the planner finished first).
+
+1. *User worlds* (:mod:`sds_ompl.bench.user_worlds`: ``2d``, ``3d``, ``7d``),
+   with the user's own Python validity checker and OMPL's default motion
+   validator, ``SDS(si, ...)`` exactly as the README builds it (RRT-Connect as
+   its fallback) and each energy source: ``obstacles=`` the world's shapes
+   (the compiled network in 3-D, the vectorised one elsewhere),
+   ``clearance_fn=`` a NumPy signed distance, and the checker's own
+   ``clearance()``; a fast checker (its NumPy cost, about 30 us a call) and a
+   slow one (0.2 ms more a call, a busy wait); limits 0.5, 2 and 20 ms.
+   ``fired`` counts the solves that the limit ended (not exact, or the
+   search stopped by the condition).
+2. *The paper's scenes* with the scenes' exact checker: SDS with a step of 1 %
+   of the default (so that it never converges first) and IRRT.
+3. *A long path*: the default ``sds`` with 100,000 nodes on the paper's
+   single cuboid under a 1 s limit (``sds-ompl plan --nodes 100000
+   --time-limit 1``).
+
+Timings live here, not in the tests (``tests/test_user_pipelines.py`` holds the
+contract with a generous 50 ms bound).
 """
 
 import argparse
+import time
 from pathlib import Path
 
 import numpy as np
+from ompl import base as ob
 
 from sds_ompl.bench.query import prepared_setup, quiet_ompl, timed_solves
+from sds_ompl.bench.user_worlds import signed_distances, user_setup, user_world
 from sds_ompl.planners import IRRT, SDS
 from sds_ompl.scene import load_scene
 from sds_ompl.shutdown import exit_now
 
 REPO = Path(__file__).resolve().parents[1]
+LIMITS = (0.0005, 0.002, 0.02)
+SLOW_CALL_SECONDS = 2e-4
+SOURCES = ("shapes", "clearance_fn", "checker")
+WORLDS = ("2d", "3d", "7d")
+MEDIAN_GOAL, WORST_GOAL = 1e-3, 5e-3
 
 
-def overshoot(make_planner, scene, limit, repeats):
-    """(median, max) seconds of ``solve`` under a ``limit``-second termination condition."""
+def energy_options(world, source):
+    """``SDS`` keywords of one energy source."""
+    if source == "shapes":
+        return {"obstacles": world.shapes}
+    if source == "clearance_fn":
+        return {"clearance_fn": lambda points: signed_distances(world, points)}
+    return {}
+
+
+def user_overshoots(world_name, source, call_seconds, limit, repeats):
+    """(overshoots in seconds, solves the limit ended) of SDS(si, ...) in a user world."""
+    world = user_world(world_name)
+    setup, checker = user_setup(world, call_seconds)
+    planner = SDS(setup.getSpaceInformation(), **energy_options(world, source))
+    setup.setPlanner(planner)
+    overshoots, fired = [], 0
+    for run in range(repeats + 1):
+        setup.clear()
+        started = time.perf_counter()
+        status = setup.solve(ob.timedPlannerTerminationCondition(limit))
+        elapsed = time.perf_counter() - started
+        if run == 0:
+            continue
+        overshoots.append(elapsed - limit)
+        stopped = any(result.status == "terminated" for result in planner.last_results or [])
+        fired += status.getStatus() != ob.PlannerStatus.EXACT_SOLUTION or stopped
+    return overshoots, fired
+
+
+def scene_overshoot(make_planner, scene, limit, repeats):
     setup, checker, _ = prepared_setup(scene, make_planner)
-    times = timed_solves(setup, repeats, limit)
-    return float(np.median(times)), float(np.max(times))
+    return np.asarray(timed_solves(setup, repeats, limit)) - limit
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--repeats", type=int, default=21, help="timed solves per limit (default 21)")
+    parser.add_argument("--repeats", type=int, default=11, help="timed solves per case (default 11)")
     args = parser.parse_args(argv)
+    if args.repeats < 1:
+        parser.error(f"--repeats must be >= 1, got {args.repeats}")
     quiet_ompl()
-    print(f"{'scene':<22} {'planner':<6} {'limit ms':>9} {'median ms':>10} {'max ms':>8} {'median over':>12}")
+    every = []
+    print("1. SDS(si, ...) in user worlds (Python checker, OMPL's motion validator); overshoot in ms\n")
+    print("| world | energy | checker | limit ms | median | worst | fired |")
+    print("|---|---|---|---|---|---|---|")
+    for world_name in WORLDS:
+        for source in SOURCES:
+            for checker_name, call_seconds in (("fast", 0.0), ("slow", SLOW_CALL_SECONDS)):
+                for limit in LIMITS:
+                    overshoots, fired = user_overshoots(world_name, source, call_seconds, limit, args.repeats)
+                    every.append((np.median(overshoots), np.max(overshoots)))
+                    print(f"| {world_name} | {source} | {checker_name} | {1e3 * limit:g} | "
+                          f"{1e3 * np.median(overshoots):+.3f} | {1e3 * np.max(overshoots):+.3f} | "
+                          f"{fired}/{len(overshoots)} |", flush=True)
+    print("\n2. The paper's scenes (exact checker); overshoot in ms\n")
+    print("| scene | planner | limit ms | median | worst |")
+    print("|---|---|---|---|---|")
     for path in sorted((REPO / "scenes").glob("paper_*.yaml")):
         scene = load_scene(path)
         planners = {
@@ -41,10 +112,21 @@ def main(argv=None):
             "irrt": lambda si: IRRT(si, seed=1, goal_bias=0.0, subtarget_bias=0.0),
         }
         for name, make_planner in planners.items():
-            for limit in (0.0005, 0.001, 0.002, 0.02):
-                median, largest = overshoot(make_planner, scene, limit, args.repeats)
-                print(f"{scene.name:<22} {name:<6} {1e3 * limit:>9.1f} {1e3 * median:>10.3f} {1e3 * largest:>8.3f} "
-                      f"{1e3 * (median - limit):>+11.3f}")
+            for limit in LIMITS:
+                overshoots = scene_overshoot(make_planner, scene, limit, args.repeats)
+                every.append((np.median(overshoots), np.max(overshoots)))
+                print(f"| {scene.name} | {name} | {1e3 * limit:g} | {1e3 * np.median(overshoots):+.3f} | "
+                      f"{1e3 * np.max(overshoots):+.3f} |", flush=True)
+    print("\n3. A long path: sds with 100,000 nodes on the single cuboid, 1 s limit\n")
+    scene = load_scene(REPO / "scenes" / "paper_single_cuboid.yaml")
+    long_path = scene_overshoot(lambda si: SDS(si, scene, nodes=100_000), scene, 1.0, min(args.repeats, 3))
+    print(f"overshoot median {1e3 * np.median(long_path):+.1f} ms, worst {1e3 * np.max(long_path):+.1f} ms "
+          f"(building OMPL's PathGeometric state by state costs about 2 us a state)")
+    medians, worsts = np.array(every).T
+    print(f"\nSections 1-2: the largest median overshoot {1e3 * medians.max():+.3f} ms (goal <= "
+          f"{1e3 * MEDIAN_GOAL:g} ms: {'met' if medians.max() <= MEDIAN_GOAL else 'NOT met'}), the worst solve "
+          f"{1e3 * worsts.max():+.3f} ms (goal <= {1e3 * WORST_GOAL:g} ms: "
+          f"{'met' if worsts.max() <= WORST_GOAL else 'NOT met'}).")
     return 0
 
 
