@@ -63,7 +63,8 @@ def main(argv=None):
     world = scene.geometry.clearance
     print(f"start q (deg) {np.degrees(start_q).round(1).tolist()}\ngoal q (deg)  {np.degrees(goal_q).round(1).tolist()}")
     planners = {
-        "sds (12 moves)": lambda si: SDS(si, clearance_fn=arm_clearance_fn(robot, world)),
+        # no coarse level: on this joint space it doubles the joint path (4.3 against 2.2 rad, see SDS.coarse_nodes)
+        "sds (12 moves)": lambda si: SDS(si, clearance_fn=arm_clearance_fn(robot, world), coarse_nodes=()),
         "sds-rrtconnect": lambda si: SDS(si, clearance_fn=arm_clearance_fn(robot, world), seed_planner=og.RRTConnect(si)),
         "rrtconnect": lambda si: og.RRTConnect(si),
     }

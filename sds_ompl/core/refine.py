@@ -80,8 +80,31 @@ def _near(segments, nodes):
     return near
 
 
-def _invalid(segments_valid, path):
-    return [int(i) for i in np.flatnonzero(~np.asarray(segments_valid(path), dtype=bool))]
+class _SegmentChecks:
+    """``segments_valid`` asked only for the segments a path changed since the last check of the run.
+
+    A repair moves the nodes near the collisions and leaves the rest bit for bit as they were, so the
+    segments between unmoved nodes keep their verdicts; with a Python checker, checking them again cost
+    more than the repair's search (a 7-D box, 58 of 140 ms).  A segment is checked again when either of its
+    nodes changed; consecutive ones go to ``segments_valid`` as one polyline.
+    """
+
+    def __init__(self, segments_valid):
+        self.segments_valid, self.path, self.valid = segments_valid, None, None
+
+    def invalid(self, path):
+        path = np.asarray(path, dtype=float)
+        if self.path is None or self.path.shape != path.shape:
+            valid = np.asarray(self.segments_valid(path), dtype=bool).copy()
+        else:
+            moved = np.any(path != self.path, axis=1)
+            stale = moved[:-1] | moved[1:]
+            valid = self.valid.copy()
+            changed = np.flatnonzero(np.diff(np.concatenate(([0], stale.view(np.int8), [0]))))
+            for first, end in zip(changed[0::2], changed[1::2]):  # runs of stale segments
+                valid[first:end] = np.asarray(self.segments_valid(path[first:end + 1]), dtype=bool)
+        self.path, self.valid = path.copy(), valid
+        return [int(i) for i in np.flatnonzero(~valid)]
 
 
 @functools.lru_cache(maxsize=256)
@@ -103,9 +126,9 @@ class _Clock:
         self.search_seconds.append(time.perf_counter() - started)
         return result
 
-    def invalid(self, segments_valid, path):
+    def invalid(self, checks, path):
         started = time.perf_counter()
-        invalid = _invalid(segments_valid, path)
+        invalid = checks.invalid(path)
         self.check_seconds += time.perf_counter() - started
         return invalid
 
@@ -175,7 +198,8 @@ def search_with_refinement(
             attempt = _replaced(attempt, max_iterations=budget)
         result = clock.search(initial_path, energy, params, attempt, should_stop=should_stop, bounds=bounds)
         results.append(result)
-        invalid = clock.invalid(segments_valid, result.path)
+        checks = _SegmentChecks(segments_valid)
+        invalid = clock.invalid(checks, result.path)
         step_options, repair_params = None, params
         for _ in range(refinements):
             if not invalid or result.status == "terminated" or (should_stop is not None and should_stop()):
@@ -195,7 +219,7 @@ def search_with_refinement(
             result = clock.search(result.path, energy, repair_params, step_options, should_stop=should_stop,
                                   bounds=bounds, moving_nodes=_near(invalid, len(result.path)), warm_start=result)
             results.append(result)
-            invalid = clock.invalid(segments_valid, result.path)
+            invalid = clock.invalid(checks, result.path)
         if not invalid:
             break
     return RefinedSearch(results, invalid, clock.search_seconds, clock.check_seconds)

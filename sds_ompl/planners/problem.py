@@ -104,8 +104,10 @@ def segments_valid_function(
     A segment counts as valid when both its states are valid and the motion
     validator accepts the motion (so an invalid start or goal fails too).
     An :class:`ExactMotionValidator` is asked for all segments in one
-    compiled call; any other validator is asked segment by segment, each
-    state once, in order along the path.
+    compiled call; any other validator is asked segment by segment in order
+    along the path, after ``isValid`` of the first state: OMPL's
+    ``checkMotion(s1, s2)`` assumes ``s1`` valid and checks ``s2`` itself, so
+    the other states are not asked for twice.
 
     Parameters
     ----------
@@ -126,15 +128,15 @@ def segments_valid_function(
         if not len(valid) or (should_stop is not None and should_stop()):
             return valid
         set_state(second, points[0])
-        second_valid = si.isValid(second)
+        start_valid = si.isValid(second)
         for i in range(len(valid)):
             if i and should_stop is not None and should_stop():
                 break
-            first_valid = second_valid
             set_state(first, points[i])
             set_state(second, points[i + 1])
-            second_valid = si.isValid(second)
-            valid[i] = first_valid and second_valid and si.checkMotion(first, second)
+            valid[i] = start_valid and si.checkMotion(first, second)
+            # a motion accepted has a valid end; after one refused, the end is asked for itself
+            start_valid = bool(valid[i]) or si.isValid(second)
         return valid
 
     return segments_valid

@@ -194,15 +194,17 @@ class SDS(PythonPlanner):
     coarse_nodes : sequence of int or None
         Coarse-to-fine levels of a search from the straight line (see
         :class:`~sds_ompl.core.search.SearchOptions`): ``None`` is one level
-        at a quarter of ``nodes`` (25 of 100) with ``obstacles``, none below
-        20 nodes, with ``node_reduction`` or with a ``clearance_fn`` or the
-        checker's ``clearance()`` (on the arm's joint space a coarse level
-        doubled the joint path and the time); ``()`` none, the paper's
-        schemes.  With culling too the coarse level pays: without it the
-        single level's repairs cost more than the level saves at 240 and
-        480 obstacles (``benchmarks/sds_scaling.py --coarse-nodes``).  Seed paths
-        (``seed_path``, a seed or fallback planner's) are refined at the full
-        count.
+        at a quarter of ``nodes`` (25 of 100), none below 20 nodes or with
+        ``node_reduction``; ``()`` none, the paper's schemes.  The level pays
+        with every energy: with the checker's ``clearance()`` in the user
+        worlds of ``benchmarks/user_checker_cost.py`` it cut the solve from
+        294 to 118 ms (2-D), 772 to 304 ms (3-D) and 2.1 to 1.1 s (7-D); with
+        culling, the single level's repairs cost more than the level saves at
+        240 and 480 obstacles (``benchmarks/sds_scaling.py --coarse-nodes``).
+        On the arm's joint space (``benchmarks/arm_joint_space.py``) it settles
+        in another local minimum: a joint path of 4.3 rad against 2.2 without
+        it, at 1.17x the time.  Seed paths (``seed_path``, a seed or fallback
+        planner's) are refined at the full count.
     max_iterations : int
         Sweep limit.
     tolerance : float
@@ -437,7 +439,7 @@ class SDS(PythonPlanner):
         if self._coarse_nodes is not None:
             return self._coarse_nodes
         nodes = self._params.nodes
-        if nodes < 20 or self._options.node_reduction or self._obstacles is None:
+        if nodes < 20 or self._options.node_reduction:
             return ()
         return ((nodes + 3) // 4,)
 
