@@ -13,6 +13,7 @@
   the binding's bare ``std::bad_cast``.
 """
 
+import gc
 import traceback
 from typing import NamedTuple
 
@@ -77,8 +78,15 @@ class PythonPlanner(ob.Planner):
         self.last_error = None
 
     def solve(self, ptc: ob.PlannerTerminationCondition) -> ob.PlannerStatus:
-        """Run :meth:`plan`; an exception becomes ``PlannerStatus.CRASH``."""
+        """Run :meth:`plan`; an exception becomes ``PlannerStatus.CRASH``.
+
+        Python's cyclic garbage collector is paused while it runs (and resumed, if it was on): a full
+        collection of a process that has loaded numba and OMPL took 100-130 ms, mid-solve, past a 20 ms
+        termination condition (``benchmarks/time_limits.py``); paused, it runs after the solve instead.
+        """
         self.last_error = None
+        collecting = gc.isenabled()
+        gc.disable()
         try:
             return self.plan(ptc)
         except Exception as error:
@@ -90,6 +98,9 @@ class PythonPlanner(ob.Planner):
             self.last_error = f"{type(error).__name__}: {error}"
             ou.OMPL_ERROR(f"{self.getName()} crashed: {self.last_error}\n{traceback.format_exc()}")
             return ob.PlannerStatus(ob.PlannerStatus.CRASH)
+        finally:
+            if collecting:
+                gc.enable()
 
     def plan(self, ptc: ob.PlannerTerminationCondition) -> ob.PlannerStatus:
         """The planner's own solve; returns an ``ompl.base.PlannerStatus``."""
