@@ -89,7 +89,7 @@ def main(argv=None):
     if args.repeats < 1:
         parser.error(f"--repeats must be >= 1, got {args.repeats}")
     quiet_ompl()
-    every = []
+    every, by_source = [], {}
     print("1. SDS(si, ...) in user worlds (Python checker, OMPL's motion validator); overshoot in ms\n")
     print("| world | energy | checker | limit ms | median | worst | fired |")
     print("|---|---|---|---|---|---|---|")
@@ -99,6 +99,7 @@ def main(argv=None):
                 for limit in LIMITS:
                     overshoots, fired = user_overshoots(world_name, source, call_seconds, limit, args.repeats)
                     every.append((np.median(overshoots), np.max(overshoots)))
+                    by_source.setdefault((source, checker_name), []).append(every[-1])
                     print(f"| {world_name} | {source} | {checker_name} | {1e3 * limit:g} | "
                           f"{1e3 * np.median(overshoots):+.3f} | {1e3 * np.max(overshoots):+.3f} | "
                           f"{fired}/{len(overshoots)} |", flush=True)
@@ -122,6 +123,12 @@ def main(argv=None):
     long_path = scene_overshoot(lambda si: SDS(si, scene, nodes=100_000), scene, 1.0, min(args.repeats, 3))
     print(f"overshoot median {1e3 * np.median(long_path):+.1f} ms, worst {1e3 * np.max(long_path):+.1f} ms "
           f"(building OMPL's PathGeometric state by state costs about 2 us a state)")
+    print("\nSummary of section 1 (2-D, 3-D and 7-D, limits 0.5, 2 and 20 ms), overshoot in ms\n")
+    print("| energy | checker | largest median | worst solve |")
+    print("|---|---|---|---|")
+    for (source, checker_name), cases in by_source.items():
+        medians, worsts = np.array(cases).T
+        print(f"| {source} | {checker_name} | {1e3 * medians.max():+.3f} | {1e3 * worsts.max():+.3f} |")
     medians, worsts = np.array(every).T
     print(f"\nSections 1-2: the largest median overshoot {1e3 * medians.max():+.3f} ms (goal <= "
           f"{1e3 * MEDIAN_GOAL:g} ms: {'met' if medians.max() <= MEDIAN_GOAL else 'NOT met'}), the worst solve "

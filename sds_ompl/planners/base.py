@@ -142,8 +142,10 @@ class PythonPlanner(ob.Planner):
         # ompl.tools.Benchmark in the OMPL 2.0.1 wheel.)
         inputs = self.getPlannerInputStates()
         inputs.restart()
-        start_state = inputs.nextStart()  # the first valid start, as OMPL's planners take it
-        if start_state is None or not self._is_valid(start_state):
+        # the first start within the bounds that isValid accepts, as OMPL's planners take it (nextStart checks
+        # both, so the checker is not asked twice: a slow one costs its call time again)
+        start_state = inputs.nextStart()
+        if start_state is None:
             ou.OMPL_ERROR(f"{self.getName()}: no valid start state")
             return None, ob.PlannerStatus(ob.PlannerStatus.INVALID_START)
         goal = pdef.getGoal()
