@@ -8,6 +8,7 @@ import argparse
 import importlib
 import json
 import os
+import re
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -15,7 +16,7 @@ from typing import NoReturn
 
 from .core.paths import straight_line
 from .errors import InputError, SceneError
-from .files import read_points_csv, write_points_csv, write_text_atomic
+from .files import COORDINATE_LIMIT, read_points_csv, write_points_csv, write_text_atomic
 from .scene import load_scene
 from .shutdown import exit_now
 
@@ -29,8 +30,20 @@ EXIT_INTERNAL_ERROR = 1
 EXIT_NOT_EXACT = 3
 
 
-#: The largest seed OMPL's ``RNG.setSeed`` takes (an unsigned 64-bit integer).
+#: The largest seed OMPL's ``RNG.setSeed`` takes (an unsigned 64-bit integer; it replaces 0 by 1 with a warning).
 OMPL_SEED_MAX = 2**64 - 1
+#: Limits of options beyond which a run cannot mean anything: a time limit past about 9e9 s overflows OMPL's
+#: clock (the solve then stops at once), 1e8 nodes do not fit in memory, a step past 1e9 overflows the levels.
+MAX_TIME_LIMIT = 1e6
+MAX_NODES = 1_000_000
+MAX_STEP = 1e9
+MAX_RANDOM_OBSTACLES = 10_000
+
+
+def _scene_name(text):
+    if not re.fullmatch(r"[A-Za-z0-9_.-]+", text):
+        raise argparse.ArgumentTypeError(f"--name must be letters, digits, _ . or -, got {text!r}")
+    return text
 
 
 def _number(kind, minimum=None, strict=False, label="value", maximum=None):
@@ -45,14 +58,15 @@ def _number(kind, minimum=None, strict=False, label="value", maximum=None):
             relation = ">" if strict else ">="
             raise argparse.ArgumentTypeError(f"{label} must be {relation} {minimum}, got {text}")
         if maximum is not None and value > maximum:
-            raise argparse.ArgumentTypeError(f"{label} must be <= {maximum}, got {text}")
+            raise argparse.ArgumentTypeError(
+                f"{label} must be <= {maximum if isinstance(maximum, int) else format(maximum, 'g')}, got {text}")
         return value
 
     return parse
 
 
 def _add_energy_options(parser):
-    parser.add_argument("--nodes", type=_number(int, 3, label="--nodes"), default=None,
+    parser.add_argument("--nodes", type=_number(int, 3, label="--nodes", maximum=MAX_NODES), default=None,
                         help="path nodes of the straight line (default: the scene's, else 100)")
     parser.add_argument("--temperature", type=_number(float, 0, strict=True, label="--temperature"),
                         default=None, help="T of eqs. (3) and (5) (default 0.2)")
@@ -255,7 +269,9 @@ def _planner_names(text, option, single=False):
     """The registry names in a comma-separated option; bad names are an input error naming the option."""
     from .planners.registry import PLANNERS  # noqa: PLC0415 - OMPL loads only for the commands that need it
 
-    names = [name.strip() for name in text.split(",") if name.strip()]
+    names = [name.strip() for name in text.split(",")]
+    if any(not name for name in names):
+        raise InputError(option, "", f"an empty planner name in {text!r}; give names separated by single commas")
     unknown = [name for name in names if name not in PLANNERS]
     if unknown or not names or (single and len(names) != 1):
         raise InputError(
@@ -355,9 +371,11 @@ def build_parser() -> argparse.ArgumentParser:
     random = scene_commands.add_parser("random", help="write a seeded random cluttered scene")
     random.add_argument("--seed", type=_number(int, 0, label="--seed"), required=True,
                         help="seed of the obstacles' random draw")
-    random.add_argument("--obstacles", type=_number(int, 0, label="--obstacles"), default=12,
+    random.add_argument("--obstacles", type=_number(int, 0, label="--obstacles", maximum=MAX_RANDOM_OBSTACLES),
+                        default=12,
                         help="how many obstacles, a third each boxes, spheres and cylinders (default 12)")
-    random.add_argument("--name", default=None, help="scene name (default random_OBSTACLES_SEED)")
+    random.add_argument("--name", type=_scene_name, default=None,
+                        help="scene name: letters, digits, _ . - (default random_OBSTACLES_SEED)")
     random.add_argument("--out", required=True, metavar="FILE.yaml", help="the scene file to write")
     random.set_defaults(handler=_cmd_scene_random)
 
@@ -371,16 +389,17 @@ def build_parser() -> argparse.ArgumentParser:
     plan.add_argument("scene", metavar="SCENE")
     plan.add_argument("--planner", default="sds", metavar="NAME",
                       help="sds (default), sds-0.1, sds-0.01, sds-var, sds-reduce, rrt, rrtconnect, ...")
-    plan.add_argument("--step", type=_number(float, 0, strict=True, label="--step"), default=None,
+    plan.add_argument("--step", type=_number(float, 0, strict=True, label="--step", maximum=MAX_STEP), default=None,
                       help="SDS step in scene units (default 0.1 times the scene's length_scale)")
     plan.add_argument("--variable-step", action="store_true", help="SDS: variable step, eq. (9)")
     plan.add_argument("--node-reduction", action="store_true", help="SDS: path node reduction, Algorithm 1")
-    plan.add_argument("--nodes", type=_number(int, 3, label="--nodes"), default=None,
+    plan.add_argument("--nodes", type=_number(int, 3, label="--nodes", maximum=MAX_NODES), default=None,
                       help="SDS path nodes (default: the scene's, else 100)")
-    plan.add_argument("--time-limit", type=_number(float, 0, strict=True, label="--time-limit"), default=5.0,
+    plan.add_argument("--time-limit", type=_number(float, 0, strict=True, label="--time-limit",
+                                                   maximum=MAX_TIME_LIMIT), default=5.0,
                       help="seconds (default 5)")
-    plan.add_argument("--seed", type=_number(int, 0, label="--seed", maximum=OMPL_SEED_MAX), default=None,
-                      help=f"OMPL random seed, 0 to {OMPL_SEED_MAX}")
+    plan.add_argument("--seed", type=_number(int, 1, label="--seed", maximum=OMPL_SEED_MAX), default=None,
+                      help=f"OMPL random seed, 1 to {OMPL_SEED_MAX}")
     plan.add_argument("--out", default=None, metavar="PATH.csv", help="write the waypoints as CSV (x,y,z)")
     plan.add_argument("--json", action="store_true", help="print one JSON object")
     plan.add_argument("--check-arm", action="store_true",
@@ -407,10 +426,12 @@ def build_parser() -> argparse.ArgumentParser:
     arm_fk.add_argument("--json", action="store_true", help="print one JSON object")
     arm_fk.set_defaults(handler=_cmd_arm_fk)
     arm_ik = arm_commands.add_parser("ik", help="every joint solution for a tool position (mm), inside the ranges")
-    arm_ik.add_argument("position", nargs=3, type=_number(float, label="coordinate"), metavar="X")
+    arm_ik.add_argument("position", nargs=3, metavar="X",
+                        type=_number(float, -COORDINATE_LIMIT, label="coordinate", maximum=COORDINATE_LIMIT))
     arm_ik.add_argument("--quaternion", nargs=4, type=_number(float, label="quaternion"), default=None,
                         metavar="W", help="tool2base orientation (default: pointing down)")
-    arm_ik.add_argument("--tool", nargs=3, type=_number(float, label="tool"), default=[0.0, 0.0, 0.0],
+    arm_ik.add_argument("--tool", nargs=3, default=[0.0, 0.0, 0.0],
+                        type=_number(float, -COORDINATE_LIMIT, label="tool", maximum=COORDINATE_LIMIT),
                         metavar="T", help="tool point in the flange frame, mm (default the flange)")
     arm_ik.add_argument("--degrees", action="store_true", help="print degrees (default radians)")
     arm_ik.add_argument("--json", action="store_true", help="print one JSON object")
@@ -422,7 +443,8 @@ def build_parser() -> argparse.ArgumentParser:
                        help="comma-separated registry names "
                             "(default sds,sds-var,sds-reduce,sds-0.01,rrt,rrtconnect,irrt)")
     bench.add_argument("--runs", type=_number(int, 1, label="--runs"), default=20, help="runs per planner (default 20)")
-    bench.add_argument("--time-limit", type=_number(float, 0, strict=True, label="--time-limit"), default=10.0,
+    bench.add_argument("--time-limit", type=_number(float, 0, strict=True, label="--time-limit",
+                                                    maximum=MAX_TIME_LIMIT), default=10.0,
                        help="seconds per run (default 10)")
     bench.add_argument("--seed", type=_number(int, 0, label="--seed"), default=1,
                        help="campaign seed: each run's OMPL seed derives from it, the scene, planner and run "
@@ -433,7 +455,8 @@ def build_parser() -> argparse.ArgumentParser:
                        help="also report each path after OMPL's PathSimplifier (default on)")
     bench.add_argument("--jobs", type=_number(int, 1, label="--jobs"), default=1,
                        help="worker processes running scenes side by side (default 1; rows do not depend on it)")
-    bench.add_argument("--grace", type=_number(float, 0, label="--grace"), default=5.0, metavar="SECONDS",
+    bench.add_argument("--grace", type=_number(float, 0, label="--grace", maximum=MAX_TIME_LIMIT), default=5.0,
+                       metavar="SECONDS",
                        help="a solve still running this long after its time limit is stopped and recorded as a "
                             "timeout (default 5)")
     bench.add_argument("--plugin", dest="plugins", action="append", default=[], metavar="MODULE",

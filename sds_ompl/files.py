@@ -10,7 +10,10 @@ from pathlib import Path
 
 from .errors import InputError
 
-__all__ = ["write_text_atomic", "write_points_csv", "read_points_csv"]
+#: The largest coordinate a path file may hold, as the scene schema's (scene units).
+COORDINATE_LIMIT = 1e9
+
+__all__ = ["COORDINATE_LIMIT", "write_text_atomic", "write_points_csv", "read_points_csv"]
 
 
 def write_text_atomic(path: str | os.PathLike[str], text: str) -> None:
@@ -83,6 +86,8 @@ def read_points_csv(path: str | os.PathLike[str]) -> list[tuple[float, ...]]:
                 raise InputError(path, f"row {number}.{column}", f"not a number: {cell!r}") from None
             if not math.isfinite(value):
                 raise InputError(path, f"row {number}.{column}", f"must be a finite number, got {cell}")
+            if abs(value) > COORDINATE_LIMIT:  # beyond it, squared lengths lose every digit a clearance needs
+                raise InputError(path, f"row {number}.{column}", f"must be within +-{COORDINATE_LIMIT:g}, got {cell}")
             values.append(value)
         points.append(tuple(values))
     if len(points) < 2:

@@ -372,3 +372,37 @@ def test_an_unforeseen_error_is_one_line_with_exit_1(monkeypatch, capsys):
     monkeypatch.setenv("SDS_OMPL_TRACEBACK", "1")
     with pytest.raises(ZeroDivisionError, match="a bug"):
         main(["plan", CUBOID])
+
+
+ABSURD_INPUTS = [
+    ("plan: a step that overflows", ["plan", CUBOID, "--step", "1e308"]),
+    ("plan: a hundred million nodes", ["plan", CUBOID, "--nodes", "100000000"]),
+    ("plan: a time limit past OMPL's clock", ["plan", CUBOID, "--time-limit", "1e10"]),
+    ("plan: seed 0", ["plan", CUBOID, "--seed", "0"]),
+    ("energy: a hundred million nodes", ["energy", CUBOID, "--nodes", "100000000"]),
+    ("bench: a time limit past OMPL's clock", ["bench", CUBOID, "--time-limit", "1e308", "--out", "{folder}/out"]),
+    ("bench: an empty planner name", ["bench", CUBOID, "--planners", "sds,,", "--out", "{folder}/out"]),
+    ("scene random: a name with a space", ["scene", "random", "--seed", "7", "--name", "a b", "--out", "{folder}/r.yaml"]),
+    ("scene random: a hundred million obstacles",
+     ["scene", "random", "--seed", "7", "--obstacles", "100000000", "--out", "{folder}/r.yaml"]),
+    ("scene check: a goal at 1e300", ["scene", "check", "{huge_goal}"]),
+    ("clearance: waypoints at 1e17", ["clearance", CUBOID, "{huge_path}"]),
+    ("arm ik: a tool at 1e308", ["arm", "ik", "150", "-50", "170", "--tool", "1e308", "0", "0"]),
+]
+
+
+@pytest.mark.parametrize(("case", "argv"), ABSURD_INPUTS, ids=[case for case, _ in ABSURD_INPUTS])
+def test_absurd_numbers_are_refused_in_one_line(case, argv, tmp_path, capsys):
+    huge_goal, huge_path = tmp_path / "huge_goal.yaml", tmp_path / "huge.csv"
+    huge_goal.write_text((SCENES / "paper_single_cuboid.yaml").read_text().replace("goal: [10, 10, 10]",
+                                                                                   "goal: [1e300, 10, 10]"))
+    huge_path.write_text("x,y,z\n-1e17,-1e17,-1e17\n1e17,1e17,1e17\n")
+    argv = [word.format(folder=tmp_path, huge_goal=huge_goal, huge_path=huge_path) for word in argv]
+    try:
+        status = main(argv)
+    except SystemExit as exit_:
+        status = exit_.code
+    err = capsys.readouterr().err
+    assert status == 2, (case, err)
+    lines = [line for line in err.splitlines() if line.strip()]
+    assert len(lines) == 1 and "Traceback" not in err and "Warning" not in err, (case, err)

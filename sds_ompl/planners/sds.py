@@ -354,7 +354,7 @@ class SDS(PythonPlanner):
         self._ready_helpers = set()  # ids of seed or fallback planners set up already
         self._packed = None
         self._collision_fn = None  # (source key, callable) of a clearance-based energy
-        self._kernels_run_on = None  # the PackedObstacles that setup() ran the compiled search on once
+        self._kernels_run_on = None  # the energy whose kernels setup() has loaded
         self._geometry = None  # the obstacles' geometry, built at its first use (energy packing, smoothing)
         self._warned = False
         self.seed_path = seed_path
@@ -515,16 +515,18 @@ class SDS(PythonPlanner):
     # -- the planner interface ------------------------------------------------------------------------------
 
     def setup(self) -> None:
-        """Configure: pack the energy network and load its compiled kernels (no search of the problem)."""
+        """Configure: pack the energy network and load the compiled kernels (no search of the problem)."""
         super().setup()
         energy = self._energy()
-        if isinstance(energy, PackedObstacles) and self._kernels_run_on is not energy:
-            # numba loads a kernel from its disk cache at its first call (0.2-0.7 s in a process): here, not in
-            # the first solve's termination condition
+        if self._kernels_run_on is not energy:
+            # numba loads a kernel from its disk cache at its first call, and its first kernel in a process
+            # loads numba's typing machinery too (0.3-0.7 s in all): here, not in the first solve's time
             low, high = space_bounds(self.getSpaceInformation())
             line = straight_line(np.where(np.isfinite(low), low, 0.0), np.where(np.isfinite(high), high, 1.0), 8)
-            six_direction_search(line, energy, replace(self._params, nodes=8),
-                                 replace(self.search_options, coarse_nodes=(), max_iterations=1))
+            resample_path(line, 3)  # every search resamples
+            if isinstance(energy, PackedObstacles) and energy.dimension == 3:
+                six_direction_search(line, energy, replace(self._params, nodes=8),
+                                     replace(self.search_options, coarse_nodes=(), max_iterations=1))
             self._kernels_run_on = energy
 
     def _energy(self):

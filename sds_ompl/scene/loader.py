@@ -188,6 +188,8 @@ def _schema_message(error):
         return f"must be > {error.validator_value}, got {error.instance}"
     if error.validator == "minimum":
         return f"must be >= {error.validator_value}, got {error.instance}"
+    if error.validator == "maximum":
+        return f"must be <= {error.validator_value:g}, got {error.instance}"
     return error.message
 
 
