@@ -35,7 +35,7 @@ import numpy as np
 from ompl import base as ob
 
 from sds_ompl.bench.query import prepared_setup, quiet_ompl, timed_solves
-from sds_ompl.bench.user_worlds import signed_distances, user_setup, user_world
+from sds_ompl.bench.user_worlds import ENERGY_SOURCES, energy_options, user_setup, user_world
 from sds_ompl.planners import IRRT, SDS
 from sds_ompl.scene import load_scene
 from sds_ompl.shutdown import exit_now
@@ -43,18 +43,9 @@ from sds_ompl.shutdown import exit_now
 REPO = Path(__file__).resolve().parents[1]
 LIMITS = (0.0005, 0.002, 0.02)
 SLOW_CALL_SECONDS = 2e-4
-SOURCES = ("shapes", "clearance_fn", "checker")
+SOURCES = ENERGY_SOURCES
 WORLDS = ("2d", "3d", "7d")
 MEDIAN_GOAL, WORST_GOAL = 1e-3, 5e-3
-
-
-def energy_options(world, source):
-    """``SDS`` keywords of one energy source."""
-    if source == "shapes":
-        return {"obstacles": world.shapes}
-    if source == "clearance_fn":
-        return {"clearance_fn": lambda points: signed_distances(world, points)}
-    return {}
 
 
 def user_overshoots(world_name, source, call_seconds, limit, repeats):

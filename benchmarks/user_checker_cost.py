@@ -28,22 +28,14 @@ from ompl import base as ob
 from ompl import geometric as og
 
 from sds_ompl.bench.query import quiet_ompl
-from sds_ompl.bench.user_worlds import signed_distances, user_setup, user_world
+from sds_ompl.bench.user_worlds import ENERGY_SOURCES, energy_options, user_setup, user_world
 from sds_ompl.planners import SDS
 from sds_ompl.shutdown import exit_now
 
 WORLDS = ("2d", "3d", "7d", "wall")
-SOURCES = ("shapes", "clearance_fn", "checker")
+SOURCES = ENERGY_SOURCES
 GOAL_RATIO = 3.0
 PEER = "rrtconnect+simplify"
-
-
-def energy_options(world, source):
-    if source == "shapes":
-        return {"obstacles": world.shapes}
-    if source == "clearance_fn":
-        return {"clearance_fn": lambda points: signed_distances(world, points)}
-    return {}
 
 
 def measure(world, planner_name, repeats, time_limit):

@@ -271,6 +271,15 @@ def _bad_files(folder):
     return {name: str(path) for name, path in files.items()}
 
 
+def _exit_and_error_lines(argv, capsys):
+    """(exit status, non-empty stderr lines) of one command line run in this process."""
+    try:
+        status = main(argv)
+    except SystemExit as exit_:
+        status = exit_.code
+    return status, [line for line in capsys.readouterr().err.splitlines() if line.strip()]
+
+
 BAD_INPUTS = [
     ("no command", []),
     ("unknown command", ["fly"]),
@@ -306,16 +315,9 @@ BAD_INPUTS = [
 @pytest.mark.parametrize(("case", "argv"), BAD_INPUTS, ids=[case for case, _ in BAD_INPUTS])
 def test_bad_input_is_one_line_and_exit_2(case, argv, tmp_path, capsys):
     files = _bad_files(tmp_path)
-    argv = [word.format(folder=tmp_path, **files) for word in argv]
-    try:
-        status = main(argv)
-    except SystemExit as exit_:
-        status = exit_.code
-    err = capsys.readouterr().err
-    assert status == 2, (case, err)
-    lines = [line for line in err.splitlines() if line.strip()]
-    assert len(lines) == 1 and "Traceback" not in err, (case, err)
-    assert lines[0].startswith("sds-ompl"), lines
+    status, lines = _exit_and_error_lines([word.format(folder=tmp_path, **files) for word in argv], capsys)
+    assert status == 2 and len(lines) == 1, (case, lines)
+    assert lines[0].startswith("sds-ompl") and "Traceback" not in lines[0], lines
 
 
 def test_a_typo_d_key_names_the_typo_and_the_missing_key(tmp_path, capsys):
@@ -398,11 +400,6 @@ def test_absurd_numbers_are_refused_in_one_line(case, argv, tmp_path, capsys):
                                                                                    "goal: [1e300, 10, 10]"))
     huge_path.write_text("x,y,z\n-1e17,-1e17,-1e17\n1e17,1e17,1e17\n")
     argv = [word.format(folder=tmp_path, huge_goal=huge_goal, huge_path=huge_path) for word in argv]
-    try:
-        status = main(argv)
-    except SystemExit as exit_:
-        status = exit_.code
-    err = capsys.readouterr().err
-    assert status == 2, (case, err)
-    lines = [line for line in err.splitlines() if line.strip()]
-    assert len(lines) == 1 and "Traceback" not in err and "Warning" not in err, (case, err)
+    status, lines = _exit_and_error_lines(argv, capsys)
+    assert status == 2 and len(lines) == 1, (case, lines)
+    assert "Traceback" not in lines[0] and "Warning" not in lines[0], lines

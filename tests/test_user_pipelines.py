@@ -15,7 +15,7 @@ from ompl import base as ob
 from ompl import geometric as og
 
 from sds_ompl import SDS
-from sds_ompl.bench.user_worlds import signed_distances, user_world
+from sds_ompl.bench.user_worlds import energy_options, user_world
 from sds_ompl.bench.user_worlds import user_setup as user_worlds_setup
 from sds_ompl.geometry import Box, Sphere
 from sds_ompl.planners import ExactMotionValidator, ExactValidityChecker, path_to_array
@@ -463,21 +463,12 @@ def densely_free(world, path, spacing=1e-3):
     return True
 
 
-def energy_source(world, source):
-    """SDS keywords for one energy source: the shapes, a NumPy clearance_fn, or the checker's clearance()."""
-    if source == "shapes":
-        return {"obstacles": world.shapes}
-    if source == "clearance_fn":
-        return {"clearance_fn": lambda points: signed_distances(world, points)}
-    return {}
-
-
 @pytest.mark.parametrize("source", ["shapes", "clearance_fn", "checker"])
 @pytest.mark.parametrize("name", ["2d", "7d", "wall"])
 def test_plain_sds_of_a_user_is_exact_where_rrt_connect_is(name, source):
     world = user_world(name)
     setup, checker = user_worlds_setup(world)
-    planner = SDS(setup.getSpaceInformation(), **energy_source(world, source))
+    planner = SDS(setup.getSpaceInformation(), **energy_options(world, source))
     setup.setPlanner(planner)
     status = setup.solve(ob.timedPlannerTerminationCondition(30.0))
     assert status.getStatus() == EXACT, (planner.last_returned, planner.used_fallback)
@@ -506,7 +497,7 @@ CONTRACT_SLACK_SECONDS = 0.05  # generous for a shared machine; benchmarks/time_
 def test_a_slow_checker_does_not_hold_sds_past_its_termination_condition(name, source):
     world = user_world(name)
     setup, checker = user_worlds_setup(world, SLOW_CALL_SECONDS)
-    planner = SDS(setup.getSpaceInformation(), **energy_source(world, source))
+    planner = SDS(setup.getSpaceInformation(), **energy_options(world, source))
     setup.setPlanner(planner)
     setup.setup()  # loads the compiled kernels, as a user's first solve would
     for limit in (0.002, 0.02):

@@ -29,7 +29,13 @@ from ompl import geometric as og
 from ..geometry.shapes import Box, Sphere
 from ..planners.problem import bounded_space, set_state
 
-__all__ = ["UserWorld", "USER_WORLDS", "user_world", "signed_distances", "PythonChecker", "user_setup", "busy_wait"]
+__all__ = [
+    "UserWorld", "USER_WORLDS", "ENERGY_SOURCES", "user_world", "signed_distances", "energy_options", "PythonChecker",
+    "user_setup", "busy_wait",
+]
+
+#: SDS's energy sources as :func:`energy_options` names them.
+ENERGY_SOURCES = ("shapes", "clearance_fn", "checker")
 
 
 @dataclass(frozen=True)
@@ -139,6 +145,19 @@ def signed_distances(world: UserWorld, points: ArrayLike) -> NDArray[np.float64]
     for sphere in world.spheres:
         nearest = np.minimum(nearest, np.linalg.norm(points - sphere.center, axis=1) - sphere.radius)
     return nearest
+
+
+def energy_options(world: UserWorld, source: str) -> dict:
+    """``SDS`` keywords of one energy source (:data:`ENERGY_SOURCES`): ``"shapes"`` the world's shapes
+    (``obstacles=``), ``"clearance_fn"`` :func:`signed_distances` as a vectorised ``clearance_fn``,
+    ``"checker"`` none, so that SDS asks the validity checker's ``clearance()``."""
+    if source == "shapes":
+        return {"obstacles": world.shapes}
+    if source == "clearance_fn":
+        return {"clearance_fn": lambda points: signed_distances(world, points)}
+    if source == "checker":
+        return {}
+    raise ValueError(f"unknown energy source {source!r}; expected one of {', '.join(ENERGY_SOURCES)}")
 
 
 def busy_wait(seconds: float) -> None:
