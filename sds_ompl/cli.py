@@ -188,6 +188,25 @@ def _cmd_arm_check(args):
     return 0 if check.feasible else EXIT_NOT_EXACT
 
 
+def _cmd_arm_melfa(args):
+    from .robots.check import robot_for_scene  # noqa: PLC0415 - the arm loads only for the arm commands
+    from .robots.melfa import melfa_program  # noqa: PLC0415 - as for the arm commands
+
+    scene = load_scene(args.scene)
+    check = _arm_check(scene, read_points_csv(args.path), args.scene)
+    if not check.feasible:  # nothing is written for a path the arm cannot follow
+        print(f"{args.path}: not feasible: {check.reason}; no program written", file=sys.stderr)
+        return EXIT_NOT_EXACT
+    program = melfa_program(robot_for_scene(scene), check, name=args.name)
+    try:
+        write_text_atomic(args.out, program)
+    except OSError as error:
+        raise InputError(args.out, "", f"cannot write the program: {error.strerror or error}") from None
+    print(f"{args.out}: {sum(line.startswith('MVS') for line in program.splitlines())} positions, tool "
+          f"{[round(float(value), 3) for value in check.tool]} mm, {check.traversal_time_s:.3f} s rest to rest")
+    return 0
+
+
 def _cmd_arm_fk(args):
     import numpy as np  # noqa: PLC0415 - as for the arm commands
 
@@ -417,9 +436,17 @@ def build_parser() -> argparse.ArgumentParser:
     arm_check = arm_commands.add_parser("check", help="can the scene's robot follow a tool path (CSV x,y,z, mm)?")
     arm_check.add_argument("scene", metavar="SCENE")
     arm_check.add_argument("path", metavar="PATH.csv")
-    arm_check.add_argument("--trajectory", default=None, metavar="OUT.csv", help="write t,q1..q6 (s, rad)")
+    arm_check.add_argument("--trajectory", default=None, metavar="OUT.csv",
+                           help="write t,q1..q6,v1..v6 (s, rad, rad/s), timed rest to rest under the joint limits")
     arm_check.add_argument("--json", action="store_true", help="print one JSON object")
     arm_check.set_defaults(handler=_cmd_arm_check)
+    arm_melfa = arm_commands.add_parser(
+        "melfa", help="check a tool path (CSV x,y,z, mm); if the arm can follow it, write a MELFA-BASIC V program")
+    arm_melfa.add_argument("scene", metavar="SCENE")
+    arm_melfa.add_argument("path", metavar="PATH.csv")
+    arm_melfa.add_argument("--out", required=True, metavar="FILE.prg", help="the program to write")
+    arm_melfa.add_argument("--name", default="SDS", help="the program's name in its comments (default SDS)")
+    arm_melfa.set_defaults(handler=_cmd_arm_melfa)
     arm_fk = arm_commands.add_parser("fk", help="flange pose of six joint angles")
     arm_fk.add_argument("q", nargs=6, type=_number(float, label="joint angle"), metavar="Q")
     arm_fk.add_argument("--degrees", action="store_true", help="angles in degrees (default radians)")

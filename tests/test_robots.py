@@ -232,7 +232,7 @@ def test_arm_check_command_writes_the_trajectory(tmp_path, arm_scene):
     status = main(["arm", "check", str(SCENES / "paper_rv2f_cylinder.yaml"), str(path), "--trajectory",
                    str(trajectory), "--json"])
     lines = trajectory.read_text().splitlines()
-    assert lines[0] == "t,q1,q2,q3,q4,q5,q6" and len(lines) > 100
+    assert lines[0] == "t,q1,q2,q3,q4,q5,q6,v1,v2,v3,v4,v5,v6" and len(lines) > 100
     assert status in (0, 3)
 
 
@@ -316,10 +316,101 @@ def test_melfa_program_and_pictures_of_a_checked_path(tmp_path, arm_scene):
     assert len(positions) == len(moves) >= 3 and program[program.index("END") - 1] == moves[-1]
     assert positions[-1].startswith(f"P{len(positions)} = (+350.000,+150.000,+370.000,")
     speed = int(next(line for line in program if line.startswith("SPD ")).split()[1])
-    assert speed <= check.arc[-1] / check.traversal_time_s  # no faster than the joints allow
+    tool_steps = np.linalg.norm(np.diff(check.points, axis=0), axis=1)
+    joint_speeds = speed * np.abs(np.diff(check.joints, axis=0)) / tool_steps[:, None]
+    assert np.all(joint_speeds <= ROBOT.max_speed)  # at SPD no segment's joints exceed their maximum speed
     assert rotation_to_abc(POINTING_DOWN) == pytest.approx((180.0, 0.0, 0.0), abs=1e-9)
     with pytest.raises(ValueError, match="not feasible"):
         melfa_program(ROBOT, check_path(ROBOT, arm_scene, [[150, -50, 170], [350, 150, 170]]))
     png = draw_arm_poses(ROBOT, arm_scene, check, tmp_path / "arm.png")
     gif = animate_arm(ROBOT, arm_scene, check, tmp_path / "arm.gif", frames=4)
     assert png.read_bytes()[:4] == b"\x89PNG" and gif.read_bytes()[:3] == b"GIF"
+
+
+# --- time the arm can keep, and a program that matches its check --------------------------------------------
+
+
+def finite_difference_limits(times, joints):
+    """(velocity / limit, acceleration / limit) at their largest: segment velocities at mid-segment, their
+    differences over the time between mid-segments, from rest at the start and to rest at the end."""
+    durations = np.diff(times)
+    velocities = np.diff(joints, axis=0) / durations[:, None]
+    padded = np.vstack([np.zeros(6), velocities, np.zeros(6)])
+    gaps = np.concatenate([[durations[0] / 2], (durations[:-1] + durations[1:]) / 2, [durations[-1] / 2]])
+    accelerations = np.diff(padded, axis=0) / gaps[:, None]
+    limits = ROBOT.limits
+    return (np.abs(velocities) / limits.max_velocity).max(), (np.abs(accelerations) / limits.max_acceleration).max()
+
+
+def test_the_maker_s_limits_are_read_from_its_file():
+    limits = ROBOT.limits  # joint_limits.yaml of the maker's description (rad/s, rad/s^2)
+    np.testing.assert_allclose(limits.max_velocity, np.radians([300, 150, 300, 450, 450, 720]))
+    np.testing.assert_allclose(limits.max_acceleration, [117.67, 58.95, 117.67, 175.5, 175.5, 282.6])
+
+
+@pytest.mark.parametrize("angle", [0.05, 1.0, 3.0])
+def test_a_j1_move_takes_the_rest_to_rest_minimum(angle):
+    from sds_ompl.robots.timing import time_samples
+
+    joints = np.zeros((201, 6))
+    joints[:, 0] = np.linspace(0.0, angle, 201)
+    v, a = np.radians(300), 117.67
+    # by hand: a triangle profile below v^2 / a = 0.233 rad, else a trapezoid
+    minimum = 2 * np.sqrt(angle / a) if angle <= v * v / a else angle / v + v / a
+    times = time_samples(joints)
+    assert minimum <= times[-1] <= 1.01 * minimum
+    velocity, acceleration = finite_difference_limits(times, joints)
+    assert velocity <= 1.0 and acceleration <= 1.0
+
+
+def test_a_checked_trajectory_keeps_every_velocity_and_acceleration_limit(tmp_path, arm_scene):
+    from sds_ompl.cli import main
+    from sds_ompl.robots.timing import rest_to_rest_time
+
+    path = tmp_path / "path.csv"
+    path.write_text("x,y,z\n150,-50,170\n150,-50,260\n350,150,370\n")
+    trajectory = tmp_path / "trajectory.csv"
+    assert main(["arm", "check", str(SCENES / "paper_rv2f_cylinder.yaml"), str(path), "--trajectory",
+                 str(trajectory)]) == 0
+    table = np.loadtxt(trajectory, delimiter=",", skiprows=1)
+    times, joints, velocities = table[:, 0], table[:, 1:7], table[:, 7:13]
+    velocity, acceleration = finite_difference_limits(times, joints)
+    assert velocity <= 1.0 and acceleration <= 1.0
+    assert np.all(np.abs(velocities) <= ROBOT.limits.max_velocity)
+    np.testing.assert_array_equal(velocities[[0, -1]], 0.0)  # rest to rest
+    assert times[-1] >= rest_to_rest_time(joints[-1] - joints[0])
+
+
+def test_the_300_mm_line_takes_at_least_what_j1_needs():
+    from sds_ompl.robots.timing import rest_to_rest_time
+
+    check = check_path(ROBOT, [], [[250, -150, 250], [250, 150, 250]], tool=[0.0, 0.0, 100.0])
+    assert check.feasible, check.reason
+    j1 = abs(check.joints[-1, 0] - check.joints[0, 0])
+    assert check.traversal_time_s >= rest_to_rest_time([j1, 0, 0, 0, 0, 0]) > 0.2
+
+
+def test_arm_melfa_writes_the_checked_tool_and_nothing_for_an_infeasible_path(tmp_path, capsys):
+    from sds_ompl.cli import main
+
+    scene = str(SCENES / "paper_rv2f_cylinder.yaml")
+    good, bad = tmp_path / "good.csv", tmp_path / "bad.csv"
+    good.write_text("x,y,z\n150,-50,170\n150,-50,260\n350,150,370\n")
+    bad.write_text("x,y,z\n150,-50,170\n350,150,170\n")  # straight through the cylinder
+    program = tmp_path / "good.prg"
+    assert main(["arm", "melfa", scene, str(good), "--out", str(program)]) == 0
+    lines = program.read_text().splitlines()
+    assert "TOOL (+0.000,+0.000,+100.000,+0.000,+0.000,+0.000)" in lines  # the scene's 100 mm tool, as checked
+    angles = np.array([[float(value) for value in line.split("=")[1].split(")")[0].strip(" (").split(",")[3:]]
+                       for line in lines if line.startswith("P")])
+    assert np.abs(np.diff(angles, axis=0)).max() < 180.0  # no flip between +180 and -180
+    assert main(["arm", "melfa", scene, str(bad), "--out", str(tmp_path / "bad.prg")]) == 3
+    assert not (tmp_path / "bad.prg").exists() and "no program written" in capsys.readouterr().err
+
+
+def test_a_program_for_another_tool_than_the_checked_one_is_refused(arm_scene):
+    from sds_ompl.robots.melfa import melfa_program
+
+    check = check_scene_path(arm_scene, [[150, -50, 170], [150, -50, 260], [350, 150, 370]])
+    with pytest.raises(ValueError, match=r"checked with the tool \[0.0, 0.0, 100.0\] mm, not \[0.0, 0.0, 0.0\]"):
+        melfa_program(ROBOT, check, tool=[0.0, 0.0, 0.0])

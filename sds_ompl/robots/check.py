@@ -5,8 +5,10 @@ at each sample the flange must hold the tool point there with a fixed orientatio
 at the start (the solution nearest the zero pose, or nearest ``start_q``) and followed: each sample takes the
 solution nearest the previous joint angles, so a branch flip shows as a large joint step, which fails the
 check.  Every link capsule is measured against every obstacle with the exact closed-form distances of
-:mod:`sds_ompl.geometry.clearance` (the tests hold them against FCL's capsule distances).  The traversal time
-is the shortest that keeps every joint at or under its maximum speed between samples.
+:mod:`sds_ompl.geometry.clearance` (the tests hold them against FCL's capsule distances).  The samples are
+timed rest to rest under the maker's joint velocity and acceleration limits (:mod:`sds_ompl.robots.timing`).
+The result keeps the tool, its radius and the orientation it was checked with, so that a program written
+from it (:func:`sds_ompl.robots.melfa.melfa_program`) carries the same tool.
 """
 
 import csv
@@ -21,6 +23,7 @@ from ..geometry.clearance import ClearanceWorld, segment_distances
 from ..geometry.transforms import quaternion_to_matrix
 from ..geometry.world import ObstacleGeometry
 from .rv2f import POINTING_DOWN, RV2F
+from .timing import segment_velocities, time_samples
 
 __all__ = [
     "ArmCheck", "check_path", "check_scene_path", "robot_for_scene", "densify", "link_clearances", "MAX_JOINT_STEP",
@@ -50,7 +53,8 @@ class ArmCheck:
         penetration).
     link_collision : bool
     traversal_time_s : float
-        Shortest time that keeps every joint at or under its maximum speed.
+        Time of the samples' motion, rest to rest, under the joints' velocity and acceleration limits
+        (:func:`sds_ompl.robots.timing.time_samples` with ``robot.limits``).
     first_failure_at : float or None
         Arc length (mm) along the path of the first failing sample.
     reason : str
@@ -58,6 +62,12 @@ class ArmCheck:
     arc, points, joints, times : arrays
         Per sample: arc length (k,), tool point (k, 3), joint angles (k, 6), time (k,); samples after a
         reach or range failure are left out.
+    tool : (3,) float
+        The tool point in the flange frame (mm) the path was checked with.
+    orientation : (3, 3) float
+        The ``tool2base`` rotation held along the path.
+    tool_radius : float
+        The radius (mm) of the tool's capsule.
     """
 
     feasible: bool
@@ -73,6 +83,14 @@ class ArmCheck:
     points: NDArray[np.float64] = field(repr=False)
     joints: NDArray[np.float64] = field(repr=False)
     times: NDArray[np.float64] = field(repr=False)
+    tool: NDArray[np.float64] = field(default_factory=lambda: np.zeros(3))
+    orientation: NDArray[np.float64] = field(default_factory=lambda: POINTING_DOWN.copy())
+    tool_radius: float = 0.0
+
+    @property
+    def velocities(self) -> NDArray[np.float64]:
+        """(k, 6) float: each sample's joint velocity (rad/s), zero at both ends (rest to rest)."""
+        return segment_velocities(self.joints, self.times)
 
     def as_dict(self) -> dict:
         """dict: the JSON fields (the ``arm`` object of ``sds-ompl plan --check-arm --json``)."""
@@ -85,14 +103,16 @@ class ArmCheck:
             "traversal_time_s": float(self.traversal_time_s),
             "first_failure_at": None if self.first_failure_at is None else float(self.first_failure_at),
             "reason": self.reason, "samples": int(len(self.arc)),
+            "tool": [float(value) for value in self.tool], "tool_radius": float(self.tool_radius),
         }
 
     def trajectory_csv(self) -> str:
-        """str: the joint trajectory as CSV with header ``t,q1,...,q6`` (s, rad)."""
+        """str: the joint trajectory as CSV with header ``t,q1,...,q6,v1,...,v6`` (s, rad, rad/s)."""
         buffer = io.StringIO()
         writer = csv.writer(buffer, lineterminator="\n")
-        writer.writerow(["t", "q1", "q2", "q3", "q4", "q5", "q6"])
-        writer.writerows([[repr(float(t)), *map(repr, map(float, q))] for t, q in zip(self.times, self.joints)])
+        writer.writerow(["t", *(f"q{k}" for k in range(1, 7)), *(f"v{k}" for k in range(1, 7))])
+        writer.writerows([[repr(float(t)), *map(repr, map(float, q)), *map(repr, map(float, v))]
+                          for t, q, v in zip(self.times, self.joints, self.velocities)])
         return buffer.getvalue()
 
 
@@ -277,13 +297,13 @@ def check_path(
             link = (*robot.link_names, "tool")[int(np.argmin(clearances[first]))]
             reason = f"the {link} collides with an obstacle ({per_sample[first]:.2f} mm) at arc length {arc[first]:.1f}"
             failure = float(arc[first])
-    steps = np.abs(np.diff(joints, axis=0)) / robot.max_speed if kept > 1 else np.zeros((0, 6))
-    times = np.concatenate([[0.0], np.cumsum(steps.max(axis=1))]) if kept else np.zeros(0)
+    times = time_samples(joints, robot.limits)
     return ArmCheck(
         feasible=failure is None, reachable=reachable, within_limits=within, max_joint_step_rad=max_step,
         min_link_clearance=min_clearance, link_collision=bool(len(colliding)),
         traversal_time_s=float(times[-1]) if kept else float("nan"), first_failure_at=failure, reason=reason,
-        arc=arc[:kept], points=points[:kept], joints=joints, times=times,
+        arc=arc[:kept], points=points[:kept], joints=joints, times=times, tool=tool, orientation=orientation,
+        tool_radius=float(tool_radius),
     )
 
 

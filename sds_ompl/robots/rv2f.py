@@ -32,6 +32,8 @@ from importlib import resources
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .timing import MAKER_LIMITS
+
 __all__ = ["Joint", "RV2F", "POINTING_DOWN", "rotation_y", "rotation_z"]
 
 _TURN = 2 * np.pi
@@ -120,6 +122,8 @@ class RV2F:
     ----------
     joints : tuple of Joint
     lower, upper, max_speed : (6,) float
+    limits : sds_ompl.robots.timing.JointLimits
+        The maker's velocity (``max_speed`` again) and acceleration limits, from its ``joint_limits.yaml``.
     """
 
     name = "rv2f"
@@ -129,6 +133,7 @@ class RV2F:
         self.lower = np.array([joint.lower for joint in _JOINTS])
         self.upper = np.array([joint.upper for joint in _JOINTS])
         self.max_speed = np.array([joint.max_speed for joint in _JOINTS])
+        self.limits = MAKER_LIMITS
         self._bounds = ((self.lower - 1e-9).tolist(), (self.upper + 1e-9).tolist())
         radii = np.array(_LINK_RADII if link_radii is None else link_radii, dtype=float)
         if radii.shape != (len(_LINKS),) or not np.all(radii > 0):
