@@ -414,3 +414,37 @@ def test_a_program_for_another_tool_than_the_checked_one_is_refused(arm_scene):
     check = check_scene_path(arm_scene, [[150, -50, 170], [150, -50, 260], [350, 150, 370]])
     with pytest.raises(ValueError, match=r"checked with the tool \[0.0, 0.0, 100.0\] mm, not \[0.0, 0.0, 0.0\]"):
         melfa_program(ROBOT, check, tool=[0.0, 0.0, 0.0])
+
+
+# --- self-collision: the link pairs the maker's SRDF does not call never-colliding ------------------------------
+
+
+def test_the_srdf_leaves_the_base_against_the_elbow_forearm_and_wrist():
+    from sds_ompl.robots.rv2f import NEVER_COLLIDING, SELF_COLLISION_PAIRS
+
+    assert len(NEVER_COLLIDING) == 14 and frozenset(("upper_arm", "wrist")) in NEVER_COLLIDING
+    names = ROBOT.link_names
+    assert [(names[i], names[j]) for i, j in SELF_COLLISION_PAIRS] == [
+        ("base", "elbow"), ("base", "forearm"), ("base", "wrist")]
+
+
+def test_a_pose_folding_the_forearm_into_the_base_fails_with_the_pair_named():
+    folded = np.radians([0.0, 110.0, 140.0, 0.0, -120.0, 0.0])  # inside every range
+    assert ROBOT.within_limits(folded)
+    pose = ROBOT.fk(folded)
+    check = check_path(ROBOT, [], [pose[:3, 3]], orientation=pose[:3, :3], start_q=folded)
+    np.testing.assert_allclose(check.joints[0], folded, atol=1e-9)
+    assert not check.feasible and check.self_collision
+    assert "self-collision: the forearm meets the base" in check.reason
+    # the gap by brute force: both capsule axes sampled densely, minus the radii (60 and 35 mm)
+    base, forearm = ROBOT.link_segments(folded)[[0, 3]]
+    samples = np.linspace(0, 1, 1001)[:, None]
+    on_base, on_forearm = base[0] + samples * (base[1] - base[0]), forearm[0] + samples * (forearm[1] - forearm[0])
+    axis_gap = np.sqrt(((on_base[:, None] - on_forearm[None]) ** 2).sum(-1)).min()
+    assert check.min_self_clearance == pytest.approx(axis_gap - 60.0 - 35.0, abs=0.2)
+
+
+def test_the_zero_pose_and_the_section_4_path_are_free_of_self_collision(arm_scene):
+    assert ROBOT.self_clearances(np.zeros(6)).min() > 100.0
+    check = check_scene_path(arm_scene, [[150, -50, 170], [150, -50, 260], [350, 150, 370]])
+    assert check.feasible and not check.self_collision and check.min_self_clearance > 0

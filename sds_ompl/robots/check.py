@@ -22,7 +22,7 @@ from ..core.paths import check_points
 from ..geometry.clearance import ClearanceWorld, segment_distances
 from ..geometry.transforms import quaternion_to_matrix
 from ..geometry.world import ObstacleGeometry
-from .rv2f import POINTING_DOWN, RV2F
+from .rv2f import POINTING_DOWN, RV2F, SELF_COLLISION_PAIRS
 from .timing import segment_velocities, time_samples
 
 __all__ = [
@@ -41,7 +41,8 @@ class ArmCheck:
     Attributes
     ----------
     feasible : bool
-        Reachable, inside the ranges, no branch flip and no link (or tool) collision along the whole path.
+        Reachable, inside the ranges, no branch flip, no link (or tool) collision and no self-collision along
+        the whole path.
     reachable : bool
         Every sample has an IK solution (ranges aside).
     within_limits : bool
@@ -52,6 +53,10 @@ class ArmCheck:
         Smallest distance (mm) between any link capsule (or the tool's) and any obstacle (negative:
         penetration).
     link_collision : bool
+    min_self_clearance : float
+        Smallest gap (mm) between two link capsules that the maker's SRDF does not call never-colliding
+        (:data:`sds_ompl.robots.rv2f.SELF_COLLISION_PAIRS`; negative: they overlap).
+    self_collision : bool
     traversal_time_s : float
         Time of the samples' motion, rest to rest, under the joints' velocity and acceleration limits
         (:func:`sds_ompl.robots.timing.time_samples` with ``robot.limits``).
@@ -76,6 +81,8 @@ class ArmCheck:
     max_joint_step_rad: float
     min_link_clearance: float
     link_collision: bool
+    min_self_clearance: float
+    self_collision: bool
     traversal_time_s: float
     first_failure_at: float | None
     reason: str
@@ -100,6 +107,8 @@ class ArmCheck:
             # None without obstacles (an infinite distance is not JSON)
             "min_link_clearance": float(self.min_link_clearance) if np.isfinite(self.min_link_clearance) else None,
             "link_collision": bool(self.link_collision),
+            "min_self_clearance": float(self.min_self_clearance) if np.isfinite(self.min_self_clearance) else None,
+            "self_collision": bool(self.self_collision),
             "traversal_time_s": float(self.traversal_time_s),
             "first_failure_at": None if self.first_failure_at is None else float(self.first_failure_at),
             "reason": self.reason, "samples": int(len(self.arc)),
@@ -297,10 +306,20 @@ def check_path(
             link = (*robot.link_names, "tool")[int(np.argmin(clearances[first]))]
             reason = f"the {link} collides with an obstacle ({per_sample[first]:.2f} mm) at arc length {arc[first]:.1f}"
             failure = float(arc[first])
+    gaps = robot.self_clearances(joints) if kept else np.zeros((0, len(SELF_COLLISION_PAIRS)))
+    self_colliding = np.flatnonzero(gaps.min(axis=1) <= 0.0) if kept else np.zeros(0, dtype=int)
+    if len(self_colliding):
+        first = int(self_colliding[0])
+        if failure is None or arc[first] < failure:
+            one, other = SELF_COLLISION_PAIRS[int(np.argmin(gaps[first]))]
+            reason = (f"self-collision: the {robot.link_names[other]} meets the {robot.link_names[one]} "
+                      f"({gaps[first].min():.2f} mm) at arc length {arc[first]:.1f}")
+            failure = float(arc[first])
     times = time_samples(joints, robot.limits)
     return ArmCheck(
         feasible=failure is None, reachable=reachable, within_limits=within, max_joint_step_rad=max_step,
         min_link_clearance=min_clearance, link_collision=bool(len(colliding)),
+        min_self_clearance=float(gaps.min()) if kept else float("nan"), self_collision=bool(len(self_colliding)),
         traversal_time_s=float(times[-1]) if kept else float("nan"), first_failure_at=failure, reason=reason,
         arc=arc[:kept], points=points[:kept], joints=joints, times=times, tool=tool, orientation=orientation,
         tool_radius=float(tool_radius),

@@ -28,13 +28,16 @@ along the forearm (J4 to J5), 30 mm over the wrist (J5 to the flange).  They are
 import itertools
 from dataclasses import dataclass
 from importlib import resources
+from xml.etree import ElementTree
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..geometry.segments import segment_segment_distances
 from .timing import MAKER_LIMITS
 
-__all__ = ["Joint", "RV2F", "POINTING_DOWN", "rotation_y", "rotation_z"]
+__all__ = ["Joint", "RV2F", "POINTING_DOWN", "rotation_y", "rotation_z", "NEVER_COLLIDING", "SELF_COLLISION_PAIRS",
+           "MAKER_LINKS"]
 
 _TURN = 2 * np.pi
 
@@ -89,6 +92,36 @@ _LINKS = (
     ("wrist", 5, (0.0, 0.0, 0.0), (0.0, 0.0, 70.0)),
 )
 _LINK_RADII = (60.0, 45.0, 40.0, 35.0, 30.0)
+#: The maker's links (its SRDF's names without the ``rv2fr_`` prefix) that each capsule stands for.
+MAKER_LINKS = {"base": ("base", "shoulder"), "upper_arm": ("upper_arm",), "elbow": ("elbow",),
+               "forearm": ("forearm",), "wrist": ("wrist", "hand_flange")}
+
+
+def _never_colliding(srdf_text):
+    """The SRDF's ``disable_collisions`` pairs, as frozensets of link names without the ``rv2fr_`` prefix."""
+    root = ElementTree.fromstring(srdf_text)
+    return {frozenset(element.get(side).removeprefix("rv2fr_") for side in ("link1", "link2"))
+            for element in root.iter("disable_collisions")}
+
+
+def _self_collision_pairs(never):
+    """Capsule pairs to check: not the same or neighbouring capsules (they share a joint), and standing for at
+    least one pair of the maker's links that its SRDF does not call never-colliding."""
+    names = [name for name, *_ in _LINKS]
+    pairs = []
+    for i, j in itertools.combinations(range(len(names)), 2):
+        if j - i < 2:
+            continue
+        maker_pairs = {frozenset((a, b)) for a in MAKER_LINKS[names[i]] for b in MAKER_LINKS[names[j]]}
+        if maker_pairs - never:
+            pairs.append((i, j))
+    return tuple(pairs)
+
+
+#: Pairs of the maker's links that its SRDF says never collide (``sds_ompl/robots/maker/rv2fr.srdf``).
+NEVER_COLLIDING = _never_colliding(resources.files(__package__).joinpath("maker/rv2fr.srdf").read_text())
+#: Index pairs of the capsules checked against each other (:meth:`RV2F.self_clearances`).
+SELF_COLLISION_PAIRS = _self_collision_pairs(NEVER_COLLIDING)
 
 
 def rotation_z(angles: ArrayLike) -> NDArray[np.float64]:
@@ -245,6 +278,15 @@ class RV2F:
             ends = np.stack([np.asarray(start), np.asarray(end)])  # (2, 3)
             segments.append(np.einsum("...ij,kj->...ki", pose[..., :3, :3], ends) + pose[..., None, :3, 3])
         return np.stack(segments, axis=-3)
+
+    def self_clearances(self, q: ArrayLike) -> NDArray[np.float64]:
+        """(..., P) float: the gap (mm) between the capsules of each pair of :data:`SELF_COLLISION_PAIRS`
+        (negative: they overlap), for joint angles ``q`` (..., 6)."""
+        segments = self.link_segments(q)
+        first, second = np.array(SELF_COLLISION_PAIRS).T
+        distances = segment_segment_distances(segments[..., first, 0, :], segments[..., first, 1, :],
+                                              segments[..., second, 0, :], segments[..., second, 1, :])
+        return distances - self.link_radii[first] - self.link_radii[second]
 
     @staticmethod
     def urdf() -> str:
