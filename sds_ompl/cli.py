@@ -38,6 +38,7 @@ MAX_TIME_LIMIT = 1e6
 MAX_NODES = 1_000_000
 MAX_STEP = 1e9
 MAX_RANDOM_OBSTACLES = 10_000
+MAX_JOINT_ANGLE = 1e4  # rad or degrees: J6, the widest joint, turns two turns; ten thousand means a typo
 
 
 def _scene_name(text):
@@ -183,8 +184,11 @@ def _cmd_arm_check(args):
         print(json.dumps(report))
     else:
         verdict = "feasible" if check.feasible else f"not feasible: {check.reason}"
-        print(f"{args.path}: {verdict}; min link clearance {check.min_link_clearance:.2f} mm, "
-              f"max joint step {check.max_joint_step_rad:.4f} rad, traversal {check.traversal_time_s:.3f} s")
+        if not len(check.joints):  # no sample could be reached: nothing was measured
+            print(f"{args.path}: {verdict}")
+        else:
+            print(f"{args.path}: {verdict}; min link clearance {check.min_link_clearance:.2f} mm, max joint step "
+                  f"{check.max_joint_step_rad:.4f} rad, traversal {check.traversal_time_s:.3f} s rest to rest")
     return 0 if check.feasible else EXIT_NOT_EXACT
 
 
@@ -448,7 +452,8 @@ def build_parser() -> argparse.ArgumentParser:
     arm_melfa.add_argument("--name", default="SDS", help="the program's name in its comments (default SDS)")
     arm_melfa.set_defaults(handler=_cmd_arm_melfa)
     arm_fk = arm_commands.add_parser("fk", help="flange pose of six joint angles")
-    arm_fk.add_argument("q", nargs=6, type=_number(float, label="joint angle"), metavar="Q")
+    arm_fk.add_argument("q", nargs=6, metavar="Q", help="six joint angles, J1 to J6",
+                        type=_number(float, -MAX_JOINT_ANGLE, label="joint angle", maximum=MAX_JOINT_ANGLE))
     arm_fk.add_argument("--degrees", action="store_true", help="angles in degrees (default radians)")
     arm_fk.add_argument("--json", action="store_true", help="print one JSON object")
     arm_fk.set_defaults(handler=_cmd_arm_fk)

@@ -330,14 +330,12 @@ def test_melfa_program_and_pictures_of_a_checked_path(tmp_path, arm_scene):
 # --- time the arm can keep, and a program that matches its check --------------------------------------------
 
 
-def finite_difference_limits(times, joints):
-    """(velocity / limit, acceleration / limit) at their largest: segment velocities at mid-segment, their
-    differences over the time between mid-segments, from rest at the start and to rest at the end."""
-    durations = np.diff(times)
-    velocities = np.diff(joints, axis=0) / durations[:, None]
-    padded = np.vstack([np.zeros(6), velocities, np.zeros(6)])
-    gaps = np.concatenate([[durations[0] / 2], (durations[:-1] + durations[1:]) / 2, [durations[-1] / 2]])
-    accelerations = np.diff(padded, axis=0) / gaps[:, None]
+def motion_limits(timed, step=5e-4):
+    """(velocity / limit, acceleration / limit) at their largest over the motion sampled every ``step`` s, by
+    finite differences (the second over the mean of the two intervals)."""
+    t, q = timed.sample(step)
+    velocities = np.diff(q, axis=0) / np.diff(t)[:, None]
+    accelerations = np.diff(velocities, axis=0) / (0.5 * (np.diff(t)[:-1] + np.diff(t)[1:]))[:, None]
     limits = ROBOT.limits
     return (np.abs(velocities) / limits.max_velocity).max(), (np.abs(accelerations) / limits.max_acceleration).max()
 
@@ -350,35 +348,46 @@ def test_the_maker_s_limits_are_read_from_its_file():
 
 @pytest.mark.parametrize("angle", [0.05, 1.0, 3.0])
 def test_a_j1_move_takes_the_rest_to_rest_minimum(angle):
-    from sds_ompl.robots.timing import time_samples
+    from sds_ompl.robots.timing import timed_path
 
     joints = np.zeros((201, 6))
     joints[:, 0] = np.linspace(0.0, angle, 201)
     v, a = np.radians(300), 117.67
     # by hand: a triangle profile below v^2 / a = 0.233 rad, else a trapezoid
     minimum = 2 * np.sqrt(angle / a) if angle <= v * v / a else angle / v + v / a
-    times = time_samples(joints)
-    assert minimum <= times[-1] <= 1.01 * minimum
-    velocity, acceleration = finite_difference_limits(times, joints)
+    timed = timed_path(joints)
+    assert minimum <= timed.duration <= 1.03 * minimum  # 2 % of each limit kept in reserve
+    velocity, acceleration = motion_limits(timed)
     assert velocity <= 1.0 and acceleration <= 1.0
 
 
+def test_closely_spaced_samples_do_not_make_the_motion_faster_than_rest_to_rest():
+    from sds_ompl.robots.timing import rest_to_rest_time, timed_path
+
+    joints = np.zeros((7, 6))
+    joints[:, 0] = [0.0, 0.001, 0.002, 0.3, 0.301, 0.302, 0.303]  # a new-user trial's case
+    timed = timed_path(joints)
+    assert timed.duration >= rest_to_rest_time(joints[-1] - joints[0])
+    assert max(motion_limits(timed)) <= 1.0
+
+
 def test_a_checked_trajectory_keeps_every_velocity_and_acceleration_limit(tmp_path, arm_scene):
+    from sds_ompl.bench.query import plan
     from sds_ompl.cli import main
-    from sds_ompl.robots.timing import rest_to_rest_time
+    from sds_ompl.robots.timing import rest_to_rest_time, timed_path
 
     path = tmp_path / "path.csv"
-    path.write_text("x,y,z\n150,-50,170\n150,-50,260\n350,150,370\n")
+    path.write_text("x,y,z\n" + "\n".join(",".join(map(repr, point)) for point in plan(arm_scene, "sds")["path"]))
     trajectory = tmp_path / "trajectory.csv"
     assert main(["arm", "check", str(SCENES / "paper_rv2f_cylinder.yaml"), str(path), "--trajectory",
                  str(trajectory)]) == 0
     table = np.loadtxt(trajectory, delimiter=",", skiprows=1)
     times, joints, velocities = table[:, 0], table[:, 1:7], table[:, 7:13]
-    velocity, acceleration = finite_difference_limits(times, joints)
-    assert velocity <= 1.0 and acceleration <= 1.0
-    assert np.all(np.abs(velocities) <= ROBOT.limits.max_velocity)
+    assert np.all(np.diff(times) >= 0) and np.all(np.abs(velocities) <= ROBOT.limits.max_velocity)
     np.testing.assert_array_equal(velocities[[0, -1]], 0.0)  # rest to rest
     assert times[-1] >= rest_to_rest_time(joints[-1] - joints[0])
+    velocity, acceleration = motion_limits(timed_path(joints))  # the motion between the samples too
+    assert velocity <= 1.0 and acceleration <= 1.0
 
 
 def test_the_300_mm_line_takes_at_least_what_j1_needs():

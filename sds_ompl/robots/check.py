@@ -23,7 +23,7 @@ from ..geometry.clearance import ClearanceWorld, segment_distances
 from ..geometry.transforms import quaternion_to_matrix
 from ..geometry.world import ObstacleGeometry
 from .rv2f import POINTING_DOWN, RV2F, SELF_COLLISION_PAIRS
-from .timing import segment_velocities, time_samples
+from .timing import timed_path
 
 __all__ = [
     "ArmCheck", "check_path", "check_scene_path", "robot_for_scene", "densify", "link_clearances", "MAX_JOINT_STEP",
@@ -64,9 +64,9 @@ class ArmCheck:
         Arc length (mm) along the path of the first failing sample.
     reason : str
         Why it is not feasible (empty when it is).
-    arc, points, joints, times : arrays
-        Per sample: arc length (k,), tool point (k, 3), joint angles (k, 6), time (k,); samples after a
-        reach or range failure are left out.
+    arc, points, joints, times, velocities : arrays
+        Per sample: arc length (k,), tool point (k, 3), joint angles (k, 6), time (k,), joint velocity
+        (k, 6); samples after a reach or range failure are left out.
     tool : (3,) float
         The tool point in the flange frame (mm) the path was checked with.
     orientation : (3, 3) float
@@ -90,14 +90,11 @@ class ArmCheck:
     points: NDArray[np.float64] = field(repr=False)
     joints: NDArray[np.float64] = field(repr=False)
     times: NDArray[np.float64] = field(repr=False)
+    velocities: NDArray[np.float64] = field(repr=False, default_factory=lambda: np.zeros((0, 6)))
     tool: NDArray[np.float64] = field(default_factory=lambda: np.zeros(3))
     orientation: NDArray[np.float64] = field(default_factory=lambda: POINTING_DOWN.copy())
     tool_radius: float = 0.0
 
-    @property
-    def velocities(self) -> NDArray[np.float64]:
-        """(k, 6) float: each sample's joint velocity (rad/s), zero at both ends (rest to rest)."""
-        return segment_velocities(self.joints, self.times)
 
     def as_dict(self) -> dict:
         """dict: the JSON fields (the ``arm`` object of ``sds-ompl plan --check-arm --json``)."""
@@ -109,10 +106,11 @@ class ArmCheck:
             "link_collision": bool(self.link_collision),
             "min_self_clearance": float(self.min_self_clearance) if np.isfinite(self.min_self_clearance) else None,
             "self_collision": bool(self.self_collision),
-            "traversal_time_s": float(self.traversal_time_s),
+            "traversal_time_s": float(self.traversal_time_s) if np.isfinite(self.traversal_time_s) else None,
             "first_failure_at": None if self.first_failure_at is None else float(self.first_failure_at),
             "reason": self.reason, "samples": int(len(self.arc)),
             "tool": [float(value) for value in self.tool], "tool_radius": float(self.tool_radius),
+            "orientation": np.asarray(self.orientation, dtype=float).tolist(),
         }
 
     def trajectory_csv(self) -> str:
@@ -315,13 +313,15 @@ def check_path(
             reason = (f"self-collision: the {robot.link_names[other]} meets the {robot.link_names[one]} "
                       f"({gaps[first].min():.2f} mm) at arc length {arc[first]:.1f}")
             failure = float(arc[first])
-    times = time_samples(joints, robot.limits)
+    timed = timed_path(joints, robot.limits)
+    times, velocities = timed.times, timed.velocities
     return ArmCheck(
         feasible=failure is None, reachable=reachable, within_limits=within, max_joint_step_rad=max_step,
         min_link_clearance=min_clearance, link_collision=bool(len(colliding)),
         min_self_clearance=float(gaps.min()) if kept else float("nan"), self_collision=bool(len(self_colliding)),
         traversal_time_s=float(times[-1]) if kept else float("nan"), first_failure_at=failure, reason=reason,
-        arc=arc[:kept], points=points[:kept], joints=joints, times=times, tool=tool, orientation=orientation,
+        arc=arc[:kept], points=points[:kept], joints=joints, times=times, velocities=velocities, tool=tool,
+        orientation=orientation,
         tool_radius=float(tool_radius),
     )
 

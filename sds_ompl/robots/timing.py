@@ -1,34 +1,32 @@
 """Time along a joint path that the arm can keep: the maker's velocity and acceleration limits, rest to rest.
 
-The path is the arm check's samples ``q_0 .. q_n`` (rad).  Sample ``k`` is reached at ``t_k``; segment ``k``
-(from ``q_k`` to ``q_{k+1}``) takes ``tau_k`` and is driven at its mean velocity ``u_k = (q_{k+1} - q_k) /
-tau_k``, which stands at the segment's mid-time.  The limits hold in that discrete model, the finite
-differences a test (or a controller's trajectory check) takes of the timed samples:
-
-* velocity: ``|u_k| <= v_max`` joint by joint;
-* acceleration: ``|u_k - u_{k-1}| <= a_max (tau_{k-1} + tau_k) / 2`` between neighbouring segments, and from
-  and to rest at the ends: ``|u_0| <= a_max tau_0 / 2``, ``|u_{n-1}| <= a_max tau_{n-1} / 2``.
-
-:func:`time_samples` picks the durations as a time-optimal parametrisation does, by passes along the path:
-the velocity limit caps each segment's rate ``sigma_k = 1 / tau_k``; a forward pass lets each rate rise from
-the one before only as far as the acceleration limit allows (from rest at the start), a backward pass does
-the same from the end (to rest), each segment takes the smaller of the two, and a last backward pass
-lowers rates where the two curves meet until every pair of neighbours meets the limit.  Where the
-largest admissible rate is not unique (the acceleration limit can admit a band of rates, then forbid some,
-then admit more), the first band is taken: never faster than the limits allow, possibly slower than the
-optimum.  The limits are the maker's (:data:`MAKER_LIMITS`, from its ``joint_limits.yaml``, shipped in
-``sds_ompl/robots/maker`` with its licence).
+The path is the arm check's samples ``q_0 .. q_n`` (rad), 2 mm apart along the tool path.  A polyline through
+them has a corner at every sample, which an arm could follow exactly only by stopping at each, so the joint
+path is the cubic spline through the samples over their joint-space arc length ``s``, and
+`toppra <https://github.com/hungpham2511/toppra>`_ (time-optimal path parametrisation by reachability
+analysis) finds the fastest ``s(t)``, rest to rest, whose joint velocities ``q'(s) s'`` and accelerations
+``q''(s) s'^2 + q'(s) s''`` keep the limits at its grid points (:data:`GRID_PER_SEGMENT` a segment), with
+``s''`` constant between them.  Between grid points the limits hold to within the grid's resolution;
+:data:`LIMIT_MARGIN` of each limit is kept in reserve for that (the tests check finite differences of the
+motion sampled every 0.5 ms, :meth:`TimedPath.sample`).  Each grid point's time follows from ``s'``
+(``dt = 2 ds / (s'_i + s'_{i+1})``), and a sample's velocity is ``q'(s_k) s'_k``.  Should the parametrisation
+fail, the motion stops at every sample, each segment at its most limiting joint's speed and acceleration:
+slower, but a motion the arm can keep.  The limits are the
+maker's (:data:`MAKER_LIMITS`, from its ``joint_limits.yaml``, shipped in ``sds_ompl/robots/maker`` with its
+licence).
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from importlib import resources
 
-import numba
 import numpy as np
 import yaml
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["JointLimits", "MAKER_LIMITS", "LIMIT_MARGIN", "time_samples", "rest_to_rest_time", "segment_velocities"]
+__all__ = [
+    "JointLimits", "MAKER_LIMITS", "LIMIT_MARGIN", "GRID_PER_SEGMENT", "TimedPath", "timed_path", "time_samples",
+    "rest_to_rest_time",
+]
 
 
 @dataclass(frozen=True)
@@ -52,122 +50,152 @@ MAKER_LIMITS = JointLimits.from_yaml(
     resources.files("sds_ompl.robots").joinpath("maker/joint_limits.yaml").read_text()
 )
 
-#: The share of each limit left unused: the discrete model's velocities stand at mid-segment, and on straight
-#: joint moves it covered a rest-to-rest move up to 0.02 % faster than a continuous motion within the limits can.
-LIMIT_MARGIN = 1e-3
-_BISECTIONS = 40
-_GRID = 0.98  # the walk's ratio between successive trial rates
+#: The share of each limit kept in reserve for the motion between the parametrisation's grid points.
+LIMIT_MARGIN = 0.02
+#: Grid points of the parametrisation per segment between samples: with 8 the motion's largest joint
+#: acceleration, sampled every 0.5 ms, stayed within 0.99 of the limits on the Section 4 SDS path (with one
+#: grid point a segment it reached 2.45 times the limit between them).
+GRID_PER_SEGMENT = 8
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _pair_ok(before, after, rate_before, rate_after, max_acceleration):
-    """The acceleration limit between two neighbouring segments (displacements ``before``, ``after``)."""
-    allowed = 0.5 * (1.0 / rate_before + 1.0 / rate_after)
-    for joint in range(before.shape[0]):
-        if abs(after[joint] * rate_after - before[joint] * rate_before) > max_acceleration[joint] * allowed:
-            return False
-    return True
+@dataclass(frozen=True)
+class TimedPath:
+    """A joint path with its time: the motion ``q(s(t))`` and its samples' times and velocities.
+
+    Attributes
+    ----------
+    times : (k,) float
+        When the motion passes each sample (s).
+    velocities : (k, 6) float
+        Its joint velocities there (rad/s); zero at both ends.
+    duration : float
+    """
+
+    times: np.ndarray
+    velocities: np.ndarray
+    duration: float
+    grid: np.ndarray = field(repr=False)  # (m,) arc length of the grid points
+    grid_times: np.ndarray = field(repr=False)  # (m,)
+    speeds: np.ndarray = field(repr=False)  # (m,) ds/dt at the grid points
+    path: object = field(repr=False)  # q(s): a callable (m,) -> (m, 6), with path(s, 1) its derivative
+
+    def sample(self, step: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """(t (m,), q (m, 6)): the motion every ``step`` seconds, its end included (``s''`` is constant
+        between grid points)."""
+        if self.duration <= 0.0:
+            return np.zeros(1), np.asarray(self.path(self.grid[:1]), dtype=float).reshape(1, -1)
+        t = np.append(np.arange(0.0, self.duration, step), self.duration)
+        index = np.clip(np.searchsorted(self.grid_times, t, side="right") - 1, 0, len(self.grid) - 2)
+        ds = np.diff(self.grid)[index]
+        acceleration = (self.speeds[index + 1] ** 2 - self.speeds[index] ** 2) / (2.0 * ds)
+        elapsed = t - self.grid_times[index]
+        s = self.grid[index] + self.speeds[index] * elapsed + 0.5 * acceleration * elapsed**2
+        return t, np.asarray(self.path(np.clip(s, self.grid[0], self.grid[-1])), dtype=float)
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _admissible(before, after, fixed_rate, rate, max_acceleration, fixed_first):
-    if fixed_first:
-        return _pair_ok(before, after, fixed_rate, rate, max_acceleration)
-    return _pair_ok(before, after, rate, fixed_rate, max_acceleration)
+def _arc(joints):
+    """The samples with repeats dropped, their joint-space arc length (rad), and which samples were kept."""
+    steps = np.linalg.norm(np.diff(joints, axis=0), axis=1)
+    moving = np.concatenate([[True], steps > 0.0])
+    return joints[moving], np.concatenate([[0.0], np.cumsum(steps[steps > 0.0])]), moving
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _largest_rate(fixed, free, fixed_rate, free_rate, max_acceleration, fixed_first):
-    """``free_rate``, or the largest rate below it that meets the limit with the fixed neighbour, to within
-    :data:`_GRID` and a bisection: the admissible rates can form several bands (a rate near the neighbour's
-    keeps the velocity, a small one gives any change time): the rate that keeps the neighbour's velocity is
-    tried first, else a grid walks down from ``free_rate`` to the first admissible rate, and a bisection
-    then closes on the top of that band."""
-    before, after = (fixed, free) if fixed_first else (free, fixed)
-    if _admissible(before, after, fixed_rate, free_rate, max_acceleration, fixed_first):
-        return free_rate
-    # the rate whose velocity is nearest the neighbour's (least squares): its band can be narrower than the
-    # grid's step at high rates, so it is tried first
-    matching = fixed_rate * np.dot(free, fixed) / np.dot(free, free)
-    if 0.0 < matching < free_rate and _admissible(before, after, fixed_rate, matching, max_acceleration, fixed_first):
-        low, high = matching, free_rate
-    else:
-        high = free_rate
-        low = free_rate * _GRID
-        while not _admissible(before, after, fixed_rate, low, max_acceleration, fixed_first):
-            high = low
-            low *= _GRID  # small enough, any change is admissible: the walk ends
-    for _ in range(_BISECTIONS):
-        middle = 0.5 * (low + high)
-        if _admissible(before, after, fixed_rate, middle, max_acceleration, fixed_first):
-            low = middle
-        else:
-            high = middle
-    return low
+class _Polyline:
+    """q(s) of the polyline through the samples over their arc length, with its derivative (the fallback's)."""
+
+    def __init__(self, arc, joints):
+        self.arc, self.joints = arc, joints
+
+    def __call__(self, s, order=0):
+        s = np.atleast_1d(np.asarray(s, dtype=float))
+        if order == 0:
+            return np.column_stack([np.interp(s, self.arc, column) for column in self.joints.T])
+        slopes = np.diff(self.joints, axis=0) / np.diff(self.arc)[:, None]
+        return slopes[np.clip(np.searchsorted(self.arc, s, side="right") - 1, 0, len(slopes) - 1)]
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _rates(steps, max_velocity, max_acceleration):
-    count, joints = steps.shape
-    cap = np.empty(count)  # the velocity limit's rates
-    start = end = np.inf  # from rest within the first half segment, to rest within the last
-    for k in range(count):
-        rate = np.inf
-        for joint in range(joints):
-            magnitude = abs(steps[k, joint])
-            if magnitude > 0.0:
-                rate = min(rate, max_velocity[joint] / magnitude)
-                if k == 0:
-                    start = min(start, np.sqrt(0.5 * max_acceleration[joint] / magnitude))
-                if k == count - 1:
-                    end = min(end, np.sqrt(0.5 * max_acceleration[joint] / magnitude))
-        cap[k] = rate
-    forward, backward = cap.copy(), cap.copy()
-    forward[0] = min(forward[0], start)
-    for k in range(1, count):  # speeding up from rest at the start
-        forward[k] = _largest_rate(steps[k - 1], steps[k], forward[k - 1], forward[k], max_acceleration, True)
-    backward[count - 1] = min(backward[count - 1], end)
-    for k in range(count - 2, -1, -1):  # slowing down to rest at the end
-        backward[k] = _largest_rate(steps[k + 1], steps[k], backward[k + 1], backward[k], max_acceleration, False)
-    rates = np.minimum(forward, backward)
-    for k in range(count - 2, -1, -1):  # where the two meet: every pair of neighbours within the limit
-        rates[k] = _largest_rate(steps[k + 1], steps[k], rates[k + 1], rates[k], max_acceleration, False)
-    return rates
+def _stop_and_go(kept, arc, velocity, acceleration):
+    """Grid, grid times and speeds of a motion that stops at every sample: each segment at its own most
+    limiting joint's speed and acceleration, scaled to the segment's arc length."""
+    grid, times, speeds = [arc[0]], [0.0], [0.0]
+    for k, step in enumerate(np.diff(kept, axis=0)):
+        length = arc[k + 1] - arc[k]
+        moving = step != 0.0
+        top = np.min(velocity[moving] * length / np.abs(step[moving]))  # ds/dt at which a joint is at its limit
+        rate = np.min(acceleration[moving] * length / np.abs(step[moving]))
+        ramp = min(top * top / rate, length) / 2.0  # arc length of speeding up (and of slowing down)
+        peak = np.sqrt(rate * 2.0 * ramp) if ramp < length / 2.0 else np.sqrt(rate * length)
+        ramp_time = peak / rate
+        cruise = (length - 2.0 * ramp) / peak if ramp < length / 2.0 else 0.0
+        start = times[-1]
+        grid += [arc[k] + ramp, arc[k + 1] - ramp, arc[k + 1]]
+        times += [start + ramp_time, start + ramp_time + cruise, start + 2.0 * ramp_time + cruise]
+        speeds += [peak, peak, 0.0]
+    grid, times, speeds = np.array(grid), np.array(times), np.array(speeds)
+    distinct = np.concatenate([[True], np.diff(grid) > 0.0])  # a triangle profile has no cruise
+    return grid[distinct], times[distinct], speeds[distinct]
 
 
-def time_samples(joints: ArrayLike, limits: JointLimits = MAKER_LIMITS) -> NDArray[np.float64]:
-    """(k,) float: the time (s) of each sample of a joint path, rest to rest (see the module text).
+def timed_path(joints: ArrayLike, limits: JointLimits = MAKER_LIMITS) -> TimedPath:
+    """The time of a joint path, rest to rest (see the module text).
 
     Parameters
     ----------
     joints : (k, 6) float
-        Joint angles (rad) along the path; repeated samples take no time.
+        Joint angles (rad) along the path; a repeated sample takes no time.
     limits : JointLimits
+
+    Returns
+    -------
+    timed : TimedPath
     """
-    joints = np.asarray(joints, dtype=float)
-    if len(joints) < 2:
-        return np.zeros(len(joints))
-    steps = np.diff(joints, axis=0)
-    moving = np.any(steps != 0.0, axis=1)
-    durations = np.zeros(len(steps))
-    if moving.any():
-        kept = 1.0 - LIMIT_MARGIN
-        rates = _rates(np.ascontiguousarray(steps[moving]), kept * np.asarray(limits.max_velocity, dtype=float),
-                       kept * np.asarray(limits.max_acceleration, dtype=float))
-        durations[moving] = 1.0 / rates
-    return np.concatenate([[0.0], np.cumsum(durations)])
+    joints = np.asarray(joints, dtype=float).reshape(-1, 6)
+    if len(joints) < 2 or not np.all(np.isfinite(joints)):
+        still = np.zeros(len(joints))
+        return TimedPath(still, np.zeros_like(joints), 0.0, np.zeros(2), np.zeros(2), np.zeros(2),
+                         lambda s, order=0: np.repeat(joints[:1] if order == 0 else joints[:1] * 0, len(s), 0))
+    kept, arc, moving = _arc(joints)
+    if len(kept) < 2:
+        return timed_path(joints[:1], limits)
+    scale = 1.0 - LIMIT_MARGIN
+    velocity = scale * np.asarray(limits.max_velocity, dtype=float)
+    acceleration = scale * np.asarray(limits.max_acceleration, dtype=float)
+    toppra = _toppra()
+    path = toppra.SplineInterpolator(arc, kept)
+    fractions = np.linspace(0.0, 1.0, GRID_PER_SEGMENT + 1)[:-1]
+    grid = np.append((arc[:-1, None] + np.diff(arc)[:, None] * fractions).ravel(), arc[-1])
+    instance = toppra.algorithm.TOPPRA(
+        [toppra.constraint.JointVelocityConstraint(np.stack([-velocity, velocity], axis=1)),
+         toppra.constraint.JointAccelerationConstraint(np.stack([-acceleration, acceleration], axis=1))],
+        path, gridpoints=grid, parametrizer="ParametrizeConstAccel",
+    )
+    speeds = instance.compute_parameterization(0.0, 0.0)[1]  # (s double dot, s dot, ...) at the grid points
+    if speeds is not None and np.all(np.isfinite(speeds)):
+        speeds = np.maximum(np.asarray(speeds, dtype=float), 0.0)
+        with np.errstate(divide="ignore"):
+            grid_times = np.concatenate([[0.0], np.cumsum(2.0 * np.diff(grid) / (speeds[:-1] + speeds[1:]))])
+        at_samples = np.arange(0, len(grid), GRID_PER_SEGMENT)
+    if speeds is None or not np.all(np.isfinite(speeds)) or not np.all(np.isfinite(grid_times)):
+        path = _Polyline(arc, kept)
+        grid, grid_times, speeds = _stop_and_go(kept, arc, velocity, acceleration)
+        at_samples = np.searchsorted(grid, arc)
+    kept_times = grid_times[at_samples]
+    kept_velocities = np.asarray(path(arc, 1), dtype=float) * speeds[at_samples, None]
+    index = np.cumsum(moving) - 1  # a repeated sample shares its predecessor's time and velocity
+    return TimedPath(kept_times[index], kept_velocities[index], float(grid_times[-1]), grid, grid_times, speeds,
+                     path)
 
 
-def segment_velocities(joints: ArrayLike, times: ArrayLike) -> NDArray[np.float64]:
-    """(k, 6) float: each sample's joint velocity (rad/s), the mean of its two segments' (0 at the ends: rest)."""
-    joints, times = np.asarray(joints, dtype=float), np.asarray(times, dtype=float)
-    velocities = np.zeros_like(joints)
-    if len(joints) > 2:
-        durations = np.diff(times)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            mean = np.where(durations[:, None] > 0, np.diff(joints, axis=0) / durations[:, None], 0.0)
-        velocities[1:-1] = 0.5 * (mean[:-1] + mean[1:])
-    return velocities
+def time_samples(joints: ArrayLike, limits: JointLimits = MAKER_LIMITS) -> NDArray[np.float64]:
+    """(k,) float: the time (s) of each sample of a joint path, rest to rest (:func:`timed_path`)."""
+    return timed_path(joints, limits).times
+
+
+def _toppra():
+    import toppra  # noqa: PLC0415 - loaded with the first timing: it imports matplotlib and a solver
+
+    toppra.setup_logging("WARNING")
+    return toppra
 
 
 def rest_to_rest_time(displacement: ArrayLike, limits: JointLimits = MAKER_LIMITS) -> float:
