@@ -2,7 +2,8 @@
 
 Worlds: :mod:`sds_ompl.bench.user_worlds` (``2d``: two discs and a box; ``3d``: three balls and three boxes;
 ``7d``: a box centred on the straight line, which SDS's descent cannot leave, so it falls back on
-RRT-Connect; ``wall``: a wall with one hole), each with the user's own Python validity checker
+RRT-Connect; ``7d-offset``: that box moved off the line, which still cuts it; ``wall``: a wall with one
+hole), each with the user's own Python validity checker
 (``isValid`` and ``clearance`` in NumPy, about 0.1 ms a call here) and OMPL's default motion validator.
 
 Planners, each timed as the median of ``--repeats`` ``SimpleSetup.solve`` calls (thread-free
@@ -32,7 +33,7 @@ from sds_ompl.bench.user_worlds import ENERGY_SOURCES, energy_options, user_setu
 from sds_ompl.planners import SDS
 from sds_ompl.shutdown import exit_now
 
-WORLDS = ("2d", "3d", "7d", "wall")
+WORLDS = ("2d", "3d", "7d", "7d-offset", "wall")
 SOURCES = ENERGY_SOURCES
 GOAL_RATIO = 3.0
 PEER = "rrtconnect+simplify"
@@ -94,8 +95,9 @@ def main(argv=None):
                   f"{int(np.median([row[3] for row in rows]))} | {split} |", flush=True)
     print()
     for source in ("clearance_fn", "checker"):
-        worst = max(ratios[world, source] for world in ("2d", "3d", "7d"))
-        listed = ", ".join(f"{world} {ratios[world, source]:.2f}x" for world in ("2d", "3d", "7d"))
+        worlds = ("2d", "3d", "7d", "7d-offset")
+        worst = max(ratios[world, source] for world in worlds)
+        listed = ", ".join(f"{world} {ratios[world, source]:.2f}x" for world in worlds)
         print(f"Goal: SDS with {source} at most {GOAL_RATIO:g}x {PEER} in 2-D, 3-D and 7-D: "
               f"{'met' if worst <= GOAL_RATIO else 'NOT met'} ({listed}).")
     return 0

@@ -15,6 +15,7 @@ The worlds (:data:`USER_WORLDS`) are the ones users reported:
 * ``"3d"``: three balls and three boxes in a 10 m cube;
 * ``"7d"``: a joint-space box of side 1.2 centred on the straight line through
   ``[-pi, pi]^7``, which a local descent from the line cannot leave on its own;
+* ``"7d-offset"``: the same box moved off the line (0.5 along three axes), which the line still cuts;
 * ``"wall"``: a wall across the cube with one hole, far from the straight line.
 """
 
@@ -102,6 +103,13 @@ def _world_7d():
     return UserWorld("7d", low, high, start, goal, boxes=(Box(center=(start + goal) / 2, size=np.full(7, 1.2)),))
 
 
+def _world_7d_offset():
+    world = _world_7d()
+    centre = (world.start + world.goal) / 2 + np.array([0.5, -0.5, 0.5, 0.0, 0.0, 0.0, 0.0])
+    return UserWorld("7d-offset", world.low, world.high, world.start, world.goal,
+                     boxes=(Box(center=centre, size=np.full(7, 1.2)),))
+
+
 def _world_wall():
     # A wall at x = 5 across the whole cube, of three slabs round a hole at y in [1, 3], z from 7 up to the top.
     return UserWorld(
@@ -115,7 +123,7 @@ def _world_wall():
 
 
 #: The worlds by name (see the module text).
-USER_WORLDS = {"2d": _world_2d, "3d": _world_3d, "7d": _world_7d, "wall": _world_wall}
+USER_WORLDS = {"2d": _world_2d, "3d": _world_3d, "7d": _world_7d, "7d-offset": _world_7d_offset, "wall": _world_wall}
 
 
 def user_world(name: str) -> UserWorld:
