@@ -216,6 +216,8 @@ def _cmd_arm_fk(args):
 
     from .robots import RV2F  # noqa: PLC0415 - the arm loads only for the arm commands
 
+    if len(args.q) != 6:
+        raise InputError("Q", "", f"arm fk takes six joint angles, J1 to J6, got {len(args.q)}")
     arm = RV2F()
     q = np.radians(args.q) if args.degrees else np.array(args.q, dtype=float)
     pose = arm.fk(q)
@@ -452,7 +454,7 @@ def build_parser() -> argparse.ArgumentParser:
     arm_melfa.add_argument("--name", default="SDS", help="the program's name in its comments (default SDS)")
     arm_melfa.set_defaults(handler=_cmd_arm_melfa)
     arm_fk = arm_commands.add_parser("fk", help="flange pose of six joint angles")
-    arm_fk.add_argument("q", nargs=6, metavar="Q", help="six joint angles, J1 to J6",
+    arm_fk.add_argument("q", nargs="+", metavar="Q", help="six joint angles, J1 to J6",
                         type=_number(float, -MAX_JOINT_ANGLE, label="joint angle", maximum=MAX_JOINT_ANGLE))
     arm_fk.add_argument("--degrees", action="store_true", help="angles in degrees (default radians)")
     arm_fk.add_argument("--json", action="store_true", help="print one JSON object")

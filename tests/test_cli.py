@@ -303,6 +303,7 @@ BAD_INPUTS = [
     ("clearance: short CSV row", ["clearance", CUBOID, "{bad_csv}"]),
     ("arm check: no robot block", ["arm", "check", CUBOID, "{good_csv}"]),
     ("arm fk: five angles", ["arm", "fk", "0", "0", "0", "0", "0"]),
+    ("arm fk: seven angles", ["arm", "fk", "0", "0", "0", "0", "0", "0", "0"]),
     ("arm fk: not a number", ["arm", "fk", "a", "0", "0", "0", "0", "0"]),
     ("arm ik: two coordinates", ["arm", "ik", "1", "2"]),
     ("bench: missing file", ["bench", "{missing}", "--out", "{folder}/out"]),

@@ -150,7 +150,9 @@ def timed_path(joints: ArrayLike, limits: JointLimits = MAKER_LIMITS) -> TimedPa
     timed : TimedPath
     """
     joints = np.asarray(joints, dtype=float).reshape(-1, 6)
-    if len(joints) < 2 or not np.all(np.isfinite(joints)):
+    if not np.all(np.isfinite(joints)):
+        raise ValueError("joint angles must be finite numbers")
+    if len(joints) < 2:
         still = np.zeros(len(joints))
         return TimedPath(still, np.zeros_like(joints), 0.0, np.zeros(2), np.zeros(2), np.zeros(2),
                          lambda s, order=0: np.repeat(joints[:1] if order == 0 else joints[:1] * 0, len(s), 0))
