@@ -28,7 +28,6 @@ contract with a generous 50 ms bound).
 """
 
 import argparse
-import time
 from pathlib import Path
 
 import numpy as np
@@ -43,7 +42,6 @@ from sds_ompl.shutdown import exit_now
 REPO = Path(__file__).resolve().parents[1]
 LIMITS = (0.0005, 0.002, 0.02)
 SLOW_CALL_SECONDS = 2e-4
-SOURCES = ENERGY_SOURCES
 WORLDS = ("2d", "3d", "7d")
 MEDIAN_GOAL, WORST_GOAL = 1e-3, 5e-3
 
@@ -54,18 +52,15 @@ def user_overshoots(world_name, source, call_seconds, limit, repeats):
     setup, checker = user_setup(world, call_seconds)
     planner = SDS(setup.getSpaceInformation(), **energy_options(world, source))
     setup.setPlanner(planner)
-    overshoots, fired = [], 0
-    for run in range(repeats + 1):
-        setup.clear()
-        started = time.perf_counter()
-        status = setup.solve(ob.timedPlannerTerminationCondition(limit))
-        elapsed = time.perf_counter() - started
-        if run == 0:
-            continue
-        overshoots.append(elapsed - limit)
-        stopped = any(result.status == "terminated" for result in planner.last_results or [])
-        fired += status.getStatus() != ob.PlannerStatus.EXACT_SOLUTION or stopped
-    return overshoots, fired
+    fired = []
+
+    def count_fired(run, status):
+        if run:  # the warm-up solve is not counted
+            stopped = any(result.status == "terminated" for result in planner.last_results or [])
+            fired.append(status.getStatus() != ob.PlannerStatus.EXACT_SOLUTION or stopped)
+
+    times = timed_solves(setup, repeats, limit, after_each=count_fired)
+    return [elapsed - limit for elapsed in times], sum(fired)
 
 
 def scene_overshoot(make_planner, scene, limit, repeats):
@@ -85,7 +80,7 @@ def main(argv=None):
     print("| world | energy | checker | limit ms | median | worst | fired |")
     print("|---|---|---|---|---|---|---|")
     for world_name in WORLDS:
-        for source in SOURCES:
+        for source in ENERGY_SOURCES:
             for checker_name, call_seconds in (("fast", 0.0), ("slow", SLOW_CALL_SECONDS)):
                 for limit in LIMITS:
                     overshoots, fired = user_overshoots(world_name, source, call_seconds, limit, args.repeats)

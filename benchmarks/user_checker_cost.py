@@ -34,7 +34,6 @@ from sds_ompl.planners import SDS
 from sds_ompl.shutdown import exit_now
 
 WORLDS = ("2d", "3d", "7d", "7d-offset", "wall")
-SOURCES = ENERGY_SOURCES
 GOAL_RATIO = 3.0
 PEER = "rrtconnect+simplify"
 
@@ -79,7 +78,7 @@ def main(argv=None):
     for world_name in WORLDS:
         world = user_world(world_name)
         unit = None
-        for planner_name in (PEER, *SOURCES):
+        for planner_name in (PEER, *ENERGY_SOURCES):
             rows = measure(world, planner_name, args.repeats, args.time_limit)
             seconds = float(np.median([row[0] for row in rows]))
             unit = seconds if planner_name == PEER else unit

@@ -37,6 +37,7 @@ from .energy import (
     sphere_output,
 )
 from .energy import node_segments_energy as _segment_energy
+from .energy import path_energy as _scene_path_energy
 from .energy import path_energy_compiled as _path_energy
 from .network import NETWORKS_KEPT, network_of, obstacle_index_of
 from .paths import check_points, resample_path
@@ -685,13 +686,14 @@ def _phase_callable(path, collision_fn, params, options, budget, history, should
     low, high = bounds if bounds is not None else (np.full(dimension, -np.inf), np.full(dimension, np.inf))
     scale, weight = params.length_scale, params.collision_weight
     energy_of = _PolledEnergy(collision_fn, should_stop)
+    length_energy = _scene_path_energy(path) / scale**2
     try:
         node_q = energy_of(path)
     except _Stopped:
-        history.start(float((np.diff(path, axis=0) ** 2).sum()) / scale**2, np.nan, weight, options.step / scale)
+        history.start(length_energy, np.nan, weight, options.step / scale)
         return path, 0, "terminated"
     first_step = variable_step(node_q, options.step, options.floor) if options.variable_step else options.step
-    history.start(float((np.diff(path, axis=0) ** 2).sum()) / scale**2, float(node_q.sum()), weight, first_step / scale)
+    history.start(length_energy, float(node_q.sum()), weight, first_step / scale)
     energy = history.total[history.rows - 1]
     interior = np.arange(1, count - 1)
     colours = [interior[i:i + 1] for i in range(len(interior))] if options.node_order == "sequential" else [
@@ -742,7 +744,7 @@ def _phase_callable(path, collision_fn, params, options, budget, history, should
             if status != "terminated":
                 status = "converged"
             break
-        length_energy = float((np.diff(path, axis=0) ** 2).sum()) / scale**2
+        length_energy = _scene_path_energy(path) / scale**2
         collision = float(node_q.sum())
         new_energy = length_energy + weight * collision
         row = history.rows
@@ -796,7 +798,7 @@ def evaluate_path(
         node_q = _initial_nodes(model_path, network_of(energy, params)).node_q
     else:
         node_q = np.asarray(energy(path), dtype=float)
-    length_energy = float((np.diff(path, axis=0) ** 2).sum()) / params.length_scale**2
+    length_energy = _scene_path_energy(path) / params.length_scale**2
     collision = float(node_q.sum())
     return length_energy, collision, length_energy + params.collision_weight * collision
 

@@ -59,7 +59,7 @@ class ArmCheck:
     self_collision : bool
     traversal_time_s : float
         Time of the samples' motion, rest to rest, under the joints' velocity and acceleration limits
-        (:func:`sds_ompl.robots.timing.time_samples` with ``robot.limits``).
+        (:func:`sds_ompl.robots.timing.timed_path` with ``robot.limits``).
     first_failure_at : float or None
         Arc length (mm) along the path of the first failing sample.
     reason : str
@@ -314,15 +314,13 @@ def check_path(
                       f"({gaps[first].min():.2f} mm) at arc length {arc[first]:.1f}")
             failure = float(arc[first])
     timed = timed_path(joints, robot.limits)
-    times, velocities = timed.times, timed.velocities
     return ArmCheck(
         feasible=failure is None, reachable=reachable, within_limits=within, max_joint_step_rad=max_step,
         min_link_clearance=min_clearance, link_collision=bool(len(colliding)),
         min_self_clearance=float(gaps.min()) if kept else float("nan"), self_collision=bool(len(self_colliding)),
-        traversal_time_s=float(times[-1]) if kept else float("nan"), first_failure_at=failure, reason=reason,
-        arc=arc[:kept], points=points[:kept], joints=joints, times=times, velocities=velocities, tool=tool,
-        orientation=orientation,
-        tool_radius=float(tool_radius),
+        traversal_time_s=timed.duration if kept else float("nan"), first_failure_at=failure, reason=reason,
+        arc=arc[:kept], points=points[:kept], joints=joints, times=timed.times, velocities=timed.velocities,
+        tool=tool, orientation=orientation, tool_radius=float(tool_radius),
     )
 
 

@@ -24,8 +24,7 @@ import yaml
 from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
-    "JointLimits", "MAKER_LIMITS", "LIMIT_MARGIN", "GRID_PER_SEGMENT", "TimedPath", "timed_path", "time_samples",
-    "rest_to_rest_time",
+    "JointLimits", "MAKER_LIMITS", "LIMIT_MARGIN", "GRID_PER_SEGMENT", "TimedPath", "timed_path", "rest_to_rest_time",
 ]
 
 
@@ -186,11 +185,6 @@ def timed_path(joints: ArrayLike, limits: JointLimits = MAKER_LIMITS) -> TimedPa
     index = np.cumsum(moving) - 1  # a repeated sample shares its predecessor's time and velocity
     return TimedPath(kept_times[index], kept_velocities[index], float(grid_times[-1]), grid, grid_times, speeds,
                      path)
-
-
-def time_samples(joints: ArrayLike, limits: JointLimits = MAKER_LIMITS) -> NDArray[np.float64]:
-    """(k,) float: the time (s) of each sample of a joint path, rest to rest (:func:`timed_path`)."""
-    return timed_path(joints, limits).times
 
 
 def _toppra():
