@@ -49,7 +49,10 @@ from .energy import node_segments_energy as _segment_energy
 from .energy import path_energy_compiled as _path_energy
 from .network import Network
 
-__all__ = ["CulledNodes", "CullCounts", "CullSweep", "culled_nodes", "cull_sweep", "run_culled", "run_culled_sweeps"]
+__all__ = [
+    "CulledNodes", "CullCounts", "CullSweep", "HistoryRows", "culled_nodes", "cull_sweep", "run_culled",
+    "run_culled_sweeps",
+]
 
 
 class CulledNodes(NamedTuple):
@@ -515,8 +518,9 @@ def run_culled_sweeps(nodes, network, index, sweep, history, first, max_sweeps):
     return done, False
 
 
-class _Rows(NamedTuple):
-    """History rows (the search's own named tuple, which this module cannot import)."""
+class HistoryRows(NamedTuple):
+    """A search's history arrays, one row per sweep (:mod:`sds_ompl.core.search` keeps them; both engines write
+    them)."""
 
     total: np.ndarray
     path: np.ndarray
@@ -536,7 +540,7 @@ def _run_unpacked(path, dirty, anchor, kept, tier_ends, left, factors, counts, s
     index = ObstacleIndex(kinds, low, high, plane_norms)
     sweep = CullSweep(step, tolerance, weight, bounds_low, bounds_high, drift, half_width, tiers, margin, remote_gap,
                       remote, move_factor)
-    return run_culled_sweeps(nodes, network, index, sweep, _Rows(total, path_rows, collision, step_rows), first,
+    return run_culled_sweeps(nodes, network, index, sweep, HistoryRows(total, path_rows, collision, step_rows), first,
                              max_sweeps)
 
 

@@ -27,7 +27,7 @@ import numba
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .culled_sweep import CullCounts, cull_sweep, culled_nodes, run_culled
+from .culled_sweep import CullCounts, HistoryRows, cull_sweep, culled_nodes, run_culled
 from .energy import (
     EnergyParams,
     ObstacleEnergy,
@@ -322,13 +322,6 @@ class _Sweep(NamedTuple):
     high: np.ndarray
 
 
-class _HistoryRows(NamedTuple):
-    total: np.ndarray
-    path: np.ndarray
-    collision: np.ndarray
-    step: np.ndarray
-
-
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def _plane_exponentials(nodes, i, network):
     x, y, z = nodes.path[i, 0], nodes.path[i, 1], nodes.path[i, 2]
@@ -474,7 +467,7 @@ def _initial_state(nodes, network):
 
 class _History:
     def __init__(self, capacity):
-        self.rows_of = _HistoryRows(*(np.empty(capacity + 1) for _ in range(4)))
+        self.rows_of = HistoryRows(*(np.empty(capacity + 1) for _ in range(4)))
         self.total, self.path, self.collision, self.step = self.rows_of
         self.rows = 0
         self.counts = None
