@@ -17,7 +17,7 @@ from typing import NoReturn
 from .core.paths import straight_line
 from .errors import InputError, SceneError
 from .files import COORDINATE_LIMIT, read_points_csv, write_points_csv, write_text_atomic
-from .scene import load_scene
+from .scene import load_scene, scene_schema
 from .shutdown import exit_now
 
 __all__ = ["main", "build_parser"]
@@ -42,7 +42,7 @@ MAX_JOINT_ANGLE = 1e4  # rad or degrees: J6, the widest joint, turns two turns; 
 
 
 def _scene_name(text):
-    if not re.fullmatch(r"[A-Za-z0-9_.-]+", text):
+    if not re.fullmatch(scene_schema()["properties"]["name"]["pattern"], text):  # the scene files' own rule
         raise argparse.ArgumentTypeError(f"--name must be letters, digits, _ . or -, got {text!r}")
     return text
 
@@ -223,8 +223,7 @@ def _cmd_arm_fk(args):
     pose = arm.fk(q)
     report = {"q": list(args.q), "unit": "deg" if args.degrees else "rad", "position_mm": pose[:3, 3].tolist(),
               "rotation": pose[:3, :3].tolist(), "within_limits": bool(arm.within_limits(q))}
-    outside = [f"J{joint + 1}" for joint in range(6) if not arm.within_limits(
-        np.where(np.arange(6) == joint, q, np.clip(0.0, arm.lower, arm.upper)))]
+    outside = [f"J{joint + 1}" for joint in np.flatnonzero(arm.outside_limits(q))]
     limits = "within the joint ranges" if not outside else f"outside the joint ranges: {', '.join(outside)}"
     print(json.dumps(report) if args.json else
           f"flange at {np.round(pose[:3, 3], 3).tolist()} mm; rotation {np.round(pose[:3, :3], 6).tolist()}; "

@@ -206,10 +206,14 @@ class RV2F:
         """(..., 4, 4) float: ``flange2base`` for joint angles ``q`` (..., 6) (rad); lengths in mm."""
         return self.link_frames(q)[..., -1, :, :]
 
+    def outside_limits(self, q: ArrayLike, tolerance: float = 1e-9) -> NDArray[np.bool_]:
+        """(..., 6) bool: which joint angles lie outside their ranges (rad)."""
+        q = np.asarray(q, dtype=float)
+        return (q < self.lower - tolerance) | (q > self.upper + tolerance)
+
     def within_limits(self, q: ArrayLike, tolerance: float = 1e-9) -> NDArray[np.bool_]:
         """(...,) bool: every joint angle inside its range (rad)."""
-        q = np.asarray(q, dtype=float)
-        return np.all((q >= self.lower - tolerance) & (q <= self.upper + tolerance), axis=-1)
+        return ~np.any(self.outside_limits(q, tolerance), axis=-1)
 
     def ik(self, pose: ArrayLike, within_limits: bool = True) -> list:
         """Every closed-form solution for a flange pose.
