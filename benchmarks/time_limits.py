@@ -19,7 +19,10 @@ limit (negative when the planner finished first).
    search stopped by the condition).
 2. *The paper's scenes* with the scenes' exact checker: SDS with a step of 1 %
    of the default (so that it never converges first) and IRRT.
-3. *A long path*: the default ``sds`` with 100,000 nodes on the paper's
+3. *At 10x and 100x the paper's obstacle count*: ``SDS(si, scene)`` on the constant-density scenes of
+   ``benchmarks/sds_scaling.py`` (120 and 1,200 obstacles, culled network), with a Python checker over the
+   scene's exact geometry (fast, and slowed by 0.2 ms a call) and OMPL's default motion validator.
+4. *A long path*: the default ``sds`` with 100,000 nodes on the paper's
    single cuboid under a 1 s limit (``sds-ompl plan --nodes 100000
    --time-limit 1``).
 
@@ -32,11 +35,14 @@ from pathlib import Path
 
 import numpy as np
 from ompl import base as ob
+from ompl import geometric as og
 
 from sds_ompl.bench.query import prepared_setup, quiet_ompl, timed_solves
-from sds_ompl.bench.user_worlds import ENERGY_SOURCES, energy_options, user_setup, user_world
+from sds_ompl.bench.user_worlds import ENERGY_SOURCES, busy_wait, energy_options, user_setup, user_world
 from sds_ompl.planners import IRRT, SDS
-from sds_ompl.scene import load_scene
+from sds_ompl.planners.problem import scene_space, set_state
+from sds_ompl.planners.validity import CollisionWorld
+from sds_ompl.scene import constant_density_scene_document, load_scene, scene_from_dict
 from sds_ompl.shutdown import exit_now
 
 REPO = Path(__file__).resolve().parents[1]
@@ -61,6 +67,31 @@ def user_overshoots(world_name, source, call_seconds, limit, repeats):
 
     times = timed_solves(setup, repeats, limit, after_each=count_fired)
     return [elapsed - limit for elapsed in times], sum(fired)
+
+
+class SceneChecker(ob.StateValidityChecker):
+    """A Python checker over a scene's exact geometry, slowed by ``call_seconds`` a call."""
+
+    def __init__(self, si, world, call_seconds):
+        super().__init__(si)
+        self.world, self.call_seconds = world, call_seconds
+
+    def isValid(self, state):
+        busy_wait(self.call_seconds)
+        return bool(self.world.point_valid((state[0], state[1], state[2])))
+
+
+def dense_overshoots(obstacles, call_seconds, limit, repeats):
+    """Overshoots (s) of SDS(si, scene) on a constant-density scene with a Python checker."""
+    scene = scene_from_dict(constant_density_scene_document(0, obstacles))
+    setup = og.SimpleSetup(scene_space(scene))
+    si = setup.getSpaceInformation()
+    checker = SceneChecker(si, CollisionWorld(scene, 0.0), call_seconds)
+    setup.setStateValidityChecker(checker)
+    setup.setStartAndGoalStates(set_state(si.allocState(), scene.start), set_state(si.allocState(), scene.goal))
+    setup.setPlanner(SDS(si, scene))
+    setup.setup()
+    return [elapsed - limit for elapsed in timed_solves(setup, repeats, limit)]
 
 
 def scene_overshoot(make_planner, scene, limit, repeats):
@@ -104,7 +135,17 @@ def main(argv=None):
                 every.append((np.median(overshoots), np.max(overshoots)))
                 print(f"| {scene.name} | {name} | {1e3 * limit:g} | {1e3 * np.median(overshoots):+.3f} | "
                       f"{1e3 * np.max(overshoots):+.3f} |", flush=True)
-    print("\n3. A long path: sds with 100,000 nodes on the single cuboid, 1 s limit\n")
+    print("\n3. SDS(si, scene) at 120 and 1,200 obstacles, Python checker, OMPL's motion validator; overshoot in ms\n")
+    print("| obstacles | checker | limit ms | median | worst |")
+    print("|---|---|---|---|---|")
+    for obstacles in (120, 1200):
+        for checker_name, call_seconds in (("fast", 0.0), ("slow", SLOW_CALL_SECONDS)):
+            for limit in (0.002, 0.02):
+                overshoots = dense_overshoots(obstacles, call_seconds, limit, args.repeats)
+                every.append((np.median(overshoots), np.max(overshoots)))
+                print(f"| {obstacles} | {checker_name} | {1e3 * limit:g} | {1e3 * np.median(overshoots):+.3f} | "
+                      f"{1e3 * np.max(overshoots):+.3f} |", flush=True)
+    print("\n4. A long path: sds with 100,000 nodes on the single cuboid, 1 s limit\n")
     scene = load_scene(REPO / "scenes" / "paper_single_cuboid.yaml")
     long_path = scene_overshoot(lambda si: SDS(si, scene, nodes=100_000), scene, 1.0, min(args.repeats, 3))
     print(f"overshoot median {1e3 * np.median(long_path):+.1f} ms, worst {1e3 * np.max(long_path):+.1f} ms "
@@ -116,7 +157,7 @@ def main(argv=None):
         medians, worsts = np.array(cases).T
         print(f"| {source} | {checker_name} | {1e3 * medians.max():+.3f} | {1e3 * worsts.max():+.3f} |")
     medians, worsts = np.array(every).T
-    print(f"\nSections 1-2: the largest median overshoot {1e3 * medians.max():+.3f} ms (goal <= "
+    print(f"\nSections 1-3: the largest median overshoot {1e3 * medians.max():+.3f} ms (goal <= "
           f"{1e3 * MEDIAN_GOAL:g} ms: {'met' if medians.max() <= MEDIAN_GOAL else 'NOT met'}), the worst solve "
           f"{1e3 * worsts.max():+.3f} ms (goal <= {1e3 * WORST_GOAL:g} ms: "
           f"{'met' if worsts.max() <= WORST_GOAL else 'NOT met'}).")
