@@ -457,3 +457,31 @@ def test_the_zero_pose_and_the_section_4_path_are_free_of_self_collision(arm_sce
     assert ROBOT.self_clearances(np.zeros(6)).min() > 100.0
     check = check_scene_path(arm_scene, [[150, -50, 170], [150, -50, 260], [350, 150, 370]])
     assert check.feasible and not check.self_collision and check.min_self_clearance > 0
+
+
+def test_the_stop_at_every_sample_fallback_keeps_the_limits(monkeypatch):
+    import types
+
+    from sds_ompl.robots import timing
+
+    real = timing._toppra()
+
+    class FailingParametrisation:
+        def __init__(self, *args, **kwargs):
+            pass
+
+        def compute_parameterization(self, *args):
+            return None, None, None
+
+    failing = types.SimpleNamespace(SplineInterpolator=real.SplineInterpolator, constraint=real.constraint,
+                                    algorithm=types.SimpleNamespace(TOPPRA=FailingParametrisation))
+    monkeypatch.setattr(timing, "_toppra", lambda: failing)
+    joints = np.zeros((5, 6))
+    joints[:, 0] = [0.0, 0.2, 0.2, 0.5, 0.4]  # a repeated sample and a turn back
+    joints[:, 1] = [0.0, 0.0, 0.0, 0.1, 0.3]
+    timed = timing.timed_path(joints)
+    np.testing.assert_array_equal(timed.velocities, 0.0)  # it stops at every sample
+    assert timed.times[2] == timed.times[1]  # the repeated sample takes no time
+    each_segment = sum(timing.rest_to_rest_time(step) for step in np.diff(joints, axis=0))
+    assert timed.duration >= each_segment
+    assert max(motion_limits(timed)) <= 1.0
