@@ -1,8 +1,8 @@
 """Planning in the RV-2F-D's joint space on the Section 4 scene: SDS (12 coordinate moves), SDS refining
 RRT-Connect, and RRT-Connect, each from an IK solution of the start to one of the goal.
 
-The joint space is the six joint ranges (rad); a configuration is valid when every link capsule clears the
-cylinder (``sds_ompl.robots.joint_space``).  The start configuration is the IK solution nearest the zero
+The joint space is the six joint ranges (rad); a configuration is valid when every link (the convex pieces that
+hold the maker's meshes) clears the cylinder (``sds_ompl.robots.joint_space``).  The start configuration is the IK solution nearest the zero
 pose, the goal the one nearest the start, both with the scene's tool and orientation.  Each planner gets
 ``--runs`` solves (thread-free ``timedPlannerTerminationCondition``, ``--time-limit`` s) after a warm-up;
 the script prints the share of exact solutions, the median solve time, the median joint-path length (rad)
@@ -60,7 +60,7 @@ def main(argv=None):
     robot = robot_for_scene(scene)
     start_q = configuration(robot, scene, scene.start, np.zeros(6))
     goal_q = configuration(robot, scene, scene.goal, start_q)
-    world = scene.geometry.clearance
+    world = scene.geometry
     print(f"start q (deg) {np.degrees(start_q).round(1).tolist()}\ngoal q (deg)  {np.degrees(goal_q).round(1).tolist()}")
     planners = {
         # no coarse level: on this joint space it doubles the joint path (4.3 against 2.2 rad, see SDS.coarse_nodes)

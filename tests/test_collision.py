@@ -350,18 +350,3 @@ def test_bounding_sphere_cull_of_the_batch_segment_test_changes_no_answer(name):
     assert hits > 0  # some segments do collide, so the cull was put to the test
 
 
-def test_segment_segment_distances_match_dense_sampling():
-    from sds_ompl.geometry.segments import segment_segment_distances
-
-    rng = np.random.default_rng(7)
-    starts, ends = rng.normal(size=(2, 60, 3)), rng.normal(size=(2, 60, 3))
-    ends[1, ::6] = starts[1, ::6] + 2.0 * (ends[0, ::6] - starts[0, ::6])  # parallel pairs
-    ends[0, ::7] = starts[0, ::7]  # points
-    closed = segment_segment_distances(starts[0], ends[0], starts[1], ends[1])
-    samples = np.linspace(0.0, 1.0, 801)[:, None]
-    for k in range(60):
-        on_p = starts[0, k] + samples * (ends[0, k] - starts[0, k])
-        on_q = starts[1, k] + samples * (ends[1, k] - starts[1, k])
-        dense = np.sqrt(((on_p[:, None] - on_q[None]) ** 2).sum(-1)).min()
-        assert closed[k] <= dense + 1e-12 and closed[k] == pytest.approx(dense, abs=5e-3)
-    assert segment_segment_distances([0, 0, 0], [1, 0, 0], [0.5, 2, -1], [0.5, 2, 1]) == pytest.approx(2.0)

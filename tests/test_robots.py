@@ -4,7 +4,6 @@ import json
 import math
 import xml.etree.ElementTree as ElementTree
 
-import fcl
 import numpy as np
 import pytest
 from conftest import SCENES
@@ -76,8 +75,8 @@ def test_fk_agrees_with_pinocchio_from_the_urdf():
 
 def test_the_urdf_holds_the_models_ranges_speeds_and_origins():
     root = ElementTree.fromstring(ROBOT.urdf())
-    joints = root.findall("joint")
-    assert [joint.get("name") for joint in joints] == [f"J{k}" for k in range(1, 7)]
+    joints = [joint for joint in root.findall("joint") if joint.get("type") == "revolute"]
+    assert [joint.get("name") for joint in joints] == [f"rv2fr_joint_{k}" for k in range(1, 7)]
     for joint, model in zip(joints, ROBOT.joints):
         limit = joint.find("limit")
         assert float(limit.get("lower")) == pytest.approx(model.lower)
@@ -137,27 +136,6 @@ def test_within_limits():
 @pytest.fixture(scope="module")
 def arm_scene():
     return load_scene(SCENES / "paper_rv2f_cylinder.yaml")
-
-
-def test_link_clearance_agrees_with_fcl_capsules(arm_scene):
-    cylinder = arm_scene.obstacles[0]
-    obstacle = fcl.CollisionObject(fcl.Cylinder(cylinder.radius, cylinder.height),
-                                   fcl.Transform(np.asarray(cylinder.center)))
-    for q in random_configurations(40, 9):
-        ours = link_clearances(ROBOT, arm_scene.geometry.clearance, q)
-        for (start, end), radius, value in zip(ROBOT.link_segments(q), ROBOT.link_radii, ours):
-            axis = end - start
-            length = float(np.linalg.norm(axis))
-            z = axis / length
-            v = np.cross([0.0, 0.0, 1.0], z)
-            skew = np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
-            rotation = np.eye(3) + skew + skew @ skew / (1.0 + z[2]) if z[2] > -1 + 1e-9 else np.diag([1, -1, -1])
-            capsule = fcl.CollisionObject(fcl.Capsule(radius, length), fcl.Transform(rotation, (start + end) / 2))
-            distance = fcl.distance(capsule, obstacle, fcl.DistanceRequest(), fcl.DistanceResult())
-            if distance > 0:
-                assert value == pytest.approx(distance, abs=0.05)  # FCL's GJK on cylinders: about 1e-3 relative
-            else:
-                assert value <= 0.05
 
 
 def test_the_sds_path_passes_the_check(arm_scene):
@@ -275,7 +253,7 @@ def test_the_joint_space_checker_agrees_with_the_link_capsule_distances(arm_scen
     for q in random_configurations(300, 13):
         for joint in range(6):
             state[joint] = float(q[joint])
-        distances = link_clearances(ROBOT, arm_scene.geometry.clearance, q)
+        distances = link_clearances(ROBOT, arm_scene, q)
         assert checker.isValid(state) == bool(distances.min() > 0)
         assert checker.clearance(state) == pytest.approx(distances.min())
         agreed += 1
@@ -292,7 +270,7 @@ def test_sds_plans_in_the_joint_space():
     start, goal = np.radians([-18.4, -12.5, 153.8, 0.0, 38.7, 161.6]), np.radians([23.2, 28.4, 63.1, 0.0, 88.5, 203.2])
     setup, checker = joint_space_setup(ROBOT, scene, start, goal)
     si = setup.getSpaceInformation()
-    planner = SDS(si, clearance_fn=arm_clearance_fn(ROBOT, scene.geometry.clearance))
+    planner = SDS(si, clearance_fn=arm_clearance_fn(ROBOT, scene))
     assert len(planner.settings()) and planner.dimension == 6
     setup.setPlanner(planner)
     assert setup.solve(ob.timedPlannerTerminationCondition(10.0)).getStatus() == ob.PlannerStatus.EXACT_SOLUTION
@@ -300,7 +278,7 @@ def test_sds_plans_in_the_joint_space():
     np.testing.assert_allclose(path[[0, -1]], [start, goal])
     samples = np.concatenate([np.linspace(a, b, 20) for a, b in zip(path[:-1], path[1:])])
     assert ROBOT.within_limits(samples).all()
-    assert link_clearances(ROBOT, scene.geometry.clearance, samples).min() > 0
+    assert link_clearances(ROBOT, scene, samples).min() > 0
 
 
 def test_melfa_program_and_pictures_of_a_checked_path(tmp_path, arm_scene):
@@ -428,29 +406,45 @@ def test_a_program_for_another_tool_than_the_checked_one_is_refused(arm_scene):
 # --- self-collision: the link pairs the maker's SRDF does not call never-colliding ------------------------------
 
 
-def test_the_srdf_leaves_the_base_against_the_elbow_forearm_and_wrist():
-    from sds_ompl.robots.rv2f import NEVER_COLLIDING, SELF_COLLISION_PAIRS
+def test_the_srdf_leaves_seven_link_pairs_and_the_tool_against_five_links():
+    from sds_ompl.robots.rv2f import NEVER_COLLIDING
 
     assert len(NEVER_COLLIDING) == 14 and frozenset(("upper_arm", "wrist")) in NEVER_COLLIDING
-    names = ROBOT.link_names
-    assert [(names[i], names[j]) for i, j in SELF_COLLISION_PAIRS] == [
-        ("base", "elbow"), ("base", "forearm"), ("base", "wrist")]
+    assert ROBOT.self_collision_pairs() == [  # the 21 pairs of seven links less the SRDF's 14
+        ("base", "elbow"), ("base", "forearm"), ("base", "wrist"), ("base", "hand_flange"),
+        ("shoulder", "forearm"), ("shoulder", "wrist"), ("shoulder", "hand_flange")]
+    assert [pair for pair in ROBOT.self_collision_pairs(tool=True) if "tool" in pair] == [
+        ("base", "tool"), ("shoulder", "tool"), ("upper_arm", "tool"), ("elbow", "tool"), ("forearm", "tool")]
 
 
 def test_a_pose_folding_the_forearm_into_the_base_fails_with_the_pair_named():
+    pinocchio = pytest.importorskip("pinocchio")
+    import coal
+
     folded = np.radians([0.0, 110.0, 140.0, 0.0, -120.0, 0.0])  # inside every range
     assert ROBOT.within_limits(folded)
     pose = ROBOT.fk(folded)
     check = check_path(ROBOT, [], [pose[:3, 3]], orientation=pose[:3, :3], start_q=folded)
     np.testing.assert_allclose(check.joints[0], folded, atol=1e-9)
-    assert not check.feasible and check.self_collision
+    assert not check.feasible and check.self_collision and check.min_self_clearance < 0
     assert "self-collision: the forearm meets the base" in check.reason
-    # the gap by brute force: both capsule axes sampled densely, minus the radii (60 and 35 mm)
-    base, forearm = ROBOT.link_segments(folded)[[0, 3]]
-    samples = np.linspace(0, 1, 1001)[:, None]
-    on_base, on_forearm = base[0] + samples * (base[1] - base[0]), forearm[0] + samples * (forearm[1] - forearm[0])
-    axis_gap = np.sqrt(((on_base[:, None] - on_forearm[None]) ** 2).sum(-1)).min()
-    assert check.min_self_clearance == pytest.approx(axis_gap - 60.0 - 35.0, abs=0.2)
+    # independently: pinocchio poses the maker's full meshes, and coal finds them touching
+    path = RV2F.urdf_path()
+    model = pinocchio.buildModelFromUrdf(str(path))
+    geometry = pinocchio.buildGeomFromUrdf(model, str(path), pinocchio.GeometryType.COLLISION,
+                                           package_dirs=[str(path.parent)])
+    data, geometry_data = model.createData(), geometry.createData()
+    pinocchio.updateGeometryPlacements(model, data, geometry, geometry_data, folded)
+    index = {obj.name.removeprefix("rv2fr_").rsplit("_", 1)[0]: k for k, obj in enumerate(geometry.geometryObjects)}
+    base, forearm = index["base"], index["forearm"]
+    result = coal.CollisionResult()
+    touching = coal.collide(geometry.geometryObjects[base].geometry,
+                            coal.Transform3s(geometry_data.oMg[base].rotation, geometry_data.oMg[base].translation),
+                            geometry.geometryObjects[forearm].geometry,
+                            coal.Transform3s(geometry_data.oMg[forearm].rotation,
+                                             geometry_data.oMg[forearm].translation),
+                            coal.CollisionRequest(), result)
+    assert touching
 
 
 def test_the_zero_pose_and_the_section_4_path_are_free_of_self_collision(arm_scene):

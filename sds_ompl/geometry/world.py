@@ -1,8 +1,9 @@
 """Everything derived from a set of obstacles, built once and handed to every consumer.
 
-A planning query needs the same obstacles in four layouts: the energy
+A planning query needs the same obstacles in several layouts: the energy
 network's packed arrays, the exact validity tests' world array, the
-clearance kernels' world, and (for cross-checks) FCL objects.  Each is built
+clearance kernels' world, coal shapes (the arm's link distances) and (for
+cross-checks) FCL objects.  Each is built
 here on first use from the one flattening
 (:func:`~sds_ompl.geometry.primitives.flatten_obstacles`) and kept, so a
 query builds each layout once however many planners and measurements use it.
@@ -23,6 +24,8 @@ from .shapes import Box, ConvexPolytope, Cylinder, MeshObstacle, Sphere
 
 if TYPE_CHECKING:
     import fcl
+
+    from .coal_shapes import CoalWorld
 
 __all__ = ["ObstacleGeometry"]
 
@@ -115,6 +118,13 @@ class ObstacleGeometry:
             radii = np.ascontiguousarray(clearance.bounding_radii[order])
             self._worlds[key] = (centers, radii, by_x, np.ascontiguousarray(centers[by_x, 0]))
         return self._worlds[key]
+
+    @cached_property
+    def coal(self) -> "CoalWorld":
+        """CoalWorld: the primitives as coal geometry (3-D), for convex-convex distances (the arm's links)."""
+        from .coal_shapes import coal_world  # noqa: PLC0415 - coal loads only for the arm's geometry
+
+        return coal_world(self.primitives)
 
     @cached_property
     def clearance(self) -> ClearanceWorld:

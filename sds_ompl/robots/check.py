@@ -4,8 +4,10 @@ The path is the tool point's path in the robot's base frame (mm).  It is sampled
 at each sample the flange must hold the tool point there with a fixed orientation.  One IK branch is chosen
 at the start (the solution nearest the zero pose, or nearest ``start_q``) and followed: each sample takes the
 solution nearest the previous joint angles, so a branch flip shows as a large joint step, which fails the
-check.  Every link capsule is measured against every obstacle with the exact closed-form distances of
-:mod:`sds_ompl.geometry.clearance` (the tests hold them against FCL's capsule distances).  The samples are
+check.  Each of the maker's seven links is measured against every obstacle as the convex pieces that hold its
+mesh (:mod:`sds_ompl.robots.link_model`; coal's GJK and EPA), the tool as a capsule with the exact closed forms
+of :mod:`sds_ompl.geometry.clearance`; the link pairs that the maker's SRDF does not call never-colliding, and
+the tool against the links it can reach, are measured against each other the same way.  The samples are
 timed rest to rest under the maker's joint velocity and acceleration limits (:mod:`sds_ompl.robots.timing`).
 The result keeps the tool, its radius and the orientation it was checked with, so that a program written
 from it (:func:`sds_ompl.robots.melfa.melfa_program`) carries the same tool.
@@ -22,12 +24,12 @@ from ..core.paths import check_points
 from ..geometry.clearance import ClearanceWorld, segment_distances
 from ..geometry.transforms import quaternion_to_matrix
 from ..geometry.world import ObstacleGeometry
-from .rv2f import POINTING_DOWN, RV2F, SELF_COLLISION_PAIRS
+from .rv2f import POINTING_DOWN, RV2F
 from .timing import timed_path
 
 __all__ = [
-    "ArmCheck", "check_path", "check_scene_path", "robot_for_scene", "densify", "link_clearances", "MAX_JOINT_STEP",
-    "ROBOTS",
+    "ArmCheck", "check_path", "check_scene_path", "robot_for_scene", "densify", "link_clearances",
+    "nearest_link_clearance", "MAX_JOINT_STEP", "ROBOTS",
 ]
 
 #: Largest joint change (rad) between neighbouring samples that counts as following one branch.
@@ -50,12 +52,13 @@ class ArmCheck:
     max_joint_step_rad : float
         Largest change of any joint between neighbouring samples.
     min_link_clearance : float
-        Smallest distance (mm) between any link capsule (or the tool's) and any obstacle (negative:
+        Smallest distance (mm) between any link (or the tool) and any obstacle (negative:
         penetration).
     link_collision : bool
     min_self_clearance : float
-        Smallest gap (mm) between two link capsules that the maker's SRDF does not call never-colliding
-        (:data:`sds_ompl.robots.rv2f.SELF_COLLISION_PAIRS`; negative: they overlap).
+        Smallest gap (mm) between two links that the maker's SRDF does not call never-colliding, or the
+        tool and a link it can reach (:meth:`sds_ompl.robots.rv2f.RV2F.self_collision_pairs`; negative:
+        they overlap).
     self_collision : bool
     traversal_time_s : float
         Time of the samples' motion, rest to rest, under the joints' velocity and acceleration limits
@@ -146,47 +149,64 @@ def densify(path: ArrayLike, resolution: float) -> tuple[NDArray[np.float64], ND
     return np.array(points), np.array(arc)
 
 
-def _obstacle_world(obstacles):
-    """The clearance world of a scene, an ObstacleGeometry, a ClearanceWorld or a sequence of shapes."""
+def _obstacle_geometry(obstacles) -> ObstacleGeometry:
+    """The obstacle geometry of a scene, an ObstacleGeometry or a sequence of shapes."""
     if isinstance(obstacles, ClearanceWorld):
-        return obstacles
+        raise TypeError("the arm's links need the obstacles' shapes: pass the scene or its ObstacleGeometry "
+                        "(scene.geometry), not a ClearanceWorld")
     geometry = getattr(obstacles, "geometry", None)
     if geometry is None:
         geometry = obstacles if isinstance(obstacles, ObstacleGeometry) else ObstacleGeometry(obstacles)
-    return geometry.clearance
+    return geometry
 
 
 def link_clearances(
-    robot: RV2F, obstacles, q: ArrayLike, tool: ArrayLike | None = None, tool_radius: float = 0.0
+    robot: RV2F, obstacles, q: ArrayLike, tool: ArrayLike | None = None, tool_radius: float = 0.0,
+    near_first: bool = False,
 ) -> NDArray[np.float64]:
-    """Distance (mm) from each link capsule (and the tool's) to the nearest obstacle, for joint angles ``q``.
+    """Distance (mm) from each of the maker's links (and the tool's capsule) to the nearest obstacle.
 
     Parameters
     ----------
     robot : RV2F
-    obstacles : Scene, ObstacleGeometry, ClearanceWorld or sequence of shapes
+    obstacles : Scene, ObstacleGeometry or sequence of shapes
     q : (..., 6) float
     tool : (3,) float or None
-        The tool point in the flange frame (mm); with it, a sixth capsule from the flange to the tool
-        point, of ``tool_radius``, is measured too (so the tool point itself is).
+        The tool point in the flange frame (mm); with it, a capsule from the flange to the tool point, of
+        ``tool_radius``, is measured too (so the tool point itself is).
     tool_radius : float
+    near_first : bool
+        Measure the links exactly only where a link may touch an obstacle, and for the smallest distance;
+        the other entries are lower bounds (the distance from the link's hull; see
+        :func:`sds_ompl.robots.link_model.evaluate_near_first`).  The path check uses it.
 
     Returns
     -------
-    clearances : (..., 5) or (..., 6) float
-        Negative where a capsule penetrates.
+    clearances : (..., 7) or (..., 8) float
+        One column per link of ``robot.link_names`` (then the tool); each is the distance from the link's
+        convex pieces, which hold its mesh, so never more than the real link's; negative: the deepest
+        penetration.
     """
-    world = _obstacle_world(obstacles)
-    segments = robot.link_segments(q)
-    radii = robot.link_radii
+    geometry = _obstacle_geometry(obstacles)
+    q = np.asarray(q, dtype=float)
+    flat = q.reshape(-1, 6)
+    poses = robot.link_poses(flat)
+    distances = robot.geometry.obstacle_distances(poses, geometry.coal, near_first=near_first)
     if tool is not None:
-        flange = robot.fk(q)
-        tip = np.einsum("...ij,j->...i", flange[..., :3, :3], np.asarray(tool, dtype=float)) + flange[..., :3, 3]
-        segments = np.concatenate([segments, np.stack([flange[..., :3, 3], tip], axis=-2)[..., None, :, :]], -3)
-        radii = np.append(radii, tool_radius)
-    flat = segments.reshape(-1, 2, 3)
-    distances = segment_distances(world, flat[:, 0], flat[:, 1]).reshape(segments.shape[:-2])
-    return distances - radii
+        flange = poses[:, -1]
+        tip = np.einsum("kij,j->ki", flange[:, :3, :3], np.asarray(tool, dtype=float)) + flange[:, :3, 3]
+        tool_distances = segment_distances(geometry.clearance, flange[:, :3, 3], tip) - tool_radius
+        distances = np.column_stack([distances, tool_distances])
+    return distances.reshape(*q.shape[:-1], distances.shape[-1])
+
+
+def nearest_link_clearance(robot: RV2F, obstacles, q: ArrayLike) -> NDArray[np.float64]:
+    """(...,) float: the smallest of :func:`link_clearances` (mm) of each configuration ``q`` (..., 6), measured
+    exactly only for the links whose hull could be nearest (the joint-space checker and energy use it)."""
+    geometry = _obstacle_geometry(obstacles)
+    q = np.asarray(q, dtype=float)
+    nearest = robot.geometry.nearest_obstacle_distance(robot.link_poses(q.reshape(-1, 6)), geometry.coal)
+    return nearest.reshape(q.shape[:-1])
 
 
 def _rotation(orientation):
@@ -265,7 +285,7 @@ def check_path(
     if check_points(path).shape[0] < 1:
         raise ValueError("the path has no waypoints")
     points, arc = densify(path, resolution)
-    world = _obstacle_world(scene_or_obstacles)
+    world = _obstacle_geometry(scene_or_obstacles)
     reference = np.zeros(6) if start_q is None else np.asarray(start_q, dtype=float)
     joints, reason, failure, reachable, within = [], "", None, True, True
     max_step = 0.0
@@ -294,7 +314,8 @@ def check_path(
         joints.append(chosen)
     joints = np.array(joints).reshape(-1, 6)
     kept = len(joints)
-    clearances = link_clearances(robot, world, joints, tool, tool_radius) if kept else np.zeros((0, 6))
+    clearances = link_clearances(robot, world, joints, tool, tool_radius, near_first=True) if kept else \
+        np.zeros((0, 8))
     per_sample = clearances.min(axis=1) if clearances.size else np.full(kept, np.inf)
     min_clearance = float(per_sample.min()) if kept else float("nan")
     colliding = np.flatnonzero(per_sample <= 0.0)
@@ -304,13 +325,14 @@ def check_path(
             link = (*robot.link_names, "tool")[int(np.argmin(clearances[first]))]
             reason = f"the {link} collides with an obstacle ({per_sample[first]:.2f} mm) at arc length {arc[first]:.1f}"
             failure = float(arc[first])
-    gaps = robot.self_clearances(joints) if kept else np.zeros((0, len(SELF_COLLISION_PAIRS)))
+    pairs = robot.self_collision_pairs(tool=bool(np.linalg.norm(tool) > 0))
+    gaps = robot.self_clearances(joints, tool, tool_radius, near_first=True) if kept else np.zeros((0, len(pairs)))
     self_colliding = np.flatnonzero(gaps.min(axis=1) <= 0.0) if kept else np.zeros(0, dtype=int)
     if len(self_colliding):
         first = int(self_colliding[0])
         if failure is None or arc[first] < failure:
-            one, other = SELF_COLLISION_PAIRS[int(np.argmin(gaps[first]))]
-            reason = (f"self-collision: the {robot.link_names[other]} meets the {robot.link_names[one]} "
+            one, other = pairs[int(np.argmin(gaps[first]))]
+            reason = (f"self-collision: the {other} meets the {one} "
                       f"({gaps[first].min():.2f} mm) at arc length {arc[first]:.1f}")
             failure = float(arc[first])
     timed = timed_path(joints, robot.limits)
@@ -328,7 +350,7 @@ ROBOTS = {"rv2f": RV2F}
 
 
 def robot_for_scene(scene) -> RV2F:
-    """The arm a scene's ``robot`` block names (with its link radii).
+    """The arm a scene's ``robot`` block names.
 
     Raises
     ------
@@ -338,7 +360,7 @@ def robot_for_scene(scene) -> RV2F:
     block = getattr(scene, "robot", None)
     if block is None:
         raise ValueError(f"{scene.source}: the scene has no robot block")
-    return ROBOTS[block["model"]](link_radii=block.get("link_radii"))
+    return ROBOTS[block["model"]]()
 
 
 def check_scene_path(scene, path: ArrayLike, resolution: float = 2.0) -> ArmCheck:

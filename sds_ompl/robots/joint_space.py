@@ -1,7 +1,7 @@
-"""The arm's joint space as an OMPL problem: the six joint ranges as bounds, link capsules against the scene.
+"""The arm's joint space as an OMPL problem: the six joint ranges as bounds, the maker's links against the scene.
 
-A configuration is valid when every joint is inside its range and every link capsule keeps a positive
-distance from every obstacle (exact closed forms, as in :mod:`sds_ompl.robots.check`).  Motions are checked
+A configuration is valid when every joint is inside its range and every link (the convex pieces that hold the
+maker's meshes, as in :mod:`sds_ompl.robots.check`) keeps a positive distance from every obstacle.  Motions are checked
 by OMPL's sampling validator at :data:`JOINT_RESOLUTION` rad.  SDS gets the links' clearance as its
 ``clearance_fn``, converted from mm to joint units by :data:`MM_PER_RADIAN` (about the arm's reach: a
 radian at J1 moves the wrist about half a metre).
@@ -13,7 +13,7 @@ from ompl import base as ob
 from ompl import geometric as og
 
 from ..planners.problem import bounded_space, set_state
-from .check import _obstacle_world, link_clearances
+from .check import _obstacle_geometry, nearest_link_clearance
 from .rv2f import RV2F
 
 __all__ = [
@@ -31,7 +31,7 @@ def arm_clearance_fn(robot: RV2F, world) -> "callable":
     """``(k, 6) rad -> (k,)``: the smallest link clearance of each configuration, in joint units (see the module)."""
 
     def clearance(q):
-        return link_clearances(robot, world, np.asarray(q, dtype=float)).min(axis=-1) / MM_PER_RADIAN
+        return nearest_link_clearance(robot, world, np.asarray(q, dtype=float)) / MM_PER_RADIAN
 
     return clearance
 
@@ -43,7 +43,7 @@ class ArmValidityChecker(ob.StateValidityChecker):
     ----------
     si : ompl.base.SpaceInformation
     robot : RV2F
-    world : sds_ompl.geometry.clearance.ClearanceWorld
+    world : sds_ompl.geometry.world.ObstacleGeometry
     """
 
     def __init__(self, si: ob.SpaceInformation, robot: RV2F, world) -> None:
@@ -55,11 +55,11 @@ class ArmValidityChecker(ob.StateValidityChecker):
 
     def isValid(self, state: "ob.State") -> bool:
         q = self._q(state)
-        return bool(self.robot.within_limits(q)) and bool(link_clearances(self.robot, self.world, q).min() > 0.0)
+        return bool(self.robot.within_limits(q)) and bool(nearest_link_clearance(self.robot, self.world, q) > 0.0)
 
     def clearance(self, state: "ob.State") -> float:
         """float: the smallest link clearance (mm), negative when a link penetrates."""
-        return float(link_clearances(self.robot, self.world, self._q(state)).min())
+        return float(nearest_link_clearance(self.robot, self.world, self._q(state)))
 
 
 def joint_space_setup(
@@ -76,7 +76,7 @@ def joint_space_setup(
     space = bounded_space(robot.lower, robot.upper)
     setup = og.SimpleSetup(space)
     si = setup.getSpaceInformation()
-    checker = ArmValidityChecker(si, robot, _obstacle_world(scene_or_obstacles))
+    checker = ArmValidityChecker(si, robot, _obstacle_geometry(scene_or_obstacles))
     setup.setStateValidityChecker(checker)
     si.setStateValidityCheckingResolution(JOINT_RESOLUTION / space.getMaximumExtent())
     start, goal = space.allocState(), space.allocState()

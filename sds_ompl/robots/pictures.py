@@ -81,5 +81,5 @@ def animate_arm(robot: RV2F, scene, check: ArmCheck, target, frames: int = 40) -
 
 
 def _arm_chain(robot, q):
-    segments = robot.link_segments(q)
-    return np.vstack([segments[0, 0], segments[:, 1]])
+    """(8, 3) float: the base origin, then each joint frame's origin (the arm's skeleton)."""
+    return robot.link_poses(q)[:, :3, 3]

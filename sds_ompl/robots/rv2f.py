@@ -19,27 +19,30 @@ centre fixes J1 (two shoulder branches) and J2, J3 (two elbow branches); the wri
 Euler triple (two wrist branches); J1, J4 and J6 have ranges wider than a turn, so each branch can appear
 once more shifted by a full turn.
 
-The link capsules are this package's estimate of the arm's outline, not the maker's CAD: radius 60 mm
-round the base column, 45 mm along the upper arm (J2 to J3), 40 mm across the elbow (J3 to J4) and 35 mm
-along the forearm (J4 to J5), 30 mm over the wrist (J5 to the flange).  They are a parameter
-(``link_radii``), so a user with the real dimensions can set them.
+The links' outline is the maker's: its seven STL meshes (``maker/meshes``, Apache 2.0, see ``maker/SOURCE.md``),
+as convex pieces that hold every point of them (:mod:`sds_ompl.robots.link_model`).  Each mesh is in its
+link's frame: the base in the base frame, the shoulder in J1's, the upper arm in J2's, and so on to the hand
+flange in J6's (:meth:`RV2F.link_poses`).
 """
 
 import itertools
 from dataclasses import dataclass
 from importlib import resources
+from pathlib import Path
 from xml.etree import ElementTree
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..geometry.segments import segment_segment_distances
+from .link_model import MAKER_MESH_LINKS, ArmGeometry, tool_piece
 from .timing import MAKER_LIMITS
 
 __all__ = ["Joint", "RV2F", "POINTING_DOWN", "rotation_y", "rotation_z", "NEVER_COLLIDING", "SELF_COLLISION_PAIRS",
-           "MAKER_LINKS"]
+           "TOOL_COLLISION_LINKS", "MAKER_MESH_LINKS"]
 
 _TURN = 2 * np.pi
+#: The maker's URDF, its mesh paths made relative to it (``maker/SOURCE.md``).
+URDF_FILE = "maker/rv2fr.urdf"
 
 #: The flange pointing straight down: its z axis along the base's -z (a half turn about the base x axis).
 POINTING_DOWN = np.array([[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, -1.0]])
@@ -82,21 +85,6 @@ _JOINTS = (
     Joint("J6", (0.0, 0.0, 70.0), "z", *_degrees(-360, 360, 720)),
 )
 
-#: Capsules of the links, each ``(name, k, start, end)`` with the axis end points in joint k's frame (J1 .. J6
-#: are 1 .. 6): the base column, upper arm, elbow, forearm and wrist, each from its joint to the next.
-_LINKS = (
-    ("base", 1, (0.0, 0.0, 0.0), (0.0, 0.0, 295.0)),
-    ("upper_arm", 2, (0.0, 0.0, 0.0), (0.0, 0.0, 230.0)),
-    ("elbow", 3, (0.0, 0.0, 0.0), (-50.0, 0.0, 0.0)),
-    ("forearm", 4, (0.0, 0.0, 0.0), (0.0, 0.0, 270.0)),
-    ("wrist", 5, (0.0, 0.0, 0.0), (0.0, 0.0, 70.0)),
-)
-_LINK_RADII = (60.0, 45.0, 40.0, 35.0, 30.0)
-#: The maker's links (its SRDF's names without the ``rv2fr_`` prefix) that each capsule stands for.
-MAKER_LINKS = {"base": ("base", "shoulder"), "upper_arm": ("upper_arm",), "elbow": ("elbow",),
-               "forearm": ("forearm",), "wrist": ("wrist", "hand_flange")}
-
-
 def _never_colliding(srdf_text):
     """The SRDF's ``disable_collisions`` pairs, as frozensets of link names without the ``rv2fr_`` prefix."""
     root = ElementTree.fromstring(srdf_text)
@@ -105,23 +93,18 @@ def _never_colliding(srdf_text):
 
 
 def _self_collision_pairs(never):
-    """Capsule pairs to check: not the same or neighbouring capsules (they share a joint), and standing for at
-    least one pair of the maker's links that its SRDF does not call never-colliding."""
-    names = [name for name, *_ in _LINKS]
-    pairs = []
-    for i, j in itertools.combinations(range(len(names)), 2):
-        if j - i < 2:
-            continue
-        maker_pairs = {frozenset((a, b)) for a in MAKER_LINKS[names[i]] for b in MAKER_LINKS[names[j]]}
-        if maker_pairs - never:
-            pairs.append((i, j))
-    return tuple(pairs)
+    """Index pairs of :data:`MAKER_MESH_LINKS` that the SRDF does not call never-colliding."""
+    return tuple((i, j) for i, j in itertools.combinations(range(len(MAKER_MESH_LINKS)), 2)
+                 if frozenset((MAKER_MESH_LINKS[i], MAKER_MESH_LINKS[j])) not in never)
 
 
 #: Pairs of the maker's links that its SRDF says never collide (``sds_ompl/robots/maker/rv2fr.srdf``).
 NEVER_COLLIDING = _never_colliding(resources.files(__package__).joinpath("maker/rv2fr.srdf").read_text())
-#: Index pairs of the capsules checked against each other (:meth:`RV2F.self_clearances`).
+#: Index pairs of the links (:data:`MAKER_MESH_LINKS`) checked against each other (:meth:`RV2F.self_clearances`).
 SELF_COLLISION_PAIRS = _self_collision_pairs(NEVER_COLLIDING)
+#: The links a tool on the flange is checked against: all but the wrist and the flange it is mounted on.
+TOOL_COLLISION_LINKS = tuple(index for index, name in enumerate(MAKER_MESH_LINKS)
+                             if name not in ("wrist", "hand_flange"))
 
 
 def rotation_z(angles: ArrayLike) -> NDArray[np.float64]:
@@ -146,33 +129,32 @@ _ROTATIONS = {"y": rotation_y, "z": rotation_z}
 class RV2F:
     """The RV-2F-D arm (see the module text for the data and where it comes from).
 
-    Parameters
-    ----------
-    link_radii : sequence of 5 float or None
-        Capsule radii (mm) of the base column, upper arm, elbow, forearm and wrist.
-
     Attributes
     ----------
     joints : tuple of Joint
     lower, upper, max_speed : (6,) float
     limits : sds_ompl.robots.timing.JointLimits
         The maker's velocity (``max_speed`` again) and acceleration limits, from its ``joint_limits.yaml``.
+    link_names : tuple of str
+        The maker's seven links, base to flange (:data:`MAKER_MESH_LINKS`).
+    geometry : sds_ompl.robots.link_model.ArmGeometry
+        Their convex pieces (loaded on first use).
     """
 
     name = "rv2f"
+    link_names = MAKER_MESH_LINKS
 
-    def __init__(self, link_radii: ArrayLike | None = None) -> None:
+    def __init__(self) -> None:
         self.joints = _JOINTS
         self.lower = np.array([joint.lower for joint in _JOINTS])
         self.upper = np.array([joint.upper for joint in _JOINTS])
         self.max_speed = np.array([joint.max_speed for joint in _JOINTS])
         self.limits = MAKER_LIMITS
         self._bounds = ((self.lower - 1e-9).tolist(), (self.upper + 1e-9).tolist())
-        radii = np.array(_LINK_RADII if link_radii is None else link_radii, dtype=float)
-        if radii.shape != (len(_LINKS),) or not np.all(radii > 0):
-            raise ValueError(f"link_radii must be {len(_LINKS)} positive radii (mm), got {radii.tolist()}")
-        self.link_radii = radii
-        self.link_names = tuple(name for name, *_ in _LINKS)
+
+    @property
+    def geometry(self) -> ArmGeometry:
+        return ArmGeometry.shipped()
 
     # -- kinematics --------------------------------------------------------------------------------------
 
@@ -273,29 +255,58 @@ class RV2F:
 
     # -- geometry ----------------------------------------------------------------------------------------
 
-    def link_segments(self, q: ArrayLike) -> NDArray[np.float64]:
-        """(..., 5, 2, 3) float: each link capsule's axis end points in the base frame (mm)."""
+    def link_poses(self, q: ArrayLike) -> NDArray[np.float64]:
+        """(..., 7, 4, 4) float: ``link2base`` of the maker's seven links (:attr:`link_names`) for joint angles
+        ``q`` (..., 6): the base's identity, then J1 .. J6's frames (mm)."""
         frames = self.link_frames(q)
-        segments = []
-        for _, joint, start, end in _LINKS:
-            pose = frames[..., joint - 1, :, :]
-            ends = np.stack([np.asarray(start), np.asarray(end)])  # (2, 3)
-            segments.append(np.einsum("...ij,kj->...ki", pose[..., :3, :3], ends) + pose[..., None, :3, 3])
-        return np.stack(segments, axis=-3)
+        base = np.broadcast_to(np.eye(4), (*frames.shape[:-3], 1, 4, 4))
+        return np.concatenate([base, frames], axis=-3)
 
-    def self_clearances(self, q: ArrayLike) -> NDArray[np.float64]:
-        """(..., P) float: the gap (mm) between the capsules of each pair of :data:`SELF_COLLISION_PAIRS`
-        (negative: they overlap), for joint angles ``q`` (..., 6)."""
-        segments = self.link_segments(q)
-        first, second = np.array(SELF_COLLISION_PAIRS).T
-        distances = segment_segment_distances(segments[..., first, 0, :], segments[..., first, 1, :],
-                                              segments[..., second, 0, :], segments[..., second, 1, :])
-        return distances - self.link_radii[first] - self.link_radii[second]
+    def self_clearances(self, q: ArrayLike, tool: ArrayLike | None = None, tool_radius: float = 0.0,
+                        near_first: bool = False) -> NDArray[np.float64]:
+        """The gap (mm) between the links of each pair of :data:`SELF_COLLISION_PAIRS` (negative: they overlap).
+
+        Parameters
+        ----------
+        q : (..., 6) float
+        tool : (3,) float or None
+            With a tool point (flange frame, mm) of nonzero length, the tool's capsule of ``tool_radius``
+            is measured against each link of :data:`TOOL_COLLISION_LINKS` as well.
+        near_first : bool
+            Measure exactly only every possible overlap and the smallest gap; the other entries are lower
+            bounds (:func:`sds_ompl.robots.link_model.evaluate_near_first`).
+
+        Returns
+        -------
+        gaps : (..., P) float
+            One column per pair of :meth:`self_collision_pairs`, in its order.
+        """
+        q = np.asarray(q, dtype=float)
+        poses = self.link_poses(q.reshape(-1, 6))
+        geometry, pairs = self.geometry, list(SELF_COLLISION_PAIRS)
+        if tool is not None and np.linalg.norm(tool) > 0:
+            geometry = geometry.with_link(tool_piece(tool, tool_radius))
+            poses = np.concatenate([poses, poses[:, -1:]], axis=1)
+            pairs += [(index, len(MAKER_MESH_LINKS)) for index in TOOL_COLLISION_LINKS]
+        gaps = geometry.pair_distances(poses, pairs, near_first=near_first)
+        return gaps.reshape(*q.shape[:-1], len(pairs))
+
+    @staticmethod
+    def self_collision_pairs(tool: bool = False) -> list[tuple[str, str]]:
+        """list of (str, str): the link pairs :meth:`self_clearances` measures, by name (``"tool"``: the tool)."""
+        pairs = [(MAKER_MESH_LINKS[i], MAKER_MESH_LINKS[j]) for i, j in SELF_COLLISION_PAIRS]
+        return pairs + ([(MAKER_MESH_LINKS[index], "tool") for index in TOOL_COLLISION_LINKS] if tool else [])
+
+    @staticmethod
+    def urdf_path() -> Path:
+        """Path: the maker's URDF as the package ships it (``maker/rv2fr.urdf``), its meshes beside it in
+        ``meshes/``; pinocchio finds them with ``package_dirs=[urdf_path().parent]``."""
+        return Path(str(resources.files(__package__).joinpath(URDF_FILE)))
 
     @staticmethod
     def urdf() -> str:
-        """str: the arm as a URDF document (``sds_ompl/robots/rv2f.urdf``), for ROS tools."""
-        return resources.files(__package__).joinpath("rv2f.urdf").read_text()
+        """str: the maker's URDF document (:meth:`urdf_path`), metres and radians, for ROS tools."""
+        return resources.files(__package__).joinpath(URDF_FILE).read_text()
 
 
 def _rz(angle):

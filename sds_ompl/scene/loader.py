@@ -102,7 +102,7 @@ class Scene:
     description : str
     robot : dict or None
         The ``robot`` block: ``model``, ``tool`` (3,) mm, ``orientation`` (3, 3) ``tool2base`` and
-        ``link_radii`` (or None), see :mod:`sds_ompl.robots`.
+        ``tool_radius`` (mm), see :mod:`sds_ompl.robots`.
     """
 
     name: str
@@ -281,7 +281,6 @@ def _robot_block(block, units, source):
         "model": block["model"],
         "tool": np.array(block.get("tool", (0.0, 0.0, 0.0)), dtype=float),
         "orientation": matrix,
-        "link_radii": None if "link_radii" not in block else np.array(block["link_radii"], dtype=float),
         "tool_radius": float(block.get("tool_radius", 0.0)),
     }
 

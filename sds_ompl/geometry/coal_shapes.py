@@ -1,0 +1,91 @@
+"""Obstacles as ``coal`` geometry, for distances between convex solids (the arm's link pieces and a scene).
+
+``coal`` (the maintained successor of hpp-fcl, a dependency of pinocchio) measures convex-convex distance with
+GJK and penetration depth with EPA.  Unlike python-fcl 0.7 (see :mod:`.fcl_check`) its ``Convex`` distance is right
+outside slanted faces: a ball of radius 0.1 at (2/3, 2/3, 2/3) from the unit corner tetrahedron is 0.4774 away in
+both coal and the closed form (``tests/test_arm_geometry.py``).
+"""
+
+from collections.abc import Iterable
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .primitives import Primitive
+from .transforms import quaternion_to_matrix
+
+__all__ = ["CoalWorld", "coal_world", "coal_convex", "require_coal"]
+
+
+def require_coal():
+    """The ``coal`` module, or an ImportError that says how to install it."""
+    try:
+        import coal  # noqa: PLC0415 - loaded on first use: only the arm's geometry needs it
+    except ImportError as error:  # pragma: no cover - coal is a dependency; this names it if it went missing
+        raise ImportError("the arm's link geometry needs coal: pip install coal") from error
+    return coal
+
+
+def coal_convex(points: ArrayLike):
+    """coal.ConvexBase: the convex hull of ``points`` (k, 3), with its vertex neighbours (fast support queries)."""
+    coal = require_coal()
+    vertices = coal.StdVec_Vec3s()
+    for point in np.asarray(points, dtype=float):
+        vertices.append(point)
+    return coal.Convex.convexHull(vertices, False, None)
+
+
+class CoalWorld(NamedTuple):
+    """A set of obstacles as coal geometry, with the spheres that bound them.
+
+    Attributes
+    ----------
+    shapes : tuple of coal.CollisionGeometry
+    transforms : tuple of coal.Transform3s
+        Each shape's ``shape2world``.
+    centers : (n, 3) float
+        Centres of spheres that hold each shape.
+    radii : (n,) float
+    owners : (n,) int
+        The scene obstacle each shape belongs to.
+    """
+
+    shapes: tuple
+    transforms: tuple
+    centers: NDArray[np.float64]
+    radii: NDArray[np.float64]
+    owners: NDArray[np.int64]
+
+
+def coal_world(primitives: Iterable[Primitive]) -> CoalWorld:
+    """CoalWorld: boxes, spheres, cylinders and convex pieces as coal shapes (3-D obstacles only)."""
+    coal = require_coal()
+    shapes, transforms, centers, radii, owners = [], [], [], [], []
+    for owner, shape in primitives:
+        if shape.kind == "box":
+            geometry = coal.Box(*map(float, shape.size))
+            transform = coal.Transform3s(np.asarray(shape.matrix, dtype=float), np.asarray(shape.center, dtype=float))
+            center, radius = shape.center, 0.5 * float(np.linalg.norm(shape.size))
+        elif shape.kind == "sphere":
+            geometry = coal.Sphere(float(shape.radius))
+            transform = coal.Transform3s(np.eye(3), np.asarray(shape.center, dtype=float))
+            center, radius = shape.center, float(shape.radius)
+        elif shape.kind == "cylinder":  # coal's cylinder: axis +z, centred on its origin, as FCL's
+            geometry = coal.Cylinder(float(shape.radius), float(shape.height))
+            transform = coal.Transform3s(quaternion_to_matrix(shape.rotation), np.asarray(shape.center, dtype=float))
+            center, radius = shape.center, float(np.hypot(shape.radius, 0.5 * shape.height))
+        elif shape.kind == "convex":
+            points = np.asarray(shape.hull_vertices, dtype=float)
+            geometry, transform = coal_convex(points), coal.Transform3s()
+            center = 0.5 * (points.min(axis=0) + points.max(axis=0))
+            radius = float(np.linalg.norm(points - center, axis=1).max())
+        else:
+            raise ValueError(f"coal_world takes 3-D boxes, spheres, cylinders and convex pieces, not {shape.kind!r}")
+        shapes.append(geometry)
+        transforms.append(transform)
+        centers.append(np.asarray(center, dtype=float))
+        radii.append(radius)
+        owners.append(owner)
+    return CoalWorld(tuple(shapes), tuple(transforms), np.array(centers, dtype=float).reshape(-1, 3),
+                     np.array(radii, dtype=float), np.array(owners, dtype=np.int64))
