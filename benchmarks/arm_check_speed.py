@@ -1,0 +1,70 @@
+"""How fast the arm is checked on the maker's link geometry: configurations a second.
+
+On ``scenes/paper_rv2f_cylinder.yaml``: the whole path check (``check_scene_path``: IK, the links and tool
+against the cylinder, self-collision, timing) of the SDS tool path, and the distance calls on their own over
+``--configurations`` random configurations inside the joint ranges:
+
+- ``link_clearances``: every link's exact distance to the obstacles (7 a configuration);
+- ``link_clearances(near_first=True)``: as the check measures them (exact where a link's hull could touch
+  the obstacle, and for the minimum; hull distances elsewhere);
+- ``nearest_link_clearance``: the smallest link distance of each configuration (the joint-space validity
+  checker and energy);
+- ``self_clearances`` exact, and ``near_first`` as the check measures them.
+
+Each is timed ``--repeats`` times after a warm-up; the script prints the medians.
+"""
+
+import argparse
+import time
+from pathlib import Path
+
+import numpy as np
+
+from sds_ompl.bench.query import plan, quiet_ompl
+from sds_ompl.robots import RV2F, check_scene_path, link_clearances
+from sds_ompl.robots.check import nearest_link_clearance
+from sds_ompl.scene import load_scene
+from sds_ompl.shutdown import exit_now
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def median_seconds(work, repeats):
+    work()  # warm-up: loads the pieces, builds the obstacles' coal shapes
+    times = []
+    for _ in range(repeats):
+        started = time.perf_counter()
+        work()
+        times.append(time.perf_counter() - started)
+    return float(np.median(times))
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--configurations", type=int, default=200, help="random configurations (default 200)")
+    parser.add_argument("--repeats", type=int, default=5, help="timed repeats after a warm-up (default 5)")
+    args = parser.parse_args(argv)
+    quiet_ompl()
+    scene = load_scene(REPO / "scenes" / "paper_rv2f_cylinder.yaml")
+    robot = RV2F()
+    path = plan(scene, "sds")["path"]
+    samples = len(check_scene_path(scene, path).arc)
+    q = np.random.default_rng(0).uniform(robot.lower, robot.upper, (args.configurations, 6))
+    cases = [
+        (f"check_scene_path, the SDS path ({samples} samples)", samples, lambda: check_scene_path(scene, path)),
+        ("link_clearances, exact", len(q), lambda: link_clearances(robot, scene, q)),
+        ("link_clearances, near_first", len(q), lambda: link_clearances(robot, scene, q, near_first=True)),
+        ("nearest_link_clearance", len(q), lambda: nearest_link_clearance(robot, scene, q)),
+        ("self_clearances, exact", len(q), lambda: robot.self_clearances(q)),
+        ("self_clearances, near_first", len(q), lambda: robot.self_clearances(q, near_first=True)),
+    ]
+    print("| call | configurations | median s | configurations a second |")
+    print("|---|---|---|---|")
+    for name, count, work in cases:
+        seconds = median_seconds(work, args.repeats)
+        print(f"| {name} | {count} | {seconds:.3f} | {count / seconds:,.0f} |", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    exit_now(main())
