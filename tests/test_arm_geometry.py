@@ -136,7 +136,7 @@ def test_coal_is_right_outside_a_slanted_face():
     assert distance == pytest.approx((2.0 - 1.0) / np.sqrt(3.0) - 0.1, abs=1e-9)  # by hand: the face x+y+z=1
 
 
-@pytest.mark.parametrize("link", ["upper_arm", "elbow", "forearm", "wrist", "shoulder"])
+@pytest.mark.parametrize("link", MAKER_MESH_LINKS)
 def test_a_ball_one_millimetre_inside_a_real_link_fails_the_check(link, full_meshes):
     q = np.radians([20.0, 30.0, 90.0, 10.0, 40.0, 0.0])
     pose = ROBOT.fk(q)
@@ -146,10 +146,12 @@ def test_a_ball_one_millimetre_inside_a_real_link_fails_the_check(link, full_mes
     vertex = int(np.argmax(mesh.vertices @ np.array([0.3, 1.0, 0.2])))  # a vertex on the outside, seen from +y
     normal = mesh.vertex_normals[vertex]
     inside = link2base[:3, :3] @ (mesh.vertices[vertex] - 1.0 * normal) + link2base[:3, 3]
-    check = check_path(ROBOT, [Sphere(tuple(inside), 2.0)], [pose[:3, 3]], orientation=pose[:3, :3], start_q=q)
+    ball = Sphere(tuple(inside), 2.0)
+    check = check_path(ROBOT, [ball], [pose[:3, 3]], orientation=pose[:3, :3], start_q=q)
     np.testing.assert_allclose(check.joints[0], q, atol=1e-9)
     assert not check.feasible and check.link_collision
     assert check.reason.startswith("the ") and "collides with an obstacle" in check.reason
+    assert link_clearances(ROBOT, [ball], q)[index] < 0  # and it is this link that meets it
 
 
 def test_a_ball_17_mm_clear_of_every_link_passes(pinocchio_arm):
