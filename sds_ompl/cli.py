@@ -10,12 +10,13 @@ import json
 import os
 import re
 import sys
+import warnings
 from collections.abc import Sequence
 from pathlib import Path
 from typing import NoReturn
 
 from .core.paths import straight_line
-from .errors import InputError, SceneError
+from .errors import InputError, MeshWarning, SceneError
 from .files import COORDINATE_LIMIT, read_points_csv, write_points_csv, write_text_atomic
 from .scene import load_scene, scene_schema
 from .shutdown import exit_now
@@ -39,6 +40,14 @@ MAX_NODES = 1_000_000
 MAX_STEP = 1e9
 MAX_RANDOM_OBSTACLES = 10_000
 MAX_JOINT_ANGLE = 1e4  # rad or degrees: J6, the widest joint, turns two turns; ten thousand means a typo
+
+
+def _program_name(text):
+    from .robots.melfa import PROGRAM_NAME  # noqa: PLC0415 - the arm loads only for arm commands
+
+    if not re.fullmatch(PROGRAM_NAME, text):
+        raise argparse.ArgumentTypeError(f"--name must be 1 to 64 printable characters, no line break, got {text!r}")
+    return text
 
 
 def _scene_name(text):
@@ -450,7 +459,8 @@ def build_parser() -> argparse.ArgumentParser:
     arm_melfa.add_argument("scene", metavar="SCENE")
     arm_melfa.add_argument("path", metavar="PATH.csv")
     arm_melfa.add_argument("--out", required=True, metavar="FILE.prg", help="the program to write")
-    arm_melfa.add_argument("--name", default="SDS", help="the program's name in its comments (default SDS)")
+    arm_melfa.add_argument("--name", default="SDS", type=_program_name,
+                           help="the program's name in its comments (default SDS; printable, no line break)")
     arm_melfa.set_defaults(handler=_cmd_arm_melfa)
     arm_fk = arm_commands.add_parser("fk", help="flange pose of six joint angles")
     arm_fk.add_argument("q", nargs="+", metavar="Q", help="six joint angles, J1 to J6",
@@ -505,11 +515,19 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _one_line_warning(message, category, filename, lineno, file=None, line=None):
+    """Print a warning as the command's own one line (not Python's file:line form)."""
+    print(f"sds-ompl: warning: {message}", file=sys.stderr)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status."""
     args = build_parser().parse_args(argv)
     try:
-        return args.handler(args)
+        with warnings.catch_warnings():
+            warnings.simplefilter("always", MeshWarning)
+            warnings.showwarning = _one_line_warning
+            return args.handler(args)
     except InputError as error:
         print(f"sds-ompl: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT

@@ -2,7 +2,7 @@
 
 import os
 
-__all__ = ["InputError", "SceneError"]
+__all__ = ["InputError", "SceneError", "MeshWarning"]
 
 
 class InputError(ValueError):
@@ -29,3 +29,8 @@ class InputError(ValueError):
 
 class SceneError(InputError):
     """A scene file is invalid."""
+
+
+class MeshWarning(UserWarning):
+    """A mesh file was loaded on an assumption (an open body that looks like a solid with holes, a closed body
+    wound inconsistently); the message names the file, the body and what was assumed."""

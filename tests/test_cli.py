@@ -302,6 +302,8 @@ BAD_INPUTS = [
     ("clearance: missing path", ["clearance", CUBOID, "{missing}"]),
     ("clearance: short CSV row", ["clearance", CUBOID, "{bad_csv}"]),
     ("arm check: no robot block", ["arm", "check", CUBOID, "{good_csv}"]),
+    ("arm melfa: a name with a line break", ["arm", "melfa", str(SCENES / "paper_rv2f_cylinder.yaml"), "{good_csv}",
+                                              "--out", "{folder}/p.prg", "--name", "bad\nname"]),
     ("arm fk: five angles", ["arm", "fk", "0", "0", "0", "0", "0"]),
     ("arm fk: seven angles", ["arm", "fk", "0", "0", "0", "0", "0", "0", "0"]),
     ("arm fk: not a number", ["arm", "fk", "a", "0", "0", "0", "0", "0"]),

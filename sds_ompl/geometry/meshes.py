@@ -1,9 +1,19 @@
 """Mesh obstacles: loading through trimesh and cached convex decomposition.
 
-The energy model (eqs. 1-5) and FCL's penetration queries both need convex
-solids, so a non-convex mesh is split into convex pieces with CoACD.  The
-split takes seconds, so the pieces are cached, keyed by the mesh file's bytes
-and the decomposition settings.  They are looked up first beside the mesh
+The energy model (eqs. 1-5) and the exact checks need convex pieces.  A mesh
+file is first split into its connected bodies (a triangle soup of 300 boxes is
+300 bodies), and each body becomes pieces by what it is:
+
+- a closed convex body is one piece, its hull;
+- a closed non-convex body is split into convex pieces by CoACD;
+- an open surface (a wall of two triangles, a shell) stays a surface: each of
+  its planar convex patches (coplanar neighbouring triangles whose union is
+  convex; else each triangle) becomes a thin slab, ``SURFACE_THICKNESS`` of
+  the mesh's diagonal thick, centred on the patch, so that a segment crossing
+  the surface collides and the energy sees a wall.
+
+CoACD takes seconds a body, so the decomposition is cached, keyed by the mesh
+file's bytes and the decomposition settings.  They are looked up first beside the mesh
 (``arch.stl.convex.npz``, which lets a repository ship them, see
 :func:`write_cache_beside`), then in the user cache (``$SDS_OMPL_CACHE`` or
 ``~/.cache/sds_ompl``), which is where new decompositions are written, so that
@@ -12,7 +22,9 @@ loading a scene never adds files to the user's mesh folders.
 
 import contextlib
 import hashlib
+import json
 import os
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -25,8 +37,11 @@ if TYPE_CHECKING:
 __all__ = [
     "MESH_SEAM_CLOSURE",
     "DECOMPOSITION_THRESHOLD",
+    "SURFACE_THICKNESS",
+    "MeshDecomposition",
     "load_mesh_file",
     "user_cache_dir",
+    "decompose_mesh",
     "convex_pieces",
     "write_cache_beside",
 ]
@@ -34,7 +49,11 @@ __all__ = [
 #: CoACD concavity threshold; lower gives more, tighter pieces.
 DECOMPOSITION_THRESHOLD = 0.05
 _DECOMPOSITION_SEED = 0
-_CACHE_FORMAT = 1
+_CACHE_FORMAT = 2
+#: Thickness of the slab that stands for an open surface's patch, as a share of the mesh's diagonal.
+SURFACE_THICKNESS = 1e-4
+#: An open body with at most this share of its edges on its boundary looks like a solid with holes.
+_NEARLY_CLOSED = 0.05
 
 
 #: How far each convex piece of a mesh is grown, as a share of the mesh's diagonal, so that neighbouring
@@ -90,8 +109,32 @@ def _beside(path):
 
 def _cache_key(path):
     digest = hashlib.sha256(Path(path).read_bytes())
-    digest.update(f"coacd:{DECOMPOSITION_THRESHOLD}:{_DECOMPOSITION_SEED}:{_CACHE_FORMAT}".encode())
+    digest.update(f"coacd:{DECOMPOSITION_THRESHOLD}:{_DECOMPOSITION_SEED}:{SURFACE_THICKNESS}:{_CACHE_FORMAT}".encode())
     return digest.hexdigest()
+
+
+@dataclass
+class MeshDecomposition:
+    """What a mesh file became, in the file's own frame.
+
+    Attributes
+    ----------
+    pieces : list of (m_i, 3) float
+        Vertices of each convex piece.
+    seamed : (p,) bool
+        Whether each piece is one of several CoACD pieces of one body (they leave seams between them, which the
+        loader closes by growing them by ``MESH_SEAM_CLOSURE``).
+    solid_bodies, surface_bodies : int
+        How many connected bodies are closed (solid) and open (surfaces).
+    notes : list of str
+        What was assumed about bodies that are neither a clean solid nor a clean surface.
+    """
+
+    pieces: list
+    seamed: NDArray[np.bool_]
+    solid_bodies: int
+    surface_bodies: int
+    notes: list = field(default_factory=list)
 
 
 def _read_cache(cache_file, key):
@@ -99,43 +142,104 @@ def _read_cache(cache_file, key):
         with np.load(cache_file, allow_pickle=False) as data:
             if str(data["key"]) != key:
                 return None
-            counts = data["counts"]
-            stacked = data["vertices"]
+            counts, stacked = data["counts"], data["vertices"]
+            seamed, bodies, notes = data["seamed"], data["bodies"], json.loads(str(data["notes"]))
     except (OSError, KeyError, ValueError):
         return None
-    return np.split(stacked, np.cumsum(counts)[:-1])
+    return MeshDecomposition(np.split(stacked, np.cumsum(counts)[:-1]), seamed.astype(bool), int(bodies[0]),
+                             int(bodies[1]), notes)
 
 
-def _write_cache(cache_file, key, pieces):
+def _write_cache(cache_file, key, decomposition):
     cache_file.parent.mkdir(parents=True, exist_ok=True)
     temporary = cache_file.with_name(cache_file.name + f".{os.getpid()}.tmp.npz")
     np.savez(
         temporary,
         key=np.array(key),
-        counts=np.array([len(piece) for piece in pieces]),
-        vertices=np.concatenate(pieces),
+        counts=np.array([len(piece) for piece in decomposition.pieces]),
+        vertices=np.concatenate(decomposition.pieces),
+        seamed=np.asarray(decomposition.seamed, dtype=bool),
+        bodies=np.array([decomposition.solid_bodies, decomposition.surface_bodies]),
+        notes=np.array(json.dumps(decomposition.notes)),
     )
     os.replace(temporary, cache_file)  # atomic: a reader never sees half a file
 
 
-def _decompose(mesh):
-    if mesh.is_convex:
-        return [np.asarray(mesh.vertices, dtype=float)]
-    import coacd  # noqa: PLC0415 - CoACD loads only when a mesh is not in the cache
+def _coacd_pieces(body):
+    import coacd  # noqa: PLC0415 - CoACD loads only when a closed non-convex body is not in the cache
 
     coacd.set_log_level("error")
     parts = coacd.run_coacd(
-        coacd.Mesh(np.asarray(mesh.vertices), np.asarray(mesh.faces)),
+        coacd.Mesh(np.asarray(body.vertices), np.asarray(body.faces)),
         threshold=DECOMPOSITION_THRESHOLD,
         seed=_DECOMPOSITION_SEED,
     )
     return [np.asarray(vertices, dtype=float) for vertices, _ in parts]
 
 
+def _surface_slabs(body, thickness):
+    """Vertices (2m, 3) of the slab of each planar convex patch of an open body: the patch moved half the
+    thickness out along its normal and half in."""
+    facet_of = np.full(len(body.faces), -1)
+    patches = []
+    for facet in body.facets:  # coplanar neighbouring triangles; a convex union is one patch
+        corners = body.vertices[np.unique(body.faces[facet])]
+        normal = body.face_normals[facet[0]]
+        in_plane = corners - corners.mean(axis=0)
+        basis = np.linalg.svd(in_plane)[2][:2]
+        from scipy.spatial import ConvexHull  # noqa: PLC0415
+
+        hull_area = ConvexHull(in_plane @ basis.T).volume  # a 2-D hull's "volume" is its area
+        if abs(hull_area - body.area_faces[facet].sum()) <= 1e-9 * max(hull_area, 1e-300):
+            facet_of[facet] = len(patches)
+            patches.append((corners, normal))
+    for face in np.flatnonzero(facet_of < 0):
+        patches.append((body.vertices[body.faces[face]], body.face_normals[face]))
+    half = 0.5 * thickness
+    return [np.concatenate([corners + half * normal, corners - half * normal]) for corners, normal in patches]
+
+
+def decompose_mesh(mesh: "trimesh.Trimesh") -> MeshDecomposition:
+    """MeshDecomposition: a mesh split into bodies, each body into convex pieces by what it is (module text)."""
+    bodies = mesh.split(only_watertight=False)
+    thickness = SURFACE_THICKNESS * float(np.linalg.norm(mesh.extents))
+    pieces, seamed, notes = [], [], []
+    solids = surfaces = 0
+    for number, body in enumerate(bodies):
+        if body.is_watertight:
+            solids += 1
+            if not body.is_winding_consistent:
+                notes.append(f"body {number} ({len(body.faces)} triangles) is closed but its triangles are not "
+                             f"wound consistently: taken as a solid")
+            if body.is_convex:
+                found = [np.asarray(body.vertices, dtype=float)]
+            else:
+                found = _coacd_pieces(body)
+            pieces.extend(found)
+            seamed.extend([len(found) > 1] * len(found))
+            continue
+        surfaces += 1
+        boundary = _boundary_edge_share(body)
+        if boundary <= _NEARLY_CLOSED:
+            notes.append(f"body {number} ({len(body.faces)} triangles) is open, with {100 * boundary:.1f} % of its "
+                         f"edges on holes: taken as a surface (its inside is free space)")
+        found = _surface_slabs(body, thickness)
+        pieces.extend(found)
+        seamed.extend([False] * len(found))
+    return MeshDecomposition(pieces, np.array(seamed, dtype=bool), solids, surfaces, notes)
+
+
+def _boundary_edge_share(body):
+    """float: the share of a body's edges that only one triangle uses."""
+    edges = np.sort(body.edges, axis=1)
+    _, counts = np.unique(edges, axis=0, return_counts=True)
+    return float((counts == 1).sum()) / max(len(counts), 1)
+
+
 def convex_pieces(
     path: str | os.PathLike[str], mesh: "trimesh.Trimesh", use_cache: bool = True
-) -> list[NDArray[np.float64]]:
-    """Vertices of the convex pieces of a mesh, in the mesh file's own frame.
+) -> MeshDecomposition:
+    """The decomposition of a mesh file (:func:`decompose_mesh`), from the cache when it holds it.
 
     Parameters
     ----------
@@ -148,21 +252,21 @@ def convex_pieces(
 
     Returns
     -------
-    pieces : list of (m_i, 3) float
+    decomposition : MeshDecomposition
     """
     path = Path(path)
     if not use_cache:
-        return _decompose(mesh)
+        return decompose_mesh(mesh)
     key = _cache_key(path)
     in_user_cache = user_cache_dir() / f"{key}.convex.npz"
     for cache_file in (_beside(path), in_user_cache):
-        pieces = _read_cache(cache_file, key)
-        if pieces is not None:
-            return pieces
-    pieces = _decompose(mesh)
+        decomposition = _read_cache(cache_file, key)
+        if decomposition is not None:
+            return decomposition
+    decomposition = decompose_mesh(mesh)
     with contextlib.suppress(OSError):  # a read-only home only costs the decomposition next time
-        _write_cache(in_user_cache, key, pieces)
-    return pieces
+        _write_cache(in_user_cache, key, decomposition)
+    return decomposition
 
 
 def write_cache_beside(path: str | os.PathLike[str]) -> Path:
@@ -178,5 +282,5 @@ def write_cache_beside(path: str | os.PathLike[str]) -> Path:
     """
     path = Path(path)
     cache_file = _beside(path)
-    _write_cache(cache_file, _cache_key(path), _decompose(load_mesh_file(path)))
+    _write_cache(cache_file, _cache_key(path), decompose_mesh(load_mesh_file(path)))
     return cache_file

@@ -35,6 +35,22 @@ def _inside_half_spaces(half_spaces, points, margin):
     return np.all(signed > margin + TOL.containment, axis=1)
 
 
+def _merged_planes(planes: NDArray[np.float64]) -> NDArray[np.float64]:
+    """(k, 4) float: the rows of ``planes`` (m, 4) with each group of rows closer than ``TOL.coplanar`` in every
+    component (chained) kept once, as its first row, in their first order."""
+    from scipy.sparse import coo_matrix  # noqa: PLC0415
+    from scipy.sparse.csgraph import connected_components  # noqa: PLC0415
+    from scipy.spatial import cKDTree  # noqa: PLC0415
+
+    pairs = cKDTree(planes).query_pairs(TOL.coplanar, p=np.inf, output_type="ndarray")
+    if not len(pairs):
+        return planes.copy()
+    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(len(planes), len(planes)))
+    _, group = connected_components(graph, directed=False)
+    _, first = np.unique(group, return_index=True)
+    return planes[np.sort(first)]
+
+
 _IDENTITY_QUATERNION = (1.0, 0.0, 0.0, 0.0)
 
 
@@ -236,19 +252,18 @@ class ConvexPolytope:
 
         Coplanar triangles of the hull are merged so that each face of the
         polytope is one neuron: a duplicated plane would change ``k`` in
-        eq. (5) and so the energy near that face.
+        eq. (5) and so the energy near that face.  Computed once (read-only).
 
         Returns
         -------
         half_spaces : (k, 4) float
         """
-        outward = self._hull.equations  # n . p + d <= 0 inside, |n| = 1
-        inward = -outward
-        unique = []
-        for row in inward:
-            if not any(np.all(np.abs(row - kept) < TOL.coplanar) for kept in unique):
-                unique.append(row)
-        return np.array(unique)
+        cached = self.__dict__.get("_half_spaces")
+        if cached is None:
+            cached = _merged_planes(-self._hull.equations)  # qhull's are outward: n . p + d <= 0 inside
+            cached.setflags(write=False)
+            object.__setattr__(self, "_half_spaces", cached)
+        return cached
 
     def contains(self, points: ArrayLike, margin: float = 0.0) -> NDArray[np.bool_]:
         """(n,) bool: points deeper than ``margin`` inside the hull."""
@@ -273,13 +288,18 @@ class MeshObstacle:
     mesh : trimesh.Trimesh
         The mesh in scene coordinates (scale, rotation, translation applied).
     pieces : tuple of ConvexPolytope
-        Convex pieces whose union approximates the solid; the energy model
-        and FCL treat each piece as one convex obstacle.
+        Convex pieces: of each closed body, pieces whose union holds its solid; of each open surface, a thin
+        slab per planar patch (:mod:`sds_ompl.geometry.meshes`).  The energy model and the exact checks treat
+        each piece as one convex obstacle.
+    solid_bodies, surface_bodies : int
+        How many of the mesh's connected bodies are closed, and how many open.
     """
 
     file: str
     mesh: object
     pieces: tuple[ConvexPolytope, ...]
+    solid_bodies: int = 1
+    surface_bodies: int = 0
     kind = "mesh"
     dimension = 3
 

@@ -13,12 +13,14 @@ near 180 degrees does not flip to -180 between positions; the structure flag
 4, 2 and 1; ``FL2`` is 0.  Check the flags in the simulator before running the program on an arm.
 """
 
+import re
+
 import numpy as np
 
 from .check import ArmCheck
 from .rv2f import RV2F
 
-__all__ = ["melfa_program", "rotation_to_abc", "cruise_speed"]
+__all__ = ["melfa_program", "rotation_to_abc", "cruise_speed", "PROGRAM_NAME"]
 
 
 def rotation_to_abc(rotation) -> tuple[float, float, float]:
@@ -56,6 +58,10 @@ def cruise_speed(robot: RV2F, check: ArmCheck) -> float:
     return float(per_segment[moving].min()) if moving.any() else 0.0
 
 
+#: What a program name may be: it goes into a comment line, which a line break would end.
+PROGRAM_NAME = r"[ -~]{1,64}"
+
+
 def melfa_program(robot: RV2F, check: ArmCheck, tool=None, name: str = "SDS", every: int = 5) -> str:
     """MELFA-BASIC V text that follows a feasible checked path (see the module text).
 
@@ -68,15 +74,17 @@ def melfa_program(robot: RV2F, check: ArmCheck, tool=None, name: str = "SDS", ev
         The tool point in the flange frame (mm), only to assert that it is the one the path was checked
         with: another tool would move along a path that was not checked for it.
     name : str
-        Used in the comments.
+        Used in the comments: printable characters only, no line break (:data:`PROGRAM_NAME`).
     every : int
         Keep every ``every``-th sample (and the last) as a position.
 
     Raises
     ------
     ValueError
-        When the check is not feasible, or ``tool`` is not the check's.
+        When the check is not feasible, ``tool`` is not the check's, or ``name`` would break the comment.
     """
+    if not re.fullmatch(PROGRAM_NAME, name):
+        raise ValueError(f"the program name must be 1 to 64 printable characters, no line break, got {name!r}")
     if not check.feasible:
         raise ValueError(f"the path is not feasible for the arm ({check.reason}); no program is written")
     checked_tool = np.asarray(check.tool, dtype=float)

@@ -10,6 +10,7 @@ import json
 import math
 import os
 import re
+import warnings
 from dataclasses import dataclass, field
 from functools import cached_property
 from importlib import resources
@@ -22,7 +23,7 @@ from jsonschema import Draft202012Validator
 
 from ..core.energy import EnergyParams, ObstacleEnergy
 from ..core.tolerances import TOL
-from ..errors import SceneError
+from ..errors import MeshWarning, SceneError
 from ..geometry.meshes import MESH_SEAM_CLOSURE, convex_pieces, load_mesh_file
 from ..geometry.shapes import Box, ConvexPolytope, Cylinder, MeshObstacle, Sphere
 from ..geometry.transforms import quaternion_to_matrix
@@ -142,9 +143,12 @@ class Scene:
         for obstacle in self.obstacles:
             counts[obstacle.kind] = counts.get(obstacle.kind, 0) + 1
         listed = ", ".join(f"{count} {kind}" for kind, count in counts.items()) or "no obstacles"
-        pieces = sum(len(o.pieces) for o in self.obstacles if o.kind == "mesh")
-        if pieces:
-            listed += f" ({pieces} convex mesh pieces)"
+        meshes = [obstacle for obstacle in self.obstacles if obstacle.kind == "mesh"]
+        if meshes:
+            solids, surfaces = (sum(getattr(mesh, name) for mesh in meshes) for name in ("solid_bodies",
+                                                                                          "surface_bodies"))
+            listed += (f" ({solids + surfaces} bodies: {solids} solid, {surfaces} surfaces; "
+                       f"{sum(len(mesh.pieces) for mesh in meshes)} convex mesh pieces)")
         extent = "x".join(f"{high - low:g}" for low, high in zip(self.low, self.high))
         return (
             f"{self.source}: ok: {self.name}, units {self.units}, bounds {extent}, "
@@ -232,14 +236,16 @@ def _build_mesh(spec, base_dir, source, field_name, use_mesh_cache):
     mesh2scene[:3, 3] = translation
     mesh = mesh.copy()
     mesh.apply_transform(mesh2scene)
-    pieces = [ConvexPolytope(vertices @ mesh2scene[:3, :3].T + translation)
-              for vertices in convex_pieces(mesh_path, mesh_file_frame, use_cache=use_mesh_cache)]
-    if len(pieces) > 1:
-        # A decomposition's pieces leave seams between them (CoACD's: about 1e-4 wide in the shipped meshes),
-        # and what runs inside a seam would pass the checks: each piece grows by a little more, so they overlap.
-        seam = MESH_SEAM_CLOSURE * float(np.linalg.norm(mesh.extents))
-        pieces = [piece.grown(seam) for piece in pieces]
-    return MeshObstacle(file=spec["file"], mesh=mesh, pieces=tuple(pieces))
+    decomposition = convex_pieces(mesh_path, mesh_file_frame, use_cache=use_mesh_cache)
+    pieces = [ConvexPolytope(vertices @ mesh2scene[:3, :3].T + translation) for vertices in decomposition.pieces]
+    # CoACD's pieces of one body leave seams between them (about 1e-4 wide in the shipped meshes), and what
+    # runs inside a seam would pass the checks: each such piece grows by a little more, so they overlap.
+    seam = MESH_SEAM_CLOSURE * float(np.linalg.norm(mesh.extents))
+    pieces = [piece.grown(seam) if seamed else piece for piece, seamed in zip(pieces, decomposition.seamed)]
+    for note in decomposition.notes:
+        warnings.warn(f"{source}: {field_name}.file: {spec['file']}: {note}", MeshWarning, stacklevel=2)
+    return MeshObstacle(file=spec["file"], mesh=mesh, pieces=tuple(pieces), solid_bodies=decomposition.solid_bodies,
+                        surface_bodies=decomposition.surface_bodies)
 
 
 def _build_obstacle(spec, base_dir, source, field_name, use_mesh_cache):
