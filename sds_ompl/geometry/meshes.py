@@ -52,6 +52,8 @@ _DECOMPOSITION_SEED = 0
 _CACHE_FORMAT = 2
 #: Thickness of the slab that stands for an open surface's patch, as a share of the mesh's diagonal.
 SURFACE_THICKNESS = 1e-4
+#: Bodies whose vertices pair off within this share of their size are copies of one shape (decomposed once).
+_SAME_SHAPE = 1e-4
 #: An open body with at most this share of its edges on its boundary looks like a solid with holes.
 _NEARLY_CLOSED = 0.05
 
@@ -177,6 +179,32 @@ def _coacd_pieces(body):
     return [np.asarray(vertices, dtype=float) for vertices, _ in parts]
 
 
+def _coacd_by_shape(body, shapes):
+    """CoACD's pieces of a closed body, decomposed once per shape: a world that places copies of one shape
+    by translation (a forest of the same trees) decomposes it once.  Two bodies are one shape when their
+    vertices, relative to their bounding boxes' corners, pair off within ``_SAME_SHAPE`` of the size (an STL
+    keeps float32: copies differ in the 7th digit) and the paired triangles are the same."""
+    from scipy.spatial import cKDTree  # noqa: PLC0415
+
+    vertices, faces = np.asarray(body.vertices, dtype=float), np.asarray(body.faces)
+    corner = vertices.min(axis=0)
+    size = float(np.ptp(vertices, axis=0).max()) or 1.0
+    relative = (vertices - corner) / size
+    triangles = {tuple(face) for face in np.sort(faces, axis=1).tolist()}
+    candidates = shapes.setdefault((len(vertices), len(faces)), [])
+    for other_relative, other_triangles, other_size, other_corner, found in candidates:
+        if abs(other_size - size) > _SAME_SHAPE * size:
+            continue
+        distance, pairs = cKDTree(other_relative).query(relative)
+        if distance.max() > _SAME_SHAPE or len(np.unique(pairs)) != len(pairs):
+            continue
+        if {tuple(face) for face in np.sort(pairs[faces], axis=1).tolist()} == other_triangles:
+            return [piece + (corner - other_corner) for piece in found]
+    found = _coacd_pieces(body)
+    candidates.append((relative, triangles, size, corner, found))
+    return found
+
+
 def _surface_slabs(body, thickness):
     """Vertices (2m, 3) of the slab of each planar convex patch of an open body: the patch moved half the
     thickness out along its normal and half in."""
@@ -201,10 +229,11 @@ def _surface_slabs(body, thickness):
 
 def decompose_mesh(mesh: "trimesh.Trimesh") -> MeshDecomposition:
     """MeshDecomposition: a mesh split into bodies, each body into convex pieces by what it is (module text)."""
-    bodies = mesh.split(only_watertight=False)
+    bodies = _bodies(mesh)
     thickness = SURFACE_THICKNESS * float(np.linalg.norm(mesh.extents))
     pieces, seamed, notes = [], [], []
     solids = surfaces = 0
+    shapes = {}  # a body's shape (its triangles relative to its first vertex) -> CoACD's pieces of it
     for number, body in enumerate(bodies):
         if body.is_watertight:
             solids += 1
@@ -214,7 +243,7 @@ def decompose_mesh(mesh: "trimesh.Trimesh") -> MeshDecomposition:
             if body.is_convex:
                 found = [np.asarray(body.vertices, dtype=float)]
             else:
-                found = _coacd_pieces(body)
+                found = _coacd_by_shape(body, shapes)
             pieces.extend(found)
             seamed.extend([len(found) > 1] * len(found))
             continue
@@ -227,6 +256,16 @@ def decompose_mesh(mesh: "trimesh.Trimesh") -> MeshDecomposition:
         pieces.extend(found)
         seamed.extend([False] * len(found))
     return MeshDecomposition(pieces, np.array(seamed, dtype=bool), solids, surfaces, notes)
+
+
+def _bodies(mesh):
+    """list of trimesh.Trimesh: the mesh's connected bodies (triangles joined by shared edges), unrepaired
+    (trimesh's own ``split`` would fill the holes of open surfaces)."""
+    import trimesh  # noqa: PLC0415
+
+    components = trimesh.graph.connected_components(mesh.face_adjacency, nodes=np.arange(len(mesh.faces)),
+                                                    engine="scipy")
+    return mesh.submesh(components, only_watertight=False, repair=False, append=False)
 
 
 def _boundary_edge_share(body):
