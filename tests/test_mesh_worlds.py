@@ -163,3 +163,22 @@ def test_generated_worlds_plan_without_a_false_exact_path(kind, tmp_path, isolat
             continue
         path = np.asarray(report["path"])
         assert not segments_cross_triangles(path[:-1], path[1:], triangles).any(), planner
+
+
+@pytest.mark.parametrize(("faces", "warned"), [
+    ([[0, 1, 2], [0, 3, 1], [1, 3, 2], [0, 2, 3]], False),  # wound inside out: the same solid, no assumption
+    ([[0, 2, 1], [0, 3, 1], [1, 2, 3], [0, 3, 2]], True),  # wound inconsistently: taken as solid, said so
+], ids=["inside-out", "inconsistent"])
+def test_a_tetrahedron_wound_badly_is_still_one_convex_piece(faces, warned, tmp_path, isolated_cache):
+    import trimesh
+
+    corners = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
+    path = write_scene(tmp_path, trimesh.Trimesh(corners, faces, process=False), "tetra")
+    if warned:
+        with pytest.warns(MeshWarning, match=r"body 0 is closed but wound inconsistently: taken as solid"):
+            scene = load_scene(path)
+    else:
+        scene = load_scene(path)
+    mesh = scene.obstacles[0]
+    assert (mesh.solid_bodies, len(mesh.pieces)) == (1, 1)
+    assert mesh.contains([[0.1, 0.1, 0.1]])[0] and not mesh.contains([[0.5, 0.5, 0.5]])[0]

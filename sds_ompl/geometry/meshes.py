@@ -54,6 +54,8 @@ _CACHE_FORMAT = 2
 SURFACE_THICKNESS = 1e-4
 #: Bodies whose vertices pair off within this share of their size are copies of one shape (decomposed once).
 _SAME_SHAPE = 1e-4
+#: Bodies listed by number in one note, at most.
+_NOTES_LISTED = 5
 #: An open body with at most this share of its edges on its boundary looks like a solid with holes.
 _NEARLY_CLOSED = 0.05
 
@@ -231,30 +233,37 @@ def decompose_mesh(mesh: "trimesh.Trimesh") -> MeshDecomposition:
     """MeshDecomposition: a mesh split into bodies, each body into convex pieces by what it is (module text)."""
     bodies = _bodies(mesh)
     thickness = SURFACE_THICKNESS * float(np.linalg.norm(mesh.extents))
-    pieces, seamed, notes = [], [], []
+    pieces, seamed = [], []
     solids = surfaces = 0
-    shapes = {}  # a body's shape (its triangles relative to its first vertex) -> CoACD's pieces of it
+    shapes = {}  # a body's shape -> CoACD's pieces of it (see _coacd_by_shape)
+    unwound, holed = [], []  # bodies taken on an assumption, for the notes
     for number, body in enumerate(bodies):
         if body.is_watertight:
             solids += 1
             if not body.is_winding_consistent:
-                notes.append(f"body {number} ({len(body.faces)} triangles) is closed but its triangles are not "
-                             f"wound consistently: taken as a solid")
-            if body.is_convex:
-                found = [np.asarray(body.vertices, dtype=float)]
-            else:
-                found = _coacd_by_shape(body, shapes)
+                unwound.append(number)
+            elif body.volume < 0:  # wound inside out: the same solid, the right way round for CoACD
+                body.invert()
+            convex = body.is_convex or _surface_on_hull(body)  # trimesh's test needs the winding right
+            found = [np.asarray(body.vertices, dtype=float)] if convex else _coacd_by_shape(body, shapes)
             pieces.extend(found)
             seamed.extend([len(found) > 1] * len(found))
             continue
         surfaces += 1
         boundary = _boundary_edge_share(body)
         if boundary <= _NEARLY_CLOSED:
-            notes.append(f"body {number} ({len(body.faces)} triangles) is open, with {100 * boundary:.1f} % of its "
-                         f"edges on holes: taken as a surface (its inside is free space)")
+            holed.append((number, len(body.faces), boundary))
         found = _surface_slabs(body, thickness)
         pieces.extend(found)
         seamed.extend([False] * len(found))
+    notes = []
+    if unwound:
+        notes.append(f"{_bodies_named(unwound)} closed but wound inconsistently: taken as solid")
+    for number, triangles, boundary in holed[:_NOTES_LISTED]:
+        notes.append(f"body {number} ({triangles} triangles) is open, with {100 * boundary:.1f} % of its edges on "
+                     f"holes: taken as a surface (its inside is free space)")
+    if len(holed) > _NOTES_LISTED:
+        notes.append(f"{len(holed) - _NOTES_LISTED} more bodies are open with few holes: taken as surfaces")
     return MeshDecomposition(pieces, np.array(seamed, dtype=bool), solids, surfaces, notes)
 
 
@@ -266,6 +275,27 @@ def _bodies(mesh):
     components = trimesh.graph.connected_components(mesh.face_adjacency, nodes=np.arange(len(mesh.faces)),
                                                     engine="scipy")
     return mesh.submesh(components, only_watertight=False, repair=False, append=False)
+
+
+def _bodies_named(numbers):
+    listed = ", ".join(map(str, numbers[:_NOTES_LISTED])) + (", ..." if len(numbers) > _NOTES_LISTED else "")
+    return f"body {listed} is" if len(numbers) == 1 else f"{len(numbers)} bodies ({listed}) are"
+
+
+def _surface_on_hull(body, tolerance=1e-9):
+    """bool: every triangle of a closed body lies in a face of its convex hull (so the body is its hull),
+    whatever the triangles' winding."""
+    from scipy.spatial import ConvexHull  # noqa: PLC0415
+
+    vertices = np.asarray(body.vertices, dtype=float)
+    planes = ConvexHull(vertices).equations
+    scale = tolerance * max(float(np.ptp(vertices, axis=0).max()), 1e-300)
+    on_hull = np.zeros(len(body.faces), dtype=bool)
+    corners = vertices[np.asarray(body.faces)]
+    for chunk in np.array_split(np.arange(len(corners)), max(1, len(corners) * len(planes) // 2_000_000)):
+        off = np.abs(corners[chunk] @ planes[:, :3].T + planes[:, 3]).max(axis=1)  # (c, F)
+        on_hull[chunk] = (off <= scale).any(axis=1)
+    return bool(on_hull.all())
 
 
 def _boundary_edge_share(body):
