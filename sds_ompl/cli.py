@@ -18,7 +18,7 @@ from typing import NoReturn
 from .core.paths import straight_line
 from .errors import InputError, MeshWarning, SceneError
 from .files import COORDINATE_LIMIT, read_points_csv, write_points_csv, write_text_atomic
-from .scene import load_scene, scene_schema
+from .scene import load_scene, scene_from_dict, scene_schema
 from .shutdown import exit_now
 
 __all__ = ["main", "build_parser"]
@@ -298,6 +298,48 @@ def _cmd_scene_random(args):
     return 0
 
 
+def _cmd_scene_import(args):
+    import yaml  # noqa: PLC0415
+
+    from .scene.importers import import_moveit_scene, import_ompl_app  # noqa: PLC0415
+
+    source, out = Path(args.file), Path(args.out)
+    if not source.is_file():
+        raise InputError(source, "", "cannot read the file: No such file or directory")
+    folder = out.parent if str(out.parent) else Path(".")
+    if not folder.is_dir():
+        raise InputError(out, "", f"cannot write the scene: no folder {folder}")
+    meshes = {}
+    if source.suffix.lower() == ".cfg":
+        document = import_ompl_app(source, folder)
+        for option, value in (("--start", args.start), ("--goal", args.goal)):
+            if value is not None:
+                document[option[2:]] = value
+    elif source.suffix.lower() == ".scene":
+        if args.start is None or args.goal is None:
+            raise InputError(source, "", "a MoveIt scene has no start or goal: give --start X Y Z and --goal X Y Z")
+        document, meshes = import_moveit_scene(source, args.start, args.goal, folder)
+    else:
+        raise InputError(source, "", f"unknown format {source.suffix or '(no suffix)'}: scene import reads OMPL.app "
+                                     "problems (.cfg) and MoveIt planning scenes (.scene)")
+    written = []
+    try:
+        for name, mesh in meshes.items():
+            target = folder / name
+            temporary = target.with_name(target.name + ".tmp.stl")
+            mesh.export(temporary)
+            temporary.replace(target)
+            written.append(target)
+        scene_from_dict(document, source=str(out), base_dir=folder)  # the scene must load before it is written
+        write_text_atomic(out, yaml.safe_dump(document, sort_keys=False))
+    except BaseException:
+        for target in written:  # nothing half-done stays behind
+            target.unlink(missing_ok=True)
+        raise
+    print(load_scene(out).summary())
+    return 0
+
+
 def _planner_names(text, option, single=False):
     """The registry names in a comma-separated option; bad names are an input error naming the option."""
     from .planners.registry import PLANNERS  # noqa: PLC0415 - OMPL loads only for the commands that need it
@@ -411,6 +453,15 @@ def build_parser() -> argparse.ArgumentParser:
                         help="scene name: letters, digits, _ . - (default random_OBSTACLES_SEED)")
     random.add_argument("--out", required=True, metavar="FILE.yaml", help="the scene file to write")
     random.set_defaults(handler=_cmd_scene_random)
+    imported = scene_commands.add_parser(
+        "import", help="write a scene from an OMPL.app problem (.cfg) or a MoveIt planning scene (.scene)")
+    imported.add_argument("file", metavar="FILE", help="PROBLEM.cfg (its world beside it) or SCENE.scene")
+    imported.add_argument("--out", required=True, metavar="SCENE.yaml", help="the scene file to write")
+    imported.add_argument("--start", type=_number(float, label="--start"), nargs=3, metavar=("X", "Y", "Z"),
+                          help="start point (required for .scene; replaces a .cfg's)")
+    imported.add_argument("--goal", type=_number(float, label="--goal"), nargs=3, metavar=("X", "Y", "Z"),
+                          help="goal point (required for .scene; replaces a .cfg's)")
+    imported.set_defaults(handler=_cmd_scene_import)
 
     energy = commands.add_parser("energy", help="energy of the straight start-goal line (eqs. 1-7)")
     energy.add_argument("file", metavar="FILE")

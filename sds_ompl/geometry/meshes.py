@@ -24,6 +24,7 @@ import contextlib
 import hashlib
 import json
 import os
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -91,7 +92,9 @@ def load_mesh_file(path: str | os.PathLike[str]) -> "trimesh.Trimesh":
     with open(path, "rb") as stream:  # raises a clear OSError for missing files
         stream.read(1)
     try:
-        mesh = trimesh.load(str(path), force="mesh", process=True)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", PendingDeprecationWarning)  # pycollada's numpy.matrix, for .dae
+            mesh = trimesh.load(str(path), force="mesh", process=True)
     except Exception as error:  # trimesh raises many types for bad files
         raise ValueError(f"trimesh cannot read it ({error})") from error
     if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:

@@ -1,0 +1,324 @@
+"""Scenes from the field's formats: OMPL.app problems (``.cfg``) and MoveIt planning scenes (``.scene``).
+
+- **OMPL.app** (``resources/3D/*.cfg``): an INI file whose ``[problem]`` section names the ``world`` mesh
+  (COLLADA ``.dae`` or any mesh trimesh reads), ``start.x/y/z``, ``goal.x/y/z`` and ``volume.min.*`` /
+  ``volume.max.*``.  The robot is planned as a point at its reference: the ``robot`` mesh and the start's and
+  goal's rotations (``start.theta``, ``start.axis.*``) are ignored.  The scene is in the cfg's own frame, the
+  world file's raw coordinates, as OMPL.app reads it: the importer compares trimesh's reading of a COLLADA
+  world with pycollada's raw one and, where trimesh has turned a Y-up file to Z-up (earlier trimesh versions
+  did; trimesh 4 reads it raw), turns it back (-90 degrees about x).
+- **MoveIt** (the ``.scene`` text format of ``moveit_ros_planning``): every object's boxes, spheres,
+  cylinders, cones (as convex polytopes) and meshes (written beside the scene as STL files), posed by the
+  object's pose (newer MoveIt) and each shape's own.  The format has no bounds, start or goal: the caller
+  gives the start and goal, and the bounds default to the box of the obstacles, the start and the goal,
+  grown by a tenth of its size.
+"""
+
+import configparser
+import math
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import SceneError
+
+__all__ = ["import_ompl_app", "import_moveit_scene", "YUP_TO_RAW"]
+
+#: The quaternion (w, x, y, z) that takes trimesh's Z-up reading of a Y-up COLLADA file back to the file's raw
+#: frame, (x, y, z) -> (x, z, -y): -90 degrees about x.
+YUP_TO_RAW = (math.sqrt(0.5), -math.sqrt(0.5), 0.0, 0.0)
+
+
+def _float(section, key, source):
+    if key not in section:
+        raise SceneError(source, f"[problem] {key}", "missing")
+    try:
+        value = float(section[key])
+    except ValueError:
+        raise SceneError(source, f"[problem] {key}", f"must be a number, got {section[key]!r}") from None
+    if not math.isfinite(value):
+        raise SceneError(source, f"[problem] {key}", f"must be finite, got {section[key]!r}")
+    return value
+
+
+def _collada_raw_bounds(path):
+    """(2, 3) float: the bounds of a COLLADA file's triangles in its raw frame (node transforms applied, the
+    up axis not), read by pycollada itself."""
+    import collada  # noqa: PLC0415 - only COLLADA worlds need it
+
+    corners = []
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", PendingDeprecationWarning)  # pycollada's numpy.matrix
+        try:
+            document = collada.Collada(str(path), ignore=[collada.common.DaeUnsupportedError,
+                                                          collada.common.DaeBrokenRefError])
+        except Exception as error:  # pycollada raises many types for bad files
+            raise SceneError(path, "", f"not a COLLADA file pycollada reads: {error}") from None
+        scene = document.scene
+        for geometry in scene.objects("geometry") if scene is not None else ():
+            for primitive in geometry.primitives():
+                vertices = np.asarray(primitive.vertex, dtype=float).reshape(-1, 3)
+                if len(vertices):
+                    corners += [vertices.min(axis=0), vertices.max(axis=0)]
+    if not corners:
+        raise SceneError(path, "", "the COLLADA file places no triangles in its scene")
+    corners = np.array(corners)
+    return np.array([corners.min(axis=0), corners.max(axis=0)])
+
+
+def _collada_turn(path):
+    """The rotation (w, x, y, z) that takes trimesh's reading of a COLLADA world to the file's raw frame, or
+    None when trimesh reads it raw (trimesh 4 does; earlier versions turned Y-up files to Z-up)."""
+    from ..geometry.meshes import load_mesh_file  # noqa: PLC0415
+
+    raw = _collada_raw_bounds(path)
+    read = load_mesh_file(path).bounds
+    tolerance = 1e-6 * max(float(np.ptp(raw, axis=0).max()), 1e-12)
+    if np.allclose(read, raw, atol=tolerance):
+        return None
+    turned = np.sort(np.stack([read[:, 0], read[:, 2], -read[:, 1]], axis=1), axis=0)  # (x, y, z) -> (x, z, -y)
+    if np.allclose(turned, raw, atol=tolerance):
+        return list(YUP_TO_RAW)
+    raise SceneError(path, "", "trimesh reads this COLLADA file in a frame that is neither the file's raw one nor "
+                               "its Y-up turn; cannot place it in the cfg's frame")
+
+
+def import_ompl_app(cfg: str | Path, scene_folder: str | Path) -> dict:
+    """A scene document from an OMPL.app problem (see the module text).
+
+    Parameters
+    ----------
+    cfg : str or Path
+    scene_folder : str or Path
+        Where the scene will be written: the world's path is made relative to it.
+
+    Returns
+    -------
+    document : dict
+    """
+    cfg = Path(cfg)
+    parser = configparser.ConfigParser(strict=False, interpolation=None)
+    try:
+        with open(cfg, encoding="utf-8") as stream:
+            parser.read_file(stream)
+    except configparser.Error as error:
+        raise SceneError(cfg, "", f"not an OMPL.app problem (INI) file: {error.message.splitlines()[0]}") from None
+    except UnicodeDecodeError:
+        raise SceneError(cfg, "", "not a text file") from None
+    if not parser.has_section("problem"):
+        raise SceneError(cfg, "[problem]", "missing: an OMPL.app problem names its world there")
+    problem = parser["problem"]
+    if "world" not in problem:
+        raise SceneError(cfg, "[problem] world", "missing")
+    world = (cfg.parent / problem["world"]).resolve()
+    if not world.is_file():
+        raise SceneError(cfg, "[problem] world", f"cannot read mesh {world}: no such file")
+    point = {name: [_float(problem, f"{name}.{axis}", cfg) for axis in "xyz"] for name in ("start", "goal")}
+    low = [_float(problem, f"volume.min.{axis}", cfg) for axis in "xyz"]
+    high = [_float(problem, f"volume.max.{axis}", cfg) for axis in "xyz"]
+    mesh = {"type": "mesh", "file": _relative(world, Path(scene_folder))}
+    if world.suffix.lower() == ".dae":
+        turn = _collada_turn(world)
+        if turn is not None:
+            mesh["rotation"] = turn
+    return {
+        "name": _name(cfg.stem),
+        "description": (f"imported from the OMPL.app problem {cfg.name}: its world {problem['world']} in the cfg's "
+                        f"frame; the robot ({problem.get('robot', 'none named')}) is planned as a point, its mesh "
+                        f"and the start and goal rotations ignored"),
+        "units": "m",
+        "bounds": {"low": low, "high": high},
+        "start": point["start"],
+        "goal": point["goal"],
+        "obstacles": [mesh],
+    }
+
+
+def _relative(path, folder):
+    try:
+        return str(Path(path).resolve().relative_to(folder.resolve()))
+    except ValueError:
+        import os  # noqa: PLC0415
+
+        return os.path.relpath(Path(path).resolve(), folder.resolve())
+
+
+def _name(text):
+    cleaned = "".join(character if character.isalnum() or character in "_.-" else "_" for character in text)
+    return cleaned or "imported"
+
+
+class _Lines:
+    """The non-empty lines of a text file, with where each came from, for messages."""
+
+    def __init__(self, path):
+        self.path = Path(path)
+        try:
+            text = self.path.read_text(encoding="utf-8")
+        except UnicodeDecodeError:
+            raise SceneError(self.path, "", "not a text file") from None
+        self.lines = [(number, line.strip()) for number, line in enumerate(text.splitlines(), 1) if line.strip()]
+        self.index = 0
+
+    def next(self, what):
+        if self.index >= len(self.lines):
+            raise SceneError(self.path, "", f"ends early: expected {what}")
+        number, line = self.lines[self.index]
+        self.index += 1
+        return number, line
+
+    def peek(self):
+        return self.lines[self.index][1] if self.index < len(self.lines) else None
+
+    def numbers(self, count, what):
+        number, line = self.next(what)
+        try:
+            values = [float(value) for value in line.split()]
+        except ValueError:
+            raise SceneError(self.path, f"line {number}", f"{what}: expected {count} numbers, got {line!r}") from None
+        if len(values) != count or not all(math.isfinite(value) for value in values):
+            raise SceneError(self.path, f"line {number}", f"{what}: expected {count} finite numbers, got {line!r}")
+        return values
+
+
+def _pose(position, quaternion_xyzw):
+    """(4, 4) float from a position and a MoveIt quaternion (x, y, z, w)."""
+    from ..geometry.transforms import quaternion_to_matrix  # noqa: PLC0415
+
+    x, y, z, w = quaternion_xyzw
+    norm = math.sqrt(x * x + y * y + z * z + w * w)
+    if norm == 0:
+        raise ValueError("a zero quaternion")
+    pose = np.eye(4)
+    pose[:3, :3] = quaternion_to_matrix(np.array([w, x, y, z]) / norm)
+    pose[:3, 3] = position
+    return pose
+
+
+def _quaternion_wxyz(rotation):
+    """(4,) float (w, x, y, z) of a rotation matrix (Shepperd's method)."""
+    m = rotation
+    trace = np.trace(m)
+    if trace > 0:
+        s = 2.0 * math.sqrt(1.0 + trace)
+        q = [0.25 * s, (m[2, 1] - m[1, 2]) / s, (m[0, 2] - m[2, 0]) / s, (m[1, 0] - m[0, 1]) / s]
+    else:
+        i = int(np.argmax(np.diag(m)))
+        j, k = (i + 1) % 3, (i + 2) % 3
+        s = 2.0 * math.sqrt(1.0 + m[i, i] - m[j, j] - m[k, k])
+        q = [0.0] * 4
+        q[0] = (m[k, j] - m[j, k]) / s
+        q[1 + i] = 0.25 * s
+        q[1 + j] = (m[j, i] + m[i, j]) / s
+        q[1 + k] = (m[k, i] + m[i, k]) / s
+    q = np.array(q)
+    return (q / np.linalg.norm(q) * (1 if q[0] >= 0 else -1)).tolist()
+
+
+def import_moveit_scene(path: str | Path, start, goal, scene_folder: str | Path, bounds=None
+                        ) -> tuple[dict, dict[str, "object"]]:
+    """A scene document from a MoveIt ``.scene`` file (see the module text).
+
+    Parameters
+    ----------
+    path : str or Path
+    start, goal : (3,) float
+    scene_folder : str or Path
+        Where the scene will be written (its meshes go beside it).
+    bounds : ((3,) float, (3,) float) or None
+
+    Returns
+    -------
+    document : dict
+    meshes : dict
+        File name (in ``scene_folder``) -> trimesh.Trimesh to write there.
+    """
+    import trimesh  # noqa: PLC0415
+
+    lines = _Lines(path)
+    _, title = lines.next("the scene's name")
+    obstacles, meshes, points = [], {}, [np.asarray(start, float), np.asarray(goal, float)]
+    while lines.peek() is not None and lines.peek() != ".":
+        number, line = lines.next("an object")
+        if not line.startswith("*"):
+            raise SceneError(lines.path, f"line {number}", f"expected an object ('* name'), got {line!r}")
+        name = line[1:].strip() or f"object_{len(obstacles)}"
+        object_pose = np.eye(4)
+        if len(lines.peek().split()) == 3:  # newer MoveIt: the object's own pose, then its shape count
+            position = lines.numbers(3, f"{name}: the object's position")
+            object_pose = _checked_pose(lines, position, f"{name}: the object's quaternion")
+        count = lines.numbers(1, f"{name}: the shape count")[0]
+        for shape_number in range(int(count)):
+            label = f"{name}, shape {shape_number}"
+            type_line, kind = lines.next(f"{label}: a shape type")
+            if kind == "mesh":
+                vertex_count, triangle_count = (int(value) for value in lines.numbers(2, f"{label}: mesh counts"))
+                vertices = np.array([lines.numbers(3, f"{label}: a vertex") for _ in range(vertex_count)])
+                triangles = np.array([lines.numbers(3, f"{label}: a triangle") for _ in range(triangle_count)],
+                                     dtype=np.int64)
+                if triangles.size and (triangles.min() < 0 or triangles.max() >= vertex_count):
+                    raise SceneError(lines.path, f"line {type_line}", f"{label}: a triangle names a missing vertex")
+            elif kind in ("box", "sphere", "cylinder", "cone"):
+                size = lines.numbers({"box": 3, "sphere": 1}.get(kind, 2), f"{label}: {kind} size")
+                if not all(value > 0 for value in size):
+                    raise SceneError(lines.path, f"line {type_line + 1}", f"{label}: sizes must be > 0, got {size}")
+            else:
+                raise SceneError(lines.path, f"line {type_line}", f"{label}: unknown shape type {kind!r}; expected "
+                                 "box, sphere, cylinder, cone or mesh")
+            position = lines.numbers(3, f"{label}: position")
+            pose = object_pose @ _checked_pose(lines, position, f"{label}: quaternion")
+            lines.numbers(4, f"{label}: colour (r g b a)")
+            rotation, centre = pose[:3, :3], pose[:3, 3]
+            if kind == "box":
+                obstacles.append({"type": "box", "center": centre.tolist(), "size": size,
+                                  "rotation": _quaternion_wxyz(rotation)})
+                half = 0.5 * np.abs(rotation) @ np.array(size)
+                points += [centre - half, centre + half]
+            elif kind == "sphere":
+                obstacles.append({"type": "sphere", "center": centre.tolist(), "radius": size[0]})
+                points += [centre - size[0], centre + size[0]]
+            elif kind == "cylinder":  # MoveIt's: centred on its pose, along its z
+                radius, length = size
+                base = centre - 0.5 * length * rotation[:, 2]
+                obstacles.append({"type": "cylinder", "base": base.tolist(), "radius": radius, "height": length,
+                                  "rotation": _quaternion_wxyz(rotation)})
+                points += [centre - 0.5 * length - radius, centre + 0.5 * length + radius]
+            elif kind == "cone":  # no cone primitive here: the convex hull of its apex and a 32-gon base
+                radius, length = size
+                angles = np.linspace(0, 2 * np.pi, 32, endpoint=False)
+                local = np.column_stack([radius * np.cos(angles), radius * np.sin(angles), np.full(32, -length / 2)])
+                local = np.vstack([local, [0.0, 0.0, length / 2]])
+                corners = local @ rotation.T + centre
+                obstacles.append({"type": "convex", "vertices": corners.tolist()})
+                points += [corners.min(axis=0), corners.max(axis=0)]
+            else:
+                file_name = f"{_name(Path(path).stem)}_{_name(name)}_{shape_number}.stl"
+                placed = vertices @ rotation.T + centre
+                meshes[file_name] = trimesh.Trimesh(placed, triangles, process=False)
+                obstacles.append({"type": "mesh", "file": file_name})
+                points += [placed.min(axis=0), placed.max(axis=0)]
+    if bounds is None:
+        stacked = np.array(points)
+        low, high = stacked.min(axis=0), stacked.max(axis=0)
+        margin = 0.1 * max(float(np.max(high - low)), 1e-9)
+        bounds = (low - margin, high + margin)
+    document = {
+        "name": _name(title.split()[0] if title.split() else Path(path).stem),
+        "description": f"imported from the MoveIt scene {Path(path).name} ({title})",
+        "units": "m",
+        "bounds": {"low": [float(value) for value in bounds[0]], "high": [float(value) for value in bounds[1]]},
+        "start": [float(value) for value in start],
+        "goal": [float(value) for value in goal],
+        "obstacles": obstacles,
+    }
+    return document, meshes
+
+
+def _checked_pose(lines, position, what):
+    number = lines.lines[lines.index][0] if lines.index < len(lines.lines) else None
+    quaternion = lines.numbers(4, what)
+    try:
+        return _pose(position, quaternion)
+    except ValueError:
+        raise SceneError(lines.path, f"line {number}", f"{what}: a zero quaternion") from None
