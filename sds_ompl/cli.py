@@ -298,6 +298,18 @@ def _cmd_scene_random(args):
     return 0
 
 
+def _cmd_scene_world(args):
+    from .scene.mesh_worlds import mesh_world  # noqa: PLC0415 - only this command generates worlds
+
+    _check_output_folder(args.out)
+    try:
+        scene_path = mesh_world(args.kind, args.seed, args.out)
+    except OSError as error:
+        raise InputError(args.out, "", f"cannot write the world: {error.strerror or error}") from None
+    print(load_scene(scene_path).summary())
+    return 0
+
+
 def _cmd_scene_import(args):
     import yaml  # noqa: PLC0415
 
@@ -453,6 +465,13 @@ def build_parser() -> argparse.ArgumentParser:
                         help="scene name: letters, digits, _ . - (default random_OBSTACLES_SEED)")
     random.add_argument("--out", required=True, metavar="FILE.yaml", help="the scene file to write")
     random.set_defaults(handler=_cmd_scene_random)
+    world = scene_commands.add_parser("world", help="write a generated mesh world (an STL soup and its scene)")
+    world.add_argument("kind", choices=("maze", "office", "forest", "apartment"),
+                       help="maze: thin walls; office: rooms with door gaps; forest: 120 closed non-convex "
+                            "bodies; apartment: the office furnished, about 40,000 triangles")
+    world.add_argument("--seed", type=_number(int, 0, label="--seed"), default=0, help="the draw's seed (default 0)")
+    world.add_argument("--out", required=True, metavar="FOLDER", help="folder for KIND_SEED.stl and .yaml")
+    world.set_defaults(handler=_cmd_scene_world)
     imported = scene_commands.add_parser(
         "import", help="write a scene from an OMPL.app problem (.cfg) or a MoveIt planning scene (.scene)")
     imported.add_argument("file", metavar="FILE", help="PROBLEM.cfg (its world beside it) or SCENE.scene")

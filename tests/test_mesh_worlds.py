@@ -182,3 +182,13 @@ def test_a_tetrahedron_wound_badly_is_still_one_convex_piece(faces, warned, tmp_
     mesh = scene.obstacles[0]
     assert (mesh.solid_bodies, len(mesh.pieces)) == (1, 1)
     assert mesh.contains([[0.1, 0.1, 0.1]])[0] and not mesh.contains([[0.5, 0.5, 0.5]])[0]
+
+
+def test_scene_world_writes_a_world_that_bench_runs_on(tmp_path, isolated_cache, capsys):
+    from sds_ompl.cli import main
+
+    assert main(["scene", "world", "office", "--seed", "2", "--out", str(tmp_path / "worlds")]) == 0
+    assert "ok: office_2" in capsys.readouterr().out and (tmp_path / "worlds" / "office_2.stl").is_file()
+    assert main(["bench", str(tmp_path / "worlds" / "office_2.yaml"), "--planners", "rrtconnect", "--runs", "1",
+                 "--out", str(tmp_path / "results")]) in (0, 3)
+    assert (tmp_path / "results" / "runs.csv").is_file()

@@ -18,6 +18,8 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from ..files import write_text_atomic
+
 __all__ = ["MESH_WORLDS", "mesh_world"]
 
 MESH_WORLDS = ("maze", "office", "forest", "apartment")
@@ -169,7 +171,10 @@ def mesh_world(kind: str, seed: int, folder: str | Path) -> Path:
         side = rooms * size
     vertices, faces = _soup(parts)
     name = f"{kind}_{seed}"
-    trimesh.Trimesh(vertices, faces, process=False).export(folder / f"{name}.stl")
+    mesh_path = folder / f"{name}.stl"
+    temporary = mesh_path.with_name(mesh_path.name + ".tmp.stl")
+    trimesh.Trimesh(vertices, faces, process=False).export(temporary)
+    temporary.replace(mesh_path)  # a reader never sees half a mesh
     margin = 0.5
     document = {
         "name": name,
@@ -181,5 +186,5 @@ def mesh_world(kind: str, seed: int, folder: str | Path) -> Path:
         "obstacles": [{"type": "mesh", "file": f"{name}.stl"}],
     }
     scene_path = folder / f"{name}.yaml"
-    scene_path.write_text(yaml.safe_dump(document, sort_keys=False))
+    write_text_atomic(scene_path, yaml.safe_dump(document, sort_keys=False))
     return scene_path
