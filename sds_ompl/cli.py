@@ -342,7 +342,10 @@ def _cmd_scene_import(args):
             mesh.export(temporary)
             temporary.replace(target)
             written.append(target)
-        scene_from_dict(document, source=str(out), base_dir=folder)  # the scene must load before it is written
+        try:  # the scene must load before it is written; what is wrong is in the input file
+            scene_from_dict(document, source=str(source), base_dir=folder)
+        except SceneError as error:
+            raise SceneError(source, f"the imported scene's {error.field}", error.message) from None
         write_text_atomic(out, yaml.safe_dump(document, sort_keys=False))
     except BaseException:
         for target in written:  # nothing half-done stays behind

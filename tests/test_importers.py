@@ -81,7 +81,7 @@ def test_a_world_that_trimesh_turns_to_z_up_is_turned_back(ompl_app_problem, mon
     ("[problem]\nworld = world.dae\n", r"problem\.cfg: \[problem\] start\.x: missing"),
     ("[problem]\nworld = nowhere.dae\n", r"\[problem\] world: cannot read mesh .*nowhere\.dae"),
     ("[other]\nx = 1\n", r"\[problem\]: missing"),
-    ("no sections here\n", r"not an OMPL.app problem \(INI\) file"),
+    ("no sections here\n", r"line 1: not an OMPL.app problem \(INI\) file: no \[section\] before"),
     (CFG.replace("goal.y = 9.5", "goal.y = north"), r"\[problem\] goal\.y: must be a number, got 'north'"),
 ], ids=["no start", "no world file", "no problem section", "not INI", "not a number"])
 def test_a_malformed_cfg_gets_one_line_and_exit_2(text, message, ompl_app_problem, capsys):
@@ -178,3 +178,25 @@ def test_a_moveit_scene_needs_a_start_and_goal(tmp_path, capsys):
     (tmp_path / "shelf.scene").write_text(MOVEIT_SCENE)
     assert main(["scene", "import", str(tmp_path / "shelf.scene"), "--out", str(tmp_path / "s.yaml")]) == 2
     assert "give --start X Y Z and --goal X Y Z" in capsys.readouterr().err
+
+
+def test_newer_moveit_subframes_are_read_past(tmp_path, isolated_cache, capsys):
+    """MoveIt's writer ends each object with its subframes: a count, then a name, position and quaternion each."""
+    text = MOVEIT_SCENE.replace("0.5 0.5 0.5 1\n* post", "0.5 0.5 0.5 1\n0\n* post").replace(
+        "0 0 0 1\n* wedge", "0 0 0 1\n1\ntop\n0 0 0.8\n0 0 0 1\n* wedge")
+    (tmp_path / "shelf.scene").write_text(text)
+    assert main(["scene", "import", str(tmp_path / "shelf.scene"), "--out", str(tmp_path / "shelf.yaml"),
+                 "--start", "-1", "-1", "1", "--goal", "1.5", "1", "1"]) == 0
+    assert "4 obstacles: 1 box, 1 cylinder, 1 sphere, 1 mesh" in capsys.readouterr().out
+
+
+def test_an_import_error_names_the_input_file_and_a_cfg_line(ompl_app_problem, capsys):
+    (ompl_app_problem / "problem.cfg").write_text(CFG.replace("start.x = 0.5", "start.x = 5.0").replace(
+        "start.y = 0.5", "start.y = 6.0").replace("start.z = 0.5", "start.z = 7.0"))  # inside the box
+    out = ompl_app_problem / "scene.yaml"
+    assert main(["scene", "import", str(ompl_app_problem / "problem.cfg"), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "problem.cfg: the imported scene's start:" in err and "scene.yaml" not in err and not out.exists()
+    (ompl_app_problem / "problem.cfg").write_text(CFG.replace("start.z = 0.5", "start.z 0.5"))
+    assert main(["scene", "import", str(ompl_app_problem / "problem.cfg"), "--out", str(out)]) == 2
+    assert "problem.cfg: line 6: not an INI line ('key = value'): start.z 0.5" in capsys.readouterr().err

@@ -192,3 +192,32 @@ def test_scene_world_writes_a_world_that_bench_runs_on(tmp_path, isolated_cache,
     assert main(["bench", str(tmp_path / "worlds" / "office_2.yaml"), "--planners", "rrtconnect", "--runs", "1",
                  "--out", str(tmp_path / "results")]) in (0, 3)
     assert (tmp_path / "results" / "runs.csv").is_file()
+
+
+@pytest.mark.parametrize(("faces", "pieces"), [
+    ([[0, 1, 2], [0, 2, 3], [0, 2, 4]], 1),  # a triangle of no area (vertex 4 halfway along 0-2)
+    ([[0, 1, 2], [0, 2, 3], [0, 1, 2]], 1),  # a repeated triangle
+], ids=["no-area triangle", "repeated triangle"])
+def test_degenerate_triangles_are_dropped(faces, pieces, tmp_path, isolated_cache):
+    import trimesh
+
+    vertices = np.array([[0.0, -3.0, -3.0], [0.0, 3.0, -3.0], [0.0, 3.0, 3.0], [0.0, -3.0, 3.0], [0.0, 0.0, 0.0]])
+    scene = load_scene(write_scene(tmp_path, trimesh.Trimesh(vertices, faces, process=False)))
+    assert len(scene.obstacles[0].pieces) == pieces
+    assert not path_clearance(scene, np.array([[-4.0, 0.0, 0.0], [4.0, 0.0, 0.0]])).collision_free
+
+
+def test_a_flat_closed_body_is_a_surface_and_a_damaged_cache_is_recomputed(tmp_path, isolated_cache):
+    import trimesh
+
+    square = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [1.0, 1.0, 0.0]])
+    flat = trimesh.Trimesh(square, [[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]], process=False)
+    path = write_scene(tmp_path, flat, "flat")
+    with pytest.warns(MeshWarning, match=r"body 0 is closed but flat \(no volume\): taken as a surface"):
+        first = load_scene(path)
+    assert (first.obstacles[0].solid_bodies, first.obstacles[0].surface_bodies) == (0, 1)
+    for cache_file in isolated_cache.glob("*.npz"):
+        cache_file.write_bytes(cache_file.read_bytes()[:50])  # a writer killed half-way, a full disk
+    with pytest.warns(MeshWarning, match="flat"):
+        again = load_scene(path)
+    assert len(again.obstacles[0].pieces) == len(first.obstacles[0].pieces)

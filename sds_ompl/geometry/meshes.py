@@ -25,6 +25,7 @@ import hashlib
 import json
 import os
 import warnings
+import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -146,12 +147,12 @@ class MeshDecomposition:
 
 def _read_cache(cache_file, key):
     try:
-        with np.load(cache_file, allow_pickle=False) as data:
+        with open(cache_file, "rb") as handle, np.load(handle, allow_pickle=False) as data:  # closed if damaged
             if str(data["key"]) != key:
                 return None
             counts, stacked = data["counts"], data["vertices"]
             seamed, bodies, notes = data["seamed"], data["bodies"], json.loads(str(data["notes"]))
-    except (OSError, KeyError, ValueError):
+    except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile):  # a damaged cache is recomputed
         return None
     return MeshDecomposition(np.split(stacked, np.cumsum(counts)[:-1]), seamed.astype(bool), int(bodies[0]),
                              int(bodies[1]), notes)
@@ -234,14 +235,21 @@ def _surface_slabs(body, thickness):
 
 def decompose_mesh(mesh: "trimesh.Trimesh") -> MeshDecomposition:
     """MeshDecomposition: a mesh split into bodies, each body into convex pieces by what it is (module text)."""
+    mesh = _without_degenerate_triangles(mesh)
+    if not len(mesh.faces):
+        raise ValueError("every triangle of the file has no area")
     bodies = _bodies(mesh)
     thickness = SURFACE_THICKNESS * float(np.linalg.norm(mesh.extents))
     pieces, seamed = [], []
     solids = surfaces = 0
     shapes = {}  # a body's shape -> CoACD's pieces of it (see _coacd_by_shape)
-    unwound, holed = [], []  # bodies taken on an assumption, for the notes
+    unwound, holed, flat = [], [], []  # bodies taken on an assumption, for the notes
     for number, body in enumerate(bodies):
-        if body.is_watertight:
+        closed = body.is_watertight
+        if closed and _flat(body):  # a closed surface with no inside: a double-sided wall
+            flat.append(number)
+            closed = False
+        if closed:
             solids += 1
             if not body.is_winding_consistent:
                 unwound.append(number)
@@ -254,12 +262,14 @@ def decompose_mesh(mesh: "trimesh.Trimesh") -> MeshDecomposition:
             continue
         surfaces += 1
         boundary = _boundary_edge_share(body)
-        if boundary <= _NEARLY_CLOSED:
+        if 0 < boundary <= _NEARLY_CLOSED:
             holed.append((number, len(body.faces), boundary))
         found = _surface_slabs(body, thickness)
         pieces.extend(found)
         seamed.extend([False] * len(found))
     notes = []
+    if flat:
+        notes.append(f"{_bodies_named(flat)} closed but flat (no volume): taken as a surface")
     if unwound:
         notes.append(f"{_bodies_named(unwound)} closed but wound inconsistently: taken as solid")
     for number, triangles, boundary in holed[:_NOTES_LISTED]:
@@ -278,6 +288,26 @@ def _bodies(mesh):
     components = trimesh.graph.connected_components(mesh.face_adjacency, nodes=np.arange(len(mesh.faces)),
                                                     engine="scipy")
     return mesh.submesh(components, only_watertight=False, repair=False, append=False)
+
+
+def _without_degenerate_triangles(mesh):
+    """The mesh without triangles of no area (collinear or repeated corners) and without repeated triangles:
+    neither bounds anything, and both break the hulls and normals downstream."""
+    keep = mesh.nondegenerate_faces(height=1e-12 * max(float(np.linalg.norm(mesh.extents)), 1e-300))
+    keep &= mesh.unique_faces()
+    if keep.all():
+        return mesh
+    mesh = mesh.copy()
+    mesh.update_faces(keep)
+    mesh.remove_unreferenced_vertices()
+    return mesh
+
+
+def _flat(body):
+    """bool: the body's vertices lie in one plane (or a line): it has no volume to hold."""
+    centred = np.asarray(body.vertices, dtype=float) - body.vertices.mean(axis=0)
+    singular = np.linalg.svd(centred, compute_uv=False)
+    return len(singular) < 3 or singular[2] <= 1e-9 * max(singular[0], 1e-300)
 
 
 def _bodies_named(numbers):

@@ -9,11 +9,13 @@
   did; trimesh 4 reads it raw), turns it back (-90 degrees about x).
 - **MoveIt** (the ``.scene`` text format of ``moveit_ros_planning``): every object's boxes, spheres,
   cylinders, cones (as convex polytopes) and meshes (written beside the scene as STL files), posed by the
-  object's pose (newer MoveIt) and each shape's own.  The format has no bounds, start or goal: the caller
+  object's pose (newer MoveIt) and each shape's own; newer MoveIt's subframes (named poses) are read
+  past.  The format has no bounds, start or goal: the caller
   gives the start and goal, and the bounds default to the box of the obstacles, the start and the goal,
   grown by a tenth of its size.
 """
 
+import ast
 import configparser
 import math
 import warnings
@@ -102,6 +104,14 @@ def import_ompl_app(cfg: str | Path, scene_folder: str | Path) -> dict:
     try:
         with open(cfg, encoding="utf-8") as stream:
             parser.read_file(stream)
+    except configparser.MissingSectionHeaderError as error:
+        raise SceneError(cfg, f"line {error.lineno}", f"not an OMPL.app problem (INI) file: no [section] before "
+                                                      f"{error.line.strip()!r}") from None
+    except configparser.ParsingError as error:
+        number, line = error.errors[0]
+        if line[:1] in ("'", '"'):  # configparser keeps the line as its repr
+            line = ast.literal_eval(line)
+        raise SceneError(cfg, f"line {number}", f"not an INI line ('key = value'): {line.strip()}") from None
     except configparser.Error as error:
         raise SceneError(cfg, "", f"not an OMPL.app problem (INI) file: {error.message.splitlines()[0]}") from None
     except UnicodeDecodeError:
@@ -298,6 +308,12 @@ def import_moveit_scene(path: str | Path, start, goal, scene_folder: str | Path,
                 meshes[file_name] = trimesh.Trimesh(placed, triangles, process=False)
                 obstacles.append({"type": "mesh", "file": file_name})
                 points += [placed.min(axis=0), placed.max(axis=0)]
+        next_line = lines.peek()
+        if next_line is not None and next_line.isdigit():  # newer MoveIt: the subframes, named poses only
+            for subframe in range(int(lines.numbers(1, f"{name}: the subframe count")[0])):
+                lines.next(f"{name}: subframe {subframe}'s name")
+                lines.numbers(3, f"{name}: subframe {subframe}'s position")
+                lines.numbers(4, f"{name}: subframe {subframe}'s quaternion")
     if bounds is None:
         stacked = np.array(points)
         low, high = stacked.min(axis=0), stacked.max(axis=0)

@@ -236,7 +236,10 @@ def _build_mesh(spec, base_dir, source, field_name, use_mesh_cache):
     mesh2scene[:3, 3] = translation
     mesh = mesh.copy()
     mesh.apply_transform(mesh2scene)
-    decomposition = convex_pieces(mesh_path, mesh_file_frame, use_cache=use_mesh_cache)
+    try:
+        decomposition = convex_pieces(mesh_path, mesh_file_frame, use_cache=use_mesh_cache)
+    except ValueError as error:
+        raise SceneError(source, f"{field_name}.file", f"mesh {mesh_path}: {error}") from None
     pieces = [ConvexPolytope(vertices @ mesh2scene[:3, :3].T + translation) for vertices in decomposition.pieces]
     # CoACD's pieces of one body leave seams between them (about 1e-4 wide in the shipped meshes), and what
     # runs inside a seam would pass the checks: each such piece grows by a little more, so they overlap.
