@@ -61,7 +61,8 @@ def _number(kind, minimum=None, strict=False, label="value", maximum=None):
         try:
             value = kind(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"{label} must be a {kind.__name__}, got {text!r}") from None
+            noun = {"int": "an integer", "float": "a number"}.get(kind.__name__, f"a {kind.__name__}")
+            raise argparse.ArgumentTypeError(f"{label} must be {noun}, got {text!r}") from None
         if value != value or value in (float("inf"), float("-inf")):
             raise argparse.ArgumentTypeError(f"{label} must be finite, got {text!r}")
         if minimum is not None and (value <= minimum if strict else value < minimum):

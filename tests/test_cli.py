@@ -43,7 +43,7 @@ def test_energy_nodes_option_changes_the_path_energy(capsys):
 
 @pytest.mark.parametrize(
     ("option", "value", "message"),
-    [("--nodes", "2", "--nodes must be >= 3"), ("--nodes", "ten", "must be a int"),
+    [("--nodes", "2", "--nodes must be >= 3"), ("--nodes", "ten", "must be an integer"),
      ("--temperature", "0", "--temperature must be > 0"), ("--temperature", "nan", "must be finite")],
 )
 def test_energy_bad_options_exit_2(option, value, message, capsys):

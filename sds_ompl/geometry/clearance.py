@@ -523,16 +523,28 @@ def _segment_min_sdf(p0, p1, kind, prm, planes, plane_offsets, triangles, triang
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _path_sdf(path, kinds, parameters, planes, plane_offsets, triangles, triangle_offsets,
+def _path_sdf(path, centers, radii, kinds, parameters, planes, plane_offsets, triangles, triangle_offsets,
               distances, parameters_t, nearest):
+    """Each segment's distance to the primitives that can be its nearest, nearest bounding sphere first (as in
+    :func:`_segments_sdf`); the others stay ``inf``, so each row's minimum is exact."""
+    lower = np.empty(kinds.shape[0])
     for s in range(path.shape[0] - 1):
+        ux, uy, uz = path[s + 1, 0] - path[s, 0], path[s + 1, 1] - path[s, 1], path[s + 1, 2] - path[s, 2]
+        length_squared = ux * ux + uy * uy + uz * uz
         for j in range(kinds.shape[0]):
+            lower[j] = _sphere_bound(path[s], ux, uy, uz, length_squared, centers[j], radii[j])
+            distances[s, j] = np.inf
+        best = np.inf
+        for j in np.argsort(lower):
+            if lower[j] >= best:
+                break
             distance, t = _segment_min_sdf(
                 path[s], path[s + 1], kinds[j], parameters[j], planes, plane_offsets, triangles,
                 triangle_offsets, nearest[s, j],
             )
             distances[s, j] = distance
             parameters_t[s, j] = t
+            best = min(best, distance)
 
 
 def clearance_from_distances(
@@ -603,7 +615,7 @@ def path_clearance(scene_or_world, path: ArrayLike) -> PathClearance:
     distances = np.empty((segments, primitives))
     parameters_t = np.empty((segments, primitives))
     nearest = np.empty((segments, primitives, 3))
-    _path_sdf(path, *world.arrays, distances, parameters_t, nearest)
+    _path_sdf(path, world.bounding_centers, world.bounding_radii, *world.arrays, distances, parameters_t, nearest)
     return clearance_from_distances(path, distances, parameters_t, nearest, world.owners)
 
 

@@ -293,7 +293,8 @@ def import_moveit_scene(path: str | Path, start, goal, scene_folder: str | Path,
                 base = centre - 0.5 * length * rotation[:, 2]
                 obstacles.append({"type": "cylinder", "base": base.tolist(), "radius": radius, "height": length,
                                   "rotation": _quaternion_wxyz(rotation)})
-                points += [centre - 0.5 * length - radius, centre + 0.5 * length + radius]
+                top = centre + 0.5 * length * rotation[:, 2]
+                points += [base - radius, base + radius, top - radius, top + radius]  # the end discs' boxes
             elif kind == "cone":  # no cone primitive here: the convex hull of its apex and a 32-gon base
                 radius, length = size
                 angles = np.linspace(0, 2 * np.pi, 32, endpoint=False)
