@@ -190,7 +190,7 @@ def test_scene_world_writes_a_world_that_bench_runs_on(tmp_path, isolated_cache,
     assert main(["scene", "world", "office", "--seed", "2", "--out", str(tmp_path / "worlds")]) == 0
     assert "ok: office_2" in capsys.readouterr().out and (tmp_path / "worlds" / "office_2.stl").is_file()
     assert main(["bench", str(tmp_path / "worlds" / "office_2.yaml"), "--planners", "rrtconnect", "--runs", "1",
-                 "--out", str(tmp_path / "results")]) in (0, 3)
+                 "--out", str(tmp_path / "results")]) == 0
     assert (tmp_path / "results" / "runs.csv").is_file()
 
 

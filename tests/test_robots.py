@@ -211,7 +211,7 @@ def test_arm_check_command_writes_the_trajectory(tmp_path, arm_scene):
                    str(trajectory), "--json"])
     lines = trajectory.read_text().splitlines()
     assert lines[0] == "t,q1,q2,q3,q4,q5,q6,v1,v2,v3,v4,v5,v6" and len(lines) > 100
-    assert status in (0, 3)
+    assert status == 0  # the arm can follow this path (test_the_zero_pose_and_the_section_4_path_...)
 
 
 def test_plan_check_arm_json(capsys):

@@ -56,7 +56,10 @@ def test_smoothing_keeps_validity_end_points_and_clearance(scope, data):
     assert valid_by_distance(scene)(path).all()
     smoothed = shortcut_keeping_clearance(path, *distances_of(scene), valid_by_distance(scene), scope=scope,
                                           segment_clearance=lambda s, e: segment_distances(scene.geometry.clearance, s, e))
-    assert valid_by_distance(scene)(smoothed).all() if len(smoothed) > 1 else True
+    if len(path) == 1:  # a single point has nothing to shortcut
+        np.testing.assert_array_equal(smoothed, path)
+    else:
+        assert len(smoothed) >= 2 and valid_by_distance(scene)(smoothed).all()  # both ends kept, still valid
     np.testing.assert_array_equal(smoothed[0], path[0])
     np.testing.assert_array_equal(smoothed[-1], path[-1])
     indices = [int(np.flatnonzero((path == point).all(axis=1))[0]) for point in smoothed]
