@@ -495,7 +495,9 @@ def build_parser() -> argparse.ArgumentParser:
     plan = commands.add_parser("plan", help="plan once on a scene with SDS or an OMPL planner")
     plan.add_argument("scene", metavar="SCENE")
     plan.add_argument("--planner", default="sds", metavar="NAME",
-                      help="sds (default), sds-0.1, sds-0.01, sds-var, sds-reduce, rrt, rrtconnect, ...")
+                      help="sds (default), sds-smooth, sds-0.1, sds-0.01, sds-var, sds-reduce, sds-reduce-fixed, "
+                           "sds-PLANNER (SDS refining PLANNER's path), and every OMPL geometric planner by its "
+                           "lower-case name: rrt, rrtconnect, rrtstar, ...")
     plan.add_argument("--step", type=_number(float, 0, strict=True, label="--step", maximum=MAX_STEP), default=None,
                       help="SDS step in scene units (default 0.1 times the scene's length_scale)")
     plan.add_argument("--variable-step", action="store_true", help="SDS: variable step, eq. (9)")

@@ -406,3 +406,15 @@ def test_absurd_numbers_are_refused_in_one_line(case, argv, tmp_path, capsys):
     status, lines = _exit_and_error_lines(argv, capsys)
     assert status == 2 and len(lines) == 1, (case, lines)
     assert "Traceback" not in lines[0] and "Warning" not in lines[0], lines
+
+
+def test_plan_help_names_every_sds_scheme_of_the_registry(capsys):
+    from sds_ompl.cli import build_parser
+    from sds_ompl.planners.registry import PLANNERS
+
+    with pytest.raises(SystemExit, match="0"):
+        build_parser().parse_args(["plan", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    schemes = [name for name in PLANNERS if name.startswith("sds") and name.count("-") <= 2
+               and not any(name == f"sds-{other}" for other in PLANNERS if not other.startswith("sds"))]
+    assert schemes and all(name in text for name in schemes), [name for name in schemes if name not in text]
