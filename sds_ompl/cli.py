@@ -17,7 +17,7 @@ from typing import NoReturn
 
 from .core.paths import straight_line
 from .errors import InputError, MeshWarning, SceneError
-from .files import COORDINATE_LIMIT, read_points_csv, write_points_csv, write_text_atomic
+from .files import COORDINATE_LIMIT, read_points_csv, write_bytes_atomic, write_points_csv, write_text_atomic
 from .scene import load_scene, scene_from_dict, scene_schema
 from .shutdown import exit_now
 
@@ -338,11 +338,8 @@ def _cmd_scene_import(args):
     written = []
     try:
         for name, mesh in meshes.items():
-            target = folder / name
-            temporary = target.with_name(target.name + ".tmp.stl")
-            mesh.export(temporary)
-            temporary.replace(target)
-            written.append(target)
+            write_bytes_atomic(folder / name, mesh.export(file_type="stl"))
+            written.append(folder / name)
         try:  # the scene must load before it is written; what is wrong is in the input file
             scene_from_dict(document, source=str(source), base_dir=folder)
         except SceneError as error:

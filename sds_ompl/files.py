@@ -13,7 +13,7 @@ from .errors import InputError
 #: The largest coordinate a path file may hold, as the scene schema's (scene units).
 COORDINATE_LIMIT = 1e9
 
-__all__ = ["COORDINATE_LIMIT", "write_text_atomic", "write_points_csv", "read_points_csv"]
+__all__ = ["COORDINATE_LIMIT", "write_text_atomic", "write_bytes_atomic", "write_points_csv", "read_points_csv"]
 
 
 def write_text_atomic(path: str | os.PathLike[str], text: str) -> None:
@@ -24,6 +24,15 @@ def write_text_atomic(path: str | os.PathLike[str], text: str) -> None:
     OSError
         When the folder does not exist or is not writable; ``path`` is then untouched.
     """
+    _write_atomic(path, text, "w")
+
+
+def write_bytes_atomic(path: str | os.PathLike[str], data: bytes) -> None:
+    """:func:`write_text_atomic` for bytes (a mesh file)."""
+    _write_atomic(path, data, "wb")
+
+
+def _write_atomic(path, content, mode):
     path = Path(path)
     handle, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
@@ -32,8 +41,8 @@ def write_text_atomic(path: str | os.PathLike[str], text: str) -> None:
         umask = os.umask(0)
         os.umask(umask)
         os.chmod(handle, 0o666 & ~umask)
-        with os.fdopen(handle, "w", newline="") as stream:
-            stream.write(text)
+        with os.fdopen(handle, mode, **({} if "b" in mode else {"newline": ""})) as stream:
+            stream.write(content)
         os.replace(temporary, path)
     except BaseException:
         Path(temporary).unlink(missing_ok=True)

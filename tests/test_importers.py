@@ -200,3 +200,14 @@ def test_an_import_error_names_the_input_file_and_a_cfg_line(ompl_app_problem, c
     (ompl_app_problem / "problem.cfg").write_text(CFG.replace("start.z = 0.5", "start.z 0.5"))
     assert main(["scene", "import", str(ompl_app_problem / "problem.cfg"), "--out", str(out)]) == 2
     assert "problem.cfg: line 6: not an INI line ('key = value'): start.z 0.5" in capsys.readouterr().err
+
+
+def test_matrix_to_quaternion_round_trips_random_rotations():
+    from sds_ompl.geometry.transforms import matrix_to_quaternion, quaternion_to_matrix
+
+    rng = np.random.default_rng(4)
+    quaternions = rng.normal(size=(500, 4))
+    quaternions[:4] = [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]  # each branch of the method
+    for quaternion in quaternions / np.linalg.norm(quaternions, axis=1, keepdims=True):
+        expected = quaternion if quaternion[0] >= 0 else -quaternion
+        np.testing.assert_allclose(matrix_to_quaternion(quaternion_to_matrix(quaternion)), expected, atol=1e-12)

@@ -47,45 +47,44 @@ class CoalWorld(NamedTuple):
     centers : (n, 3) float
         Centres of spheres that hold each shape.
     radii : (n,) float
-    owners : (n,) int
-        The scene obstacle each shape belongs to.
     """
 
     shapes: tuple
     transforms: tuple
     centers: NDArray[np.float64]
     radii: NDArray[np.float64]
-    owners: NDArray[np.int64]
 
 
-def coal_world(primitives: Iterable[Primitive]) -> CoalWorld:
-    """CoalWorld: boxes, spheres, cylinders and convex pieces as coal shapes (3-D obstacles only)."""
+def coal_world(primitives: Iterable[Primitive], centers: ArrayLike, radii: ArrayLike) -> CoalWorld:
+    """CoalWorld: boxes, spheres, cylinders and convex pieces as coal shapes (3-D obstacles only).
+
+    Parameters
+    ----------
+    primitives : sequence of Primitive
+    centers : (n, 3) float
+    radii : (n,) float
+        Spheres that hold each primitive, in their order (``ClearanceWorld.bounding_centers`` and
+        ``bounding_radii``).
+    """
     coal = require_coal()
-    shapes, transforms, centers, radii, owners = [], [], [], [], []
-    for owner, shape in primitives:
+    shapes, transforms = [], []
+    for _, shape in primitives:
         if shape.kind == "box":
             geometry = coal.Box(*map(float, shape.size))
             transform = coal.Transform3s(np.asarray(shape.matrix, dtype=float), np.asarray(shape.center, dtype=float))
-            center, radius = shape.center, 0.5 * float(np.linalg.norm(shape.size))
         elif shape.kind == "sphere":
             geometry = coal.Sphere(float(shape.radius))
             transform = coal.Transform3s(np.eye(3), np.asarray(shape.center, dtype=float))
-            center, radius = shape.center, float(shape.radius)
         elif shape.kind == "cylinder":  # coal's cylinder: axis +z, centred on its origin, as FCL's
             geometry = coal.Cylinder(float(shape.radius), float(shape.height))
             transform = coal.Transform3s(quaternion_to_matrix(shape.rotation), np.asarray(shape.center, dtype=float))
-            center, radius = shape.center, float(np.hypot(shape.radius, 0.5 * shape.height))
         elif shape.kind == "convex":
-            points = np.asarray(shape.hull_vertices, dtype=float)
-            geometry, transform = coal_convex(points), coal.Transform3s()
-            center = 0.5 * (points.min(axis=0) + points.max(axis=0))
-            radius = float(np.linalg.norm(points - center, axis=1).max())
+            geometry, transform = coal_convex(shape.hull_vertices), coal.Transform3s()
         else:
             raise ValueError(f"coal_world takes 3-D boxes, spheres, cylinders and convex pieces, not {shape.kind!r}")
         shapes.append(geometry)
         transforms.append(transform)
-        centers.append(np.asarray(center, dtype=float))
-        radii.append(radius)
-        owners.append(owner)
-    return CoalWorld(tuple(shapes), tuple(transforms), np.array(centers, dtype=float).reshape(-1, 3),
-                     np.array(radii, dtype=float), np.array(owners, dtype=np.int64))
+    centers, radii = np.asarray(centers, dtype=float).reshape(-1, 3), np.asarray(radii, dtype=float)
+    if len(centers) != len(shapes) or len(radii) != len(shapes):
+        raise ValueError(f"{len(shapes)} primitives need as many bounding spheres, got {len(centers)}, {len(radii)}")
+    return CoalWorld(tuple(shapes), tuple(transforms), centers, radii)

@@ -214,6 +214,8 @@ def _coacd_by_shape(body, shapes):
 def _surface_slabs(body, thickness):
     """Vertices (2m, 3) of the slab of each planar convex patch of an open body: the patch moved half the
     thickness out along its normal and half in."""
+    from scipy.spatial import ConvexHull  # noqa: PLC0415
+
     facet_of = np.full(len(body.faces), -1)
     patches = []
     for facet in body.facets:  # coplanar neighbouring triangles; a convex union is one patch
@@ -221,8 +223,6 @@ def _surface_slabs(body, thickness):
         normal = body.face_normals[facet[0]]
         in_plane = corners - corners.mean(axis=0)
         basis = np.linalg.svd(in_plane)[2][:2]
-        from scipy.spatial import ConvexHull  # noqa: PLC0415
-
         hull_area = ConvexHull(in_plane @ basis.T).volume  # a 2-D hull's "volume" is its area
         if abs(hull_area - body.area_faces[facet].sum()) <= 1e-9 * max(hull_area, 1e-300):
             facet_of[facet] = len(patches)

@@ -3,7 +3,7 @@
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["quaternion_to_matrix"]
+__all__ = ["quaternion_to_matrix", "matrix_to_quaternion"]
 
 
 def quaternion_to_matrix(quaternion: ArrayLike) -> NDArray[np.float64]:
@@ -27,3 +27,33 @@ def quaternion_to_matrix(quaternion: ArrayLike) -> NDArray[np.float64]:
             [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
         ]
     )
+
+
+def matrix_to_quaternion(rotation: ArrayLike) -> list[float]:
+    """The unit quaternion of a rotation matrix (Shepperd's method), the inverse of :func:`quaternion_to_matrix`.
+
+    Parameters
+    ----------
+    rotation : (3, 3) float
+
+    Returns
+    -------
+    quaternion : list of 4 float
+        ``(w, x, y, z)``, ``w >= 0``.
+    """
+    m = np.asarray(rotation, dtype=float)
+    trace = np.trace(m)
+    if trace > 0:
+        s = 2.0 * np.sqrt(1.0 + trace)
+        q = np.array([0.25 * s, (m[2, 1] - m[1, 2]) / s, (m[0, 2] - m[2, 0]) / s, (m[1, 0] - m[0, 1]) / s])
+    else:
+        i = int(np.argmax(np.diag(m)))
+        j, k = (i + 1) % 3, (i + 2) % 3
+        s = 2.0 * np.sqrt(1.0 + m[i, i] - m[j, j] - m[k, k])
+        q = np.zeros(4)
+        q[0] = (m[k, j] - m[j, k]) / s
+        q[1 + i] = 0.25 * s
+        q[1 + j] = (m[j, i] + m[i, j]) / s
+        q[1 + k] = (m[k, i] + m[i, k]) / s
+    q /= np.linalg.norm(q)
+    return (q if q[0] >= 0 else -q).tolist()

@@ -124,7 +124,8 @@ class ObstacleGeometry:
         """CoalWorld: the primitives as coal geometry (3-D), for convex-convex distances (the arm's links)."""
         from .coal_shapes import coal_world  # noqa: PLC0415 - coal loads only for the arm's geometry
 
-        return coal_world(self.primitives)
+        clearance = self.clearance  # its bounding spheres serve both
+        return coal_world(self.primitives, clearance.bounding_centers, clearance.bounding_radii)
 
     @cached_property
     def clearance(self) -> ClearanceWorld:

@@ -88,21 +88,14 @@ def tool_piece(tool: ArrayLike, radius: float) -> LinkPieces:
 
 
 class _PosedPieces:
-    """Pieces of one or more links at one configuration: world bounding spheres now, coal transforms on demand
-    (most pieces are never asked for: their bounding sphere is farther than the nearest piece found)."""
+    """A link's pieces at one pose: world bounding spheres now, coal transforms on demand (most pieces are
+    never asked for: their bounding sphere is farther than the nearest piece found)."""
 
-    def __init__(self, coal, shapes, piece2base, centers, radii):
-        self.coal, self.shapes, self.piece2base, self.centers, self.radii = coal, shapes, piece2base, centers, radii
+    def __init__(self, coal, link, link2base):
+        self.coal, self.shapes, self.radii = coal, link.shapes, link.radii
+        self.piece2base = link2base @ link.piece2link
+        self.centers = link.centers @ link2base[:3, :3].T + link2base[:3, 3]
         self._transforms = {}
-
-    @classmethod
-    def of_links(cls, coal, links, link2base):
-        """The pieces of ``links`` posed by their ``link2base`` (L, 4, 4), all in one list."""
-        shapes = [shape for link in links for shape in link.shapes]
-        piece2base = np.concatenate([frame @ link.piece2link for link, frame in zip(links, link2base)])
-        centers = np.concatenate([link.centers @ frame[:3, :3].T + frame[:3, 3]
-                                  for link, frame in zip(links, link2base)])
-        return cls(coal, shapes, piece2base, centers, np.concatenate([link.radii for link in links]))
 
     def transform(self, index):
         if index not in self._transforms:
@@ -128,7 +121,7 @@ def _nearest(coal, posed, shapes, transforms, centers, radii):
     return best
 
 
-def evaluate_near_first(bounds: ArrayLike, exact) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
+def evaluate_near_first(bounds: ArrayLike, exact) -> NDArray[np.float64]:
     """Exact values only where they can matter: where the bound allows a collision, and for the minimum.
 
     Parameters
@@ -141,24 +134,30 @@ def evaluate_near_first(bounds: ArrayLike, exact) -> tuple[NDArray[np.float64], 
     Returns
     -------
     values : (k, m) float
-        Exact where ``evaluated``; elsewhere the (positive) bound.  Every value <= 0 is exact, and so is the
+        Exact where measured; elsewhere the (positive) bound.  Every value <= 0 is exact, and so is the
         smallest value (found nearest-first: once the next bound is no smaller than the smallest exact value
         found, no other entry can be smaller).
-    evaluated : (k, m) bool
     """
     values = np.array(bounds, dtype=float)
-    evaluated = np.zeros(values.shape, dtype=bool)
-    flat_values, flat_evaluated = values.reshape(-1), evaluated.reshape(-1)
+    flat_values = values.reshape(-1)
     columns = values.shape[1] if values.ndim == 2 else 1
-    order = np.argsort(flat_values, kind="stable")
     best = np.inf
-    for flat in order.tolist():
+    for flat in np.argsort(flat_values, kind="stable").tolist():
         if flat_values[flat] > 0.0 and flat_values[flat] >= best:
             break
         flat_values[flat] = exact(*divmod(flat, columns))
-        flat_evaluated[flat] = True
         best = min(best, flat_values[flat])
-    return values, evaluated
+    return values
+
+
+def _distance_matrix(rows: int, columns: int, distance, near_first: bool) -> NDArray[np.float64]:
+    """(rows, columns) float of ``distance(row, column, outline)``: every entry exact, or, ``near_first``, the
+    outlines' bounds made exact where :func:`evaluate_near_first` needs them."""
+    matrix = np.array([[distance(row, column, near_first) for column in range(columns)] for row in range(rows)],
+                      dtype=float).reshape(rows, columns)
+    if not near_first:
+        return matrix
+    return evaluate_near_first(matrix, lambda row, column: distance(row, column, False))
 
 
 class ArmGeometry:
@@ -172,7 +171,6 @@ class ArmGeometry:
 
     def __init__(self, links) -> None:
         self.links = tuple(links)
-        self.names = tuple(link.name for link in self.links)
 
     @classmethod
     def shipped(cls) -> "ArmGeometry":
@@ -193,7 +191,7 @@ class ArmGeometry:
             return np.inf
         coal = require_coal()
         link = self.links[index].outline if outline else self.links[index]
-        posed = _PosedPieces.of_links(coal, (link,), np.asarray(link2base, dtype=float)[None])
+        posed = _PosedPieces(coal, link, np.asarray(link2base, dtype=float))
         return _nearest(coal, posed, world.shapes, world.transforms.__getitem__, world.centers, world.radii)
 
     def link_pair_distance(self, frames: ArrayLike, first: int, second: int, outline: bool = False) -> float:
@@ -202,8 +200,7 @@ class ArmGeometry:
         coal = require_coal()
         frames = np.asarray(frames, dtype=float)
         one, other = (self.links[index].outline if outline else self.links[index] for index in (first, second))
-        posed = _PosedPieces.of_links(coal, (one,), frames[first][None])
-        against = _PosedPieces.of_links(coal, (other,), frames[second][None])
+        posed, against = _PosedPieces(coal, one, frames[first]), _PosedPieces(coal, other, frames[second])
         return _nearest(coal, posed, against.shapes, against.transform, against.centers, against.radii)
 
     # many ------------------------------------------------------------------------------------------------------
@@ -227,16 +224,10 @@ class ArmGeometry:
             Negative: the deepest penetration; ``inf`` without obstacles.
         """
         link2base = np.asarray(link2base, dtype=float)
-        shape = link2base.shape[:2]
         if not len(world.shapes):
-            return np.full(shape, np.inf)
-        if not near_first:
-            return np.array([[self.link_obstacle_distance(frame, index, world) for index, frame in enumerate(frames)]
-                             for frames in link2base]).reshape(shape)
-        bounds = np.array([[self.link_obstacle_distance(frame, index, world, outline=True)
-                            for index, frame in enumerate(frames)] for frames in link2base]).reshape(shape)
-        return evaluate_near_first(
-            bounds, lambda k, index: self.link_obstacle_distance(link2base[k, index], index, world))[0]
+            return np.full(link2base.shape[:2], np.inf)
+        return _distance_matrix(*link2base.shape[:2], lambda k, index, outline: self.link_obstacle_distance(
+            link2base[k, index], index, world, outline), near_first)
 
     def nearest_obstacle_distance(self, link2base: ArrayLike, world: CoalWorld) -> NDArray[np.float64]:
         """(k,) float: the smallest of :meth:`obstacle_distances` of each configuration, measured exactly
@@ -260,12 +251,8 @@ class ArmGeometry:
         distances : (k, P) float
         """
         link2base = np.asarray(link2base, dtype=float)
-        if not near_first:
-            return np.array([[self.link_pair_distance(frames, *pair) for pair in pairs] for frames in link2base]
-                            ).reshape(len(link2base), len(pairs))
-        bounds = np.array([[self.link_pair_distance(frames, *pair, outline=True) for pair in pairs]
-                           for frames in link2base]).reshape(len(link2base), len(pairs))
-        return evaluate_near_first(bounds, lambda k, column: self.link_pair_distance(link2base[k], *pairs[column]))[0]
+        return _distance_matrix(len(link2base), len(pairs), lambda k, column, outline: self.link_pair_distance(
+            link2base[k], *pairs[column], outline=outline), near_first)
 
 
 @lru_cache(maxsize=1)

@@ -24,6 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import SceneError
+from ..geometry.transforms import matrix_to_quaternion, quaternion_to_matrix
 
 __all__ = ["import_ompl_app", "import_moveit_scene", "YUP_TO_RAW"]
 
@@ -194,7 +195,6 @@ class _Lines:
 
 def _pose(position, quaternion_xyzw):
     """(4, 4) float from a position and a MoveIt quaternion (x, y, z, w)."""
-    from ..geometry.transforms import quaternion_to_matrix  # noqa: PLC0415
 
     x, y, z, w = quaternion_xyzw
     norm = math.sqrt(x * x + y * y + z * z + w * w)
@@ -204,26 +204,6 @@ def _pose(position, quaternion_xyzw):
     pose[:3, :3] = quaternion_to_matrix(np.array([w, x, y, z]) / norm)
     pose[:3, 3] = position
     return pose
-
-
-def _quaternion_wxyz(rotation):
-    """(4,) float (w, x, y, z) of a rotation matrix (Shepperd's method)."""
-    m = rotation
-    trace = np.trace(m)
-    if trace > 0:
-        s = 2.0 * math.sqrt(1.0 + trace)
-        q = [0.25 * s, (m[2, 1] - m[1, 2]) / s, (m[0, 2] - m[2, 0]) / s, (m[1, 0] - m[0, 1]) / s]
-    else:
-        i = int(np.argmax(np.diag(m)))
-        j, k = (i + 1) % 3, (i + 2) % 3
-        s = 2.0 * math.sqrt(1.0 + m[i, i] - m[j, j] - m[k, k])
-        q = [0.0] * 4
-        q[0] = (m[k, j] - m[j, k]) / s
-        q[1 + i] = 0.25 * s
-        q[1 + j] = (m[j, i] + m[i, j]) / s
-        q[1 + k] = (m[k, i] + m[i, k]) / s
-    q = np.array(q)
-    return (q / np.linalg.norm(q) * (1 if q[0] >= 0 else -1)).tolist()
 
 
 def import_moveit_scene(path: str | Path, start, goal, scene_folder: str | Path, bounds=None
@@ -282,7 +262,7 @@ def import_moveit_scene(path: str | Path, start, goal, scene_folder: str | Path,
             rotation, centre = pose[:3, :3], pose[:3, 3]
             if kind == "box":
                 obstacles.append({"type": "box", "center": centre.tolist(), "size": size,
-                                  "rotation": _quaternion_wxyz(rotation)})
+                                  "rotation": matrix_to_quaternion(rotation)})
                 half = 0.5 * np.abs(rotation) @ np.array(size)
                 points += [centre - half, centre + half]
             elif kind == "sphere":
@@ -292,7 +272,7 @@ def import_moveit_scene(path: str | Path, start, goal, scene_folder: str | Path,
                 radius, length = size
                 base = centre - 0.5 * length * rotation[:, 2]
                 obstacles.append({"type": "cylinder", "base": base.tolist(), "radius": radius, "height": length,
-                                  "rotation": _quaternion_wxyz(rotation)})
+                                  "rotation": matrix_to_quaternion(rotation)})
                 top = centre + 0.5 * length * rotation[:, 2]
                 points += [base - radius, base + radius, top - radius, top + radius]  # the end discs' boxes
             elif kind == "cone":  # no cone primitive here: the convex hull of its apex and a 32-gon base

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from ..files import write_text_atomic
+from ..files import write_bytes_atomic, write_text_atomic
 
 __all__ = ["MESH_WORLDS", "mesh_world"]
 
@@ -171,10 +171,7 @@ def mesh_world(kind: str, seed: int, folder: str | Path) -> Path:
         side = rooms * size
     vertices, faces = _soup(parts)
     name = f"{kind}_{seed}"
-    mesh_path = folder / f"{name}.stl"
-    temporary = mesh_path.with_name(mesh_path.name + ".tmp.stl")
-    trimesh.Trimesh(vertices, faces, process=False).export(temporary)
-    temporary.replace(mesh_path)  # a reader never sees half a mesh
+    write_bytes_atomic(folder / f"{name}.stl", trimesh.Trimesh(vertices, faces, process=False).export(file_type="stl"))
     margin = 0.5
     document = {
         "name": name,
