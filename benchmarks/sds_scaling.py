@@ -42,6 +42,7 @@ from ompl import base as ob
 from ompl import geometric as og
 
 from sds_ompl.bench.query import prepared_setup, quiet_ompl, seed_ompl, status_name
+from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
 from sds_ompl.core.paths import path_length
 from sds_ompl.geometry.clearance import path_clearance
 from sds_ompl.planners import SDS, path_to_array
@@ -51,6 +52,7 @@ from sds_ompl.scene import constant_density_scene_document, load_scene, scene_fr
 from sds_ompl.shutdown import exit_now
 
 REPO = Path(__file__).resolve().parents[1]
+DOCS_RESULTS = REPO / "docs" / "results"
 COUNTS = (12, 48, 120, 240, 480)
 PAPER_SCHEMES = ("sds-0.1", "sds-0.01", "sds-var", "sds-reduce", "sds-reduce-fixed")
 SIMPLIFY_SECONDS = 1.0
@@ -173,50 +175,61 @@ def verdict(met):
 
 
 def report(table, schemes, suite):
-    print("| obstacles N | world side | sds ms | RRT-C + simplify ms | ratio (scenes) | exact sds / peer "
-          "| own search / fallback | min clearance sds / peer (ratio) | length sds / peer (ratio) |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    """The script's three tables (sizes, where the time goes, the goals), printed; returns them."""
+    sizes = ResultTable("sds_scaling", [
+        "obstacles N", "world side", "sds ms", "RRT-C + simplify ms", "ratio (scenes)", "exact sds / peer",
+        "own search / fallback", "min clearance sds / peer (ratio)", "length sds / peer (ratio)"])
     for row in table.itertuples():
-        print(f"| {row.obstacles} | {row.side} | {row.sds_ms:.2f} | {row.peer_ms:.2f} | {row.time_ratio:.2f}x "
-              f"({row.scene_ratio_min:.2f}-{row.scene_ratio_max:.2f}) | {row.sds_exact_runs} / {row.peer_exact_runs} "
-              f"of {row.runs} | {row.own_search_runs} / {row.fallback_runs} | {row.sds_clearance:.3f} / "
-              f"{row.peer_clearance:.3f} ({row.clearance_ratio:.2f}x) | {row.sds_length:.2f} / {row.peer_length:.2f} "
-              f"({row.length_ratio:.3f}x) |")
-    print("\nWhere sds's time goes (medians over its runs, ms; python: the rest of the solve), and its medians of "
-          "sweeps and repairs:\n")
-    print("| obstacles N | first search | repairs | checks | fallback | python | sweeps | repairs |")
-    print("|---|---|---|---|---|---|---|---|")
+        sizes.add(row.obstacles, row.side, f"{row.sds_ms:.2f}", f"{row.peer_ms:.2f}",
+                  f"{row.time_ratio:.2f}x ({row.scene_ratio_min:.2f}-{row.scene_ratio_max:.2f})",
+                  f"{row.sds_exact_runs} / {row.peer_exact_runs} of {row.runs}",
+                  f"{row.own_search_runs} / {row.fallback_runs}",
+                  f"{row.sds_clearance:.3f} / {row.peer_clearance:.3f} ({row.clearance_ratio:.2f}x)",
+                  f"{row.sds_length:.2f} / {row.peer_length:.2f} ({row.length_ratio:.3f}x)")
+    split = ResultTable("sds_scaling_time_split", [
+        "obstacles N", "first search ms", "repairs ms", "checks ms", "fallback ms", "python ms", "sweeps",
+        "repairs"])
     for row in table.itertuples():
-        print(f"| {row.obstacles} | {row.search_ms:.2f} | {row.repairs_ms:.2f} | {row.checks_ms:.2f} "
-              f"| {row.fallback_ms:.2f} | {row.python_ms:.2f} | {row.sweeps:.0f} | {row.repairs:.0f} |")
+        split.add(row.obstacles, f"{row.search_ms:.2f}", f"{row.repairs_ms:.2f}", f"{row.checks_ms:.2f}",
+                  f"{row.fallback_ms:.2f}", f"{row.python_ms:.2f}", f"{row.sweeps:.0f}", f"{row.repairs:.0f}")
+    goals = ResultTable("sds_scaling_goals", ["goal", "target", "result", "met"])
     worst = float(table.time_ratio.max())
-    print()
-    print(f"1. Time: the aim (<= 1x at every N) {verdict(worst <= 1.0)}, the floor (<= 2x) {verdict(worst <= 2.0)}; "
-          + ", ".join(f"{row.time_ratio:.2f}x at {row.obstacles}" for row in table.itertuples()) + ".")
+    ratios = ", ".join(f"{row.time_ratio:.2f}x at {row.obstacles}" for row in table.itertuples())
+    goals.add("1. time, the aim", "sds <= 1x the peer's time at every N", ratios, verdict(worst <= 1.0))
+    goals.add("1. time, the floor", "sds <= 2x the peer's time at every N", ratios, verdict(worst <= 2.0))
     own_share = table.own_search_runs.sum() / table.runs.sum()
     missed = int(table.missed_scenes.sum())
-    print(f"2. Success: {verdict(missed == 0 and own_share >= 0.9)}; sds misses {missed} scenes the peer solves; "
-          f"its own search gives {100 * own_share:.0f} % of the runs (goal >= 90 %), the fallback ran in "
-          f"{int(table.fallback_runs.sum())} of {int(table.runs.sum())}.")
-    clearance_met = bool((table.clearance_ratio >= 2.0).all())
-    length_met = bool((table.length_ratio <= 1.05).all())
-    print(f"3. Quality: clearance {verdict(clearance_met)} ("
-          + ", ".join(f"{value:.2f}x" for value in table.clearance_ratio) + f"), length {verdict(length_met)} ("
-          + ", ".join(f"{value:.3f}x" for value in table.length_ratio) + ").")
+    goals.add("2. success", "exact wherever the peer is; >= 90 % by its own search",
+              f"misses {missed} scenes the peer solves; own search {100 * own_share:.0f} % of the runs, "
+              f"fallback in {int(table.fallback_runs.sum())} of {int(table.runs.sum())}",
+              verdict(missed == 0 and own_share >= 0.9))
+    goals.add("3. quality, clearance", "median minimum clearance >= 2x the peer's at every N",
+              ", ".join(f"{value:.2f}x" for value in table.clearance_ratio),
+              verdict(bool((table.clearance_ratio >= 2.0).all())))
+    goals.add("3. quality, length", "median length <= 1.05x the peer's at every N",
+              ", ".join(f"{value:.3f}x" for value in table.length_ratio),
+              verdict(bool((table.length_ratio <= 1.05).all())))
+    if suite is not None:
+        goals.add("4. the paper's scale", "sds_vs_peers suite median <= 1x", f"{suite:.2f}x", verdict(suite <= 1.0))
+    ties = "".join(f"; {row.scheme} on {row.scene}: {row.culled_sweeps} sweeps (uncut {row.sweeps}), nodes apart "
+                   f"by at most {row.largest_difference:.3g} (a tie within rounding)"
+                   for row in schemes[~schemes.same_path].itertuples())
+    goals.add("5. the paper's schemes", f"{', '.join(PAPER_SCHEMES)} search uncut, Tables 1-3 unchanged",
+              "sweeps on the single cuboid / the multi-obstacle scene: "
+              + ", ".join(f"{name} {' / '.join(str(v) for v in schemes[schemes.scheme == name].sweeps)}"
+                          for name in PAPER_SCHEMES)
+              + f"; culled, the same path and sweeps on {int(schemes.same_path.sum())} of {len(schemes)} "
+              f"(scheme, scene) pairs{ties}",
+              verdict(not schemes.registry_culls.any()))
+    sizes.print()
+    print("\nWhere sds's time goes (medians over its runs, ms; python: the rest of the solve), and its medians of "
+          "sweeps and repairs:\n")
+    split.print()
+    print()
+    goals.print()
     if suite is None:
-        print("4. The paper's scale: not run (--no-suite).")
-    else:
-        print(f"4. The paper's scale: {verdict(suite <= 1.0)}; sds_vs_peers suite median {suite:.2f}x (goal <= 1).")
-    uncut = not schemes.registry_culls.any()
-    print(f"5. The paper's schemes: {verdict(uncut)}; the registry's {', '.join(PAPER_SCHEMES)} search uncut "
-          "(the engine and options that give Tables 1-3), sweeps on the single cuboid / the multi-obstacle scene: "
-          + ", ".join(f"{name} {' / '.join(str(v) for v in schemes[schemes.scheme == name].sweeps)}"
-                      for name in PAPER_SCHEMES) + ".")
-    print(f"   With culling the same schemes give the same path and sweeps on {int(schemes.same_path.sum())} of "
-          f"{len(schemes)} (scheme, scene) pairs"
-          + "".join(f"; {row.scheme} on {row.scene}: {row.culled_sweeps} sweeps (uncut {row.sweeps}), nodes apart "
-                    f"by at most {row.largest_difference:.3g} (a tie within rounding, see the README)"
-                    for row in schemes[~schemes.same_path].itertuples()) + ".")
+        print("(goal 4, the paper's scale: not run, --no-suite)")
+    return sizes, split, goals
 
 
 def main(argv=None):
@@ -234,6 +247,7 @@ def main(argv=None):
                         help="give sds one coarse level of N nodes, 0 for none (default: the planner's own, 25)")
     parser.add_argument("--out", type=Path, default=Path("results/sds_scaling"),
                         help="folder for runs.csv, scaling.csv and schemes.csv (default results/sds_scaling)")
+    add_publish_option(parser, DOCS_RESULTS)
     args = parser.parse_args(argv)
     try:
         counts = [int(value) for value in args.counts.split(",")]
@@ -270,7 +284,7 @@ def main(argv=None):
     runs.to_csv(args.out / "runs.csv", index=False)
     table.to_csv(args.out / "scaling.csv", index=False)
     schemes.to_csv(args.out / "schemes.csv", index=False)
-    report(table, schemes, suite)
+    save_tables(report(table, schemes, suite), args.out, args.publish)
     return 0
 
 

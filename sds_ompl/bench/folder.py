@@ -125,7 +125,8 @@ def _git_revision():
     return result.stdout.strip() or None
 
 
-def _cpu_model():
+def cpu_model() -> str | None:
+    """str or None: the CPU model name of this machine."""
     try:
         for line in Path("/proc/cpuinfo").read_text().splitlines():
             if line.startswith("model name"):
@@ -143,7 +144,7 @@ def environment_record(seed: int) -> dict:
         "git_revision": _git_revision(),
         "python": sys.version.split()[0],
         "platform": platform.platform(),
-        "cpu": _cpu_model(),
+        "cpu": cpu_model(),
         "cpu_count": os.cpu_count(),
         "command_line": sys.argv,
         "seed": int(seed),
