@@ -11,7 +11,8 @@ against the cylinder, self-collision, timing) of the SDS tool path, and the dist
   checker and energy);
 - ``self_clearances`` exact, and ``near_first`` as the check measures them.
 
-Each is timed ``--repeats`` times after a warm-up; the script prints the medians.
+Each is timed ``--repeats`` times after a warm-up; the script prints the medians and saves them as the table
+``arm_check_speed`` (``.csv`` and ``.md``) in ``--out`` (default ``results/arm_check_speed``).
 """
 
 import argparse
@@ -21,12 +22,14 @@ from pathlib import Path
 import numpy as np
 
 from sds_ompl.bench.query import plan, quiet_ompl
+from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
 from sds_ompl.robots import RV2F, check_scene_path, link_clearances
 from sds_ompl.robots.check import nearest_link_clearance
 from sds_ompl.scene import load_scene
 from sds_ompl.shutdown import exit_now
 
 REPO = Path(__file__).resolve().parents[1]
+DOCS_RESULTS = REPO / "docs" / "results"
 
 
 def median_seconds(work, repeats):
@@ -43,7 +46,14 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--configurations", type=int, default=200, help="random configurations (default 200)")
     parser.add_argument("--repeats", type=int, default=5, help="timed repeats after a warm-up (default 5)")
+    parser.add_argument("--out", type=Path, default=Path("results/arm_check_speed"),
+                        help="folder for the table arm_check_speed.csv and .md (default results/arm_check_speed)")
+    add_publish_option(parser, DOCS_RESULTS)
     args = parser.parse_args(argv)
+    try:  # before the runs, so that a folder that cannot be made costs no benchmark
+        args.out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        parser.error(f"--out {args.out}: cannot make the folder ({error.strerror})")
     quiet_ompl()
     scene = load_scene(REPO / "scenes" / "paper_rv2f_cylinder.yaml")
     robot = RV2F()
@@ -58,11 +68,12 @@ def main(argv=None):
         ("self_clearances, exact", len(q), lambda: robot.self_clearances(q)),
         ("self_clearances, near_first", len(q), lambda: robot.self_clearances(q, near_first=True)),
     ]
-    print("| call | configurations | median s | configurations a second |")
-    print("|---|---|---|---|")
+    table = ResultTable("arm_check_speed", ["call", "configurations", "median s", "configurations a second"])
     for name, count, work in cases:
         seconds = median_seconds(work, args.repeats)
-        print(f"| {name} | {count} | {seconds:.3f} | {count / seconds:,.0f} |", flush=True)
+        table.add(name, count, f"{seconds:.3f}", f"{count / seconds:,.0f}")
+    table.print()
+    save_tables([table], args.out, args.publish)
     return 0
 
 

@@ -6,7 +6,9 @@ hold the maker's meshes) clears the cylinder (``sds_ompl.robots.joint_space``). 
 pose, the goal the one nearest the start, both with the scene's tool and orientation.  Each planner gets
 ``--runs`` solves (thread-free ``timedPlannerTerminationCondition``, ``--time-limit`` s) after a warm-up;
 the script prints the share of exact solutions, the median solve time, the median joint-path length (rad)
-and the median smallest link clearance along the path, checked at 0.01 rad steps (mm).
+and the median smallest link clearance along the path, checked at 0.01 rad steps (mm): the table
+``arm_joint_space``, and the start and goal configurations (deg) the table ``arm_joint_space_configurations``,
+both saved (``.csv`` and ``.md``) in ``--out`` (default ``results/arm_joint_space``).
 """
 
 import argparse
@@ -18,6 +20,7 @@ from ompl import base as ob
 from ompl import geometric as og
 
 from sds_ompl.bench.query import quiet_ompl, seed_ompl
+from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
 from sds_ompl.planners import SDS, path_to_array
 from sds_ompl.robots import robot_for_scene
 from sds_ompl.robots.check import link_clearances
@@ -26,6 +29,7 @@ from sds_ompl.scene import load_scene
 from sds_ompl.shutdown import exit_now
 
 REPO = Path(__file__).resolve().parents[1]
+DOCS_RESULTS = REPO / "docs" / "results"
 
 
 def configuration(robot, scene, point, near):
@@ -53,7 +57,15 @@ def main(argv=None):
     parser.add_argument("--runs", type=int, default=11, help="solves per planner after a warm-up (default 11)")
     parser.add_argument("--time-limit", type=float, default=5.0, help="seconds per solve (default 5)")
     parser.add_argument("--seed", type=int, default=1, help="OMPL's seed (default 1)")
+    parser.add_argument("--out", type=Path, default=Path("results/arm_joint_space"),
+                        help="folder for the tables arm_joint_space and arm_joint_space_configurations (.csv, "
+                             ".md; default results/arm_joint_space)")
+    add_publish_option(parser, DOCS_RESULTS)
     args = parser.parse_args(argv)
+    try:  # before the runs, so that a folder that cannot be made costs no benchmark
+        args.out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        parser.error(f"--out {args.out}: cannot make the folder ({error.strerror})")
     quiet_ompl()
     seed_ompl(args.seed)
     scene = load_scene(REPO / "scenes" / "paper_rv2f_cylinder.yaml")
@@ -61,15 +73,19 @@ def main(argv=None):
     start_q = configuration(robot, scene, scene.start, np.zeros(6))
     goal_q = configuration(robot, scene, scene.goal, start_q)
     world = scene.geometry
-    print(f"start q (deg) {np.degrees(start_q).round(1).tolist()}\ngoal q (deg)  {np.degrees(goal_q).round(1).tolist()}")
+    configurations = ResultTable("arm_joint_space_configurations",
+                                 ["configuration", *(f"q{joint} deg" for joint in range(1, 7))])
+    for name, q in (("start", start_q), ("goal", goal_q)):
+        configurations.add(name, *np.degrees(q).round(1).tolist())
+    configurations.print()
     planners = {
         # no coarse level: on this joint space it doubles the joint path (4.3 against 2.2 rad, see SDS.coarse_nodes)
         "sds (12 moves)": lambda si: SDS(si, clearance_fn=arm_clearance_fn(robot, world), coarse_nodes=()),
         "sds-rrtconnect": lambda si: SDS(si, clearance_fn=arm_clearance_fn(robot, world), seed_planner=og.RRTConnect(si)),
         "rrtconnect": lambda si: og.RRTConnect(si),
     }
-    print("\n| planner | exact | time ms, median | joint path (rad), median | min link clearance (mm), median |")
-    print("|---|---|---|---|---|")
+    table = ResultTable("arm_joint_space", ["planner", "exact", "time ms, median", "joint path (rad), median",
+                                            "min link clearance (mm), median"])
     for name, build in planners.items():
         setup, checker = joint_space_setup(robot, scene, start_q, goal_q)
         si = setup.getSpaceInformation()
@@ -90,8 +106,11 @@ def main(argv=None):
                 path = path_to_array(setup.getSolutionPath(), 6)
                 lengths.append(joint_path_length(path))
                 clearances.append(dense_clearance(robot, world, path))
-        print(f"| {name} | {exact}/{args.runs} | {1e3 * median(times):.1f} | {median(lengths):.3f} | "
-              f"{median(clearances):.1f} |")
+        table.add(name, f"{exact}/{args.runs}", f"{1e3 * median(times):.1f}", f"{median(lengths):.3f}",
+                  f"{median(clearances):.1f}")
+    print()
+    table.print()
+    save_tables([table, configurations], args.out, args.publish)
     return 0
 
 

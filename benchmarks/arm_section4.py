@@ -5,7 +5,8 @@ deterministic; IRRT, RRT and RRT-Connect ``--runs`` times, RRT-Connect also afte
 and ``sds_ompl.robots.check_scene_path`` checks each path on the arm with the scene's robot block (a 100 mm
 tool pointing down) and, for comparison, with the tool point at the flange.  It prints, per planner, the
 share of paths the arm can follow, the median smallest link clearance (mm) and the median traversal time
-(s), and writes into ``--out``: ``arm_section4.csv``, ``plots/paper_rv2f_cylinder_arm.png`` (the arm at six
+(s), the table ``arm_section4_planners``, and writes into ``--out``: ``arm_section4.csv`` (every run),
+``arm_section4_planners.csv`` and ``.md`` (the table), ``plots/paper_rv2f_cylinder_arm.png`` (the arm at six
 poses along the SDS path), ``plots/paper_rv2f_cylinder_arm.gif`` (the arm following it),
 ``paper_rv2f_cylinder_sds.prg`` (the SDS path as MELFA-BASIC, generated and checked here, not run on a
 controller) and ``paper_rv2f_cylinder_sds_trajectory.csv`` (``t,q1..q6``).
@@ -19,6 +20,7 @@ from ompl import base as ob
 from ompl import geometric as og
 
 from sds_ompl.bench.query import prepared_setup, quiet_ompl, seed_ompl, status_name
+from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
 from sds_ompl.files import write_text_atomic
 from sds_ompl.planners import path_to_array
 from sds_ompl.robots import check_path, check_scene_path, robot_for_scene
@@ -28,6 +30,7 @@ from sds_ompl.scene import load_scene
 from sds_ompl.shutdown import exit_now
 
 REPO = Path(__file__).resolve().parents[1]
+DOCS_RESULTS = REPO / "docs" / "results"
 DETERMINISTIC = ["sds", "sds-0.1", "sds-0.01", "sds-var", "sds-reduce", "sds-reduce-fixed"]
 RANDOM = ["irrt", "rrt", "rrtconnect", "rrtconnect+simplify", "sds-rrtconnect"]
 
@@ -58,7 +61,12 @@ def main(argv=None):
     parser.add_argument("--runs", type=int, default=10, help="runs of each random planner (default 10)")
     parser.add_argument("--seed", type=int, default=1, help="OMPL's seed (default 1)")
     parser.add_argument("--out", type=Path, default=Path("results"), help="output folder (default results)")
+    add_publish_option(parser, DOCS_RESULTS)
     args = parser.parse_args(argv)
+    try:  # before the runs, so that a folder that cannot be made costs no benchmark
+        args.out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        parser.error(f"--out {args.out}: cannot make the folder ({error.strerror})")
     quiet_ompl()
     seed_ompl(args.seed)
     scene = load_scene(REPO / "scenes" / "paper_rv2f_cylinder.yaml")
@@ -76,16 +84,20 @@ def main(argv=None):
                            min_link_clearance_tool_at_flange=at_flange.min_link_clearance)
             rows.append(row)
     runs = pd.DataFrame(rows)
-    args.out.mkdir(parents=True, exist_ok=True)
     write_text_atomic(args.out / "arm_section4.csv", runs.to_csv(index=False))
-    print("| planner | exact paths | arm can follow (100 mm tool) | min link clearance mm | traversal s "
-          "| arm can follow (tool at the flange) |")
-    print("|---|---|---|---|---|---|")
+    # not "arm_section4": its NAME.csv would replace arm_section4.csv, the runs
+    table = ResultTable("arm_section4_planners", [
+        "planner", "exact paths", "arm can follow (100 mm tool)", "min link clearance mm", "traversal s",
+        "arm can follow (tool at the flange)"])
     for name, group in runs.groupby("planner", sort=False):
         exact = group[group["exact"]]
-        print(f"| {name} | {len(exact)}/{len(group)} | {int(exact['feasible'].sum())}/{len(exact)} "
-              f"| {exact['min_link_clearance'].median():.1f} | {exact['traversal_time_s'].median():.3f} "
-              f"| {int(exact['feasible_tool_at_flange'].sum())}/{len(exact)} |")
+        if not len(exact):  # nothing to follow: the path-dependent columns have no value
+            table.add(name, f"0/{len(group)}", "-", "-", "-", "-")
+            continue
+        table.add(name, f"{len(exact)}/{len(group)}", f"{int(exact['feasible'].sum())}/{len(exact)}",
+                  f"{exact['min_link_clearance'].median():.1f}", f"{exact['traversal_time_s'].median():.3f}",
+                  f"{int(exact['feasible_tool_at_flange'].sum())}/{len(exact)}")
+    table.print()
     sds_path = tool_paths(scene, "sds", 1)[0]
     check = check_scene_path(scene, sds_path)
     plots = args.out / "plots"
@@ -96,8 +108,9 @@ def main(argv=None):
     write_text_atomic(args.out / "paper_rv2f_cylinder_sds.prg",
                       melfa_program(robot, check, tool=scene.robot["tool"], name="SDS, paper_rv2f_cylinder"))
     write_text_atomic(args.out / "paper_rv2f_cylinder_sds_trajectory.csv", check.trajectory_csv())
-    print(f"\nwrote {args.out}/arm_section4.csv, plots/paper_rv2f_cylinder_arm.png and .gif, "
-          "paper_rv2f_cylinder_sds.prg, paper_rv2f_cylinder_sds_trajectory.csv")
+    save_tables([table], args.out, args.publish)
+    print(f"\nwrote {args.out}/arm_section4.csv, arm_section4_planners.csv and .md, plots/paper_rv2f_cylinder_arm.png "
+          "and .gif, paper_rv2f_cylinder_sds.prg, paper_rv2f_cylinder_sds_trajectory.csv")
     return 0
 
 

@@ -6,9 +6,13 @@ without simplification.  Each way runs in a fresh temporary folder; the script p
 The Dask way needs the ``dist`` extra and is skipped without it.  Rows are equal for planners that stop at
 their first solution; an anytime planner (``rrtstar``, ``aorrtc``, ...) plans until its time limit, so what it
 reaches depends on the machine's speed and load, and its rows differ between any two campaigns.
+
+A row per way: the table ``campaign_workers``, saved (``.csv`` and ``.md``) in ``--out`` (default
+``results/campaign_workers``).
 """
 
 import argparse
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -16,9 +20,11 @@ from pathlib import Path
 import pandas as pd
 
 from sds_ompl.bench import Campaign, run_campaign
+from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
 from sds_ompl.shutdown import exit_now
 
 REPO = Path(__file__).resolve().parents[1]
+DOCS_RESULTS = REPO / "docs" / "results"
 COMPARED = ["scene", "planner", "run", "seed", "status", "iterations", "path_length", "min_clearance", "nodes"]
 
 
@@ -44,25 +50,41 @@ def main(argv=None):
     parser.add_argument("--planners", default="sds,rrtconnect,irrt", help="comma-separated (default sds,rrtconnect,irrt)")
     parser.add_argument("--runs", type=int, default=3, help="runs per planner and scene (default 3)")
     parser.add_argument("--time-limit", type=float, default=10.0, help="seconds per run (default 10)")
+    parser.add_argument("--out", type=Path, default=Path("results/campaign_workers"),
+                        help="folder for the table campaign_workers.csv and .md (default results/campaign_workers)")
+    add_publish_option(parser, DOCS_RESULTS)
     args = parser.parse_args(argv)
+    try:  # before the runs, so that a folder that cannot be made costs no benchmark
+        args.out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        parser.error(f"--out {args.out}: cannot make the folder ({error.strerror})")
     scenes = args.scenes or [str(path) for path in [*sorted((REPO / "scenes" / "random").glob("*.yaml")),
                                                     *sorted((REPO / "scenes").glob("mesh_*.yaml"))]]
     campaign = Campaign(scenes=scenes, planners=args.planners.split(","), runs=args.runs,
                         time_limit=args.time_limit, simplify=False)
     print(f"{len(scenes)} scenes, {args.planners}, {args.runs} runs each")
+    table = ResultTable("campaign_workers", ["way", "wall time s", "speed-up over one worker",
+                                             "rows equal to one worker's"])
     one_time, one_rows = timed_campaign(campaign, jobs=1)
-    print(f"{'one worker':<26} {one_time:7.1f} s")
+    table.add("one worker", f"{one_time:.1f}", "-", "-")
+    print("one worker: done", file=sys.stderr, flush=True)
     two_time, two_rows = timed_campaign(campaign, jobs=2)
-    print(f"{'--jobs 2':<26} {two_time:7.1f} s   {one_time / two_time:.2f}x   rows equal: {same_rows(two_rows, one_rows)}")
+    table.add("--jobs 2", f"{two_time:.1f}", f"{one_time / two_time:.2f}x", same_rows(two_rows, one_rows))
+    print("--jobs 2: done", file=sys.stderr, flush=True)
     try:
         from distributed import LocalCluster
     except ImportError:
+        LocalCluster = None
+    if LocalCluster is not None:
+        with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+            dask_time, dask_rows = timed_campaign(campaign, scheduler=cluster.scheduler_address)
+        table.add("Dask LocalCluster, 2", f"{dask_time:.1f}", f"{one_time / dask_time:.2f}x",
+                  same_rows(dask_rows, one_rows))
+    print()
+    table.print()
+    if LocalCluster is None:
         print("Dask: skipped (pip install '.[dist]')")
-        return 0
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
-        dask_time, dask_rows = timed_campaign(campaign, scheduler=cluster.scheduler_address)
-    print(f"{'Dask LocalCluster, 2':<26} {dask_time:7.1f} s   {one_time / dask_time:.2f}x   "
-          f"rows equal: {same_rows(dask_rows, one_rows)}")
+    save_tables([table], args.out, args.publish)
     return 0
 
 

@@ -7,6 +7,9 @@ point-in-box, sphere and cylinder tests, and OMPL's default motion validator,
 which samples each motion at 1 % of the workspace extent.  Issue 4 asks for
 the shared checker to stay within 2x of the baseline's RRT-Connect time.
 Medians over --runs solves after a warm-up, both measured in the same process.
+
+Saves (``.csv`` and ``.md``, in ``--out``, default ``results/checker_speed``) the tables ``checker_speed``
+(a row per scene) and ``checker_speed_goals`` (the issue's 2x target).
 """
 
 import argparse
@@ -19,10 +22,12 @@ from ompl import base as ob
 from ompl import geometric as og
 
 from sds_ompl.bench.query import quiet_ompl, timed_solves, warm_up
+from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
 from sds_ompl.planners import scene_setup, scene_space
 from sds_ompl.scene import load_scene
 
 REPO = Path(__file__).resolve().parents[1]
+DOCS_RESULTS = REPO / "docs" / "results"
 
 
 class PlainAnalyticChecker(ob.StateValidityChecker):
@@ -68,10 +73,19 @@ def median_rrtconnect_time(setup, runs):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--runs", type=int, default=101)
+    parser.add_argument("--runs", type=int, default=101, help="timed solves per checker and scene (default 101)")
+    parser.add_argument("--out", type=Path, default=Path("results/checker_speed"),
+                        help="folder for the tables checker_speed and checker_speed_goals (.csv, .md; default "
+                             "results/checker_speed)")
+    add_publish_option(parser, DOCS_RESULTS)
     args = parser.parse_args(argv)
+    try:  # before the runs, so that a folder that cannot be made costs no benchmark
+        args.out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        parser.error(f"--out {args.out}: cannot make the folder ({error.strerror})")
     quiet_ompl()
-    print(f"{'scene':24} {'plain analytic':>15} {'shared exact':>13} {'ratio':>6}")
+    table = ResultTable("checker_speed", ["scene", "plain analytic ms, median", "shared exact ms, median",
+                                          "ratio shared / plain"])
     worst = 0.0
     for name in ("paper_single_cuboid", "paper_multi_obstacle", "paper_rv2f_cylinder"):
         scene = load_scene(REPO / "scenes" / f"{name}.yaml")
@@ -81,8 +95,14 @@ def main(argv=None):
         baseline = median_rrtconnect_time(plain, args.runs)
         ours = median_rrtconnect_time(shared, args.runs)
         worst = max(worst, ours / baseline)
-        print(f"{name:24} {1e3 * baseline:12.3f} ms {1e3 * ours:10.3f} ms {ours / baseline:6.2f}")
-    print(f"\nlargest ratio {worst:.2f} (target: at most 2.00) -> {'met' if worst <= 2.0 else 'missed'}")
+        table.add(name, f"{1e3 * baseline:.3f}", f"{1e3 * ours:.3f}", f"{ours / baseline:.2f}")
+    goals = ResultTable("checker_speed_goals", ["goal", "target", "result", "met"])
+    goals.add("RRT-Connect time with the shared exact checker", "at most 2.00x the plain checker's on every scene",
+              f"largest ratio {worst:.2f}", "met" if worst <= 2.0 else "NOT met")
+    table.print()
+    print()
+    goals.print()
+    save_tables([table, goals], args.out, args.publish)
     return 0
 
 

@@ -13,6 +13,9 @@ Both are measured in each of ``--rounds`` rounds, one after the other, so that a
 fall on both; it prints the medians over the rounds and the median of the rounds' ratios, scene by scene.  Goal: within 10 % or 20 us, whichever is larger.
 (``ompl.tools.Benchmark``, which the harness used before, recorded 5-36 times the compute time for RRT-Connect:
 its ``solve(ptc, 0.1)`` joins a termination-condition thread that sleeps in 1 ms steps.)
+
+Saves the table as ``harness_timing.csv`` and ``harness_timing.md`` to ``--out`` (default
+``results/harness_timing``; ``--publish``: also to ``docs/results``).
 """
 
 import argparse
@@ -26,10 +29,12 @@ import numpy as np
 
 from sds_ompl.bench import Campaign, run_campaign
 from sds_ompl.bench.query import prepared_setup, quiet_ompl, seed_ompl, timed_solves
+from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
 from sds_ompl.scene import load_scene
 from sds_ompl.shutdown import exit_now
 
 REPO = Path(__file__).resolve().parents[1]
+DOCS_RESULTS = REPO / "docs" / "results"
 
 
 def compute_time(path, name, runs, time_limit):
@@ -60,6 +65,9 @@ def main(argv=None):
                              "(default 3)")
     parser.add_argument("--time-limit", type=float, default=10.0, help="seconds per run (default 10)")
     parser.add_argument("--seed", type=int, default=1, help="campaign seed (default 1)")
+    parser.add_argument("--out", type=Path, default=Path("results/harness_timing"),
+                        help="folder for the table (default results/harness_timing)")
+    add_publish_option(parser, DOCS_RESULTS)
     parser.add_argument("--compute-only", nargs=4, metavar=("SCENE", "PLANNER", "RUNS", "TIME_LIMIT"),
                         help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
@@ -69,9 +77,12 @@ def main(argv=None):
         median = compute_time_here(load_scene(scene_file), name, int(runs), float(time_limit))
         print(json.dumps({"median_s": median}))
         return 0
+    try:  # before the runs, so that a folder that cannot be made costs no benchmark
+        args.out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        parser.error(f"--out {args.out}: cannot make the folder ({error.strerror})")
     seed_ompl(args.seed)
-    print(f"medians over {args.rounds} rounds of {args.runs} runs each; ratio: the median of the rounds' ratios")
-    print(f"{'scene':<22} {'planner':<11} {'compute ms':>11} {'harness ms':>11} {'ratio':>7} {'within goal':>12}")
+    table = ResultTable("harness_timing", ["scene", "planner", "compute ms", "harness ms", "ratio", "within goal"])
     for path in sorted((REPO / "scenes").glob("paper_*.yaml")):
         scene = load_scene(path)
         for name in ("rrtconnect", "sds"):
@@ -82,8 +93,12 @@ def main(argv=None):
             direct_median, recorded_median = float(np.median(direct)), float(np.median(recorded))
             ratio = float(np.median(np.divide(recorded, direct)))
             within = abs(recorded_median - direct_median) <= max(0.1 * direct_median, 20e-6)
-            print(f"{scene.name:<22} {name:<11} {1e3 * direct_median:>11.3f} {1e3 * recorded_median:>11.3f} "
-                  f"{ratio:>7.2f} {'yes' if within else 'no':>12}", flush=True)
+            table.add(scene.name, name, f"{1e3 * direct_median:.3f}", f"{1e3 * recorded_median:.3f}", f"{ratio:.2f}",
+                      "yes" if within else "no")
+            print(f"{scene.name}, {name}: done", file=sys.stderr, flush=True)
+    print(f"medians over {args.rounds} rounds of {args.runs} runs each; ratio: the median of the rounds' ratios\n")
+    table.print()
+    save_tables([table], args.out, args.publish)
     return 0
 
 

@@ -9,7 +9,8 @@ and peak memory (the child's ``VmHWM``, imports included), the bodies (solid / s
 again with the cache filled; then ``--runs`` plans per planner (``sds``, ``rrtconnect``, ``rrt``; thread-free
 time limit ``--time-limit``), their median time, exact count, and how many exact paths cross a triangle of the
 original mesh file (a Moller-Trumbore segment-triangle test written here, not the package's checker; the goal
-is zero).
+is zero). A row per world: the table ``mesh_worlds``, saved (``.csv`` and ``.md``) in ``--out`` (default
+``results/mesh_worlds``).
 """
 
 import argparse
@@ -25,11 +26,15 @@ import numpy as np
 import yaml
 
 from sds_ompl.bench.query import plan, quiet_ompl, seed_ompl
+from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
 from sds_ompl.scene import load_scene
 from sds_ompl.scene.mesh_worlds import MESH_WORLDS, mesh_world
 from sds_ompl.shutdown import exit_now
 
+REPO = Path(__file__).resolve().parents[1]
+DOCS_RESULTS = REPO / "docs" / "results"
 PLANNERS = ("sds", "rrtconnect", "rrt")
+WORLDS = (*MESH_WORLDS, "icosphere_5120", "soup_300_bodies")
 _CHILD = """
 import json, sys, time
 from sds_ompl.scene import load_scene
@@ -107,12 +112,22 @@ def main(argv=None):
     parser.add_argument("--seed", type=int, default=0, help="the generated worlds' seed (default 0)")
     parser.add_argument("--runs", type=int, default=5, help="plans per planner and world (default 5)")
     parser.add_argument("--time-limit", type=float, default=10.0, help="seconds per plan (default 10)")
-    parser.add_argument("--worlds", default=",".join((*MESH_WORLDS, "icosphere_5120", "soup_300_bodies")),
-                        help="comma-separated worlds (default: all)")
+    parser.add_argument("--worlds", default=",".join(WORLDS),
+                        help=f"comma-separated worlds of {', '.join(WORLDS)} (default: all)")
+    parser.add_argument("--out", type=Path, default=Path("results/mesh_worlds"),
+                        help="folder for the table mesh_worlds.csv and .md (default results/mesh_worlds)")
+    add_publish_option(parser, DOCS_RESULTS)
     args = parser.parse_args(argv)
+    chosen = args.worlds.split(",")
+    unknown = [name for name in chosen if name not in WORLDS]
+    if unknown:
+        parser.error(f"--worlds: unknown {', '.join(unknown)} (known: {', '.join(WORLDS)})")
+    try:  # before the runs, so that a folder that cannot be made costs no benchmark
+        args.out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        parser.error(f"--out {args.out}: cannot make the folder ({error.strerror})")
     quiet_ompl()
     seed_ompl(args.seed + 1)  # once a process: the runs follow OMPL's stream
-    chosen = args.worlds.split(",")
     import trimesh
 
     with tempfile.TemporaryDirectory() as folder:
@@ -120,9 +135,9 @@ def main(argv=None):
         scenes = [mesh_world(kind, args.seed, folder) for kind in MESH_WORLDS if kind in chosen]
         scenes += [path for path in _extra_worlds(folder) if path.stem in chosen]
         os.environ["SDS_OMPL_CACHE"] = str(folder / "cache")
-        print("| world | triangles | bodies solid / surfaces | pieces | load s, fresh cache | peak MB | load s, cached "
-              "| " + " | ".join(f"{name}: exact, ms median, crossing" for name in PLANNERS) + " |")
-        print("|---|---|---|---|---|---|---|" + "---|" * len(PLANNERS))
+        table = ResultTable("mesh_worlds", [
+            "world", "triangles", "bodies solid / surfaces", "pieces", "load s, fresh cache", "peak MB",
+            "load s, cached", *(f"{name}: exact, ms median, crossing" for name in PLANNERS)])
         for scene_path in scenes:
             loaded = fresh_load(scene_path, folder / "cache")  # fills the cache this process then reads
             started = time.perf_counter()
@@ -140,9 +155,11 @@ def main(argv=None):
                         path = np.asarray(report["path"])
                         crossing += int(segments_cross_triangles(path[:-1], path[1:], triangles).any())
                 cells.append(f"{exact}/{args.runs}, {np.median(times):.1f}, {crossing}")
-            print(f"| {scene.name} | {loaded['triangles']:,} | {loaded['solid']} / {loaded['surfaces']} | "
-                  f"{loaded['pieces']} | {loaded['load_s']:.1f} | {loaded['peak_mb']:.0f} | {cached:.2f} | "
-                  + " | ".join(cells) + " |", flush=True)
+            table.add(scene.name, f"{loaded['triangles']:,}", f"{loaded['solid']} / {loaded['surfaces']}",
+                      loaded["pieces"], f"{loaded['load_s']:.1f}", f"{loaded['peak_mb']:.0f}", f"{cached:.2f}", *cells)
+            print(f"{scene.name}: done", file=sys.stderr, flush=True)
+    table.print()
+    save_tables([table], args.out, args.publish)
     return 0
 
 

@@ -20,6 +20,12 @@ clearance (exact, over whole segments) and the path length.
 
 ``--plots DIR`` writes figures like the paper's Figures 5-12: the path with
 the obstacle in 3D and the total energy against the iteration.
+
+Writes into ``--out`` (default ``results``): ``paper_tables.csv`` and
+``paper_table3.csv`` (every column), ``paper_tables.md`` (both tables) and the
+tables ``paper_tables_straight_line`` (the straight line's energy),
+``paper_tables_table12`` (Tables 1 and 2) and ``paper_tables_table3``
+(Table 3), each as ``.csv`` and ``.md``.
 """
 
 import argparse
@@ -30,6 +36,7 @@ import numpy as np
 import pandas as pd
 
 from sds_ompl.bench.query import measure_run, prepared_setup, quiet_ompl, seed_ompl, status_name, timed_solves
+from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
 from sds_ompl.core.energy import EnergyParams
 from sds_ompl.core.paths import path_length, straight_line
 from sds_ompl.planners import SDS
@@ -37,6 +44,7 @@ from sds_ompl.planners.irrt import IRRT
 from sds_ompl.scene import load_scene
 
 REPO = Path(__file__).resolve().parents[1]
+DOCS_RESULTS = REPO / "docs" / "results"
 
 #: Section 3, Tables 1 and 2 (MATLAB, hardware not stated).
 PAPER = {
@@ -101,22 +109,20 @@ def build_tables(scene, repeats):
     return pd.DataFrame(rows), runs
 
 
-def format_markdown(table):
-    lines = [
-        "| calibration | scheme | iterations (paper) | final E (paper) | time ms (paper) | avoids (paper) "
-        "| min node clearance | half-E iteration (paper) |",
-        "|---|---|---|---|---|---|---|---|",
-    ]
+def result_table12(table):
+    """ResultTable ``paper_tables_table12``: Tables 1 and 2, a row per calibration and scheme."""
+    result = ResultTable("paper_tables_table12", [
+        "calibration", "scheme", "iterations (paper)", "final E (paper)", "time ms (paper)", "avoids (paper)",
+        "min node clearance", "half-E iteration (paper)"])
     for row in table.itertuples():
         half = "-" if row.half_iterations is None or pd.isna(row.half_iterations) else (
             f"{int(row.half_iterations)} at {row.half_energy:.3f} ({int(row.paper_half_iterations)} at {row.paper_half_energy})"
         )
-        lines.append(
-            f"| {row.calibration} | {row.scheme} | {row.iterations} ({row.paper_iterations}) "
-            f"| {row.total_energy:.3f} ({row.paper_total_energy}) | {1e3 * row.time_s:.2f} ({1e3 * row.paper_time_s:.1f}) "
-            f"| {row.avoids} ({row.paper_avoids}) | {row.min_node_clearance:+.3f} | {half} |"
-        )
-    return "\n".join(lines)
+        result.add(row.calibration, row.scheme, f"{row.iterations} ({row.paper_iterations})",
+                   f"{row.total_energy:.3f} ({row.paper_total_energy})",
+                   f"{1e3 * row.time_s:.2f} ({1e3 * row.paper_time_s:.1f})", f"{row.avoids} ({row.paper_avoids})",
+                   f"{row.min_node_clearance:+.3f}", half)
+    return result
 
 
 #: Table 3 (Section 3.4): iterations and time (s).
@@ -165,22 +171,20 @@ def table3(runs, time_limit=10.0):
     )
 
 
-def format_table3(table):
-    lines = [
-        "| planner | paper's | exact runs | iterations, median (paper) | time ms, median (paper) "
-        "| min clearance, median | length, median |",
-        "|---|---|---|---|---|---|---|",
-    ]
+def result_table3(table):
+    """ResultTable ``paper_tables_table3``: Table 3, a row per planner."""
+    result = ResultTable("paper_tables_table3", [
+        "planner", "paper's", "exact runs", "iterations, median (paper)", "time ms, median (paper)",
+        "min clearance, median", "length, median"])
     for row in table.itertuples():
         paper_iterations = "-" if pd.isna(row.paper_iterations) else int(row.paper_iterations)
         paper_time = "-" if pd.isna(row.paper_time_ms) else f"{row.paper_time_ms:.1f}"
         clearance = "-" if row.min_clearance_median is None or pd.isna(row.min_clearance_median) else f"{row.min_clearance_median:.3f}"
         length = "-" if row.path_length_median is None or pd.isna(row.path_length_median) else f"{row.path_length_median:.2f}"
-        lines.append(
-            f"| {row.planner} | {row.paper_planner} | {row.exact_rate:.0%} | {row.iterations_median:g} ({paper_iterations}) "
-            f"| {row.time_ms_median:.2f} ({paper_time}) | {clearance} | {length} |"
-        )
-    return "\n".join(lines)
+        result.add(row.planner, row.paper_planner, f"{row.exact_rate:.0%}",
+                   f"{row.iterations_median:g} ({paper_iterations})", f"{row.time_ms_median:.2f} ({paper_time})",
+                   clearance, length)
+    return result
 
 
 def cuboid_edges(box):
@@ -232,31 +236,43 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=11, help="timed runs per scheme (default 11)")
     parser.add_argument("--out", type=Path, default=Path("results"),
-                        help="folder for paper_tables.csv, paper_table3.csv and paper_tables.md")
+                        help="folder for paper_tables.csv, paper_table3.csv, paper_tables.md and the tables "
+                             "paper_tables_straight_line, paper_tables_table12, paper_tables_table3 (.csv, .md; "
+                             "default results)")
     parser.add_argument("--plots", type=Path, default=None, metavar="DIR", help="write PNG figures here")
     parser.add_argument("--runs", type=int, default=20, help="Table 3 runs per planner (default 20)")
     parser.add_argument("--seed", type=int, default=1, help="OMPL's seed for Table 3's RRT (default 1)")
+    add_publish_option(parser, DOCS_RESULTS)
     args = parser.parse_args(argv)
+    try:  # before the runs, so that a folder that cannot be made costs no benchmark
+        args.out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        parser.error(f"--out {args.out}: cannot make the folder ({error.strerror})")
     quiet_ompl()
     seed_ompl(args.seed)
     scene = load_scene(REPO / "scenes" / "paper_single_cuboid.yaml")
     straight = scene.energy(EnergyParams()).evaluate(straight_line(scene.start, scene.goal, 100))
+    straight_table = ResultTable("paper_tables_straight_line",
+                                 ["scene", "path", "total energy E", "total energy E, paper"])
+    straight_table.add(scene.name, "straight line, 100 nodes", f"{straight.total_energy:.4f}", "13.180")
     table, runs = build_tables(scene, args.repeats)
-    args.out.mkdir(parents=True, exist_ok=True)
     table.to_csv(args.out / "paper_tables.csv", index=False)
-    markdown = format_markdown(table)
+    table12 = result_table12(table)
+    markdown = table12.markdown().rstrip("\n")
     (args.out / "paper_tables.md").write_text(markdown + "\n")
     third = table3(args.runs)
     third.to_csv(args.out / "paper_table3.csv", index=False)
-    third_markdown = format_table3(third)
+    third_table = result_table3(third)
+    third_markdown = third_table.markdown().rstrip("\n")
     (args.out / "paper_tables.md").write_text(markdown + "\n\n" + third_markdown + "\n")
     print(f"Straight line: E = {straight.total_energy:.4f} (paper 13.180)\n")
-    print(markdown)
+    table12.print()
     print("\nTable 3 (paper_multi_obstacle):\n")
-    print(third_markdown)
+    third_table.print()
     if args.plots is not None:
         for path in write_plots(scene, runs, args.plots):
             print("wrote", path)
+    save_tables([straight_table, table12, third_table], args.out, args.publish)
     return 0
 
 

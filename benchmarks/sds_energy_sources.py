@@ -11,7 +11,9 @@ solved by the default ``sds`` (fixed step 0.1, refining) with its energy from
 
 Each is timed as the median of ``--repeats`` ``SimpleSetup.solve`` calls with the thread-free
 ``timedPlannerTerminationCondition`` after a warm-up, and printed beside the compiled network's time in the
-same run as a ratio, with the sweeps and whether the path is exact.
+same run as a ratio, with the sweeps and whether the path is exact. Saves the table as
+``sds_energy_sources.csv`` and ``sds_energy_sources.md`` to ``--out`` (default ``results/sds_energy_sources``;
+``--publish``: also to ``docs/results``).
 """
 
 import argparse
@@ -20,11 +22,13 @@ from pathlib import Path
 import numpy as np
 
 from sds_ompl.bench.query import prepared_setup, quiet_ompl, timed_solves
+from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
 from sds_ompl.planners import SDS
 from sds_ompl.scene import load_scene
 from sds_ompl.shutdown import exit_now
 
 REPO = Path(__file__).resolve().parents[1]
+DOCS_RESULTS = REPO / "docs" / "results"
 
 
 def cuboid_clearance(low, high):
@@ -41,7 +45,14 @@ def cuboid_clearance(low, high):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=11, help="timed solves per energy source (default 11)")
+    parser.add_argument("--out", type=Path, default=Path("results/sds_energy_sources"),
+                        help="folder for the table (default results/sds_energy_sources)")
+    add_publish_option(parser, DOCS_RESULTS)
     args = parser.parse_args(argv)
+    try:  # before the runs, so that a folder that cannot be made costs no benchmark
+        args.out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        parser.error(f"--out {args.out}: cannot make the folder ({error.strerror})")
     quiet_ompl()
     scene = load_scene(REPO / "scenes" / "paper_single_cuboid.yaml")
     box = scene.obstacles[0]
@@ -59,9 +70,11 @@ def main(argv=None):
         seconds = float(np.median(timed_solves(setup, repeats, time_limit=60.0)))
         baseline = seconds if baseline is None else baseline
         rows.append((name, seconds, planner.iterations, setup.haveExactSolutionPath()))
-    print(f"{'energy source':<28} {'median ms':>10} {'x compiled':>11} {'sweeps':>7} {'exact':>6}")
+    table = ResultTable("sds_energy_sources", ["energy source", "median ms", "x compiled", "sweeps", "exact"])
     for name, seconds, sweeps, exact in rows:
-        print(f"{name:<28} {1e3 * seconds:>10.2f} {seconds / baseline:>11.1f} {sweeps:>7} {str(exact):>6}")
+        table.add(name, f"{1e3 * seconds:.2f}", f"{seconds / baseline:.1f}", sweeps, exact)
+    table.print()
+    save_tables([table], args.out, args.publish)
     return 0
 
 

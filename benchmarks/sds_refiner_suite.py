@@ -26,8 +26,10 @@ time, the path length, the exact minimum clearance over whole segments
 It writes ``runs.csv`` (every run) and ``summary.csv`` (per scene and planner) to ``--out`` (default
 ``results/refiner_suite``) and prints a markdown table with one row per planner: scenes solved (all runs of
 the scene exact), the success rate over all runs, and the medians over the exact runs of all scenes of the
-time, length, minimum clearance and smoothness; then whether ``sds-rrtconnect`` succeeds on every scene where
-``rrtconnect`` does, and the ratio of its median minimum clearance to the simplified RRT-Connect's.
+time, length, minimum clearance and smoothness; then, as a table of goals, whether ``sds-rrtconnect`` succeeds
+on every scene where ``rrtconnect`` does, and the ratio of its median minimum clearance to the simplified
+RRT-Connect's. The two tables are saved as ``sds_refiner_suite.csv`` / ``.md`` and ``sds_refiner_suite_goals.csv``
+/ ``.md`` to ``--out`` too (``--publish``: also to ``docs/results``).
 """
 
 import argparse
@@ -41,6 +43,7 @@ from ompl import base as ob
 from ompl import geometric as og
 
 from sds_ompl.bench.query import prepared_setup, quiet_ompl, seed_ompl, status_name
+from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
 from sds_ompl.core.paths import path_length
 from sds_ompl.geometry.clearance import path_clearance
 from sds_ompl.planners import SDS, path_to_array
@@ -48,6 +51,7 @@ from sds_ompl.scene import load_scene
 from sds_ompl.shutdown import exit_now
 
 REPO = Path(__file__).resolve().parents[1]
+DOCS_RESULTS = REPO / "docs" / "results"
 
 #: Row name -> (registry name, simplify after the solve, SDS options).
 PLANNERS = {
@@ -163,36 +167,36 @@ def number(value, form):
 
 
 def format_table(overall):
-    lines = [
-        "| planner | scenes solved | success rate | time ms, median | length, median | min clearance, median "
-        "| smoothness, median |",
-        "|---|---|---|---|---|---|---|",
-    ]
+    """ResultTable: one row per planner over all scenes."""
+    table = ResultTable("sds_refiner_suite", [
+        "planner", "scenes solved", "success rate", "time ms, median", "length, median", "min clearance, median",
+        "smoothness, median"])
     for row in overall.itertuples():
-        lines.append(
-            f"| {row.planner} | {row.scenes_solved}/{row.scenes} | {number(row.success_rate, '.1%')} "
-            f"| {number(row.time_ms_median, '.3f')} | {number(row.path_length_median, '.3f')} "
-            f"| {number(row.min_clearance_median, '.4f')} | {number(row.smoothness_median, '.4f')} |"
-        )
-    return "\n".join(lines)
+        table.add(row.planner, f"{row.scenes_solved}/{row.scenes}", number(row.success_rate, '.1%'),
+                  number(row.time_ms_median, '.3f'), number(row.path_length_median, '.3f'),
+                  number(row.min_clearance_median, '.4f'), number(row.smoothness_median, '.4f'))
+    return table
 
 
 def comparison(overall, per_scene):
-    """str: does sds-rrtconnect solve every scene rrtconnect solves, and its clearance against simplified RRT-C."""
+    """ResultTable: does sds-rrtconnect solve every scene rrtconnect solves, and its clearance against simplified
+    RRT-Connect's (no target: reported)."""
+    goals = ResultTable("sds_refiner_suite_goals", ["goal", "target", "result", "met"])
     solved = per_scene.pivot(index="scene", columns="planner", values="solved")
     missed = [scene for scene in solved.index
               if solved.at[scene, "rrtconnect"] and not solved.at[scene, "sds-rrtconnect"]]
-    if missed:
-        first = f"sds-rrtconnect does NOT succeed on every scene where rrtconnect does; not on: {', '.join(missed)}."
-    else:
-        first = (f"sds-rrtconnect succeeds (all runs exact) on every scene where rrtconnect does "
-                 f"({int(solved['rrtconnect'].sum())} scenes).")
+    scenes = int(solved["rrtconnect"].sum())
+    goals.add("success", "sds-rrtconnect exact (all runs) on every scene where rrtconnect is",
+              f"misses {len(missed)} of the {scenes} scenes rrtconnect solves"
+              + (f": {', '.join(missed)}" if missed else ""),
+              "NOT met" if missed else "met")
     clearance = overall.set_index("planner")["min_clearance_median"]
     refined, simplified = clearance["sds-rrtconnect"], clearance["rrtconnect+simplify"]
     ratio = refined / simplified if simplified and not pd.isna(simplified) else np.nan
-    second = (f"Median min clearance, sds-rrtconnect / rrtconnect+simplify: {number(refined, '.4f')} / "
-              f"{number(simplified, '.4f')} = {number(ratio, '.2f')}.")
-    return first + "\n" + second
+    goals.add("clearance", "-",
+              f"median min clearance, sds-rrtconnect / rrtconnect+simplify: {number(refined, '.4f')} / "
+              f"{number(simplified, '.4f')} = {number(ratio, '.2f')}", "-")
+    return goals
 
 
 def main(argv=None):
@@ -201,31 +205,37 @@ def main(argv=None):
     parser.add_argument("--time-limit", type=float, default=2.0, help="seconds per solve (default 2)")
     parser.add_argument("--seed", type=int, default=1, help="OMPL's seed, once per process (default 1)")
     parser.add_argument("--out", type=Path, default=Path("results/refiner_suite"),
-                        help="folder for runs.csv and summary.csv (default results/refiner_suite)")
+                        help="folder for runs.csv, summary.csv and the tables (default results/refiner_suite)")
+    add_publish_option(parser, DOCS_RESULTS)
     args = parser.parse_args(argv)
     if args.runs < 1:
         parser.error(f"--runs must be >= 1, got {args.runs}")
     if not args.time_limit > 0:
         parser.error(f"--time-limit must be > 0, got {args.time_limit}")
+    try:  # before the runs, so that a folder that cannot be made costs no benchmark
+        args.out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        parser.error(f"--out {args.out}: cannot make the folder ({error.strerror})")
     quiet_ompl()
     seed_ompl(args.seed)
     runs = run_suite(scene_files(), PLANNERS, args.runs, args.time_limit)
     per_scene = summarise_scenes(runs)
     overall = summarise_planners(runs, per_scene)
-    args.out.mkdir(parents=True, exist_ok=True)
     runs.to_csv(args.out / "runs.csv", index=False)
     per_scene.to_csv(args.out / "summary.csv", index=False)
     print(f"{len(per_scene['scene'].unique())} scenes, {args.runs} runs each after a warm-up, "
           f"time limit {args.time_limit:g} s, seed {args.seed}\n")
-    print(format_table(overall))
+    table, goals = format_table(overall), comparison(overall, per_scene)
+    table.print()
     print()
-    print(comparison(overall, per_scene))
+    goals.print()
     not_exact = runs[~runs["exact"]]
     if len(not_exact):
         print("\nRuns that were not exact (scene, planner: statuses):")
         for (scene, planner), group in not_exact.groupby(["scene", "planner"], sort=False):
             counts = group["status"].value_counts()
             print(f"- {scene}, {planner}: " + ", ".join(f"{count} {status}" for status, count in counts.items()))
+    save_tables([table, goals], args.out, args.publish)
     return 0
 
 

@@ -10,7 +10,8 @@ scene run one after another, so they share the machine's state of the moment.
 Per variant, over the scenes: the median, mean and largest of the per-scene median times, the scenes whose
 final path is valid, the median sweeps (all searches together), the median paper energy ``E`` of the final
 path (the energy model, with the paper's weight) and the median exact minimum clearance over the valid
-paths. Writes ``search_schemes.csv`` to ``--out`` (default ``results``).
+paths. Writes ``search_schemes.csv`` (every scene and variant) and the printed table as ``sds_search_schemes.csv``
+and ``sds_search_schemes.md`` to ``--out`` (default ``results``; ``--publish``: the table also to ``docs/results``).
 """
 
 import argparse
@@ -21,6 +22,7 @@ import numpy as np
 import pandas as pd
 from sds_vs_peers import suite_files
 
+from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
 from sds_ompl.core.paths import straight_line
 from sds_ompl.core.refine import search_with_refinement
 from sds_ompl.core.search import SearchOptions
@@ -29,6 +31,8 @@ from sds_ompl.planners.validity import CollisionWorld
 from sds_ompl.scene import load_scene
 from sds_ompl.shutdown import exit_now
 
+REPO = Path(__file__).resolve().parents[1]
+DOCS_RESULTS = REPO / "docs" / "results"
 #: name: (coarse levels, repair)
 VARIANTS = {
     "single level, halve the step": ((), "step"),
@@ -67,10 +71,16 @@ def run_variant(scene, model, world, coarse, repair, repeats):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=7, help="timed runs per scene and variant (default 7)")
-    parser.add_argument("--out", type=Path, default=Path("results"), help="folder for search_schemes.csv")
+    parser.add_argument("--out", type=Path, default=Path("results"),
+                        help="folder for search_schemes.csv and the table (default results)")
+    add_publish_option(parser, DOCS_RESULTS)
     args = parser.parse_args(argv)
     if args.repeats < 1:
         parser.error(f"--repeats must be >= 1, got {args.repeats}")
+    try:  # before the runs, so that a folder that cannot be made costs no benchmark
+        args.out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        parser.error(f"--out {args.out}: cannot make the folder ({error.strerror})")
     rows = []
     for file in suite_files():
         scene = load_scene(file)
@@ -79,16 +89,18 @@ def main(argv=None):
             rows.append({"scene": scene.name, "variant": name,
                          **run_variant(scene, model, world, coarse, repair, args.repeats)})
     runs = pd.DataFrame(rows)
-    args.out.mkdir(parents=True, exist_ok=True)
     runs.to_csv(args.out / "search_schemes.csv", index=False)
-    print(f"Search and repairs alone, {len(runs['scene'].unique())} scenes, medians of {args.repeats} runs each\n")
-    print("| variant | time ms: median / mean / largest | valid | sweeps (median) | E (median) | min clearance (median) |")
-    print("|---|---|---|---|---|---|")
+    table = ResultTable("sds_search_schemes", [
+        "variant", "time ms: median / mean / largest", "valid", "sweeps (median)", "E (median)",
+        "min clearance (median)"])
     for name in VARIANTS:
         part = runs[runs["variant"] == name]
-        print(f"| {name} | {part['ms'].median():.3f} / {part['ms'].mean():.3f} / {part['ms'].max():.2f} "
-              f"| {int(part['valid'].sum())} of {len(part)} | {part['sweeps'].median():.1f} "
-              f"| {part['energy'].median():.3f} | {part['clearance'].median():.3f} |")
+        table.add(name, f"{part['ms'].median():.3f} / {part['ms'].mean():.3f} / {part['ms'].max():.2f}",
+                  f"{int(part['valid'].sum())} of {len(part)}", f"{part['sweeps'].median():.1f}",
+                  f"{part['energy'].median():.3f}", f"{part['clearance'].median():.3f}")
+    print(f"Search and repairs alone, {len(runs['scene'].unique())} scenes, medians of {args.repeats} runs each\n")
+    table.print()
+    save_tables([table], args.out, args.publish)
     return 0
 
 

@@ -12,6 +12,11 @@ A sweep's cost should grow linearly in both; the number of sweeps depends on
 the problem, so whole solves are not compared across sizes.  The log-log slope of
 each series is printed: 1.0 is linear.  Timings are medians over --repeats
 runs after one warm-up run that is not counted.
+
+The printed tables are saved under --out too, as NAME.csv and NAME.md
+(``--publish``: also to ``docs/results``): ``sds_speed`` (1.),
+``sds_speed_goals`` (the 1 ms target), ``sds_speed_sweep_nodes`` (2.),
+``sds_speed_sweep_boxes`` (3.) and ``sds_speed_sweep_cost`` (the fits of both).
 """
 
 import argparse
@@ -24,6 +29,7 @@ import pandas as pd
 from ompl import geometric as og
 
 from sds_ompl.bench.query import prepared_setup, quiet_ompl, timed_solves
+from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
 from sds_ompl.core.energy import EnergyParams
 from sds_ompl.core.paths import straight_line
 from sds_ompl.core.search import SearchOptions, six_direction_search
@@ -33,6 +39,7 @@ from sds_ompl.planners import SDS, scene_setup
 from sds_ompl.scene import load_scene
 
 REPO = Path(__file__).resolve().parents[1]
+DOCS_RESULTS = REPO / "docs" / "results"
 #: The paper's plain schemes (no repairs, no coarse levels), then the default planner's search.
 SCHEMES = {
     "fixed 0.1": dict(step=0.1, refinements=0, coarse_nodes=()),
@@ -90,8 +97,9 @@ def slope(x, y):
     return float(np.polyfit(np.log(x), np.log(y), 1)[0])
 
 
-def describe_growth(x, y, label):
-    """Print the fit y = a + b x, its largest relative residual, and the log-log slope of the upper half.
+def describe_growth(x, y):
+    """(a, b, worst, upper): the fit y = a + b x, its largest relative residual, and the log-log slope of the
+    upper half.
 
     A fixed cost per solve (Python set-up, about 0.07 ms) flattens the log-log slope of small sizes, so the
     linear fit with a constant is the test of linearity; the upper-half slope shows the marginal growth.
@@ -100,8 +108,7 @@ def describe_growth(x, y, label):
     b, a = np.polyfit(x, y, 1)
     worst = float(np.max(np.abs(a + b * x - y) / y))
     upper = x >= np.median(x)
-    print(f"fit: {a:.4f} ms + {b * 1e3:.4f} us per {label}; largest residual {100 * worst:.1f}%; "
-          f"log-log slope of the upper half {slope(x[upper], y[upper]):.2f} (1.00 is linear)")
+    return a, b, worst, slope(x[upper], y[upper])
 
 
 def node_table(repeats):
@@ -133,33 +140,67 @@ def obstacle_table(repeats, seed=2024):
     return pd.DataFrame(rows)
 
 
+def series_table(name, series, column):
+    """ResultTable ``name``: the first sweep's time (ms) against ``column`` of ``series``."""
+    table = ResultTable(name, [column, "first sweep ms"])
+    for size, ms in zip(series[column], series["ms_first_sweep"]):
+        table.add(size, f"{ms:.4f}")
+    return table
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=21, help="timed runs per measurement (default 21)")
     parser.add_argument("--out", type=Path, default=Path("results"), help="folder for the CSV files")
+    add_publish_option(parser, DOCS_RESULTS)
     args = parser.parse_args(argv)
     quiet_ompl()
-    args.out.mkdir(parents=True, exist_ok=True)
+    try:  # before the runs, so that a folder that cannot be made costs no benchmark
+        args.out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        parser.error(f"--out {args.out}: cannot make the folder ({error.strerror})")
 
     schemes = scheme_table(args.repeats)
     schemes.to_csv(args.out / "sds_speed_schemes.csv", index=False)
-    print("Median SimpleSetup.solve time (ms), warm-up excluded:")
-    print(schemes.to_string(index=False, float_format=lambda v: f"{v:.3f}"))
+    solves = ResultTable("sds_speed", ["scene", "planner", "median ms", "sweeps", "exact"])
+    for row in schemes.itertuples():
+        solves.add(row.scene, row.planner, f"{row.median_ms:.3f}",
+                   "-" if pd.isna(row.iterations) else int(row.iterations), row.exact)
+    print("Median SimpleSetup.solve time (ms), warm-up excluded:\n")
+    solves.print()
     target = schemes.query("scene == 'paper_single_cuboid' and planner == 'SDS fixed 0.1'")["median_ms"].iloc[0]
-    verdict = "met" if target <= 1.0 else f"missed by {target - 1.0:.3f} ms"
-    print(f"\nTarget: SDS fixed 0.1 on paper_single_cuboid <= 1 ms: {target:.3f} ms, {verdict}.")
+    goals = ResultTable("sds_speed_goals", ["goal", "target", "result", "met"])
+    goals.add("1 ms (issue 3)", "SDS fixed 0.1 on paper_single_cuboid <= 1 ms",
+              f"{target:.3f} ms" + ("" if target <= 1.0 else f", missed by {target - 1.0:.3f} ms"),
+              "met" if target <= 1.0 else "NOT met")
+    print()
+    goals.print()
 
+    # The fits of both series: ms = fixed + per unit x size (the per-unit cost shown in us).
+    cost = ResultTable("sds_speed_sweep_cost", [
+        "one full sweep against", "sizes", "fixed ms", "us per node or box", "largest residual %",
+        "log-log slope of the upper half (1.00 is linear)"])
     nodes = node_table(args.repeats)
     nodes.to_csv(args.out / "sds_speed_nodes.csv", index=False)
-    print("\nTime of one full sweep against nodes (fixed step 0.01):")
-    print(nodes.to_string(index=False, float_format=lambda v: f"{v:.4f}"))
-    describe_growth(nodes["nodes"], nodes["ms_first_sweep"], "node")
+    node_sweeps = series_table("sds_speed_sweep_nodes", nodes, "nodes")
+    print("\nTime of one full sweep against nodes (fixed step 0.01):\n")
+    node_sweeps.print()
 
     obstacles = obstacle_table(args.repeats)
     obstacles.to_csv(args.out / "sds_speed_obstacles.csv", index=False)
-    print("\nTime of one full sweep against random boxes (100 nodes, fixed step 0.01):")
-    print(obstacles.to_string(index=False, float_format=lambda v: f"{v:.4f}"))
-    describe_growth(obstacles["obstacles"], obstacles["ms_first_sweep"], "box")
+    box_sweeps = series_table("sds_speed_sweep_boxes", obstacles, "obstacles")
+    print("\nTime of one full sweep against random boxes (100 nodes, fixed step 0.01):\n")
+    box_sweeps.print()
+
+    for label, series, column in (("nodes (fixed step 0.01)", nodes, "nodes"),
+                                  ("random boxes (100 nodes, fixed step 0.01)", obstacles, "obstacles")):
+        a, b, worst, upper = describe_growth(series[column], series["ms_first_sweep"])
+        cost.add(label, f"{series[column].min()}-{series[column].max()}", f"{a:.4f}", f"{b * 1e3:.4f}",
+                 f"{100 * worst:.1f}", f"{upper:.2f}")
+    print("\nThe fit of each: ms = fixed + per node (or box) x nodes (or boxes), its largest relative residual, "
+          "and the log-log slope of the upper half:\n")
+    cost.print()
+    save_tables([solves, goals, node_sweeps, box_sweeps, cost], args.out, args.publish)
     return 0
 
 

@@ -29,6 +29,10 @@ those of ``benchmarks/sds_refiner_suite.py``). Per scene and over the suite:
 Writes ``goals.csv`` (goals 1-3, a row per scene and the suite row), ``scaling.csv`` (goal 4), ``kernel.csv``
 (goal 5) and ``suite_runs.csv`` (every run) to ``--out`` (default ``results/sds_vs_peers``). A cell without a
 ratio is one where sds has no exact run (``-``) or the peer's value is 0 (two straight paths: smoothness 0).
+The printed tables are saved there too as NAME.csv and NAME.md (``--publish``: also to ``docs/results``):
+``sds_vs_peers`` (goals 1-3 per scene), ``sds_vs_peers_goals`` (the five goals), ``sds_vs_peers_scaling`` (goal
+4) and ``sds_vs_peers_kernel`` (goal 5); with ``--sds NAME`` other than ``sds`` the names start
+``sds_vs_peers_NAME`` instead, so that the runs of two planners do not overwrite each other.
 """
 
 import argparse
@@ -42,6 +46,7 @@ from sds_refiner_suite import run_suite, summarise_scenes
 from sds_speed import first_sweep_time, random_boxes
 
 from sds_ompl.bench.query import quiet_ompl, seed_ompl
+from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
 from sds_ompl.core.energy import EnergyParams, ObstacleEnergy
 from sds_ompl.core.paths import straight_line
 from sds_ompl.core.search import SIX_DIRECTIONS, SearchOptions, six_direction_search
@@ -51,6 +56,7 @@ from sds_ompl.scene import load_scene
 from sds_ompl.shutdown import exit_now
 
 REPO = Path(__file__).resolve().parents[1]
+DOCS_RESULTS = REPO / "docs" / "results"
 PEERS = ["sds", "rrtconnect", "rrtconnect+simplify"]
 SCALING_COUNTS = (20, 50, 100, 200)
 SCALING_STEP = 0.01  # the first sweep's step in sds_speed.first_sweep_time
@@ -191,15 +197,20 @@ def verdict(met):
     return "met" if met else "NOT met"
 
 
+def table_name(sds_name):
+    """str: the stem of the script's result tables for the planner ``sds_name`` (``sds``: no suffix)."""
+    return "sds_vs_peers" if sds_name == "sds" else f"sds_vs_peers_{sds_name}"
+
+
 def report(goals, scaling, kernel, runs, sds_name="sds"):
+    """The script's four tables (goals 1-3 per scene, the five goals, goal 4's sweeps, goal 5's kernel), printed;
+    returns them."""
+    name = table_name(sds_name)
     suite = goals.iloc[-1]
     named = goals.iloc[:-1]
-    print(f"Goals 1-3 for {sds_name}: medians over the exact runs of {runs} per scene after a warm-up; ratio = sds / "
-          "rrtconnect+simplify; the suite row: medians over the random scenes; no ratio: sds has no exact run (-) "
-          "or the peer's value is 0\n")
-    print("| scene | time ms: sds / simplified RRT-C (ratio <= 1) | solved: sds / RRT-C "
-          "| min clearance (ratio >= 2) | length (ratio <= 1.05) | smoothness (ratio <= 2) |")
-    print("|---|---|---|---|---|---|")
+    scenes_table = ResultTable(name, [
+        "scene", "time ms: sds / simplified RRT-C (ratio <= 1)", "solved: sds / RRT-C", "min clearance (ratio >= 2)",
+        "length (ratio <= 1.05)", "smoothness (ratio <= 2)"])
 
     def pair(row, measure, form):
         sds, peer = getattr(row, f"sds_{measure}"), getattr(row, f"simplified_{measure}")
@@ -213,42 +224,76 @@ def report(goals, scaling, kernel, runs, sds_name="sds"):
             solved = f"{row.sds_solved} of {scenes} / {row.rrtconnect_solved} of {scenes}"
         else:
             solved = f"{'Y' if row.sds_solved else 'N'} / {'Y' if row.rrtconnect_solved else 'N'}"
-        print(f"| {row.scene} | {pair(row, 'time_ms', '.2f')} | {solved} | {pair(row, 'clearance', '.3f')} "
-              f"| {pair(row, 'length', '.2f')} | {pair(row, 'smoothness', '.3f')} |")
+        scenes_table.add(row.scene, pair(row, 'time_ms', '.2f'), solved, pair(row, 'clearance', '.3f'),
+                         pair(row, 'length', '.2f'), pair(row, 'smoothness', '.3f'))
+
+    five = ResultTable(f"{name}_goals", ["goal", "target", "result", "met"])
     time_met = bool((named["time_ratio"] <= 1.0).all()) and suite["time_ratio"] <= 1.0
     solved_times = named["time_ratio"].dropna()
+    five.add("1. time", "median sds time <= 1x the simplified RRT-C's, on every scene and over the suite",
+             f"suite median {suite['time_ratio']:.2f}x, scenes {solved_times.min():.2f}x to "
+             f"{solved_times.max():.2f}x where sds solves", verdict(time_met))
     missed = [row.scene for row in named.itertuples() if row.rrtconnect_solved and not row.sds_solved]
-    print()
-    print(f"1. Time: {verdict(time_met)}; suite median {suite['time_ratio']:.2f}x, scenes "
-          f"{solved_times.min():.2f}x to {solved_times.max():.2f}x where sds solves.")
-    print(f"2. Success: {verdict(not missed)}; sds misses {len(missed)} of "
-          f"{int(named['rrtconnect_solved'].sum())} scenes RRT-Connect solves"
-          + (f" ({', '.join(missed)})." if missed else "."))
-    quality = [suite["clearance_ratio"] >= 2.0, suite["length_ratio"] <= 1.05, suite["smoothness_ratio"] <= 2.0]
-    print(f"3. Quality (suite medians): clearance {suite['clearance_ratio']:.2f}x ({verdict(quality[0])}), "
-          f"length {suite['length_ratio']:.3f}x ({verdict(quality[1])}), smoothness "
-          f"{suite['smoothness_ratio']:.1f}x ({verdict(quality[2])}).")
+    five.add("2. success", "sds exact on every run wherever RRT-Connect is",
+             f"sds misses {len(missed)} of {int(named['rrtconnect_solved'].sum())} scenes RRT-Connect solves"
+             + (f" ({', '.join(missed)})" if missed else ""), verdict(not missed))
+    five.add("3. quality, clearance", "suite median minimum clearance >= 2x the simplified path's",
+             f"{suite['clearance_ratio']:.2f}x", verdict(suite["clearance_ratio"] >= 2.0))
+    five.add("3. quality, length", "suite median length <= 1.05x the simplified path's",
+             f"{suite['length_ratio']:.3f}x", verdict(suite["length_ratio"] <= 1.05))
+    five.add("3. quality, smoothness", "suite median smoothness <= 2x the simplified path's",
+             f"{suite['smoothness_ratio']:.1f}x", verdict(suite["smoothness_ratio"] <= 2.0))
     growth = float(scaling["culled_cost_vs_20"].iloc[-1])
-    print("4. Scaling: one first sweep of the culled engine (the default sds's) costs " + ", ".join(
-        f"{row.ms_first_sweep_culled:.3f} ms at {row.obstacles}" for row in scaling.itertuples())
-        + f" boxes: {growth:.1f}x from 20 to 200 ({verdict(growth <= 2.0)}; goal <= 2x); uncut "
-        + ", ".join(f"{row.ms_first_sweep:.3f}" for row in scaling.itertuples())
-        + f" ms ({float(scaling['cost_vs_20'].iloc[-1]):.1f}x).")
-    first, last = scaling.iloc[0], scaling.iloc[-1]
-    print("   Why it still grows: the paper's box energy is not local (a box far away in one axis still varies "
-          "along the other two: sigmoid(-0.5/T) = 0.076 inside each face slab at any distance). Boxes whose "
-          "energy at a node differs between its moves by more than 1e-12, median per node: "
-          + ", ".join(f"{row['boxes_over_1e-12']:.0f} of {row['obstacles']}" for row in scaling.to_dict("records"))
-          + f"; by more than 1e-6: {first['boxes_over_1e-06']:.0f} of {first['obstacles']:.0f} to "
-          f"{last['boxes_over_1e-06']:.0f} of {last['obstacles']:.0f}. The culled sweep bounds every box's "
-          "spread and evaluates only those that could change a move, but each node's anchor still bounds every "
-          "box near one of its face slabs.")
-    print(f"5. Kernel: fixed step 0.1 on the single cuboid, {kernel['iterations_compiled']} sweeps (plain engine "
-          f"{kernel['iterations_plain']}), {kernel['points_evaluated']} points evaluated, "
-          f"{kernel['sigmoids']} sigmoids, {kernel['solve_ms']:.3f} ms: {kernel['ns_per_point']:.1f} ns a point, "
-          f"{kernel['ns_per_sigmoid']:.2f} ns a sigmoid against {kernel['numpy_exp_ns']:.2f} ns per np.exp "
-          f"element ({kernel['sigmoid_vs_exp']:.2f}x) and {kernel['numpy_cached_sigmoid_ns']:.2f} ns per element of "
-          f"numpy's 1 / (1 + e f), the cached form the kernel computes ({kernel['sigmoid_vs_cached']:.2f}x).")
+    five.add("4. scaling", "one first sweep of the culled engine (the default sds's) at 200 boxes <= 2x its cost "
+             "at 20",
+             ", ".join(f"{row.ms_first_sweep_culled:.3f} ms at {row.obstacles}" for row in scaling.itertuples())
+             + f" boxes: {growth:.1f}x from 20 to 200; uncut "
+             + ", ".join(f"{row.ms_first_sweep:.3f}" for row in scaling.itertuples())
+             + f" ms ({float(scaling['cost_vs_20'].iloc[-1]):.1f}x)", verdict(growth <= 2.0))
+    five.add("5. kernel", "- (measured against numpy's np.exp and 1 / (1 + e f))",
+             f"{kernel['ns_per_sigmoid']:.2f} ns a sigmoid: {kernel['sigmoid_vs_exp']:.2f}x np.exp's "
+             f"{kernel['numpy_exp_ns']:.2f} ns an element, {kernel['sigmoid_vs_cached']:.2f}x the cached form's "
+             f"{kernel['numpy_cached_sigmoid_ns']:.2f} ns", "-")
+
+    sweeps = ResultTable(f"{name}_scaling", [
+        "boxes", "first sweep ms, culled", "first sweep ms, uncut", "culled cost vs 20 boxes",
+        "uncut cost vs 20 boxes", "boxes differing by > 1e-12 (median per node)",
+        "boxes differing by > 1e-6 (median per node)"])
+    for row in scaling.to_dict("records"):
+        sweeps.add(row["obstacles"], f"{row['ms_first_sweep_culled']:.3f}", f"{row['ms_first_sweep']:.3f}",
+                   f"{row['culled_cost_vs_20']:.1f}x", f"{row['cost_vs_20']:.1f}x",
+                   f"{row['boxes_over_1e-12']:.0f} of {row['obstacles']}",
+                   f"{row['boxes_over_1e-06']:.0f} of {row['obstacles']}")
+
+    evaluations = ResultTable(f"{name}_kernel", [
+        "sweeps", "sweeps, plain engine", "points evaluated", "sigmoids", "solve ms", "ns a point", "ns a sigmoid",
+        "np.exp ns an element", "sigmoid / np.exp", "numpy 1 / (1 + e f) ns an element",
+        "sigmoid / cached form"])
+    evaluations.add(kernel["iterations_compiled"], kernel["iterations_plain"], kernel["points_evaluated"],
+                    kernel["sigmoids"], f"{kernel['solve_ms']:.3f}", f"{kernel['ns_per_point']:.1f}",
+                    f"{kernel['ns_per_sigmoid']:.2f}", f"{kernel['numpy_exp_ns']:.2f}",
+                    f"{kernel['sigmoid_vs_exp']:.2f}x", f"{kernel['numpy_cached_sigmoid_ns']:.2f}",
+                    f"{kernel['sigmoid_vs_cached']:.2f}x")
+
+    print(f"Goals 1-3 for {sds_name}: medians over the exact runs of {runs} per scene after a warm-up; ratio = sds / "
+          "rrtconnect+simplify; the suite row: medians over the random scenes; no ratio: sds has no exact run (-) "
+          "or the peer's value is 0\n")
+    scenes_table.print()
+    print()
+    five.print()
+    print("\nGoal 4, one first sweep (fixed step 0.01, 100 nodes) on random boxes at constant density. Why it still "
+          "grows: the paper's box energy is not local (a box far away in one axis still varies along the other two: "
+          "sigmoid(-0.5/T) = 0.076 inside each face slab at any distance); the last two columns count the boxes "
+          "whose energy at a node differs between its moves by more than 1e-12 and 1e-6. The culled sweep bounds "
+          "every box's spread and evaluates only those that could change a move, but each node's anchor still "
+          "bounds every box near one of its face slabs.\n")
+    sweeps.print()
+    print("\nGoal 5, the kernel: fixed step 0.1 on the single cuboid, from the straight line (sweeps of the compiled "
+          "and the plain engine; points whose energy is evaluated per solve; 7 sigmoids a point for a box); the "
+          "compiled search's median time against numpy's np.exp and its 1 / (1 + e f), the cached form the kernel "
+          "computes, per element of a large array:\n")
+    evaluations.print()
+    return scenes_table, five, sweeps, evaluations
 
 
 def main(argv=None):
@@ -263,23 +308,27 @@ def main(argv=None):
     parser.add_argument("--out", type=Path, default=Path("results/sds_vs_peers"),
                         help="folder for goals.csv, scaling.csv, kernel.csv and suite_runs.csv "
                              "(default results/sds_vs_peers)")
+    add_publish_option(parser, DOCS_RESULTS)
     args = parser.parse_args(argv)
     if args.runs < 1 or args.repeats < 1:
         parser.error(f"--runs and --repeats must be >= 1, got {args.runs} and {args.repeats}")
     if not args.time_limit > 0:
         parser.error(f"--time-limit must be > 0, got {args.time_limit}")
+    try:  # before the runs, so that a folder that cannot be made costs no benchmark
+        args.out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        parser.error(f"--out {args.out}: cannot make the folder ({error.strerror})")
     quiet_ompl()
     seed_ompl(args.seed)
     runs = run_suite(suite_files(), [args.sds, *PEERS[1:]], args.runs, args.time_limit)
     goals = quality_goals(summarise_scenes(runs), args.sds)
     scaling = scaling_goal(args.repeats)
     kernel = kernel_goal(args.repeats)
-    args.out.mkdir(parents=True, exist_ok=True)
     runs.to_csv(args.out / "suite_runs.csv", index=False)
     goals.to_csv(args.out / "goals.csv", index=False)
     scaling.to_csv(args.out / "scaling.csv", index=False)
     pd.DataFrame([kernel]).to_csv(args.out / "kernel.csv", index=False)
-    report(goals, scaling, kernel, args.runs, args.sds)
+    save_tables(report(goals, scaling, kernel, args.runs, args.sds), args.out, args.publish)
     return 0
 
 

@@ -28,9 +28,17 @@ limit (negative when the planner finished first).
 
 Timings live here, not in the tests (``tests/test_user_pipelines.py`` holds the
 contract with a generous 50 ms bound).
+
+The printed tables are saved as NAME.csv and NAME.md to ``--out`` (default
+``results/time_limits``; ``--publish``: also to ``docs/results``):
+``time_limits_user_worlds`` (1.), ``time_limits_paper_scenes`` (2.),
+``time_limits_dense`` (3.), ``time_limits_long_path`` (4.),
+``time_limits_summary`` (section 1 by energy and checker) and
+``time_limits_goals``.
 """
 
 import argparse
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -38,6 +46,7 @@ from ompl import base as ob
 from ompl import geometric as og
 
 from sds_ompl.bench.query import prepared_setup, quiet_ompl, timed_solves
+from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
 from sds_ompl.bench.user_worlds import ENERGY_SOURCES, busy_wait, energy_options, user_setup, user_world
 from sds_ompl.planners import IRRT, SDS
 from sds_ompl.planners.problem import scene_space, set_state
@@ -46,6 +55,7 @@ from sds_ompl.scene import constant_density_scene_document, load_scene, scene_fr
 from sds_ompl.shutdown import exit_now
 
 REPO = Path(__file__).resolve().parents[1]
+DOCS_RESULTS = REPO / "docs" / "results"
 LIMITS = (0.0005, 0.002, 0.02)
 SLOW_CALL_SECONDS = 2e-4
 WORLDS = ("2d", "3d", "7d")
@@ -99,17 +109,28 @@ def scene_overshoot(make_planner, scene, limit, repeats):
     return np.asarray(timed_solves(setup, repeats, limit)) - limit
 
 
+def done(*case):
+    """Say on stderr that a case is measured (the tables are printed at the end of their section)."""
+    print(", ".join(str(part) for part in case) + ": done", file=sys.stderr, flush=True)
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=11, help="timed solves per case (default 11)")
+    parser.add_argument("--out", type=Path, default=Path("results/time_limits"),
+                        help="folder for the tables (default results/time_limits)")
+    add_publish_option(parser, DOCS_RESULTS)
     args = parser.parse_args(argv)
     if args.repeats < 1:
         parser.error(f"--repeats must be >= 1, got {args.repeats}")
+    try:  # before the runs, so that a folder that cannot be made costs no benchmark
+        args.out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        parser.error(f"--out {args.out}: cannot make the folder ({error.strerror})")
     quiet_ompl()
     every, by_source = [], {}
-    print("1. SDS(si, ...) in user worlds (Python checker, OMPL's motion validator); overshoot in ms\n")
-    print("| world | energy | checker | limit ms | median | worst | fired |")
-    print("|---|---|---|---|---|---|---|")
+    users = ResultTable("time_limits_user_worlds",
+                        ["world", "energy", "checker", "limit ms", "median", "worst", "fired"])
     for world_name in WORLDS:
         for source in ENERGY_SOURCES:
             for checker_name, call_seconds in (("fast", 0.0), ("slow", SLOW_CALL_SECONDS)):
@@ -117,12 +138,13 @@ def main(argv=None):
                     overshoots, fired = user_overshoots(world_name, source, call_seconds, limit, args.repeats)
                     every.append((np.median(overshoots), np.max(overshoots)))
                     by_source.setdefault((source, checker_name), []).append(every[-1])
-                    print(f"| {world_name} | {source} | {checker_name} | {1e3 * limit:g} | "
-                          f"{1e3 * np.median(overshoots):+.3f} | {1e3 * np.max(overshoots):+.3f} | "
-                          f"{fired}/{len(overshoots)} |", flush=True)
-    print("\n2. The paper's scenes (exact checker); overshoot in ms\n")
-    print("| scene | planner | limit ms | median | worst |")
-    print("|---|---|---|---|---|")
+                    users.add(world_name, source, checker_name, f"{1e3 * limit:g}",
+                              f"{1e3 * np.median(overshoots):+.3f}", f"{1e3 * np.max(overshoots):+.3f}",
+                              f"{fired}/{len(overshoots)}")
+                    done(world_name, source, checker_name, f"{1e3 * limit:g} ms")
+    print("1. SDS(si, ...) in user worlds (Python checker, OMPL's motion validator); overshoot in ms\n")
+    users.print()
+    papers = ResultTable("time_limits_paper_scenes", ["scene", "planner", "limit ms", "median", "worst"])
     for path in sorted((REPO / "scenes").glob("paper_*.yaml")):
         scene = load_scene(path)
         planners = {
@@ -133,34 +155,45 @@ def main(argv=None):
             for limit in LIMITS:
                 overshoots = scene_overshoot(make_planner, scene, limit, args.repeats)
                 every.append((np.median(overshoots), np.max(overshoots)))
-                print(f"| {scene.name} | {name} | {1e3 * limit:g} | {1e3 * np.median(overshoots):+.3f} | "
-                      f"{1e3 * np.max(overshoots):+.3f} |", flush=True)
-    print("\n3. SDS(si, scene) at 120 and 1,200 obstacles, Python checker, OMPL's motion validator; overshoot in ms\n")
-    print("| obstacles | checker | limit ms | median | worst |")
-    print("|---|---|---|---|---|")
+                papers.add(scene.name, name, f"{1e3 * limit:g}", f"{1e3 * np.median(overshoots):+.3f}",
+                           f"{1e3 * np.max(overshoots):+.3f}")
+                done(scene.name, name, f"{1e3 * limit:g} ms")
+    print("\n2. The paper's scenes (exact checker); overshoot in ms\n")
+    papers.print()
+    dense = ResultTable("time_limits_dense", ["obstacles", "checker", "limit ms", "median", "worst"])
     for obstacles in (120, 1200):
         for checker_name, call_seconds in (("fast", 0.0), ("slow", SLOW_CALL_SECONDS)):
             for limit in (0.002, 0.02):
                 overshoots = dense_overshoots(obstacles, call_seconds, limit, args.repeats)
                 every.append((np.median(overshoots), np.max(overshoots)))
-                print(f"| {obstacles} | {checker_name} | {1e3 * limit:g} | {1e3 * np.median(overshoots):+.3f} | "
-                      f"{1e3 * np.max(overshoots):+.3f} |", flush=True)
-    print("\n4. A long path: sds with 100,000 nodes on the single cuboid, 1 s limit\n")
+                dense.add(obstacles, checker_name, f"{1e3 * limit:g}", f"{1e3 * np.median(overshoots):+.3f}",
+                          f"{1e3 * np.max(overshoots):+.3f}")
+                done(f"{obstacles} obstacles", checker_name, f"{1e3 * limit:g} ms")
+    print("\n3. SDS(si, scene) at 120 and 1,200 obstacles, Python checker, OMPL's motion validator; overshoot in ms\n")
+    dense.print()
+    print("\n4. A long path: sds with 100,000 nodes on the single cuboid, 1 s limit (building OMPL's PathGeometric "
+          "state by state costs about 2 us a state)\n")
     scene = load_scene(REPO / "scenes" / "paper_single_cuboid.yaml")
     long_path = scene_overshoot(lambda si: SDS(si, scene, nodes=100_000), scene, 1.0, min(args.repeats, 3))
-    print(f"overshoot median {1e3 * np.median(long_path):+.1f} ms, worst {1e3 * np.max(long_path):+.1f} ms "
-          f"(building OMPL's PathGeometric state by state costs about 2 us a state)")
+    longest = ResultTable("time_limits_long_path",
+                          ["nodes", "limit s", "solves", "median overshoot ms", "worst overshoot ms"])
+    longest.add(100_000, 1, len(long_path), f"{1e3 * np.median(long_path):+.1f}", f"{1e3 * np.max(long_path):+.1f}")
+    longest.print()
     print("\nSummary of section 1 (2-D, 3-D and 7-D, limits 0.5, 2 and 20 ms), overshoot in ms\n")
-    print("| energy | checker | largest median | worst solve |")
-    print("|---|---|---|---|")
+    summary = ResultTable("time_limits_summary", ["energy", "checker", "largest median", "worst solve"])
     for (source, checker_name), cases in by_source.items():
         medians, worsts = np.array(cases).T
-        print(f"| {source} | {checker_name} | {1e3 * medians.max():+.3f} | {1e3 * worsts.max():+.3f} |")
+        summary.add(source, checker_name, f"{1e3 * medians.max():+.3f}", f"{1e3 * worsts.max():+.3f}")
+    summary.print()
     medians, worsts = np.array(every).T
-    print(f"\nSections 1-3: the largest median overshoot {1e3 * medians.max():+.3f} ms (goal <= "
-          f"{1e3 * MEDIAN_GOAL:g} ms: {'met' if medians.max() <= MEDIAN_GOAL else 'NOT met'}), the worst solve "
-          f"{1e3 * worsts.max():+.3f} ms (goal <= {1e3 * WORST_GOAL:g} ms: "
-          f"{'met' if worsts.max() <= WORST_GOAL else 'NOT met'}).")
+    goals = ResultTable("time_limits_goals", ["goal", "target", "result", "met"])
+    goals.add("median overshoot, sections 1-3", f"the largest median <= {1e3 * MEDIAN_GOAL:g} ms",
+              f"{1e3 * medians.max():+.3f} ms", "met" if medians.max() <= MEDIAN_GOAL else "NOT met")
+    goals.add("worst solve, sections 1-3", f"<= {1e3 * WORST_GOAL:g} ms", f"{1e3 * worsts.max():+.3f} ms",
+              "met" if worsts.max() <= WORST_GOAL else "NOT met")
+    print()
+    goals.print()
+    save_tables([users, papers, dense, longest, summary, goals], args.out, args.publish)
     return 0
 
 

@@ -18,21 +18,28 @@ Planners, each timed as the median of ``--repeats`` ``SimpleSetup.solve`` calls 
 Per world and planner it prints the median time, the ratio to the unit, the exact runs, how often SDS's own
 search gave the path (the rest: its fallback), its median checker calls, and where SDS's time went
 (``SDS.last_time_split``).  The goal (issue 18): with ``clearance_fn`` or ``clearance()``, at most 3x the
-unit in 2-D, 3-D and 7-D.
+unit in 2-D, 3-D and 7-D.  The tables are saved as ``user_checker_cost.csv`` / ``.md`` and
+``user_checker_cost_goals.csv`` / ``.md`` to ``--out`` (default ``results/user_checker_cost``; ``--publish``:
+also to ``docs/results``).
 """
 
 import argparse
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 from ompl import base as ob
 from ompl import geometric as og
 
 from sds_ompl.bench.query import quiet_ompl
+from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
 from sds_ompl.bench.user_worlds import ENERGY_SOURCES, energy_options, user_setup, user_world
 from sds_ompl.planners import SDS
 from sds_ompl.shutdown import exit_now
 
+REPO = Path(__file__).resolve().parents[1]
+DOCS_RESULTS = REPO / "docs" / "results"
 WORLDS = ("2d", "3d", "7d", "7d-offset", "wall")
 GOAL_RATIO = 3.0
 PEER = "rrtconnect+simplify"
@@ -67,13 +74,20 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5, help="timed solves per world and planner (default 5)")
     parser.add_argument("--time-limit", type=float, default=30.0, help="seconds per solve (default 30)")
+    parser.add_argument("--out", type=Path, default=Path("results/user_checker_cost"),
+                        help="folder for the tables (default results/user_checker_cost)")
+    add_publish_option(parser, DOCS_RESULTS)
     args = parser.parse_args(argv)
     if args.repeats < 1 or not args.time_limit > 0:
         parser.error("--repeats must be >= 1 and --time-limit > 0")
+    try:  # before the runs, so that a folder that cannot be made costs no benchmark
+        args.out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        parser.error(f"--out {args.out}: cannot make the folder ({error.strerror})")
     quiet_ompl()
-    print("| world | planner | time ms | ratio | exact | own search | checker calls | "
-          "search / repairs / checks / fallback ms |")
-    print("|---|---|---|---|---|---|---|---|")
+    table = ResultTable("user_checker_cost", [
+        "world", "planner", "time ms", "ratio", "exact", "own search", "checker calls",
+        "search / repairs / checks / fallback ms"])
     ratios = {}
     for world_name in WORLDS:
         world = user_world(world_name)
@@ -89,16 +103,20 @@ def main(argv=None):
             split = "-" if planner_name == PEER else " / ".join(
                 f"{1e3 * np.median([row[4][part] for row in rows]):.1f}"
                 for part in ("search", "repairs", "checks", "fallback"))
-            print(f"| {world_name} | {'SDS ' + planner_name if planner_name != PEER else PEER} | "
-                  f"{1e3 * seconds:.1f} | {ratio:.2f}x | {exact}/{len(rows)} | {own} | "
-                  f"{int(np.median([row[3] for row in rows]))} | {split} |", flush=True)
+            table.add(world_name, "SDS " + planner_name if planner_name != PEER else PEER, f"{1e3 * seconds:.1f}",
+                      f"{ratio:.2f}x", f"{exact}/{len(rows)}", own, int(np.median([row[3] for row in rows])), split)
+            print(f"{world_name}, {planner_name}: done", file=sys.stderr, flush=True)
+    table.print()
     print()
+    goals = ResultTable("user_checker_cost_goals", ["goal", "target", "result", "met"])
     for source in ("clearance_fn", "checker"):
         worlds = ("2d", "3d", "7d", "7d-offset")
         worst = max(ratios[world, source] for world in worlds)
         listed = ", ".join(f"{world} {ratios[world, source]:.2f}x" for world in worlds)
-        print(f"Goal: SDS with {source} at most {GOAL_RATIO:g}x {PEER} in 2-D, 3-D and 7-D: "
-              f"{'met' if worst <= GOAL_RATIO else 'NOT met'} ({listed}).")
+        goals.add(f"SDS with {source}", f"at most {GOAL_RATIO:g}x {PEER} in 2-D, 3-D and 7-D", listed,
+                  "met" if worst <= GOAL_RATIO else "NOT met")
+    goals.print()
+    save_tables([table, goals], args.out, args.publish)
     return 0
 
 

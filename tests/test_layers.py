@@ -20,7 +20,7 @@ ALLOWED = {
     "planners": {"core", "geometry", "scene", "planners"},
     "robots": {"core", "geometry", "scene", "planners", "robots"},
     "bench": {"core", "geometry", "scene", "planners", "robots", "bench", "errors", "files", "shutdown"},
-    "cli": {"core", "geometry", "scene", "planners", "robots", "bench", "errors", "files", "shutdown"},
+    "cli": {"core", "geometry", "scene", "planners", "robots", "bench", "cli", "errors", "files", "shutdown"},
     "__init__": {"core", "geometry", "scene", "planners", "errors"},
 }
 #: Third-party packages each part must not import, at any depth of the module (late imports included).

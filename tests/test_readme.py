@@ -1,4 +1,5 @@
-"""Every Python example in the README runs as written, from the repository root, in a fresh process."""
+"""Every Python example in the README and the documentation runs as written, from the repository root, in a
+fresh process; the documentation's includes exist and its result tables are what their CSV files say."""
 
 import re
 import subprocess
@@ -7,9 +8,14 @@ from pathlib import Path
 
 import pytest
 
+from sds_ompl.bench.tables import render_markdown
+
 REPO = Path(__file__).resolve().parents[1]
-README = (REPO / "README.md").read_text()
-EXAMPLES = re.findall(r"```python\n(.*?)```", README, re.S)
+DOCS = REPO / "docs"
+PAGES = [REPO / "README.md", *sorted(DOCS.glob("*.md"))]
+TEXT = "\n".join(page.read_text() for page in PAGES)
+EXAMPLES = re.findall(r"```python\n(.*?)```", TEXT, re.S)
+RESULT_TABLES = sorted((DOCS / "results").glob("*.csv"))
 
 
 def test_the_readme_has_python_examples():
@@ -40,7 +46,7 @@ def test_readme_sds_example_gives_an_exact_100_node_path():
 def test_readme_plugin_example_benchmarks_a_planner_of_ones_own(tmp_path):
     """The plugin module and the bench command that names it, as written, in a folder with the scenes."""
     module = next(text for text in EXAMPLES if text.startswith("# my_planners.py"))
-    command = re.search(r"```bash\n(PYTHONPATH=\. sds-ompl bench .*?)```", README, re.S).group(1)
+    command = re.search(r"```bash\n(PYTHONPATH=\. sds-ompl bench .*?)```", TEXT, re.S).group(1)
     (tmp_path / "my_planners.py").write_text(module)
     (tmp_path / "scenes").symlink_to(REPO / "scenes")
     environment = {"PATH": f"{Path(sys.executable).parent}:/usr/bin:/bin", "HOME": str(tmp_path)}
@@ -55,3 +61,24 @@ def test_readme_plugin_example_benchmarks_a_planner_of_ones_own(tmp_path):
     log = (tmp_path / "results" / "mine" / "logs" / "paper_single_cuboid.log").read_text()
     short = log[log.index("geometric_rrtconnect-short"):]
     assert "range = 0.5" in short[:short.index("properties for each run")]
+
+
+def test_the_docs_include_result_tables_that_exist():
+    includes = re.findall(r'^--8<-- "(.+?)"$', TEXT, re.M)
+    assert includes, "the pages include no result table"
+    for include in includes:
+        assert (DOCS / include).is_file(), include
+
+
+@pytest.mark.parametrize("table", RESULT_TABLES, ids=lambda path: path.stem)
+def test_each_result_table_is_what_its_csv_says(table):
+    assert table.with_suffix(".md").read_text() == render_markdown(table)
+
+
+def test_every_result_table_is_included_somewhere():
+    included = set(re.findall(r'^--8<-- "results/(.+?)\.md"$', TEXT, re.M))
+    assert {table.stem for table in RESULT_TABLES} <= included
+
+
+def test_the_readme_is_short():
+    assert len((REPO / "README.md").read_text().splitlines()) < 300

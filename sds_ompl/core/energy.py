@@ -167,10 +167,10 @@ def pack_obstacles(
     packed : PackedObstacles
     """
     width = dimension + 1
-    polytopes = [np.asarray(planes, dtype=float).reshape(-1, width) for planes in polytopes]
-    planes = np.concatenate(polytopes) if polytopes else np.zeros((0, width))
+    blocks = [np.asarray(planes, dtype=float).reshape(-1, width) for planes in polytopes]
+    planes = np.concatenate(blocks) if blocks else np.zeros((0, width))
     planes[:, -1] /= length_scale  # normals are unit, so only the offset scales
-    offsets = np.concatenate([[0], np.cumsum([len(p) for p in polytopes])]).astype(np.int64)
+    offsets = np.concatenate([[0], np.cumsum([len(p) for p in blocks])]).astype(np.int64)
     spheres = np.array(spheres, dtype=float).reshape(-1, width) / length_scale
     cylinders = np.array(cylinders, dtype=float).reshape(-1, 8)
     if len(cylinders) and dimension != 3:
@@ -240,7 +240,7 @@ def cylinder_neurons(
 
 def obstacle_output(neuron_sum: ArrayLike, neuron_count: ArrayLike, temperature: float) -> NDArray[np.float64]:
     """Second hidden layer, eq. (5): ``sigmoid((sum u - (k - 0.5)) / T)``."""
-    return sigmoid((neuron_sum - (np.asarray(neuron_count) - 0.5)) / temperature)
+    return sigmoid((np.asarray(neuron_sum) - (np.asarray(neuron_count) - 0.5)) / temperature)
 
 
 class PathEnergy(NamedTuple):

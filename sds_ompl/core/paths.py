@@ -9,7 +9,7 @@ from numpy.typing import ArrayLike, NDArray
 __all__ = ["check_points", "straight_line", "resample_path", "path_length"]
 
 
-def check_points(points: ArrayLike, dimension: int = 3) -> NDArray[np.float64]:
+def check_points(points: ArrayLike, dimension: int | None = 3) -> NDArray[np.float64]:
     """Return ``points`` as a float array of shape ``(n, dimension)``.
 
     Parameters

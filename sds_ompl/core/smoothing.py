@@ -119,7 +119,7 @@ def _path_minimum(path, nodes, segment_clearance):
     return min(nearest_node, float(exact.min()))
 
 
-def _shortcut_ends(path, nodes, segments_reach, segments_valid):
+def _shortcut_ends(path, nodes, segments_reach, segments_valid) -> list[int]:
     """list of int: the kept nodes, each the farthest ladder end from the last whose shortcut keeps its budget."""
     last = len(path) - 1
     ladder = _ladder(last)

@@ -240,9 +240,12 @@ def decompose_mesh(mesh: "trimesh.Trimesh") -> MeshDecomposition:
         raise ValueError("every triangle of the file has no area")
     bodies = _bodies(mesh)
     thickness = SURFACE_THICKNESS * float(np.linalg.norm(mesh.extents))
-    pieces, seamed = [], []
+    pieces: list[NDArray[np.float64]] = []
+    seamed: list[bool] = []
     solids = surfaces = 0
-    shapes = {}  # a body's shape -> CoACD's pieces of it (see _coacd_by_shape)
+    # a body's shape -> CoACD's pieces of it (see _coacd_by_shape)
+    shapes: dict[tuple[int, int], list[tuple[NDArray[np.float64], set[tuple[int, ...]], float, NDArray[np.float64],
+                                             list[NDArray[np.float64]]]]] = {}
     unwound, holed, flat = [], [], []  # bodies taken on an assumption, for the notes
     for number, body in enumerate(bodies):
         closed = body.is_watertight

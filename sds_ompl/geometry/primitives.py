@@ -44,7 +44,7 @@ def flatten_obstacles(
     -------
     primitives : tuple of Primitive
     """
-    primitives = []
+    primitives: list[Primitive] = []
     for owner, obstacle in enumerate(obstacles):
         pieces = obstacle.pieces if obstacle.kind == "mesh" else (obstacle,)
         primitives.extend(Primitive(owner, piece) for piece in pieces)
@@ -81,7 +81,9 @@ def pack_energy_obstacles(
     dimension : int or None
         The points' dimension when there are no primitives to read it from (default 3).
     """
-    polytopes, spheres, cylinders = [], [], []
+    polytopes: list[np.ndarray] = []
+    spheres: list[list[float]] = []
+    cylinders: list[list[float]] = []
     for _, shape in primitives:
         if shape.kind == "sphere":
             spheres.append([*shape.center, shape.radius])
@@ -90,5 +92,5 @@ def pack_energy_obstacles(
         else:
             polytopes.append(shape.half_spaces())
     dimension = obstacle_dimension([shape for _, shape in primitives], default=dimension or 3)
-    spheres = np.array(spheres).reshape(-1, dimension + 1)
-    return pack_obstacles(polytopes, spheres, np.array(cylinders).reshape(-1, 8), length_scale, dimension)
+    sphere_rows = np.array(spheres).reshape(-1, dimension + 1)
+    return pack_obstacles(polytopes, sphere_rows, np.array(cylinders).reshape(-1, 8), length_scale, dimension)

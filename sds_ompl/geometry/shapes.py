@@ -12,6 +12,7 @@ turns obstacles into convex primitives.
 
 import itertools
 from dataclasses import dataclass, field
+from typing import ClassVar, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -71,7 +72,7 @@ class Box:
     center: np.ndarray
     size: np.ndarray
     rotation: np.ndarray = field(default_factory=lambda: np.array(_IDENTITY_QUATERNION))
-    kind = "box"
+    kind: ClassVar[Literal["box"]] = "box"
 
     def __post_init__(self):
         center, size = np.asarray(self.center, dtype=float), np.asarray(self.size, dtype=float)
@@ -134,7 +135,7 @@ class Sphere:
 
     center: np.ndarray
     radius: float
-    kind = "sphere"
+    kind: ClassVar[Literal["sphere"]] = "sphere"
 
     def __post_init__(self):
         center = np.asarray(self.center, dtype=float)
@@ -173,7 +174,7 @@ class Cylinder:
     radius: float
     height: float
     rotation: np.ndarray = field(default_factory=lambda: np.array([1.0, 0.0, 0.0, 0.0]))
-    kind = "cylinder"
+    kind: ClassVar[Literal["cylinder"]] = "cylinder"
     dimension = 3
 
     @property
@@ -217,7 +218,7 @@ class ConvexPolytope:
     """
 
     vertices: np.ndarray
-    kind = "convex"
+    kind: ClassVar[Literal["convex"]] = "convex"
     dimension = 3
 
     def __post_init__(self):
@@ -225,6 +226,7 @@ class ConvexPolytope:
             hull = ConvexHull(np.asarray(self.vertices, dtype=float))
         except (QhullError, ValueError) as error:
             raise ValueError("vertices do not span a 3D volume") from error
+        self._hull: ConvexHull  # declared for the type checker only: set once, here, past the frozen guard
         object.__setattr__(self, "_hull", hull)
 
     @property
@@ -300,7 +302,7 @@ class MeshObstacle:
     pieces: tuple[ConvexPolytope, ...]
     solid_bodies: int = 1
     surface_bodies: int = 0
-    kind = "mesh"
+    kind: ClassVar[Literal["mesh"]] = "mesh"
     dimension = 3
 
     def contains(self, points: ArrayLike, margin: float = 0.0) -> NDArray[np.bool_]:

@@ -11,7 +11,7 @@ query builds each layout once however many planners and measurements use it.
 
 from collections.abc import Iterable
 from functools import cached_property
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 from numpy.typing import NDArray
@@ -58,9 +58,11 @@ class ObstacleGeometry:
         if dimension is not None and found != dimension:
             raise ValueError(f"the obstacles are {found}-D, not {dimension}-D")
         self.dimension = found
-        self._energy = {}
-        self._worlds = {}
-        self._fcl = {}
+        self._energy: dict[float, PackedObstacles] = {}
+        # One cache for the packed worlds, the value's type by the key's: ("nd", margin) a WorldND, a margin the
+        # collision world's array, "spheres" the bounding spheres' arrays.
+        self._worlds: dict[float | str | tuple[str, float], Any] = {}
+        self._fcl: dict[str, tuple[list[fcl.CollisionObject], list[int]]] = {}
 
     def energy_obstacles(self, length_scale: float = 1.0) -> PackedObstacles:
         """PackedObstacles: the energy network's arrays in model units ``p / length_scale``."""
@@ -90,6 +92,7 @@ class ObstacleGeometry:
             if shape.kind == "sphere":
                 columns.append(np.linalg.norm(points - shape.center, axis=1) - shape.radius)
             else:  # an axis-aligned box: |max(q, 0)| outside, max_i q_i inside
+                shape = cast(Box, shape)  # outside 3-D there are only boxes and spheres (the others are 3-D)
                 excess = np.abs(points - shape.center) - 0.5 * shape.size
                 outside = np.linalg.norm(np.maximum(excess, 0.0), axis=1)
                 columns.append(outside + np.minimum(excess.max(axis=1), 0.0))

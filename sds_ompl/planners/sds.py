@@ -249,6 +249,8 @@ class SDS(PythonPlanner):
         ``True`` is ignored; :attr:`cull` says what is in force.
     name : str
 
+    Notes
+    -----
     Energy parameters left at ``None`` come from the scene's ``energy:``
     section when ``obstacles`` is a scene, else from
     :class:`~sds_ompl.core.energy.EnergyParams`' defaults (the paper's

@@ -63,12 +63,14 @@ class CollisionWorld:
     margin : float
         Safety margin: a point closer than this to an obstacle collides.
 
+    Notes
+    -----
     See :meth:`from_obstacles` for obstacles without a scene.
     """
 
     def __init__(self, scene: "Scene", margin: float = 0.0) -> None:
         self._build(scene.geometry, scene.low, scene.high, margin)
-        self.scene = scene
+        self.scene: "Scene | None" = scene
 
     @classmethod
     def from_obstacles(
@@ -82,7 +84,7 @@ class CollisionWorld:
         world.scene = None
         return world
 
-    def _build(self, geometry, low, high, margin):
+    def _build(self, geometry: ObstacleGeometry, low, high, margin):
         if not margin >= 0:
             raise ValueError(f"margin must be >= 0, got {margin}")
         self.geometry = geometry
@@ -170,6 +172,8 @@ class ExactValidityChecker(ob.StateValidityChecker):
     world : CollisionWorld or None
         A world built already (then ``obstacles`` and ``margin`` are not used).
 
+    Notes
+    -----
     ``clearance(state)`` is the exact signed distance less the margin, so
     SDS's clearance fallback and OMPL's clearance-based objectives see the
     true geometry.

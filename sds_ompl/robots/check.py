@@ -209,7 +209,7 @@ def nearest_link_clearance(robot: RV2F, obstacles, q: ArrayLike) -> NDArray[np.f
     return nearest.reshape(q.shape[:-1])
 
 
-def _rotation(orientation):
+def _rotation(orientation: ArrayLike) -> NDArray[np.float64]:
     """A ``(3, 3)`` rotation from a matrix or a unit quaternion (w, x, y, z); refuses anything else."""
     orientation = np.asarray(orientation, dtype=float)
     if orientation.shape == (4,):
@@ -274,12 +274,14 @@ def check_path(
     tool_radius : float
         Radius (mm) of the tool's capsule (default 0: a line).
 
-    Only the links and the tool are checked against the obstacles: the scene's bounds and the floor are
-    not obstacles.  Failures are located at the first failing sample, so to ``resolution``.
-
     Returns
     -------
     check : ArmCheck
+
+    Notes
+    -----
+    Only the links and the tool are checked against the obstacles: the scene's bounds and the floor are
+    not obstacles.  Failures are located at the first failing sample, so to ``resolution``.
     """
     orientation, tool = _rotation(orientation), np.asarray(tool, dtype=float)
     if check_points(path).shape[0] < 1:
@@ -287,7 +289,8 @@ def check_path(
     points, arc = densify(path, resolution)
     world = _obstacle_geometry(scene_or_obstacles)
     reference = np.zeros(6) if start_q is None else np.asarray(start_q, dtype=float)
-    joints, reason, failure, reachable, within = [], "", None, True, True
+    solved: list[NDArray[np.float64]] = []
+    reason, failure, reachable, within = "", None, True, True
     max_step = 0.0
     for index, point in enumerate(points):
         pose = np.eye(4)
@@ -301,18 +304,18 @@ def check_path(
                 reason = f"the tool point {point.round(3).tolist()} is out of the arm's reach"
             failure = float(arc[index])
             break
-        previous = joints[-1] if joints else reference
+        previous = solved[-1] if solved else reference
         steps = [np.max(np.abs(solution - previous)) for solution in solutions]
         chosen = solutions[int(np.argmin(steps))]
-        if joints:
+        if solved:
             step = float(np.max(np.abs(chosen - previous)))
             max_step = max(max_step, step)
             if step > max_joint_step and failure is None:
                 joint = int(np.argmax(np.abs(chosen - previous)))
                 reason = _jump_reason(robot, pose, previous, joint, step, arc[index], max_joint_step)
                 failure = float(arc[index])
-        joints.append(chosen)
-    joints = np.array(joints).reshape(-1, 6)
+        solved.append(chosen)
+    joints = np.array(solved).reshape(-1, 6)
     kept = len(joints)
     clearances = link_clearances(robot, world, joints, tool, tool_radius, near_first=True) if kept else \
         np.zeros((0, 8))

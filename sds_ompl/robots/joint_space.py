@@ -7,8 +7,10 @@ by OMPL's sampling validator at :data:`JOINT_RESOLUTION` rad.  SDS gets the link
 radian at J1 moves the wrist about half a metre).
 """
 
+from collections.abc import Callable
+
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 from ompl import base as ob
 from ompl import geometric as og
 
@@ -27,7 +29,7 @@ JOINT_RESOLUTION = 0.01
 MM_PER_RADIAN = 500.0
 
 
-def arm_clearance_fn(robot: RV2F, world) -> "callable":
+def arm_clearance_fn(robot: RV2F, world) -> Callable[[ArrayLike], NDArray[np.float64]]:
     """``(k, 6) rad -> (k,)``: the smallest link clearance of each configuration, in joint units (see the module)."""
 
     def clearance(q):

@@ -10,9 +10,11 @@ Distances are coal's GJK (and EPA for penetration depth) between a piece and an 
 piece's bounding sphere gives a lower bound that skips every pair that cannot be the nearest.
 """
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 from importlib import resources
+from typing import cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -62,12 +64,12 @@ class LinkPieces:
     @classmethod
     def from_points(cls, name: str, pieces: list) -> "LinkPieces":
         """LinkPieces: the convex hulls of point sets (k_i, 3), each in the link's frame."""
-        pieces = tuple(np.asarray(piece, dtype=float) for piece in pieces)
-        centers = np.array([0.5 * (piece.min(axis=0) + piece.max(axis=0)) for piece in pieces])
-        radii = np.array([np.linalg.norm(piece - center, axis=1).max() for piece, center in zip(pieces, centers)])
-        bound = cls.from_points(name, [np.concatenate(pieces)]) if len(pieces) > 1 else None
-        return cls(name, pieces, tuple(coal_convex(piece) for piece in pieces),
-                   np.broadcast_to(np.eye(4), (len(pieces), 4, 4)).copy(), centers, radii, bound)
+        points = tuple(np.asarray(piece, dtype=float) for piece in pieces)
+        centers = np.array([0.5 * (piece.min(axis=0) + piece.max(axis=0)) for piece in points])
+        radii = np.array([np.linalg.norm(piece - center, axis=1).max() for piece, center in zip(points, centers)])
+        bound = cls.from_points(name, [np.concatenate(points)]) if len(points) > 1 else None
+        return cls(name, points, tuple(coal_convex(piece) for piece in points),
+                   np.broadcast_to(np.eye(4), (len(points), 4, 4)).copy(), centers, radii, bound)
 
 
 def tool_piece(tool: ArrayLike, radius: float) -> LinkPieces:
@@ -226,7 +228,8 @@ class ArmGeometry:
         link2base = np.asarray(link2base, dtype=float)
         if not len(world.shapes):
             return np.full(link2base.shape[:2], np.inf)
-        return _distance_matrix(*link2base.shape[:2], lambda k, index, outline: self.link_obstacle_distance(
+        shape = cast(tuple[int, int], link2base.shape[:2])  # of a (k, L, 4, 4) array; numpy types it (int, ...)
+        return _distance_matrix(*shape, lambda k, index, outline: self.link_obstacle_distance(
             link2base[k, index], index, world, outline), near_first)
 
     def nearest_obstacle_distance(self, link2base: ArrayLike, world: CoalWorld) -> NDArray[np.float64]:
@@ -235,7 +238,9 @@ class ArmGeometry:
         link2base = np.asarray(link2base, dtype=float)
         return np.array([self.obstacle_distances(frames[None], world, near_first=True).min() for frames in link2base])
 
-    def pair_distances(self, link2base: ArrayLike, pairs, near_first: bool = False) -> NDArray[np.float64]:
+    def pair_distances(
+        self, link2base: ArrayLike, pairs: Sequence[tuple[int, int]], near_first: bool = False
+    ) -> NDArray[np.float64]:
         """Distance (mm) between the links of each pair (negative: they overlap), for k configurations.
 
         Parameters

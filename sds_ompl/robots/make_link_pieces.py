@@ -23,6 +23,7 @@ import sys
 import time
 from importlib import resources
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 from numpy.typing import NDArray
@@ -103,7 +104,7 @@ def build_link_pieces(mesh_folder: Path, threshold: float = THRESHOLD, max_edge:
     model = {}
     for link in MAKER_MESH_LINKS:
         started = time.perf_counter()
-        mesh = trimesh.load(mesh_folder / f"{link}.STL", force="mesh")
+        mesh = cast("trimesh.Trimesh", trimesh.load(mesh_folder / f"{link}.STL", force="mesh"))  # force: a Trimesh
         vertices, faces = np.asarray(mesh.vertices) * 1000.0, np.asarray(mesh.faces)
         parts = coacd.run_coacd(coacd.Mesh(vertices, faces), threshold=threshold, seed=_SEED)
         model[link] = covering_pieces(vertices, faces, [np.asarray(points) for points, _ in parts], max_edge)
@@ -127,7 +128,8 @@ def main(argv=None) -> int:
         arrays[f"{link}/points"] = np.concatenate(pieces)
         arrays[f"{link}/offsets"] = np.cumsum([0] + [len(piece) for piece in pieces])
     temporary = options.out.with_suffix(".tmp.npz")
-    np.savez_compressed(temporary, **arrays)
+    # numpy's stub lets **kwds reach allow_pickle: bool; these keys are link names, never that one
+    np.savez_compressed(temporary, **arrays)  # type: ignore[arg-type]
     temporary.replace(options.out)
     print(f"wrote {options.out}")
     return 0

@@ -31,7 +31,7 @@ def rotation_to_abc(rotation) -> tuple[float, float, float]:
         a, c = np.arctan2(rotation[0, 1], rotation[1, 1]) * np.sign(-rotation[2, 0]), 0.0
     else:
         a, c = np.arctan2(rotation[2, 1], rotation[2, 2]), np.arctan2(rotation[1, 0], rotation[0, 0])
-    return tuple(float(np.degrees(angle)) for angle in (a, b, c))
+    return float(np.degrees(a)), float(np.degrees(b)), float(np.degrees(c))
 
 
 def _structure_flag(robot, q):

@@ -16,6 +16,7 @@ maker's (:data:`MAKER_LIMITS`, from its ``joint_limits.yaml``, shipped in ``sds_
 licence).
 """
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from importlib import resources
 
@@ -76,7 +77,7 @@ class TimedPath:
     grid: np.ndarray = field(repr=False)  # (m,) arc length of the grid points
     grid_times: np.ndarray = field(repr=False)  # (m,)
     speeds: np.ndarray = field(repr=False)  # (m,) ds/dt at the grid points
-    path: object = field(repr=False)  # q(s): a callable (m,) -> (m, 6), with path(s, 1) its derivative
+    path: Callable[..., ArrayLike] = field(repr=False)  # q(s): (m,) -> (m, 6), with path(s, 1) its derivative
 
     def sample(self, step: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """(t (m,), q (m, 6)): the motion every ``step`` seconds, its end included (``s''`` is constant

@@ -20,6 +20,7 @@ import configparser
 import math
 import warnings
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -228,7 +229,9 @@ def import_moveit_scene(path: str | Path, start, goal, scene_folder: str | Path,
 
     lines = _Lines(path)
     _, title = lines.next("the scene's name")
-    obstacles, meshes, points = [], {}, [np.asarray(start, float), np.asarray(goal, float)]
+    obstacles: list[dict[str, Any]] = []
+    meshes: dict[str, object] = {}
+    points = [np.asarray(start, float), np.asarray(goal, float)]
     while lines.peek() is not None and lines.peek() != ".":
         number, line = lines.next("an object")
         if not line.startswith("*"):

@@ -139,7 +139,7 @@ class Scene:
 
     def summary(self) -> str:
         """str: a one-line description for ``sds-ompl scene check``."""
-        counts = {}
+        counts: dict[str, int] = {}
         for obstacle in self.obstacles:
             counts[obstacle.kind] = counts.get(obstacle.kind, 0) + 1
         listed = ", ".join(f"{count} {kind}" for kind, count in counts.items()) or "no obstacles"

@@ -14,6 +14,7 @@ Start and goal sit in opposite corners; the bounds stop at the walls' height, so
 """
 
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 import yaml
@@ -171,7 +172,8 @@ def mesh_world(kind: str, seed: int, folder: str | Path) -> Path:
         side = rooms * size
     vertices, faces = _soup(parts)
     name = f"{kind}_{seed}"
-    write_bytes_atomic(folder / f"{name}.stl", trimesh.Trimesh(vertices, faces, process=False).export(file_type="stl"))
+    stl = cast(bytes, trimesh.Trimesh(vertices, faces, process=False).export(file_type="stl"))  # binary STL: bytes
+    write_bytes_atomic(folder / f"{name}.stl", stl)
     margin = 0.5
     document = {
         "name": name,

@@ -42,7 +42,7 @@ def random_scene_document(
         raise ValueError(f"obstacles must be >= 0, got {obstacles}")
     rng = np.random.default_rng(seed)
     start, goal = [0.5, 0.5, 0.5], [size - 0.5, size - 0.5, size - 0.5]
-    document = {
+    document: dict[str, Any] = {
         "name": name or f"random_{obstacles}_{seed}",
         "description": f"{obstacles} random obstacles, seed {seed} (sds_ompl.scene.random_scenes)",
         "units": "m",

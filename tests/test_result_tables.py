@@ -1,0 +1,74 @@
+"""Result tables: the CSV keeps the cells and their provenance, the Markdown is rendered from the CSV alone."""
+
+import csv
+
+import pytest
+
+from sds_ompl.bench.tables import PROVENANCE_COLUMNS, ResultTable, render_markdown, save_tables
+
+
+@pytest.fixture
+def table():
+    result = ResultTable("speed", ["planner", "time ms"])
+    result.add("sds", "1.25")
+    result.add("a|b", 0.5)
+    return result
+
+
+def test_markdown_is_the_header_rule_and_rows(table):
+    assert table.markdown() == "| planner | time ms |\n|---|---|\n| sds | 1.25 |\n| a\\|b | 0.5 |\n"
+
+
+def test_saved_csv_has_the_cells_then_one_provenance_for_every_row(table, tmp_path):
+    csv_path, markdown_path = table.save(tmp_path, command="python benchmarks/speed.py --runs 3")
+    with open(csv_path, newline="") as handle:
+        header, *rows = list(csv.reader(handle))
+    assert header == ["planner", "time ms", *PROVENANCE_COLUMNS]
+    assert [row[:2] for row in rows] == [["sds", "1.25"], ["a|b", "0.5"]]
+    assert rows[0][2:] == rows[1][2:]
+    assert rows[0][-1] == "python benchmarks/speed.py --runs 3"
+    text = markdown_path.read_text()
+    assert text.startswith(f"*Measured {rows[0][2]}, commit `{rows[0][3]}`, {rows[0][4]}: "
+                           "`python benchmarks/speed.py --runs 3`.*\n\n")
+    assert text.endswith(table.markdown())
+    assert render_markdown(csv_path) == text
+
+
+def test_a_row_of_the_wrong_width_is_refused(table):
+    with pytest.raises(ValueError, match="a row needs 2 cells, got 1"):
+        table.add("rrt")
+
+
+@pytest.mark.parametrize("name", ["", "a b", "../x", "table.md"])
+def test_names_that_are_not_file_stems_are_refused(name):
+    with pytest.raises(ValueError, match="letters, digits"):
+        ResultTable(name, ["a"])
+
+
+def test_a_column_named_like_provenance_is_refused():
+    with pytest.raises(ValueError, match="provenance columns"):
+        ResultTable("t", ["commit"])
+
+
+def test_rows_of_different_provenance_are_refused(table, tmp_path):
+    csv_path, _ = table.save(tmp_path, command="one")
+    lines = csv_path.read_text().splitlines()
+    lines[-1] = lines[-1].replace(",one", ",another")
+    csv_path.write_text("\n".join(lines) + "\n")
+    with pytest.raises(ValueError, match="different times, commits"):
+        render_markdown(csv_path)
+
+
+def test_a_csv_without_provenance_is_refused(tmp_path):
+    path = tmp_path / "plain.csv"
+    path.write_text("a,b\n1,2\n")
+    with pytest.raises(ValueError, match="the last columns must be"):
+        render_markdown(path)
+
+
+def test_save_tables_writes_the_out_folder_and_the_published_one(table, tmp_path):
+    save_tables([table], tmp_path / "out", tmp_path / "docs")
+    assert (tmp_path / "out" / "speed.md").read_text().endswith(table.markdown())
+    assert (tmp_path / "docs" / "speed.csv").is_file()
+    save_tables([table], tmp_path / "only", None)
+    assert sorted(path.name for path in (tmp_path / "only").iterdir()) == ["speed.csv", "speed.md"]
