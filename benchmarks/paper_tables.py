@@ -39,8 +39,8 @@ from sds_ompl.bench.query import measure_run, prepared_setup, quiet_ompl, seed_o
 from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
 from sds_ompl.core.energy import EnergyParams
 from sds_ompl.core.paths import path_length, straight_line
-from sds_ompl.planners import SDS
 from sds_ompl.planners.irrt import IRRT
+from sds_ompl.planners.registry import make_planner
 from sds_ompl.scene import load_scene
 
 REPO = Path(__file__).resolve().parents[1]
@@ -59,12 +59,14 @@ PAPER = {
 }
 #: The paper's one node-reduction row, compared with both readings of it.
 PAPER["reduction, fixed 0.1"] = PAPER["reduction"]
+#: Each row's scheme: the registry's plain scheme (no fallback, no repairs, no coarse levels, uncut), so that
+#: the tables and ``sds-ompl plan --planner NAME`` are the same planner.
 SCHEMES = {
-    "fixed 0.1": dict(step=0.1),
-    "fixed 0.01": dict(step=0.01),
-    "variable": dict(step=0.1, variable_step=True),
-    "reduction": dict(step=0.1, node_reduction=True, variable_step=True),
-    "reduction, fixed 0.1": dict(step=0.1, node_reduction=True),
+    "fixed 0.1": "sds-0.1",
+    "fixed 0.01": "sds-0.01",
+    "variable": "sds-var",
+    "reduction": "sds-reduce",
+    "reduction, fixed 0.1": "sds-reduce-fixed",
 }
 CALIBRATIONS = {
     "T=0.2, w_c=0.25 (default)": dict(temperature=0.2, collision_weight=0.25),
@@ -75,7 +77,7 @@ CALIBRATIONS = {
 def run_scheme(scene, scheme, calibration, repeats):
     """Solve with one plain scheme (no refinement, no coarse levels); returns the row and the planner's last result."""
     setup, checker, planner = prepared_setup(
-        scene, lambda si: SDS(si, scene, refinements=0, coarse_nodes=(), cull=False, **SCHEMES[scheme], **calibration))
+        scene, lambda si: make_planner(SCHEMES[scheme], si, scene, **calibration))
     times = timed_solves(setup, repeats, time_limit=60.0)
     result = planner.last_result
     # Where the search converged, not the valid prefix an approximate solution returns: the paper's figures
@@ -187,6 +189,72 @@ def result_table3(table):
     return result
 
 
+def _holds(condition):
+    return "holds" if condition else "does NOT hold"
+
+
+def result_claims(table, third):
+    """ResultTable ``paper_tables_claims``: each claim of Sections 3.1-3.4, the paper's figures, this project's
+    (the default calibration; Table 3's medians) and whether the claim holds here."""
+    rows = {row.scheme: row for row in table[table.calibration.str.contains("default")].itertuples()}
+    fixed, fine, variable = rows["fixed 0.1"], rows["fixed 0.01"], rows["variable"]
+    claims = ResultTable("paper_tables_claims", ["claim", "paper", "here", "verdict"])
+    claims.add("a smaller step gives a lower energy but needs many more iterations",
+               "0.1: 72 sweeps to 4.921; 0.01: 674 to 3.822",
+               f"0.1: {fixed.iterations} sweeps to {fixed.total_energy:.3f}; 0.01: {fine.iterations} to "
+               f"{fine.total_energy:.3f}",
+               _holds(fine.total_energy < fixed.total_energy and fine.iterations > 2 * fixed.iterations))
+    claims.add("variable step needs far fewer iterations than step 0.01 (under half)", "150 against 674",
+               f"{variable.iterations} against {fine.iterations}", _holds(variable.iterations < 0.5 * fine.iterations))
+    claims.add("variable step's energy lies between the two fixed steps'", "3.822 < 4.401 < 4.921",
+               f"{fine.total_energy:.3f}, {variable.total_energy:.3f}, {fixed.total_energy:.3f}",
+               _holds(fine.total_energy <= variable.total_energy <= fixed.total_energy))
+    claims.add("half the initial energy is reached fastest by the large and the variable step (Table 1)",
+               "35 and 41 sweeps against 244",
+               f"{fixed.half_iterations:g} and {variable.half_iterations:g} against {fine.half_iterations:g}",
+               _holds(max(fixed.half_iterations, variable.half_iterations) < fine.half_iterations))
+    for reading in ("reduction", "reduction, fixed 0.1"):
+        row = rows[reading]
+        claims.add(f"node reduction ({reading}) reaches a lower energy than variable step", "3.927 against 4.401",
+                   f"{row.total_energy:.3f} against {variable.total_energy:.3f}",
+                   _holds(row.total_energy < variable.total_energy))
+        claims.add(f"node reduction ({reading}) needs fewer iterations than variable step",
+                   "80 against 150 (47 % fewer)",
+                   f"{row.iterations} against {variable.iterations} "
+                   f"({100 * (1 - row.iterations / variable.iterations):.0f} % fewer)",
+                   _holds(row.iterations < variable.iterations))
+        claims.add(f"node reduction ({reading}) avoids the obstacle", "Y",
+                   f"{row.avoids} (min node clearance {row.min_node_clearance:+.3f})", _holds(row.avoids == "Y"))
+    claims.add("fixed step 0.1 avoids the obstacle", "Y",
+               f"{fixed.avoids} (min node clearance {fixed.min_node_clearance:+.3f})", _holds(fixed.avoids == "Y"))
+    planners = {row.planner: row for row in third.itertuples()}
+    sds, rrt, irrt = planners["sds"], planners["rrt"], planners["irrt"]
+    plain = [planners[name] for name in ("sds-0.1", "sds-var", "sds-reduce", "sds-0.01")]
+    claims.add("SDS needs fewer iterations than RRT and IRRT (Table 3; sweeps against tree vertices)",
+               "205 against 359 and 329",
+               f"sds {sds.iterations_median:g}, the plain schemes {min(r.iterations_median for r in plain):g}-"
+               f"{max(r.iterations_median for r in plain):g}, against {rrt.iterations_median:g} and "
+               f"{irrt.iterations_median:g}",
+               "sds: " + _holds(sds.iterations_median < min(rrt.iterations_median, irrt.iterations_median))
+               + "; plain schemes: " + _holds(max(r.iterations_median for r in plain)
+                                              < min(rrt.iterations_median, irrt.iterations_median)))
+    claims.add("SDS is faster than RRT and IRRT (Table 3)", "112.5 ms against 4301.3 and 469.4",
+               f"sds {sds.time_ms_median:.2f} ms against {rrt.time_ms_median:.2f} (OMPL's C++ RRT) and "
+               f"{irrt.time_ms_median:.2f} (IRRT in Python)",
+               f"against RRT: {_holds(sds.time_ms_median < rrt.time_ms_median)}; against IRRT: "
+               f"{_holds(sds.time_ms_median < irrt.time_ms_median)}")
+
+    def clearance(row):
+        return -np.inf if row.min_clearance_median is None or pd.isna(row.min_clearance_median) else row.min_clearance_median
+
+    claims.add("SDS keeps farther from the obstacles than RRT and IRRT (in words only)", "-",
+               f"median minimum clearance: sds {clearance(sds):.3f}, RRT {clearance(rrt):.3f}, IRRT "
+               f"{clearance(irrt):.3f}",
+               f"against RRT: {_holds(clearance(sds) > clearance(rrt))}; against IRRT: "
+               f"{_holds(clearance(sds) > clearance(irrt))}")
+    return claims
+
+
 def cuboid_edges(box):
     corners = box.vertices()
     edges = []
@@ -259,12 +327,13 @@ def main(argv=None):
     table.to_csv(args.out / "paper_tables.csv", index=False)
     table12 = result_table12(table)
     markdown = table12.markdown().rstrip("\n")
-    (args.out / "paper_tables.md").write_text(markdown + "\n")
     third = table3(args.runs)
     third.to_csv(args.out / "paper_table3.csv", index=False)
     third_table = result_table3(third)
     third_markdown = third_table.markdown().rstrip("\n")
-    (args.out / "paper_tables.md").write_text(markdown + "\n\n" + third_markdown + "\n")
+    (args.out / "paper_tables.md").write_text(
+        "## Tables 1 and 2: the single cuboid, this project's values (the paper's in brackets)\n\n" + markdown
+        + "\n\n## Table 3: the multi-obstacle scene, medians (the paper's in brackets)\n\n" + third_markdown + "\n")
     print(f"Straight line: E = {straight.total_energy:.4f} (paper 13.180)\n")
     table12.print()
     print("\nTable 3 (paper_multi_obstacle):\n")
@@ -272,7 +341,10 @@ def main(argv=None):
     if args.plots is not None:
         for path in write_plots(scene, runs, args.plots):
             print("wrote", path)
-    save_tables([straight_table, table12, third_table], args.out, args.publish)
+    claims = result_claims(table, third)
+    print("\nThe paper's claims, here:\n")
+    claims.print()
+    save_tables([straight_table, table12, third_table, claims], args.out, args.publish)
     return 0
 
 

@@ -35,19 +35,21 @@ from sds_ompl.core.paths import straight_line
 from sds_ompl.core.search import SearchOptions, six_direction_search
 from sds_ompl.geometry.shapes import Box
 from sds_ompl.geometry.world import ObstacleGeometry
-from sds_ompl.planners import SDS, scene_setup
+from sds_ompl.planners import scene_setup
 from sds_ompl.scene import load_scene
 
 REPO = Path(__file__).resolve().parents[1]
 DOCS_RESULTS = REPO / "docs" / "results"
 #: The paper's plain schemes (no repairs, no coarse levels), then the default planner's search.
+#: The registry's schemes (the paper's plain ones: no fallback, no repairs, no coarse levels, uncut; and the
+#: default ``sds``), so that each column is the planner ``sds-ompl plan --planner NAME`` runs.
 SCHEMES = {
-    "fixed 0.1": dict(step=0.1, refinements=0, coarse_nodes=()),
-    "fixed 0.01": dict(step=0.01, refinements=0, coarse_nodes=()),
-    "variable": dict(step=0.1, variable_step=True, refinements=0, coarse_nodes=()),
-    "reduction": dict(step=0.1, node_reduction=True, variable_step=True, refinements=0),
-    "reduction, fixed 0.1": dict(step=0.1, node_reduction=True, refinements=0),
-    "sds (coarse to fine, repairs)": dict(step=0.1),
+    "fixed 0.1": "sds-0.1",
+    "fixed 0.01": "sds-0.01",
+    "variable": "sds-var",
+    "reduction": "sds-reduce",
+    "reduction, fixed 0.1": "sds-reduce-fixed",
+    "sds (coarse to fine, repairs)": "sds",
 }
 
 
@@ -60,11 +62,8 @@ def scheme_table(repeats):
     rows = []
     for name in ("paper_single_cuboid", "paper_multi_obstacle", "paper_rv2f_cylinder"):
         scene = load_scene(REPO / "scenes" / f"{name}.yaml")
-        scale = scene.energy_overrides.get("length_scale", 1.0)
-        for scheme, options in SCHEMES.items():
-            step = options["step"] * scale
-            setup, checker, planner = prepared_setup(
-                scene, lambda si, scene=scene, options=options, step=step: SDS(si, scene, **{**options, "step": step}))
+        for scheme, registry_name in SCHEMES.items():
+            setup, checker, planner = prepared_setup(scene, registry_name)
             seconds = median_solve_time(setup, repeats)
             rows.append({"scene": name, "planner": f"SDS {scheme}", "median_ms": 1e3 * seconds,
                          "iterations": planner.iterations, "exact": setup.haveExactSolutionPath()})

@@ -26,7 +26,7 @@ TOOL_OUTPUTS = (
     "logs", "parts", "paths", "plots", "paper_tables.md", "paper_tables.csv", "paper_table3.csv",
     "arm_section4.csv", "paper_rv2f_cylinder_sds.prg", "paper_rv2f_cylinder_sds_trajectory.csv",
     *(f"{table}.{suffix}" for table in ("paper_tables_straight_line", "paper_tables_table12", "paper_tables_table3",
-                                        "arm_section4_planners") for suffix in ("csv", "md")),
+                                        "paper_tables_claims", "arm_section4_planners") for suffix in ("csv", "md")),
 )
 
 
