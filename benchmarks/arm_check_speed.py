@@ -21,8 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
-from sds_ompl.bench.query import plan, quiet_ompl
 from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
+from sds_ompl.query import plan, quiet_ompl
 from sds_ompl.robots import RV2F, check_scene_path, link_clearances
 from sds_ompl.robots.check import nearest_link_clearance
 from sds_ompl.scene import load_scene

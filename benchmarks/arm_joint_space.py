@@ -19,9 +19,9 @@ import numpy as np
 from ompl import base as ob
 from ompl import geometric as og
 
-from sds_ompl.bench.query import quiet_ompl, seed_ompl
 from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
-from sds_ompl.planners import SDS, path_to_array
+from sds_ompl.planners import SDS, SDSSearch, path_to_array
+from sds_ompl.query import quiet_ompl, seed_ompl
 from sds_ompl.robots import robot_for_scene
 from sds_ompl.robots.check import link_clearances
 from sds_ompl.robots.joint_space import arm_clearance_fn, joint_path_length, joint_space_setup
@@ -80,7 +80,7 @@ def main(argv=None):
     configurations.print()
     planners = {
         # no coarse level: on this joint space it doubles the joint path (4.3 against 2.2 rad, see SDS.coarse_nodes)
-        "sds (12 moves)": lambda si: SDS(si, clearance_fn=arm_clearance_fn(robot, world), coarse_nodes=()),
+        "sds (12 moves)": lambda si: SDS(si, clearance_fn=arm_clearance_fn(robot, world), search=SDSSearch(coarse_nodes=())),
         "sds-rrtconnect": lambda si: SDS(si, clearance_fn=arm_clearance_fn(robot, world), seed_planner=og.RRTConnect(si)),
         "rrtconnect": lambda si: og.RRTConnect(si),
     }

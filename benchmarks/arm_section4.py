@@ -19,10 +19,10 @@ import pandas as pd
 from ompl import base as ob
 from ompl import geometric as og
 
-from sds_ompl.bench.query import prepared_setup, quiet_ompl, seed_ompl, status_name
 from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
 from sds_ompl.files import write_text_atomic
 from sds_ompl.planners import path_to_array
+from sds_ompl.query import prepared_setup, quiet_ompl, seed_ompl, status_name
 from sds_ompl.robots import check_path, check_scene_path, robot_for_scene
 from sds_ompl.robots.melfa import melfa_program
 from sds_ompl.robots.pictures import animate_arm, draw_arm_poses

@@ -21,9 +21,9 @@ import numpy as np
 from ompl import base as ob
 from ompl import geometric as og
 
-from sds_ompl.bench.query import quiet_ompl, timed_solves, warm_up
 from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
 from sds_ompl.planners import scene_setup, scene_space
+from sds_ompl.query import quiet_ompl, timed_solves, warm_up
 from sds_ompl.scene import load_scene
 
 REPO = Path(__file__).resolve().parents[1]

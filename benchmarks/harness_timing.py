@@ -28,8 +28,8 @@ from pathlib import Path
 import numpy as np
 
 from sds_ompl.bench import Campaign, run_campaign
-from sds_ompl.bench.query import prepared_setup, quiet_ompl, seed_ompl, timed_solves
 from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
+from sds_ompl.query import prepared_setup, quiet_ompl, seed_ompl, timed_solves
 from sds_ompl.scene import load_scene
 from sds_ompl.shutdown import exit_now
 

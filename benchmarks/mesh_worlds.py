@@ -25,8 +25,8 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from sds_ompl.bench.query import plan, quiet_ompl, seed_ompl
 from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
+from sds_ompl.query import plan, quiet_ompl, seed_ompl
 from sds_ompl.scene import load_scene
 from sds_ompl.scene.mesh_worlds import MESH_WORLDS, mesh_world
 from sds_ompl.shutdown import exit_now

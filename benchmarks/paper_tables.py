@@ -35,12 +35,12 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from sds_ompl.bench.query import measure_run, prepared_setup, quiet_ompl, seed_ompl, status_name, timed_solves
 from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
 from sds_ompl.core.energy import EnergyParams
 from sds_ompl.core.paths import path_length, straight_line
 from sds_ompl.planners.irrt import IRRT
 from sds_ompl.planners.registry import make_planner
+from sds_ompl.query import measure_run, prepared_setup, quiet_ompl, seed_ompl, status_name, timed_solves
 from sds_ompl.scene import load_scene
 
 REPO = Path(__file__).resolve().parents[1]
@@ -79,7 +79,7 @@ def run_scheme(scene, scheme, calibration, repeats):
     setup, checker, planner = prepared_setup(
         scene, lambda si: make_planner(SCHEMES[scheme], si, scene, **calibration))
     times = timed_solves(setup, repeats, time_limit=60.0)
-    result = planner.last_result
+    result = planner.last_run.result
     # Where the search converged, not the valid prefix an approximate solution returns: the paper's figures
     # and its "avoids" column are about the whole converged path.
     path = result.path
@@ -107,7 +107,7 @@ def build_tables(scene, repeats):
             row, planner, path = run_scheme(scene, scheme, calibration, repeats)
             paper = PAPER[scheme]
             rows.append({"calibration": calibration_name, **row, **{f"paper_{k}": v for k, v in paper.items()}})
-            runs[(calibration_name, scheme)] = (planner.energy_history, path)
+            runs[(calibration_name, scheme)] = (planner.last_run.energy_history, path)
     return pd.DataFrame(rows), runs
 
 

@@ -21,9 +21,9 @@ from pathlib import Path
 
 import numpy as np
 
-from sds_ompl.bench.query import prepared_setup, quiet_ompl, timed_solves
 from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
-from sds_ompl.planners import SDS
+from sds_ompl.planners import SDS, SDSSearch
+from sds_ompl.query import prepared_setup, quiet_ompl, timed_solves
 from sds_ompl.scene import load_scene
 from sds_ompl.shutdown import exit_now
 
@@ -59,7 +59,7 @@ def main(argv=None):
     low, high = box.center - box.size / 2, box.center + box.size / 2
     sources = {
         "scene network, compiled": lambda si: SDS(si, scene),
-        "shapes, vectorised network": lambda si: SDS(si, list(scene.obstacles), node_order="red-black"),
+        "shapes, vectorised network": lambda si: SDS(si, list(scene.obstacles), search=SDSSearch(node_order="red-black")),
         "clearance_fn (numpy)": lambda si: SDS(si, clearance_fn=cuboid_clearance(low, high)),
         "checker clearance()": lambda si: SDS(si),
     }

@@ -42,11 +42,11 @@ import pandas as pd
 from ompl import base as ob
 from ompl import geometric as og
 
-from sds_ompl.bench.query import prepared_setup, quiet_ompl, seed_ompl, status_name
 from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
 from sds_ompl.core.paths import path_length
 from sds_ompl.geometry.clearance import path_clearance
 from sds_ompl.planners import SDS, path_to_array
+from sds_ompl.query import prepared_setup, quiet_ompl, seed_ompl, status_name
 from sds_ompl.scene import load_scene
 from sds_ompl.shutdown import exit_now
 
@@ -94,7 +94,7 @@ def run_planner(scene, row_name, runs, time_limit):
             "scene": scene.name, "planner": row_name, "run": run, "status": name, "exact": name == "exact",
             "time_s": elapsed, "path_length": np.nan, "nodes": 0, "min_clearance": np.nan,
             "collision_free": None, "smoothness": np.nan,
-            "returned": planner.last_returned if isinstance(planner, SDS) else "",
+            "returned": planner.last_run.returned if isinstance(planner, SDS) and planner.last_run else "",
         }
         if path is None and setup.haveSolutionPath():
             path = og.PathGeometric(setup.getSolutionPath())

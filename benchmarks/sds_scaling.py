@@ -12,7 +12,7 @@ simplification), as in ``benchmarks/sds_refiner_suite.py``.
 
 Per run: exact (the planner's status, and the path free by the exact clearance of every whole segment,
 ``sds_ompl.geometry.clearance.path_clearance``), minimum clearance, length, and for ``sds`` where its time
-went (``SDS.last_time_split``: the first search, the repairs, the motion validator's checks, the fallback
+went (``SDS.last_run.time_split``: the first search, the repairs, the motion validator's checks, the fallback
 on RRT-Connect; ``python`` is the rest of the solve) and whether its own search gave the path.
 
 Per ``N`` it prints the medians over every run of the ``N``'s scenes, the ratio of the medians (and the range
@@ -41,13 +41,13 @@ import pandas as pd
 from ompl import base as ob
 from ompl import geometric as og
 
-from sds_ompl.bench.query import prepared_setup, quiet_ompl, seed_ompl, status_name
 from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
 from sds_ompl.core.paths import path_length
 from sds_ompl.geometry.clearance import path_clearance
-from sds_ompl.planners import SDS, path_to_array
+from sds_ompl.planners import SDS, path_to_array, sds_keywords
 from sds_ompl.planners.registry import PLANNERS
 from sds_ompl.planners.sds import TIME_SPLIT
+from sds_ompl.query import prepared_setup, quiet_ompl, seed_ompl, status_name
 from sds_ompl.scene import constant_density_scene_document, load_scene, scene_from_dict
 from sds_ompl.shutdown import exit_now
 
@@ -87,12 +87,12 @@ def measured_runs(scene, planner_name, runs, time_limit, sds_options=None):
                "status": status_name(status), "time_ms": 1e3 * elapsed, "exact": False, "min_clearance": np.nan,
                "length": np.nan}
         if isinstance(planner, SDS):
-            split = planner.last_time_split
+            split = planner.last_run.time_split
             row.update({f"{part}_ms": 1e3 * split[part] for part in PARTS})
             row["python_ms"] = row["time_ms"] - sum(row[f"{part}_ms"] for part in PARTS)
-            row["own_search"] = planner.last_returned == "search"
+            row["own_search"] = planner.last_run.returned == "search"
             row["sweeps"] = planner.iterations
-            row["repairs"] = planner.refinements_used
+            row["repairs"] = planner.last_run.refinements_used
             row["culled"] = planner.cull
         solved.append((row, None if path is None else path_to_array(path)))
     rows = []
@@ -145,14 +145,14 @@ def paper_schemes():
             setup, checker, planner = prepared_setup(scene, name)
             setup.solve(ob.timedPlannerTerminationCondition(10.0))
             row = {"scene": scene.name, "scheme": name, "registry_culls": planner.cull, "sweeps": planner.iterations,
-                   "final_energy": planner.final_energy}
-            path = planner.last_result.path
+                   "final_energy": planner.last_run.final_energy}
+            path = planner.last_run.result.path
             options = {**PLANNERS[name].sds_options, "cull": True}
             setup, checker, planner = prepared_setup(
-                scene, lambda si, options=options, scene=scene: SDS(si, scene, **options))
+                scene, lambda si, options=options, scene=scene: SDS(si, scene, **sds_keywords(**options)))
             setup.solve(ob.timedPlannerTerminationCondition(10.0))
-            culled = planner.last_result.path
-            row.update(culled_sweeps=planner.iterations, culled_final_energy=planner.final_energy,
+            culled = planner.last_run.result.path
+            row.update(culled_sweeps=planner.iterations, culled_final_energy=planner.last_run.final_energy,
                        same_path=bool(np.array_equal(path, culled)),
                        largest_difference=float(np.abs(path - culled).max()) if path.shape == culled.shape else np.inf)
             rows.append(row)

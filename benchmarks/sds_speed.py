@@ -28,7 +28,6 @@ import numpy as np
 import pandas as pd
 from ompl import geometric as og
 
-from sds_ompl.bench.query import prepared_setup, quiet_ompl, timed_solves
 from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
 from sds_ompl.core.energy import EnergyParams
 from sds_ompl.core.paths import straight_line
@@ -36,6 +35,7 @@ from sds_ompl.core.search import SearchOptions, six_direction_search
 from sds_ompl.geometry.shapes import Box
 from sds_ompl.geometry.world import ObstacleGeometry
 from sds_ompl.planners import scene_setup
+from sds_ompl.query import prepared_setup, quiet_ompl, timed_solves
 from sds_ompl.scene import load_scene
 
 REPO = Path(__file__).resolve().parents[1]

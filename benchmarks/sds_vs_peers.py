@@ -45,13 +45,13 @@ import pandas as pd
 from sds_refiner_suite import run_suite, summarise_scenes
 from sds_speed import first_sweep_time, random_boxes
 
-from sds_ompl.bench.query import quiet_ompl, seed_ompl
 from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
 from sds_ompl.core.energy import EnergyParams, ObstacleEnergy
 from sds_ompl.core.paths import straight_line
 from sds_ompl.core.search import SIX_DIRECTIONS, SearchOptions, six_direction_search
 from sds_ompl.geometry.shapes import Box
 from sds_ompl.geometry.world import ObstacleGeometry
+from sds_ompl.query import quiet_ompl, seed_ompl
 from sds_ompl.scene import load_scene
 from sds_ompl.shutdown import exit_now
 

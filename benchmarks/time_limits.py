@@ -45,12 +45,12 @@ import numpy as np
 from ompl import base as ob
 from ompl import geometric as og
 
-from sds_ompl.bench.query import prepared_setup, quiet_ompl, timed_solves
 from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
 from sds_ompl.bench.user_worlds import ENERGY_SOURCES, busy_wait, energy_options, user_setup, user_world
-from sds_ompl.planners import IRRT, SDS
+from sds_ompl.planners import IRRT, SDS, SDSEnergy, SDSSearch
 from sds_ompl.planners.problem import scene_space, set_state
 from sds_ompl.planners.validity import CollisionWorld
+from sds_ompl.query import prepared_setup, quiet_ompl, timed_solves
 from sds_ompl.scene import constant_density_scene_document, load_scene, scene_from_dict
 from sds_ompl.shutdown import exit_now
 
@@ -72,7 +72,7 @@ def user_overshoots(world_name, source, call_seconds, limit, repeats):
 
     def count_fired(run, status):
         if run:  # the warm-up solve is not counted
-            stopped = any(result.status == "terminated" for result in planner.last_results or [])
+            stopped = any(result.status == "terminated" for result in (planner.last_run.results if planner.last_run else []))
             fired.append(status.getStatus() != ob.PlannerStatus.EXACT_SOLUTION or stopped)
 
     times = timed_solves(setup, repeats, limit, after_each=count_fired)
@@ -148,7 +148,7 @@ def main(argv=None):
     for path in sorted((REPO / "scenes").glob("paper_*.yaml")):
         scene = load_scene(path)
         planners = {
-            "sds": lambda si, scene=scene: SDS(si, scene, model_step=0.001, max_iterations=10**7),
+            "sds": lambda si, scene=scene: SDS(si, scene, search=SDSSearch(model_step=0.001, max_iterations=10**7)),
             "irrt": lambda si: IRRT(si, seed=1, goal_bias=0.0, subtarget_bias=0.0),
         }
         for name, make_planner in planners.items():
@@ -174,7 +174,7 @@ def main(argv=None):
     print("\n4. A long path: sds with 100,000 nodes on the single cuboid, 1 s limit (building OMPL's PathGeometric "
           "state by state costs about 2 us a state)\n")
     scene = load_scene(REPO / "scenes" / "paper_single_cuboid.yaml")
-    long_path = scene_overshoot(lambda si: SDS(si, scene, nodes=100_000), scene, 1.0, min(args.repeats, 3))
+    long_path = scene_overshoot(lambda si: SDS(si, scene, energy=SDSEnergy(nodes=100_000)), scene, 1.0, min(args.repeats, 3))
     longest = ResultTable("time_limits_long_path",
                           ["nodes", "limit s", "solves", "median overshoot ms", "worst overshoot ms"])
     longest.add(100_000, 1, len(long_path), f"{1e3 * np.median(long_path):+.1f}", f"{1e3 * np.max(long_path):+.1f}")

@@ -17,7 +17,7 @@ Planners, each timed as the median of ``--repeats`` ``SimpleSetup.solve`` calls 
 
 Per world and planner it prints the median time, the ratio to the unit, the exact runs, how often SDS's own
 search gave the path (the rest: its fallback), its median checker calls, and where SDS's time went
-(``SDS.last_time_split``).  The goal (issue 18): with ``clearance_fn`` or ``clearance()``, at most 3x the
+(``SDS.last_run.time_split``).  The goal (issue 18): with ``clearance_fn`` or ``clearance()``, at most 3x the
 unit in 2-D, 3-D and 7-D.  The tables are saved as ``user_checker_cost.csv`` / ``.md`` and
 ``user_checker_cost_goals.csv`` / ``.md`` to ``--out`` (default ``results/user_checker_cost``; ``--publish``:
 also to ``docs/results``).
@@ -32,10 +32,10 @@ import numpy as np
 from ompl import base as ob
 from ompl import geometric as og
 
-from sds_ompl.bench.query import quiet_ompl
 from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
 from sds_ompl.bench.user_worlds import ENERGY_SOURCES, energy_options, user_setup, user_world
 from sds_ompl.planners import SDS
+from sds_ompl.query import quiet_ompl
 from sds_ompl.shutdown import exit_now
 
 REPO = Path(__file__).resolve().parents[1]
@@ -64,8 +64,8 @@ def measure(world, planner_name, repeats, time_limit):
         if run == 0:
             continue
         exact = status.getStatus() == ob.PlannerStatus.EXACT_SOLUTION
-        own = simplifier is None and exact and not planner.used_fallback
-        split = None if simplifier is not None else dict(planner.last_time_split)
+        own = simplifier is None and exact and not planner.last_run.used_fallback
+        split = None if simplifier is not None else dict(planner.last_run.time_split)
         rows.append((elapsed, exact, own, checker.calls - calls, split))
     return rows
 

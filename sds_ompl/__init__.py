@@ -3,8 +3,9 @@
 Subpackages, each importing only those below it: ``core`` (numpy and numba:
 the energy, eqs. 1-7, and the search, eqs. 8-9 and Algorithm 1) ->
 ``geometry`` (shapes, meshes, exact distances) -> ``scene`` (files and
-schema) -> ``planners`` (the OMPL adapters) -> ``bench`` (queries,
-measurements, the harness); ``cli`` uses them all.
+schema) -> ``planners`` (the OMPL adapters) -> ``robots`` (the RV-2F-D) ->
+``query`` (one planning query and its measurement, what ``sds-ompl plan``
+runs) -> ``bench`` (the harness); ``cli`` uses them all.
 
 The names that need OMPL (``SDS``, ``IRRT``, ``scene_setup``) are imported
 on first use (PEP 562), so ``import sds_ompl.core`` loads neither OMPL nor FCL.

@@ -490,7 +490,7 @@ def test_a_dask_run_gives_the_rows_of_a_local_run(tmp_path):
 
 def test_harness_times_are_the_planners_compute_time(tmp_path):
     """No ~1 ms floor: ompl.tools.Benchmark recorded 0.7-1.2 ms for RRT-Connect solves of 0.04 ms."""
-    from sds_ompl.bench.query import prepared_setup, timed_solves
+    from sds_ompl.query import prepared_setup, timed_solves
 
     setup, checker, _ = prepared_setup(load_scene(SMALL["scenes"][0]), "rrtconnect")
     direct = float(np.median(timed_solves(setup, 15, 10.0)))

@@ -352,7 +352,7 @@ def test_a_campaign_interrupted_before_any_scene_finished_says_it_holds_no_resul
 
 
 def test_ctrl_c_in_plan_has_its_own_message(monkeypatch, capsys):
-    import sds_ompl.bench.query as query
+    import sds_ompl.query as query
 
     def interrupted(*args, **kwargs):
         raise KeyboardInterrupt
@@ -364,7 +364,7 @@ def test_ctrl_c_in_plan_has_its_own_message(monkeypatch, capsys):
 
 
 def test_an_unforeseen_error_is_one_line_with_exit_1(monkeypatch, capsys):
-    import sds_ompl.bench.query as query
+    import sds_ompl.query as query
 
     def broken(*args, **kwargs):
         raise ZeroDivisionError("a bug")

@@ -180,8 +180,8 @@ def test_default_sds_is_exact_and_free_by_a_dense_check_of_its_own(count):
     """Every segment of the default sds's exact path, sampled every 1 mm, is outside every obstacle."""
     from ompl import base as ob
 
-    from sds_ompl.bench.query import prepared_setup
     from sds_ompl.planners import path_to_array
+    from sds_ompl.query import prepared_setup
 
     for seed in range(2):
         document = constant_density_scene_document(seed, count)
@@ -200,19 +200,20 @@ def test_default_sds_is_exact_and_free_by_a_dense_check_of_its_own(count):
 
 def test_cull_reports_what_is_in_force():
     """On from CULL_FROM_OBSTACLES obstacles by default, off wherever it cannot apply, whatever was asked."""
-    from sds_ompl.planners import CULL_FROM_OBSTACLES, SDS, scene_setup
+    from sds_ompl.planners import CULL_FROM_OBSTACLES, SDS, SDSSearch, scene_setup
 
     few = load_scene(SCENES / "paper_multi_obstacle.yaml")
     many = _dense_scene(CULL_FROM_OBSTACLES, 0)
     cases = [
-        (few, {}, False), (few, {"cull": True}, True), (many, {}, True), (many, {"cull": False}, False),
-        (many, {"variable_step": True, "cull": True}, False), (many, {"node_order": "red-black"}, False),
+        (few, SDSSearch(), False), (few, SDSSearch(cull=True), True), (many, SDSSearch(), True),
+        (many, SDSSearch(cull=False), False), (many, SDSSearch(variable_step=True, cull=True), False),
+        (many, SDSSearch(node_order="red-black"), False),
     ]
-    for scene, options, expected in cases:
+    for scene, search, expected in cases:
         setup, checker = scene_setup(scene)
-        planner = SDS(setup.getSpaceInformation(), scene, **options)
-        assert planner.cull is expected, options
+        planner = SDS(setup.getSpaceInformation(), scene, search=search)
+        assert planner.cull is expected, search
         assert planner.settings()["cull"] is expected
-    setup, checker = scene_setup(many)
+        assert planner.search_options.cull is expected and planner.refine_options.cull is expected
     with pytest.raises(ValueError, match="cull must be None, True or False"):
-        SDS(setup.getSpaceInformation(), many, cull="yes")
+        SDSSearch(cull="yes")

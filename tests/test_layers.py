@@ -19,8 +19,9 @@ ALLOWED = {
     "scene": {"core", "geometry", "scene", "errors", "files"},
     "planners": {"core", "geometry", "scene", "planners"},
     "robots": {"core", "geometry", "scene", "planners", "robots"},
-    "bench": {"core", "geometry", "scene", "planners", "robots", "bench", "errors", "files", "shutdown"},
-    "cli": {"core", "geometry", "scene", "planners", "robots", "bench", "cli", "errors", "files", "shutdown"},
+    "query": {"core", "geometry", "scene", "planners", "robots", "query"},
+    "bench": {"core", "geometry", "scene", "planners", "robots", "query", "bench", "errors", "files", "shutdown"},
+    "cli": {"core", "geometry", "scene", "planners", "robots", "query", "bench", "cli", "errors", "files", "shutdown"},
     "__init__": {"core", "geometry", "scene", "planners", "errors"},
 }
 #: Third-party packages each part must not import, at any depth of the module (late imports included).

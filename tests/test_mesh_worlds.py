@@ -77,7 +77,7 @@ def test_a_wall_of_two_triangles_is_one_surface_and_a_segment_through_it_collide
 
 @pytest.mark.parametrize("planner", ["sds", "rrtconnect", "rrt"])
 def test_no_exact_path_crosses_a_thin_wall(planner, wall_scene):
-    from sds_ompl.bench.query import plan
+    from sds_ompl.query import plan
 
     scene, triangles = wall_scene
     report = plan(scene, planner, time_limit=5.0)
@@ -152,7 +152,7 @@ def test_scene_check_prints_the_warning_as_one_line(tmp_path, isolated_cache, ca
 def test_generated_worlds_plan_without_a_false_exact_path(kind, tmp_path, isolated_cache):
     import trimesh
 
-    from sds_ompl.bench.query import plan
+    from sds_ompl.query import plan
 
     scene_path = mesh_world(kind, 1, tmp_path)
     scene = load_scene(scene_path)

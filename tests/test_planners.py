@@ -1,5 +1,6 @@
 """SDS through OMPL: SimpleSetup, Benchmark, honest statuses, the clearance fallback."""
 
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -9,7 +10,16 @@ from ompl import geometric as og
 from ompl import tools as ot
 
 from sds_ompl.geometry.fcl_check import fcl_points_collide
-from sds_ompl.planners import SDS, array_to_path, path_to_array, scene_setup
+from sds_ompl.planners import (
+    SDS,
+    SDSEnergy,
+    SDSRepair,
+    SDSSearch,
+    SDSSmoothing,
+    array_to_path,
+    path_to_array,
+    scene_setup,
+)
 from sds_ompl.scene import load_scene, scene_from_dict
 
 EXACT = ob.PlannerStatus.EXACT_SOLUTION
@@ -26,9 +36,9 @@ def densely_collision_free(scene, path, spacing=0.005):
     return True
 
 
-def solve(scene, seconds=5.0, **planner_options):
+def solve(scene, seconds=5.0, **sds_options):
     setup, checker = scene_setup(scene)
-    planner = SDS(setup.getSpaceInformation(), scene, **planner_options)
+    planner = SDS(setup.getSpaceInformation(), scene, **sds_options)
     setup.setPlanner(planner)
     status = setup.solve(ob.timedPlannerTerminationCondition(seconds))
     return setup, planner, status, checker
@@ -40,10 +50,11 @@ def paper_scene(request):
 
 
 @pytest.mark.parametrize(
-    "options", [{}, {"variable_step": True}, {"step": 0.01}], ids=["default", "variable", "fixed-0.01"]
+    "search", [SDSSearch(), SDSSearch(variable_step=True), SDSSearch(step=0.01)],
+    ids=["default", "variable", "fixed-0.01"],
 )
-def test_sds_solves_paper_scenes_exactly(paper_scene, options):
-    setup, planner, status, _ = solve(paper_scene, **options)
+def test_sds_solves_paper_scenes_exactly(paper_scene, search):
+    setup, planner, status, _ = solve(paper_scene, search=search)
     assert status.getStatus() == EXACT
     assert setup.haveExactSolutionPath()
     path = path_to_array(setup.getSolutionPath())
@@ -51,26 +62,28 @@ def test_sds_solves_paper_scenes_exactly(paper_scene, options):
     np.testing.assert_array_equal(path[0], paper_scene.start)
     np.testing.assert_array_equal(path[-1], paper_scene.goal)
     assert densely_collision_free(paper_scene, path)
-    assert planner.initial_energy == pytest.approx(
+    run = planner.last_run
+    assert run.initial_energy == pytest.approx(
         13.18 if paper_scene.name == "paper_single_cuboid" else 10.815, abs=0.01
     )
-    assert planner.final_energy < planner.initial_energy
-    assert planner.iterations >= 1
+    assert run.final_energy < run.initial_energy
+    assert planner.iterations == run.iterations >= 1
 
 
 def test_plain_scheme_that_collides_returns_its_valid_prefix_as_approximate():
     # Fixed step 0.1 without refinement converges with nodes inside the cuboid (0.35 deep with the default calibration, see the README).
     scene = load_scene(SCENES / "paper_single_cuboid.yaml")
-    setup, planner, status, _ = solve(scene, refinements=0, fallback_planner=None)
+    setup, planner, status, _ = solve(scene, repair=SDSRepair(refinements=0), fallback_planner=None)
     assert status.getStatus() == APPROXIMATE
     assert not setup.haveExactSolutionPath()
-    first_invalid = planner.last_invalid_segments[0]
-    searched = planner.last_result.path
+    first_invalid = planner.last_run.invalid_segments[0]
+    searched = planner.last_run.result.path
     assert not densely_collision_free(scene, searched)  # the full search stays on the planner, collisions and all
     returned = path_to_array(setup.getSolutionPath())
     np.testing.assert_array_equal(returned, searched[: first_invalid + 1])
     assert densely_collision_free(scene, returned)
-    assert planner.last_returned == "prefix"
+    assert planner.last_run.returned == "prefix"
+    np.testing.assert_array_equal(planner.last_run.path, returned)
     difference = setup.getProblemDefinition().getSolutionDifference()
     assert difference == pytest.approx(np.linalg.norm(returned[-1] - scene.goal))
 
@@ -92,7 +105,7 @@ def test_energy_minimum_in_collision_gives_a_valid_approximate_prefix_not_exact(
     np.testing.assert_array_equal(path[0], scene.start)
     assert densely_collision_free(scene, path)
     assert path[:, 0].max() < 4.0  # short of the wall
-    assert not densely_collision_free(scene, planner.last_result.path)
+    assert not densely_collision_free(scene, planner.last_run.result.path)
 
 
 @pytest.mark.parametrize("scene_name", ["mesh_corner_trap"])  # the only scene of the suite whose search fails
@@ -106,12 +119,12 @@ def test_the_default_falls_back_on_rrtconnect_where_the_energy_minimum_collides(
     for planner in (make_planner("sds", setup.getSpaceInformation(), scene), SDS(setup.getSpaceInformation(), scene)):
         setup.setPlanner(planner)  # the registry's sds and a user's SDS(si, scene) are one default
         status = setup.solve(ob.timedPlannerTerminationCondition(10.0))
-        assert status.getStatus() == EXACT and planner.used_fallback
+        assert status.getStatus() == EXACT and planner.last_run.used_fallback
     path = path_to_array(setup.getSolutionPath())
     np.testing.assert_array_equal(path[0], scene.start)
     np.testing.assert_array_equal(path[-1], scene.goal)
     assert path.shape[1] == 3 and densely_collision_free(scene, path)
-    assert planner.last_returned in ("refined", "seed")
+    assert planner.last_run.returned in ("refined", "seed") and planner.last_run.seed_path is not None
     assert planner.settings()["fallback_planner"] == "RRTConnect"
 
 
@@ -123,19 +136,19 @@ def test_the_fallback_is_not_used_where_the_search_succeeds():
     planner = make_planner("sds", setup.getSpaceInformation(), scene)
     setup.setPlanner(planner)
     assert setup.solve(ob.timedPlannerTerminationCondition(10.0)).getStatus() == EXACT
-    assert not planner.used_fallback and planner.last_returned == "search"
+    assert not planner.last_run.used_fallback and planner.last_run.returned == "search"
 
 
 def test_a_termination_condition_that_fires_ends_the_search():
     # How promptly it returns is measured in benchmarks/time_limits.py.
     scene = load_scene(SCENES / "paper_single_cuboid.yaml")
     setup, checker = scene_setup(scene)
-    planner = SDS(setup.getSpaceInformation(), scene, step=0.001, max_iterations=1_000_000)
+    planner = SDS(setup.getSpaceInformation(), scene, search=SDSSearch(step=0.001, max_iterations=1_000_000))
     setup.setPlanner(planner)
     setup.setup()
     polls = []
     setup.solve(ob.PlannerTerminationCondition(lambda: polls.append(1) or len(polls) > 3))
-    assert planner.last_result.status == "terminated"
+    assert planner.last_run.result.status == "terminated"
     assert planner.iterations < 1_000_000
 
 
@@ -169,31 +182,38 @@ def test_clear_resets_and_solves_again():
     setup, planner, status, _ = solve(scene)
     first = path_to_array(setup.getSolutionPath())
     setup.clear()
-    assert planner.last_result is None
+    assert planner.last_run is None and planner.iterations is None
     assert setup.solve(ob.timedPlannerTerminationCondition(5.0)).getStatus() == EXACT
     np.testing.assert_array_equal(path_to_array(setup.getSolutionPath()), first)  # deterministic
 
 
-def test_parameters_are_properties():
+def test_the_option_groups_are_replaced_and_the_values_in_force_are_read_only():
     scene = load_scene(SCENES / "paper_multi_obstacle.yaml")
     setup, _ = scene_setup(scene)
-    planner = SDS(setup.getSpaceInformation(), scene, step=0.05, nodes=60, variable_step=True)
-    assert (planner.step, planner.nodes, planner.variable_step, planner.node_reduction) == (0.05, 60, True, False)
-    planner.temperature = 0.3
-    planner.collision_weight = 0.5
-    planner.node_reduction = True
-    assert planner.energy_params.temperature == 0.3
-    assert planner.search_options.node_reduction
+    planner = SDS(setup.getSpaceInformation(), scene, energy=SDSEnergy(nodes=60),
+                  search=SDSSearch(step=0.05, variable_step=True))
+    assert (planner.step, planner.energy_params.nodes) == (0.05, 60)
+    assert (planner.search.variable_step, planner.search.node_reduction) == (True, False)
+    planner.energy = replace(planner.energy, temperature=0.3, collision_weight=0.5)
+    planner.search = replace(planner.search, node_reduction=True)
+    params = planner.energy_params
+    assert (params.temperature, params.collision_weight, params.nodes) == (0.3, 0.5, 60)
+    assert planner.search_options.node_reduction and planner.settings()["node_reduction"]
     with pytest.raises(ValueError, match="step must be > 0"):
-        planner.step = 0.0
+        planner.search = replace(planner.search, step=0.0)
+    assert planner.step == 0.05  # the refused group changed nothing
+    with pytest.raises(AttributeError):
+        planner.step = 0.1  # read-only: what is in force comes from the groups
+    with pytest.raises(TypeError, match="search must be an SDSSearch"):
+        planner.search = {"step": 0.1}
     with pytest.raises(ValueError, match="invalid energy parameter nodes"):
-        SDS(setup.getSpaceInformation(), scene, nodes=2)
+        SDSEnergy(nodes=2)
 
 
 def test_seed_path():
     scene = load_scene(SCENES / "paper_single_cuboid.yaml")
     seed = np.array([[0, 0, 0], [0, 0, 9], [10, 10, 9], [10, 10, 10]], dtype=float)
-    setup, planner, status, _ = solve(scene, seed_path=seed, refinements=0)
+    setup, planner, status, _ = solve(scene, seed_path=seed, repair=SDSRepair(refinements=0))
     assert status.getStatus() == EXACT
     assert path_to_array(setup.getSolutionPath())[:, 2].max() > 8  # it went over the top, as seeded
 
@@ -224,8 +244,8 @@ def test_clearance_fallback_in_a_users_own_pipeline():
     for axis in range(3):
         start[axis], goal[axis] = 0.0, 10.0
     setup.setStartAndGoalStates(start, goal)
-    planner = SDS(si, nodes=40, step=0.2)
-    assert not planner.uses_scene_energy
+    planner = SDS(si, energy=SDSEnergy(nodes=40), search=SDSSearch(step=0.2))
+    assert planner.energy_source == "checker"
     setup.setPlanner(planner)
     status = setup.solve(ob.timedPlannerTerminationCondition(30.0))
     path = path_to_array(setup.getSolutionPath())
@@ -240,16 +260,17 @@ def test_array_path_round_trip():
     np.testing.assert_array_equal(path_to_array(array_to_path(setup.getSpaceInformation(), points)), points)
 
 
-@pytest.mark.parametrize("repair", ["weight", "step"])
-def test_a_repaired_run_reports_the_papers_energy_of_its_path(repair):
+@pytest.mark.parametrize("mode", ["weight", "step"])
+def test_a_repaired_run_reports_the_papers_energy_of_its_path(mode):
     scene = load_scene(SCENES / "paper_single_cuboid.yaml")  # the fixed step's minimum collides here
-    setup, planner, status, _ = solve(scene, repair=repair)
-    assert status.getStatus() == EXACT and planner.refinements_used >= 1
+    setup, planner, status, _ = solve(scene, repair=SDSRepair(mode=mode))
+    run = planner.last_run
+    assert status.getStatus() == EXACT and run.refinements_used >= 1
     path = path_to_array(setup.getSolutionPath())
     np.testing.assert_array_equal(path[[0, -1]], [scene.start, scene.goal])
     assert densely_collision_free(scene, path)
-    assert planner.final_energy == pytest.approx(scene.energy().evaluate(path).total_energy, rel=1e-10)
-    assert planner.run_log[-1]["total_energy"] == planner.final_energy
+    assert run.final_energy == pytest.approx(scene.energy().evaluate(path).total_energy, rel=1e-10)
+    assert planner.run_log[-1]["total_energy"] == run.final_energy
     assert planner.run_log[-1]["initial_energy"] == pytest.approx(13.18, abs=0.01)
 
 
@@ -262,27 +283,30 @@ def test_coarse_levels_follow_the_node_count_and_the_paper_schemes_have_none():
     planner = SDS(si, scene)
     assert planner.coarse_nodes == (25,) and planner.settings()["coarse_nodes"] == [25]
     assert planner.search_options.coarse_nodes == (25,) and planner.settings()["repair"] == "weight"
-    planner.nodes = 60
+    planner.energy = replace(planner.energy, nodes=60)
     assert planner.coarse_nodes == (15,)
-    assert SDS(si, scene, nodes=19).coarse_nodes == ()
-    assert SDS(si, scene, node_reduction=True).coarse_nodes == ()
-    assert SDS(si, scene, coarse_nodes=(10, 30)).coarse_nodes == (10, 30)
+    assert SDS(si, scene, energy=SDSEnergy(nodes=19)).coarse_nodes == ()
+    assert SDS(si, scene, search=SDSSearch(node_reduction=True)).coarse_nodes == ()
+    assert SDS(si, scene, search=SDSSearch(coarse_nodes=(10, 30))).coarse_nodes == (10, 30)
     for name in ("sds-0.1", "sds-0.01", "sds-var", "sds-reduce", "sds-reduce-fixed"):
         assert make_planner(name, si, scene).coarse_nodes == (), name
     with pytest.raises(ValueError, match="coarse_nodes must be increasing"):
-        SDS(si, scene, coarse_nodes=(30, 10))
+        SDSSearch(coarse_nodes=(30, 10))
     with pytest.raises(ValueError, match="give one"):
-        SDS(si, scene, coarse_nodes=(25,), node_reduction=True)
-    with pytest.raises(ValueError, match="repair must be one of"):
-        SDS(si, scene, repair="louder")
+        SDSSearch(coarse_nodes=(25,), node_reduction=True)
+    with pytest.raises(ValueError, match="repair mode must be one of"):
+        SDSRepair(mode="louder")
 
 
-def test_smooth_takes_true_false_or_a_scope_and_nothing_else():
+def test_smoothing_takes_true_false_or_a_scope_and_nothing_else():
     scene = load_scene(SCENES / "paper_single_cuboid.yaml")
     setup, _ = scene_setup(scene)
     si = setup.getSpaceInformation()
-    assert [SDS(si, scene, smooth=value).smooth for value in (True, False, "run", "path")] == [
-        "path", False, "run", "path"]
+    values = (True, False, "run", "path")
+    scopes = [SDS(si, scene, smoothing=SDSSmoothing(scope=value)).smoothing.scope for value in values]
+    assert scopes == ["path", False, "run", "path"]
+    assert [SDS(si, scene, smoothing=SDSSmoothing(scope=value)).settings()["smooth"] for value in (True, "run")] == [
+        "path", "run"]
     for value in (1, 0, "yes"):
-        with pytest.raises(ValueError, match="smooth must be False, True or one of"):
-            SDS(si, scene, smooth=value)
+        with pytest.raises(ValueError, match="smoothing scope must be False, True or one of"):
+            SDSSmoothing(scope=value)

@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 from conftest import SCENES
 
-from sds_ompl.bench.query import plan
 from sds_ompl.core.paths import straight_line
 from sds_ompl.planners import SDS, scene_setup
 from sds_ompl.planners.registry import PLANNERS, make_planner, planner_names
+from sds_ompl.query import plan
 from sds_ompl.scene import load_scene
 
 
@@ -43,7 +43,8 @@ def test_registry_names_the_paper_schemes(multi):
     assert {"sds", "sds-0.1", "sds-0.01", "sds-var", "sds-reduce", "rrt", "rrtconnect"} <= set(PLANNERS)
     setup, _ = scene_setup(multi)
     planner = make_planner("sds-var", setup.getSpaceInformation(), multi)
-    assert isinstance(planner, SDS) and planner.variable_step and planner.refinements == 0
+    assert isinstance(planner, SDS) and planner.search.variable_step and planner.repair.refinements == 0
+    assert planner.settings()["variable_step"] and planner.settings()["refinements"] == 0
     with pytest.raises(ValueError, match="unknown planner 'irrt-x'"):
         make_planner("irrt-x", setup.getSpaceInformation(), multi)
 
@@ -78,7 +79,7 @@ def test_seed_is_set_once_per_process():
     import sys
 
     program = (
-        "from sds_ompl.bench.query import seed_ompl\n"
+        "from sds_ompl.query import seed_ompl\n"
         "assert seed_ompl(5) == 5 and seed_ompl(5) == 5\n"
         "try:\n    seed_ompl(6)\nexcept ValueError as error:\n    print('refused:', error)\n"
     )

@@ -139,7 +139,7 @@ def arm_scene():
 
 
 def test_the_sds_path_passes_the_check(arm_scene):
-    from sds_ompl.bench.query import plan
+    from sds_ompl.query import plan
 
     report = plan(arm_scene, "sds")
     check = check_scene_path(arm_scene, report["path"])
@@ -282,7 +282,7 @@ def test_sds_plans_in_the_joint_space():
 
 
 def test_melfa_program_and_pictures_of_a_checked_path(tmp_path, arm_scene):
-    from sds_ompl.bench.query import plan
+    from sds_ompl.query import plan
     from sds_ompl.robots.melfa import melfa_program, rotation_to_abc
     from sds_ompl.robots.pictures import animate_arm, draw_arm_poses
 
@@ -350,8 +350,8 @@ def test_closely_spaced_samples_do_not_make_the_motion_faster_than_rest_to_rest(
 
 
 def test_a_checked_trajectory_keeps_every_velocity_and_acceleration_limit(tmp_path, arm_scene):
-    from sds_ompl.bench.query import plan
     from sds_ompl.cli import main
+    from sds_ompl.query import plan
     from sds_ompl.robots.timing import rest_to_rest_time, timed_path
 
     path = tmp_path / "path.csv"

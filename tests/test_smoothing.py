@@ -102,7 +102,8 @@ def test_sds_smooth_returns_a_shorter_path_no_closer_to_the_obstacles(name):
     planner = make_planner("sds-smooth", setup.getSpaceInformation(), scene)
     setup.setPlanner(planner)
     assert setup.solve(ob.timedPlannerTerminationCondition(10.0)).getStatus() == ob.PlannerStatus.EXACT_SOLUTION
-    path, own = path_to_array(setup.getSolutionPath()), planner.last_unsmoothed_path
+    path, own = path_to_array(setup.getSolutionPath()), planner.last_run.unsmoothed_path
+    np.testing.assert_array_equal(path, planner.last_run.path)
     np.testing.assert_array_equal(path[[0, -1]], own[[0, -1]])
     assert len(path) < len(own) and path_length(path) < path_length(own)
     assert path_clearance(scene, path).min_clearance >= path_clearance(scene, own).min_clearance - 1e-12

@@ -18,7 +18,7 @@ from sds_ompl import SDS
 from sds_ompl.bench.user_worlds import energy_options, user_world
 from sds_ompl.bench.user_worlds import user_setup as user_worlds_setup
 from sds_ompl.geometry import Box, Sphere
-from sds_ompl.planners import ExactMotionValidator, ExactValidityChecker, path_to_array
+from sds_ompl.planners import ExactMotionValidator, ExactValidityChecker, SDSRepair, SDSSearch, path_to_array
 from sds_ompl.planners.sds import SDSWarning
 
 EXACT = ob.PlannerStatus.EXACT_SOLUTION
@@ -157,8 +157,8 @@ def test_a_box_centred_on_the_line_in_seven_dimensions(how):
     status = setup.solve(ob.timedPlannerTerminationCondition(5.0))
     if how != "no fallback":
         check_exact(setup, world, start, goal, status)
-        assert planner.last_returned in ("search", "refined", "seed")
-        assert how == "default" or planner.last_seed_path is not None
+        assert planner.last_run.returned in ("search", "refined", "seed")
+        assert how == "default" or planner.last_run.seed_path is not None
         return
     assert status.getStatus() in (EXACT, APPROXIMATE)
     path = path_to_array(setup.getSolutionPath(), 7)
@@ -313,14 +313,15 @@ def test_a_tight_time_limit_is_kept_generously():
     # The real figure (within the limit plus about 0.3 ms) is measured in benchmarks/time_limits.py.
     world = BoxWorld(3, middle_box(3))
     setup, _ = user_setup(world, [0.1] * 3, [0.9] * 3)
-    planner = SDS(setup.getSpaceInformation(), obstacles=world.shapes(), step=1e-5, max_iterations=10**8)
+    planner = SDS(setup.getSpaceInformation(), obstacles=world.shapes(),
+                  search=SDSSearch(step=1e-5, max_iterations=10**8))
     setup.setPlanner(planner)
     setup.solve(ob.timedPlannerTerminationCondition(0.5))  # warm-up: compiled kernels load
     setup.clear()
     started = time.perf_counter()
     setup.solve(ob.timedPlannerTerminationCondition(0.001))
     assert time.perf_counter() - started < 0.25
-    assert planner.last_result.status == "terminated"
+    assert planner.last_run.result.status == "terminated"
 
 
 def test_planner_data_holds_the_path():
@@ -403,7 +404,7 @@ def test_the_wall_with_a_hole(name):
     status = setup.solve(ob.timedPlannerTerminationCondition(5.0))
     if name == "default":
         check_exact(setup, world, start, goal, status)
-        assert planner.used_fallback and planner.last_returned in ("refined", "seed")
+        assert planner.last_run.used_fallback and planner.last_run.returned in ("refined", "seed")
     elif name == "no fallback":
         assert status.getStatus() == APPROXIMATE
         path = path_to_array(setup.getSolutionPath())
@@ -426,7 +427,7 @@ def test_approximate_solutions_are_valid_and_the_refiner_never_worsens_its_seed(
         setup, _ = user_setup(world, start, goal, exact_motion=True)
         si = setup.getSpaceInformation()
         planner = SDS(si, obstacles=world.shapes(), seed_planner=og.RRTConnect(si) if refiner else None,
-                      refinements=0 if not refiner else 4)
+                      repair=SDSRepair(refinements=4 if refiner else 0))
         setup.setPlanner(planner)
         status = setup.solve(ob.timedPlannerTerminationCondition(5.0))
         if status.getStatus() in (EXACT, APPROXIMATE):
@@ -435,9 +436,9 @@ def test_approximate_solutions_are_valid_and_the_refiner_never_worsens_its_seed(
             np.testing.assert_allclose(path[0], start)
         if status.getStatus() == EXACT:
             np.testing.assert_allclose(path[-1], goal)
-        if refiner and planner.last_seed_path is not None:
+        if refiner and planner.last_run.seed_path is not None:
             assert status.getStatus() == EXACT
-            seed_energy = planner.path_energy(planner.last_seed_path)
+            seed_energy = planner.path_energy(planner.last_run.seed_path)
             assert planner.path_energy(path) <= seed_energy + 1e-12
 
 
@@ -471,7 +472,7 @@ def test_plain_sds_of_a_user_is_exact_where_rrt_connect_is(name, source):
     planner = SDS(setup.getSpaceInformation(), **energy_options(world, source))
     setup.setPlanner(planner)
     status = setup.solve(ob.timedPlannerTerminationCondition(30.0))
-    assert status.getStatus() == EXACT, (planner.last_returned, planner.used_fallback)
+    assert status.getStatus() == EXACT, (planner.last_run.returned, planner.last_run.used_fallback)
     path = path_to_array(setup.getSolutionPath(), world.dimension)
     np.testing.assert_allclose(path[[0, -1]], [world.start, world.goal], atol=1e-9)
     assert np.all(path >= world.low) and np.all(path <= world.high)
@@ -504,7 +505,7 @@ def test_a_slow_checker_does_not_hold_sds_past_its_termination_condition(name, s
         setup.clear()
         started = time.perf_counter()
         status = setup.solve(ob.timedPlannerTerminationCondition(limit))
-        assert time.perf_counter() - started < limit + CONTRACT_SLACK_SECONDS, (limit, planner.last_time_split)
+        assert time.perf_counter() - started < limit + CONTRACT_SLACK_SECONDS, (limit, planner.last_run.time_split)
         if setup.haveSolutionPath():  # what it returns has been checked: valid as far as it goes
             path = path_to_array(setup.getSolutionPath(), world.dimension)
             assert densely_free(world, path)

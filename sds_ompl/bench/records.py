@@ -7,7 +7,7 @@ from typing import Any
 
 import pandas as pd
 
-from .query import STATUS_NAMES
+from ..query import STATUS_NAMES
 
 __all__ = ["INTEGER_COLUMNS", "RUN_COLUMNS", "result_row", "summarise"]
 

@@ -38,11 +38,10 @@ from ompl import base as ob
 from ompl import util as ou
 
 from ..files import write_points_csv
-from ..planners.irrt import IRRT
+from ..planners.base import PythonPlanner
 from ..planners.problem import array_to_path, path_to_array, scene_setup
 from ..planners.registry import make_planner
-from ..planners.sds import SDS
-from .query import measure_path, warm_up
+from ..query import measure_path, warm_up
 from .supervisor import STATUS_CODES
 
 if TYPE_CHECKING:
@@ -79,7 +78,7 @@ def reseed_ompl(seed: int) -> None:
         ou.setLogLevel(level)
 
 
-_STATM = {}  # pid -> an open descriptor of /proc/self/statm (a forked child opens its own)
+_STATM: dict[int, int] = {}  # pid -> an open descriptor of /proc/self/statm (a forked child opens its own)
 
 
 def resident_megabytes() -> float:
@@ -140,9 +139,9 @@ class SceneRunner:
         reseed_ompl(run_seed(self.seed, scene.name, "", -1))
         self.si.setup()
         self.memory_at_start = resident_megabytes()
-        self._planners = {}
-        self._warm = set()
-        self._current = None
+        self._planners: dict[str, ob.Planner] = {}
+        self._warm: set[str] = set()
+        self._current: str | None = None
 
     def planner(self, name: str):
         """ompl.base.Planner: the scene's one instance of a registered planner, built on first use."""
@@ -242,8 +241,8 @@ class SceneRunner:
                         break
                 self._warm.add(planner_name)
             reseed_ompl(seed)
-            if isinstance(planner, IRRT):
-                planner.seed = int(seed)
+            if isinstance(planner, PythonPlanner):
+                planner.reseed(int(seed))
             setup.clear()
             if notify is not None:
                 notify("start")
@@ -272,26 +271,26 @@ class SceneRunner:
             path = path_to_array(setup.getSolutionPath(), self.si.getStateDimension())
             properties["approximate solution BOOLEAN"] = str(int(pdef.hasApproximateSolution()))
             properties["solution difference REAL"] = repr(float(pdef.getSolutionDifference()))
-        if isinstance(planner, SDS):
-            # SDS's planner data is its returned path as a chain (SDS.planner_data); filling a PlannerData
-            # between solves made the next solves about 5 % slower
-            vertices = 0 if planner.last_path is None else len(planner.last_path)
-            edges, iterations = max(0, vertices - 1), planner.iterations
-        else:
+        # A Python planner says its own size (SDS: its returned path as a chain; filling a PlannerData between
+        # solves made the next solves about 5 % slower); IRRT answers None and gets OMPL's empty default.
+        size = planner.graph_size() if isinstance(planner, PythonPlanner) else None
+        if size is None:
             data = ob.PlannerData(self.si)
-            planner.getPlannerData(data)  # IRRT, a Python planner, gets OMPL's empty default
-            vertices, edges = data.numVertices(), data.numEdges()
-            iterations = planner.vertices if isinstance(planner, IRRT) else vertices
+            planner.getPlannerData(data)
+            size = data.numVertices(), data.numEdges()
+        vertices, edges = size
+        iterations = planner.iterations if isinstance(planner, PythonPlanner) else vertices
         properties["graph states INTEGER"] = str(vertices)
         properties["graph motions INTEGER"] = str(edges)
         return {
             "planner": planner_name, "run": int(run), "seed": int(seed), "properties": properties, "path": path,
             "iterations": iterations, "crashed": bool(getattr(planner, "last_error", None)),
-            "params": planner.energy_params if isinstance(planner, SDS) else self.scene.energy_params(),
+            "params": planner.scoring_params(self.scene) if isinstance(planner, PythonPlanner)
+            else self.scene.energy_params(),
         }
 
     def measure(self, solved: dict[str, Any], save_path: Path | None = None) -> dict[str, Any]:
-        """The record of a solve: :func:`~sds_ompl.bench.query.measure_path` of its path, the path saved.
+        """The record of a solve: :func:`~sds_ompl.query.measure_path` of its path, the path saved.
 
         Measuring after a planner's runs, not between them, keeps the solves' caches as warm as in a plain
         loop of solves: measuring the arm scene's path between runs (its arm check touches much memory)

@@ -21,7 +21,7 @@ import tempfile
 import threading
 import time
 from collections.abc import Callable, Mapping
-from typing import Any
+from typing import Any, Literal
 
 __all__ = [
     "DEFAULT_GRACE", "SETUP_TIMEOUT", "MEASURE_TIMEOUT", "WorkerProcess", "SceneResult", "supervise_scene",
@@ -242,7 +242,7 @@ def supervise_scene(
         sent, recorded_here = time.monotonic(), 0
         while True:
             try:
-                message = worker.next_message(POLL_INTERVAL)
+                message: dict[str, Any] | Literal["quiet"] | None = worker.next_message(POLL_INTERVAL)
             except queue.Empty:
                 message = "quiet"
             phase, index, since = worker.heartbeat()
@@ -253,7 +253,7 @@ def supervise_scene(
                         or (description is None and phase == IDLE and now - sent > SETUP_TIMEOUT))
                 if not hung:
                     continue
-            if message in ("quiet", None):
+            if message == "quiet" or message is None:
                 ended = worker.describe_end() if message is None else None
                 worker.stop()
                 worker = None

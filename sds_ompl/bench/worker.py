@@ -20,9 +20,9 @@ import sys
 import traceback
 from pathlib import Path
 
+from ..query import quiet_ompl
 from ..scene import load_scene
 from ..shutdown import exit_now
-from .query import quiet_ompl
 from .runs import SceneRunner, run_seed
 from .supervisor import HEARTBEAT_SIZE, IDLE, MEASURING, SOLVING, write_heartbeat
 

@@ -51,7 +51,7 @@ def _cmd_energy(args):
 
 
 def _cmd_plan(args):
-    from ..bench.query import plan, quiet_ompl  # noqa: PLC0415 - OMPL loads only for the commands that need it
+    from ..query import plan, quiet_ompl  # noqa: PLC0415 - OMPL loads only for the commands that need it
 
     [args.planner] = _planner_names(args.planner, "--planner", single=True)
     scene = load_scene(args.scene)
@@ -281,7 +281,7 @@ def _cmd_scene_import(args):
 def _cmd_bench(args):
     from ..bench.folder import CampaignFolderError  # noqa: PLC0415 - as for plan
     from ..bench.harness import DEFAULT_PLANNERS, Campaign, CampaignError, run_campaign  # noqa: PLC0415 - as for plan
-    from ..bench.query import quiet_ompl  # noqa: PLC0415 - as for plan
+    from ..query import quiet_ompl  # noqa: PLC0415 - as for plan
 
     for module in args.plugins:  # before the names are checked: a plugin may register planners
         try:

@@ -187,7 +187,8 @@ def search_with_refinement(
     attempts = [options]
     if retry_without_coarse and options.coarse_nodes:
         attempts.append(_replaced(options, coarse_nodes=()))
-    results, clock = [], _Clock()
+    results: list[SearchResult] = []
+    clock = _Clock()
     for attempt in attempts:
         if results and (results[-1].status == "terminated" or (should_stop is not None and should_stop())):
             break

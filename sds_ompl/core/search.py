@@ -79,7 +79,7 @@ def evaluate_path(
     """
     path = check_points(path, dimension=None)
     run_phase, energy = _engine(energy, params, SearchOptions(node_order="sequential"), path.shape[1])
-    if run_phase in (_phase_compiled, _phase_culled):
+    if isinstance(energy, PackedObstacles):  # _engine gave a compiled phase
         model_path = np.ascontiguousarray(path / params.length_scale)
         node_q = _initial_nodes(model_path, network_of(energy, params)).node_q
     else:
@@ -168,8 +168,7 @@ def six_direction_search(
     nodes = params.nodes
     if len(path) != nodes:
         path = resample_path(path, nodes)
-    if bounds is not None:
-        bounds = tuple(np.asarray(side, dtype=float).reshape(path.shape[1]) for side in bounds)
+    box = None if bounds is None else tuple(np.asarray(side, dtype=float).reshape(path.shape[1]) for side in bounds)
     run_phase, phase_energy = _engine(energy, params, options, path.shape[1])
     levels = _coarse_levels(params, options)
     if moving_nodes is not None:
@@ -185,7 +184,7 @@ def six_direction_search(
         phase_starts.append(history.rows)
         coarse, sweeps, status = run_phase(
             resample_path(path, level_params.nodes), phase_energy, level_params, level_options, budget, history,
-            should_stop, bounds,
+            should_stop, box,
         )
         phases.append(sweeps)
         budget -= sweeps
@@ -200,7 +199,7 @@ def six_direction_search(
         warm = getattr(warm_start, "cull_state", None) if run_phase is _phase_culled else None
         extra = {"warm": warm} if warm is not None else {}
         path, sweeps, status = run_phase(
-            path, phase_energy, params, options, budget, history, should_stop, bounds, moving_nodes, **extra
+            path, phase_energy, params, options, budget, history, should_stop, box, moving_nodes, **extra
         )
         phases.append(sweeps)
     elif status == "converged":

@@ -172,7 +172,8 @@ class SearchResult:
     def final_energies(self) -> tuple[float, float, float]:
         """(L, C, E) of the final path with the last phase's weight (evaluated here after a culled phase)."""
         if np.isnan(self.total_energy[-1]) and self.final_energies_of is not None:
-            return tuple(float(value) for value in self.final_energies_of())
+            length, collision, total = self.final_energies_of()
+            return float(length), float(collision), float(total)
         return float(self.path_energy[-1]), float(self.collision_energy[-1]), float(self.total_energy[-1])
 
     @property

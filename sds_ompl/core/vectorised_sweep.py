@@ -8,6 +8,7 @@ condition asked before each, since a user's energy can cost milliseconds a point
 import contextlib
 import time
 import weakref
+from typing import Any
 
 import numpy as np
 
@@ -62,7 +63,8 @@ class _PolledEnergy:
         return values
 
 
-_SLICE_SIZES = weakref.WeakKeyDictionary()  # collision_fn -> the slice size its last evaluation ended with
+#: collision_fn -> the slice size its last evaluation ended with
+_SLICE_SIZES: weakref.WeakKeyDictionary[Any, int] = weakref.WeakKeyDictionary()
 _SLICE_SECONDS = 4e-4  # a callable energy's work between termination checks
 
 

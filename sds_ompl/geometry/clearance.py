@@ -226,6 +226,8 @@ def clearance_from_distances(
     if distances.shape[1] == 0 or len(path) < 2:
         nothing = np.full(max(len(path) - 1, 0), np.inf)
         return PathClearance(np.inf, -1, np.full((2, 3), np.nan), -1, True, 0.0, nothing)
+    if parameters_t is None or nearest is None:  # only an empty world comes without them (handled above)
+        raise ValueError("clearance_from_distances needs parameters_t and nearest for a world with primitives")
     per_segment = distances.min(axis=1)
     segment = int(np.argmin(per_segment))
     primitive = int(np.argmin(distances[segment]))
@@ -270,7 +272,8 @@ def path_clearance(scene_or_world, path: ArrayLike) -> PathClearance:
     distances = np.empty((segments, primitives))
     parameters_t = np.empty((segments, primitives))
     nearest = np.empty((segments, primitives, 3))
-    _path_sdf(path, world.bounding_centers, world.bounding_radii, *world.arrays, distances, parameters_t, nearest)
+    _path_sdf(path, world.bounding_centers, world.bounding_radii, *world.arrays,  # type: ignore[call-arg]
+              distances, parameters_t, nearest)  # numba's Dispatcher stub cannot see the kernel's arity
     return clearance_from_distances(path, distances, parameters_t, nearest, world.owners)
 
 

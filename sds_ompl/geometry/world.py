@@ -105,7 +105,9 @@ class ObstacleGeometry:
             self._worlds[key] = pack_world(self.primitives, key)
         return self._worlds[key]
 
-    def collision_spheres(self) -> tuple[NDArray[np.float64], ...]:
+    def collision_spheres(
+        self,
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.int64], NDArray[np.float64]]:
         """Spheres that hold each obstacle of ``collision_world(0)``, in its order (convex polytopes, then
         spheres, then cylinders; 3-D): (k, 3) centres, (k,) radii, the (k,) order of the centres' x and those
         x, sorted (:func:`~sds_ompl.geometry.intersection.segments_hit_world_near`)."""

@@ -10,18 +10,23 @@
   other goal is ``UNRECOGNIZED_GOAL_TYPE`` with an OMPL error saying why;
 * a validity checker whose ``isValid`` returns something other than a
   Python ``bool`` (``numpy.bool_``, say) is named as the cause, instead of
-  the binding's bare ``std::bad_cast``.
+  the binding's bare ``std::bad_cast``;
+* what a benchmark reads of a run: :attr:`PythonPlanner.iterations`,
+  :meth:`PythonPlanner.scoring_params`, :meth:`PythonPlanner.reseed`,
+  :meth:`PythonPlanner.graph_size` and :meth:`PythonPlanner.run_report`, so
+  the harness asks every Python planner the same questions.
 """
 
 import gc
 import traceback
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
 from ompl import base as ob
 from ompl import util as ou
 
+from ..core.energy import EnergyParams
 from .problem import set_state
 
 __all__ = ["PythonPlanner", "Query", "GOAL_SAMPLE_TRIES", "check_real_vector_space"]
@@ -75,7 +80,7 @@ class PythonPlanner(ob.Planner):
     def __init__(self, si: ob.SpaceInformation, name: str):
         super().__init__(si, name)
         self.dimension = check_real_vector_space(si, type(self).__name__)
-        self.last_error = None
+        self.last_error: str | None = None
 
     def solve(self, ptc: ob.PlannerTerminationCondition) -> ob.PlannerStatus:
         """Run :meth:`plan`; an exception becomes ``PlannerStatus.CRASH``.
@@ -105,6 +110,28 @@ class PythonPlanner(ob.Planner):
     def plan(self, ptc: ob.PlannerTerminationCondition) -> ob.PlannerStatus:
         """The planner's own solve; returns an ``ompl.base.PlannerStatus``."""
         raise NotImplementedError
+
+    # -- what a benchmark reads of the last run (OMPL's C++ planners answer through PlannerData instead) ---------
+
+    @property
+    def iterations(self) -> int | None:
+        """int or None: the last run's iterations in the planner's own unit (None: unknown)."""
+        return None
+
+    def scoring_params(self, scene: Any) -> EnergyParams:
+        """EnergyParams: the energy that scores this planner's paths on ``scene`` (default the scene's)."""
+        return scene.energy_params()
+
+    def reseed(self, seed: int) -> None:
+        """Seed the planner's own random generator for the next run (default: it has none beyond OMPL's)."""
+
+    def graph_size(self) -> tuple[int, int] | None:
+        """(vertices, edges) of the last run's planner data, or None to read them from ``getPlannerData``."""
+        return None
+
+    def run_report(self) -> dict[str, Any]:
+        """dict: what the last run says of itself beyond its path (default nothing), for ``sds-ompl plan``."""
+        return {}
 
     def point(self, state) -> NDArray[np.float64]:
         """(n,) float: the coordinates of a state."""

@@ -14,7 +14,7 @@ import numpy as np
 from numpy.typing import NDArray
 from ompl import base as ob
 
-from ..core.irrt import IRRTSettings, irrt_search
+from ..core.irrt import IRRTSettings, IRRTTree, irrt_search
 from .base import PythonPlanner
 from .problem import array_to_path, set_state
 
@@ -61,7 +61,7 @@ class IRRT(PythonPlanner):
         self.goal_bias, self.subtarget_bias, self.subtarget_spread = goal_bias, subtarget_bias, subtarget_spread
         self.screen_radius, self.parent_radius = screen_radius, parent_radius
         self.seed = seed
-        self.tree = None
+        self.tree: IRRTTree | None = None
 
     @property
     def seed(self) -> int | Sequence[int] | None:
@@ -82,6 +82,15 @@ class IRRT(PythonPlanner):
     def vertices(self) -> int:
         """int: tree vertices of the last run (the benchmark's ``iterations`` for tree planners)."""
         return 0 if self.tree is None else len(self.tree.positions)
+
+    @property
+    def iterations(self) -> int:
+        """int: tree vertices of the last run, as for OMPL's tree planners."""
+        return self.vertices
+
+    def reseed(self, seed: int) -> None:
+        """Restart the random generator from ``seed`` (the benchmark gives each run its own)."""
+        self.seed = int(seed)
 
     def settings(self) -> dict:
         """dict: every setting by name, the values in force for this space's bounds (the wheel does not bind
@@ -104,6 +113,7 @@ class IRRT(PythonPlanner):
         query, failure = self.query()
         if failure is not None:
             return failure
+        assert query is not None  # query() gives a query whenever it gives no failure
         start, goal_point = query.start, query.goals[0]  # the nearest goal state
         bounds = si.getStateSpace().getBounds()
         low, high = np.array(bounds.low), np.array(bounds.high)

@@ -1,6 +1,6 @@
 """OMPL problems from scenes: the state space, state and path conversions, setup and segment checks."""
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -11,6 +11,7 @@ from .validity import CollisionWorld, ExactMotionValidator, SceneMotionValidator
 
 __all__ = [
     "bounded_space",
+    "path_planner_data",
     "scene_space",
     "scene_setup",
     "set_state",
@@ -38,7 +39,7 @@ def scene_space(scene) -> ob.RealVectorStateSpace:
     return bounded_space(scene.low, scene.high)
 
 
-def set_state(state, point: ArrayLike):
+def set_state(state, point: Iterable[float]):
     """Write a point's coordinates into an OMPL real-vector state; returns the state."""
     for axis, value in enumerate(point):
         state[axis] = float(value)
@@ -145,3 +146,21 @@ def segments_valid_function(
 def invalid_segments(si: ob.SpaceInformation, points: ArrayLike) -> list[int]:
     """list of int: segments of a polyline ``(m, 3)`` that :func:`segments_valid_function` rejects."""
     return [int(i) for i in np.flatnonzero(~segments_valid_function(si)(points))]
+
+
+def path_planner_data(si: ob.SpaceInformation, points: ArrayLike, data: ob.PlannerData, reaches_goal: bool = True):
+    """Fill ``data`` with a polyline as a chain of vertices and edges: the first a start vertex, the last a goal
+    vertex when ``reaches_goal``.  Returns the states the vertices refer to: keep them alive with ``data``."""
+    states = [set_state(si.allocState(), point) for point in np.asarray(points, dtype=float)]
+    indices = []
+    for position, state in enumerate(states):
+        vertex = ob.PlannerDataVertex(state)
+        if position == 0:
+            indices.append(data.addStartVertex(vertex))
+        elif position == len(states) - 1 and reaches_goal:
+            indices.append(data.addGoalVertex(vertex))
+        else:
+            indices.append(data.addVertex(vertex))
+    for first, second in zip(indices[:-1], indices[1:]):
+        data.addEdge(first, second)
+    return states

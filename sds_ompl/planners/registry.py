@@ -15,6 +15,7 @@ from ompl import geometric as og
 
 from .irrt import IRRT
 from .sds import SDS
+from .sds_options import sds_keywords
 
 if TYPE_CHECKING:
     from ..scene.loader import Scene
@@ -33,7 +34,8 @@ class PlannerSpec:
     ompl_class : str
         The ``ompl.geometric`` class, for ``kind == "ompl"`` (the planner) and ``"sds-refiner"`` (its seed).
     sds_options : dict
-        Keyword arguments of :class:`sds_ompl.planners.SDS` (a ``model_step``
+        Settings of :class:`sds_ompl.planners.SDS` by their flat names (see
+        :func:`~sds_ompl.planners.sds_options.sds_keywords`; a ``model_step``
         is in energy model units: SDS scales it by the energy's length scale).
     description : str
     factory : callable or None
@@ -161,6 +163,7 @@ def make_planner(name: str, si: ob.SpaceInformation, scene: "Scene", **sds_overr
     if spec.kind == "irrt":
         return IRRT(si, name=spec.name)
     if spec.kind == "custom":
+        assert spec.factory is not None  # register_planner gives every custom spec its factory
         planner = spec.factory(si, scene)
         planner.setName(spec.name)
         return planner
@@ -169,4 +172,4 @@ def make_planner(name: str, si: ob.SpaceInformation, scene: "Scene", **sds_overr
         options["seed_planner"] = getattr(og, spec.ompl_class)(si)
         options["fallback_planner"] = None
     options.update({key: value for key, value in sds_overrides.items() if value is not None})
-    return SDS(si, scene, name=spec.name, **options)
+    return SDS(si, scene, name=spec.name, **sds_keywords(**options))

@@ -7,7 +7,7 @@ by OMPL's sampling validator at :data:`JOINT_RESOLUTION` rad.  SDS gets the link
 radian at J1 moves the wrist about half a metre).
 """
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -65,7 +65,7 @@ class ArmValidityChecker(ob.StateValidityChecker):
 
 
 def joint_space_setup(
-    robot: RV2F, scene_or_obstacles, start_q: ArrayLike, goal_q: ArrayLike
+    robot: RV2F, scene_or_obstacles, start_q: Iterable[float], goal_q: Iterable[float]
 ) -> tuple[og.SimpleSetup, ArmValidityChecker]:
     """A ``SimpleSetup`` over the arm's joint space, from ``start_q`` to ``goal_q`` (rad).
 

@@ -11,19 +11,18 @@ from ompl import base as ob
 from ompl import geometric as og
 from ompl import util as ou
 
-from ..core.energy import EnergyParams
-from ..core.paths import path_length, resample_path, straight_line
-from ..core.search import SearchOptions, six_direction_search
-from ..geometry.clearance import path_clearance, point_distances, segments_reach
-from ..planners.irrt import IRRT
-from ..planners.problem import array_to_path, path_to_array, scene_setup
-from ..planners.registry import make_planner
-from ..planners.sds import SDS
-from ..planners.validity import SceneValidityChecker
-from ..robots.check import check_scene_path
+from .core.energy import EnergyParams
+from .core.paths import path_length, resample_path, straight_line
+from .core.search import SearchOptions, six_direction_search
+from .geometry.clearance import path_clearance, point_distances, segments_reach
+from .planners.base import PythonPlanner
+from .planners.problem import array_to_path, path_to_array, scene_setup
+from .planners.registry import make_planner
+from .planners.validity import SceneValidityChecker
+from .robots.check import check_scene_path
 
 if TYPE_CHECKING:
-    from ..scene.loader import Scene
+    from .scene.loader import Scene
 
 __all__ = [
     "STATUS_NAMES",
@@ -89,11 +88,10 @@ def seed_ompl(seed: int) -> int:
 
 
 def planner_iterations(planner: ob.Planner, si: ob.SpaceInformation) -> int | None:
-    """int or None: sweeps of SDS's last run; tree (or roadmap) vertices of any other planner's."""
-    if isinstance(planner, SDS):
+    """int or None: a Python planner's own count (SDS: sweeps; IRRT: tree vertices); tree (or roadmap)
+    vertices of any other planner's last run."""
+    if isinstance(planner, PythonPlanner):
         return planner.iterations
-    if isinstance(planner, IRRT):
-        return planner.vertices
     data = ob.PlannerData(si)
     planner.getPlannerData(data)
     return data.numVertices()
@@ -212,11 +210,11 @@ def measure_run(
         raised), and :func:`measure_path`'s fields.
     """
     si = setup.getSpaceInformation()
-    measured = {"iterations": planner_iterations(planner, si)}
+    measured: dict[str, Any] = {"iterations": planner_iterations(planner, si)}
     if getattr(planner, "last_error", None):
         measured["status"] = "crash"
     if params is None:
-        params = planner.energy_params if isinstance(planner, SDS) else scene.energy_params()
+        params = planner.scoring_params(scene) if isinstance(planner, PythonPlanner) else scene.energy_params()
     path = path_to_array(setup.getSolutionPath()) if setup.haveSolutionPath() else None
     measured.update(measure_path(scene, path, params, si if simplify else None))
     return measured
@@ -251,7 +249,8 @@ def measure_path(
         ``arm_min_clearance`` (:func:`sds_ompl.robots.check_scene_path`).
     """
     model = scene.energy(params)
-    measured = {"initial_energy": model.evaluate(straight_line(scene.start, scene.goal, params.nodes)).total_energy}
+    initial = model.evaluate(straight_line(scene.start, scene.goal, params.nodes))
+    measured: dict[str, Any] = {"initial_energy": initial.total_energy}
     if path is None:
         return measured
     path = np.asarray(path, dtype=float)
@@ -308,7 +307,7 @@ def plan(
         path for a refiner; otherwise the straight line's energy and the
         path's ``total_energy``), ``returned`` (SDS: ``search``, ``prefix``,
         ``refined``, ``seed``, ``start`` or ``none``, see
-        :attr:`sds_ompl.SDS.last_returned`; otherwise ``path`` or ``none``),
+        :attr:`sds_ompl.planners.SDSRun.returned`; otherwise ``path`` or ``none``),
         ``fallback`` (SDS's own search failed and its fallback planner's path was refined or returned),
         ``checker`` and ``motion_validator``.
     """
@@ -322,13 +321,14 @@ def plan(
     measured = measure_run(scene, setup, planner)
     path = measured.get("path", np.zeros((0, 3)))
     initial_energy, final_energy = measured["initial_energy"], measured.get("total_energy")
-    returned, fallback = "path" if len(path) else "none", False
-    if isinstance(planner, SDS) and planner.last_returned is not None:
-        returned, fallback = planner.last_returned, bool(planner.used_fallback)
-    if isinstance(planner, SDS) and planner.last_result is not None:
-        # the search's own energies, whichever path was returned (its valid prefix when it collides), from the
-        # path it started from (the seed planner's for a refiner)
-        initial_energy, final_energy = planner.initial_energy, planner.final_energy
+    # a Python planner's own account (SDS: which path it returned, whether it fell back, its search's energies,
+    # whichever path was returned, from the path it started from) replaces the defaults
+    report = {"returned": "path" if len(path) else "none", "fallback": False,
+              "initial_energy": initial_energy, "final_energy": final_energy}
+    if isinstance(planner, PythonPlanner):
+        report.update(planner.run_report())
+    returned, fallback = report["returned"], report["fallback"]
+    initial_energy, final_energy = report["initial_energy"], report["final_energy"]
     return {
         "status": measured.get("status") or status_name(status),
         "planner": planner_name,

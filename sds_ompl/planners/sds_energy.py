@@ -1,0 +1,91 @@
+"""Where an SDS's energy comes from: the paper's network over its obstacles, a user's ``clearance_fn``, or the
+validity checker's ``clearance()`` (slow: one Python call a point), each made once and kept."""
+
+import warnings
+from typing import Any
+
+import numpy as np
+from ompl import base as ob
+
+from ..core.clearance_energy import clearance_energy
+from ..core.energy import PackedObstacles
+from ..geometry.primitives import obstacle_dimension
+from .problem import set_state
+from .validity import space_bounds
+
+__all__ = ["SDSWarning", "bounds_scale", "check_obstacle_dimension", "search_energy"]
+
+# ``sds`` below is an sds_ompl.planners.SDS (typed Any: this module sits below it).
+
+
+class SDSWarning(UserWarning):
+    """SDS was set up in a way that makes it ineffective (the message says why and how to fix it)."""
+
+
+def _checker_clearance(si):
+    """``(k, n) -> (k,)``: the validity checker's ``clearance()`` point by point (slow: a Python call each)."""
+    checker = si.getStateValidityChecker()
+    state = si.allocState()
+    return lambda points: np.array([checker.clearance(set_state(state, point)) for point in points], dtype=float)
+
+
+def _overrides_clearance(checker) -> bool:
+    return type(checker).clearance is not ob.StateValidityChecker.clearance
+
+
+def search_energy(sds: Any):
+    """The search's energy for ``sds``: its packed obstacles, or a vectorised collision-energy callable."""
+    params = sds.energy_params
+    if sds._obstacles is not None:
+        if sds._packed is None:
+            obstacles = sds._obstacles
+            if isinstance(obstacles, PackedObstacles):
+                sds._packed = obstacles
+            else:
+                sds._packed = sds._obstacle_geometry().energy_obstacles(params.length_scale)
+        return sds._packed
+    source = sds._clearance_fn
+    if source is None:
+        source = sds.getSpaceInformation().getStateValidityChecker()
+    key = (id(source), params.temperature, params.length_scale)
+    if sds._collision_fn is None or sds._collision_fn[0] != key:  # one callable: its slice size is kept
+        sds._collision_fn = (key, _new_collision_fn(sds))
+    return sds._collision_fn[1]
+
+
+def _new_collision_fn(sds):
+    params = sds.energy_params
+    if sds._clearance_fn is not None:
+        return clearance_energy(sds._clearance_fn, params.temperature, params.length_scale)
+    si = sds.getSpaceInformation()
+    if not sds._warned and not _overrides_clearance(si.getStateValidityChecker()):
+        sds._warned = True
+        warnings.warn(
+            SDSWarning(
+                f"{sds.getName()} has no obstacle energy: the validity checker does not override clearance(), "
+                "so the energy is flat and SDS returns the straight line unchanged. Fix it in one of three "
+                "ways: pass the obstacles (SDS(si, obstacles=[Box(...), Sphere(...)])), pass a vectorised "
+                "clearance_fn(points) -> signed distances, or give the checker a clearance(state) method."
+            ),
+            stacklevel=4,
+        )
+    return clearance_energy(_checker_clearance(si), params.temperature, params.length_scale)
+
+
+def bounds_scale(si: ob.SpaceInformation, workspace: float) -> float:
+    """float: the largest extent of the space's bounds over ``workspace`` (1 for unbounded or empty bounds)."""
+    low, high = space_bounds(si)
+    extent = float(np.max(high - low)) if len(low) else 0.0
+    return extent / workspace if np.isfinite(extent) and extent > 0 else 1.0
+
+
+def check_obstacle_dimension(obstacles: Any, dimension: int) -> None:
+    """Refuse obstacles of another dimension than the state space's (``ValueError`` naming both)."""
+    if obstacles is None:
+        return
+    found: int | None = obstacles.dimension if isinstance(obstacles, PackedObstacles) else getattr(
+        getattr(obstacles, "geometry", None), "dimension", None)
+    if found is None:
+        found = obstacle_dimension(obstacles, default=dimension)
+    if found != dimension:
+        raise ValueError(f"the obstacles are {found}-D but the state space is {dimension}-D")
