@@ -186,7 +186,7 @@ def test_a_quaternion_orientation_is_accepted():
 def test_bad_orientations_and_poses_are_refused():
     with pytest.raises(ValueError, match="rotation matrix or a unit quaternion"):
         check_path(ROBOT, [], [[300.0, 0.0, 300.0]], orientation=2 * np.eye(3))
-    with pytest.raises(ValueError, match="unit norm"):
+    with pytest.raises(ValueError, match="orientation must be a unit quaternion .* its norm is 2"):
         check_path(ROBOT, [], [[300.0, 0.0, 300.0]], orientation=[0.0, 2.0, 0.0, 0.0])
     with pytest.raises(ValueError, match=r"finite \(4, 4\)"):
         ROBOT.ik(np.eye(3))

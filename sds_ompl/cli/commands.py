@@ -169,15 +169,16 @@ def _cmd_arm_fk(args):
 def _cmd_arm_ik(args):
     import numpy as np  # noqa: PLC0415 - as for the arm commands
 
-    from ..geometry.transforms import quaternion_to_matrix  # noqa: PLC0415 - as for the arm commands
+    from ..geometry.transforms import check_unit_quaternion, quaternion_to_matrix  # noqa: PLC0415 - as for arm
     from ..robots import POINTING_DOWN, RV2F  # noqa: PLC0415 - the arm loads only for the arm commands
 
     if args.quaternion is None:
         rotation = POINTING_DOWN
     else:
-        if abs(np.linalg.norm(args.quaternion) - 1.0) > 1e-6:
-            raise InputError("--quaternion", "", f"must be a unit quaternion (w, x, y, z), got {args.quaternion}")
-        rotation = quaternion_to_matrix(args.quaternion)
+        try:
+            rotation = quaternion_to_matrix(check_unit_quaternion(args.quaternion))
+        except ValueError as error:
+            raise InputError("--quaternion", "", f"{error} (got {args.quaternion})") from None
     pose = np.eye(4)
     pose[:3, :3], pose[:3, 3] = rotation, np.array(args.position) - rotation @ np.array(args.tool)
     solutions = RV2F().ik(pose)

@@ -295,6 +295,11 @@ class MeshObstacle:
         each piece as one convex obstacle.
     solid_bodies, surface_bodies : int
         How many of the mesh's connected bodies are closed, and how many open.
+    scale : float
+    translation : (3,) float
+    rotation : (4,) float
+        The placement the scene gave the file: ``mesh2scene`` scales by ``scale``, turns by the unit
+        quaternion ``rotation`` (w, x, y, z) and moves by ``translation``.
     """
 
     file: str
@@ -302,6 +307,9 @@ class MeshObstacle:
     pieces: tuple[ConvexPolytope, ...]
     solid_bodies: int = 1
     surface_bodies: int = 0
+    scale: float = 1.0
+    translation: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    rotation: np.ndarray = field(default_factory=lambda: np.array(_IDENTITY_QUATERNION))
     kind: ClassVar[Literal["mesh"]] = "mesh"
     dimension = 3
 

@@ -3,7 +3,37 @@
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["quaternion_to_matrix", "matrix_to_quaternion"]
+from ..core.tolerances import TOL
+
+__all__ = ["check_unit_quaternion", "quaternion_to_matrix", "matrix_to_quaternion"]
+
+
+def check_unit_quaternion(quaternion: ArrayLike) -> NDArray[np.float64]:
+    """The quaternion ``(w, x, y, z)``, normalised, if its norm is 1 within ``TOL.quaternion_norm``.
+
+    A quaternion further off is more likely a typo than rounding, so it is refused rather than normalised.
+
+    Parameters
+    ----------
+    quaternion : (4,) float
+
+    Returns
+    -------
+    quaternion : (4,) float
+        Of unit norm.
+
+    Raises
+    ------
+    ValueError
+        Not four finite numbers, or a norm off 1 by more than the tolerance (the message gives the norm).
+    """
+    values = np.asarray(quaternion, dtype=float)
+    if values.shape != (4,) or not np.all(np.isfinite(values)):
+        raise ValueError(f"must be a unit quaternion (w, x, y, z): four finite numbers, got {values.tolist()}")
+    norm = float(np.linalg.norm(values))
+    if abs(norm - 1.0) > TOL.quaternion_norm:
+        raise ValueError(f"must be a unit quaternion (w, x, y, z), its norm is {norm:g}")
+    return values / norm
 
 
 def quaternion_to_matrix(quaternion: ArrayLike) -> NDArray[np.float64]:

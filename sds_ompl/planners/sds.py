@@ -28,7 +28,7 @@ from numpy.typing import ArrayLike
 from ompl import base as ob
 
 from ..core.clearance_energy import clearance_energy
-from ..core.energy import EnergyParams, ObstacleEnergy, PackedObstacles
+from ..core.energy import EnergyParams, ObstacleEnergy, PackedObstacles, path_energy
 from ..core.paths import resample_path, straight_line
 from ..core.refine import search_with_refinement
 from ..core.search import SearchOptions, six_direction_search
@@ -412,13 +412,14 @@ class SDS(PythonPlanner):
         prefix = path[: first_invalid + 1]
         return self.goal_difference(prefix[-1]), prefix, False, refined.results, invalid
 
-    def path_energy(self, path: ArrayLike) -> float:
-        """float: ``E`` of a path resampled to the energy's nodes, with the energy this planner minimises."""
+    def total_energy(self, path: ArrayLike) -> float:
+        """float: ``E = L + w_c C`` of a path resampled to the energy's nodes, with the energy this planner
+        minimises (``L`` is :func:`sds_ompl.core.energy.path_energy`, eq. 7)."""
         energy, params = self._energy(), self._params
         nodes = resample_path(path, params.nodes)
         if isinstance(energy, PackedObstacles):
             return ObstacleEnergy(energy, params).evaluate(nodes).total_energy
-        length = float((np.diff(nodes, axis=0) ** 2).sum()) / params.length_scale**2
+        length = path_energy(nodes) / params.length_scale**2
         return length + params.collision_weight * float(np.sum(energy(nodes)))
 
     def planner_data(self, data: ob.PlannerData) -> ob.PlannerData:

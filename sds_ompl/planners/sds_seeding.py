@@ -85,12 +85,12 @@ def refine_seed(sds: Any, seed, should_stop) -> ob.PlannerStatus:
 
 
 def _no_higher_energy(sds, refined, seed):
-    """Whether the refined path's ``E`` (the planner's weight) is at most the seed's, as ``SDS.path_energy``
+    """Whether the refined path's ``E`` (the planner's weight) is at most the seed's, as ``SDS.total_energy``
     scores them with the compiled network; with a callable energy, whose evaluation can cost more than the
     termination condition leaves, read from the searches' histories (the first search's start is the seed
-    resampled, as ``path_energy`` resamples it)."""
+    resampled, as ``total_energy`` resamples it)."""
     if isinstance(sds._energy(), PackedObstacles):
-        return sds.path_energy(refined.last.path) <= sds.path_energy(seed)
+        return sds.total_energy(refined.last.path) <= sds.total_energy(seed)
     weight = sds.energy_params.collision_weight
     first = refined.results[0]
     seed_energy = first.path_energy[0] + weight * first.collision_energy[0]

@@ -22,7 +22,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..core.paths import check_points
 from ..geometry.clearance import ClearanceWorld, segment_distances
-from ..geometry.transforms import quaternion_to_matrix
+from ..geometry.transforms import check_unit_quaternion, quaternion_to_matrix
 from ..geometry.world import ObstacleGeometry
 from .rv2f import POINTING_DOWN, RV2F
 from .timing import timed_path
@@ -213,9 +213,10 @@ def _rotation(orientation: ArrayLike) -> NDArray[np.float64]:
     """A ``(3, 3)`` rotation from a matrix or a unit quaternion (w, x, y, z); refuses anything else."""
     orientation = np.asarray(orientation, dtype=float)
     if orientation.shape == (4,):
-        if abs(np.linalg.norm(orientation) - 1.0) > 1e-6:
-            raise ValueError(f"orientation quaternion must have unit norm, got {orientation.tolist()}")
-        orientation = quaternion_to_matrix(orientation)
+        try:
+            orientation = quaternion_to_matrix(check_unit_quaternion(orientation))
+        except ValueError as error:
+            raise ValueError(f"orientation {error}") from None
     if orientation.shape != (3, 3) or not np.allclose(orientation @ orientation.T, np.eye(3), atol=1e-9) or \
             np.linalg.det(orientation) < 0:
         raise ValueError("orientation must be a (3, 3) rotation matrix or a unit quaternion (w, x, y, z)")

@@ -22,16 +22,19 @@ import yaml
 from jsonschema import Draft202012Validator
 
 from ..core.energy import EnergyParams, ObstacleEnergy
-from ..core.tolerances import TOL
 from ..errors import MeshWarning, SceneError
 from ..geometry.meshes import MESH_SEAM_CLOSURE, convex_pieces, load_mesh_file
 from ..geometry.shapes import Box, ConvexPolytope, Cylinder, MeshObstacle, Sphere
-from ..geometry.transforms import quaternion_to_matrix
+from ..geometry.transforms import check_unit_quaternion, matrix_to_quaternion, quaternion_to_matrix
 from ..geometry.world import ObstacleGeometry
 
 __all__ = ["Scene", "scene_schema", "load_scene", "scene_from_dict"]
 
 _IDENTITY = (1.0, 0.0, 0.0, 0.0)
+
+
+#: ``orientation: down``: the tool's z axis along the base's -z (tool2base).
+_POINTING_DOWN = np.array([[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, -1.0]])
 
 
 class _SceneLoader(yaml.SafeLoader):
@@ -137,6 +140,26 @@ class Scene:
         params = params or self.energy_params()
         return ObstacleEnergy(self.geometry.energy_obstacles(params.length_scale), params)
 
+    def to_dict(self) -> dict[str, Any]:
+        """dict: the scene as a document of the scene format (valid against :func:`scene_schema`), which
+        :func:`scene_from_dict` reads back into an equal scene (with ``base_dir`` the scene file's folder, for
+        meshes: their ``file`` stays relative to it).  Boxes are written by centre, size and rotation."""
+        document: dict[str, Any] = {"name": self.name, "units": self.units}
+        if self.description:
+            document["description"] = self.description
+        document["bounds"] = {"low": self.low.tolist(), "high": self.high.tolist()}
+        document.update(start=self.start.tolist(), goal=self.goal.tolist())
+        if self.energy_overrides:
+            document["energy"] = dict(self.energy_overrides)
+        if self.robot is not None:
+            robot = self.robot
+            orientation = "down" if np.allclose(robot["orientation"], _POINTING_DOWN) else np.asarray(
+                matrix_to_quaternion(robot["orientation"])).tolist()
+            document["robot"] = {"model": robot["model"], "tool": np.asarray(robot["tool"]).tolist(),
+                                 "orientation": orientation, "tool_radius": float(robot["tool_radius"])}
+        document["obstacles"] = [_obstacle_document(obstacle) for obstacle in self.obstacles]
+        return document
+
     def summary(self) -> str:
         """str: a one-line description for ``sds-ompl scene check``."""
         counts: dict[str, int] = {}
@@ -154,6 +177,22 @@ class Scene:
             f"{self.source}: ok: {self.name}, units {self.units}, bounds {extent}, "
             f"{len(self.obstacles)} obstacles: {listed}"
         )
+
+
+def _obstacle_document(obstacle) -> dict[str, Any]:
+    if obstacle.kind == "box":
+        return {"type": "box", "center": obstacle.center.tolist(), "size": obstacle.size.tolist(),
+                "rotation": np.asarray(obstacle.rotation).tolist()}
+    if obstacle.kind == "sphere":
+        return {"type": "sphere", "center": obstacle.center.tolist(), "radius": float(obstacle.radius)}
+    if obstacle.kind == "cylinder":
+        return {"type": "cylinder", "base": obstacle.base.tolist(), "radius": float(obstacle.radius),
+                "height": float(obstacle.height), "rotation": np.asarray(obstacle.rotation).tolist()}
+    if obstacle.kind == "convex":
+        return {"type": "convex", "vertices": obstacle.vertices.tolist()}
+    return {"type": "mesh", "file": obstacle.file, "scale": float(obstacle.scale),
+            "translation": np.asarray(obstacle.translation).tolist(),
+            "rotation": np.asarray(obstacle.rotation).tolist()}
 
 
 def _field_name(path):
@@ -211,11 +250,10 @@ def _validate(data, source):
 
 
 def _quaternion(raw, source, field_name):
-    quaternion = np.array(raw if raw is not None else _IDENTITY, dtype=float)
-    norm = np.linalg.norm(quaternion)
-    if abs(norm - 1.0) > TOL.quaternion_norm:
-        raise SceneError(source, field_name, f"must be a unit quaternion (w, x, y, z), its norm is {norm:g}")
-    return quaternion / norm
+    try:
+        return check_unit_quaternion(raw if raw is not None else _IDENTITY)
+    except ValueError as error:
+        raise SceneError(source, field_name, str(error)) from None
 
 
 def _build_mesh(spec, base_dir, source, field_name, use_mesh_cache):
@@ -229,7 +267,8 @@ def _build_mesh(spec, base_dir, source, field_name, use_mesh_cache):
         raise SceneError(source, f"{field_name}.file", f"cannot read mesh {mesh_path}: {error}") from None
     mesh_file_frame = mesh
     scale = float(spec.get("scale", 1.0))
-    rotation = quaternion_to_matrix(_quaternion(spec.get("rotation"), source, f"{field_name}.rotation"))
+    quaternion = _quaternion(spec.get("rotation"), source, f"{field_name}.rotation")
+    rotation = quaternion_to_matrix(quaternion)
     translation = np.array(spec.get("translation", (0.0, 0.0, 0.0)), dtype=float)
     mesh2scene = np.eye(4)
     mesh2scene[:3, :3] = scale * rotation
@@ -248,7 +287,8 @@ def _build_mesh(spec, base_dir, source, field_name, use_mesh_cache):
     for note in decomposition.notes:
         warnings.warn(f"{source}: {field_name}.file: {spec['file']}: {note}", MeshWarning, stacklevel=2)
     return MeshObstacle(file=spec["file"], mesh=mesh, pieces=tuple(pieces), solid_bodies=decomposition.solid_bodies,
-                        surface_bodies=decomposition.surface_bodies)
+                        surface_bodies=decomposition.surface_bodies, scale=scale, translation=translation,
+                        rotation=quaternion)
 
 
 def _build_obstacle(spec, base_dir, source, field_name, use_mesh_cache):
@@ -283,7 +323,7 @@ def _robot_block(block, units, source):
         raise SceneError(source, "robot", f"the arm models are in mm; this scene is in {units}")
     orientation = block.get("orientation", "down")
     if orientation == "down":
-        matrix = np.array([[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, -1.0]])
+        matrix = _POINTING_DOWN.copy()
     else:
         matrix = quaternion_to_matrix(_quaternion(orientation, source, "robot.orientation"))
     return {
