@@ -42,6 +42,7 @@ nav:
       - scene: api/scene.md
       - planners: api/planners.md
       - robots: api/robots.md
+      - query: api/query.md
       - bench: api/bench.md
 
 markdown_extensions:

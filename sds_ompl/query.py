@@ -26,6 +26,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "STATUS_NAMES",
+    "STATUS_CODES",
     "status_name",
     "quiet_ompl",
     "seed_ompl",
@@ -45,6 +46,8 @@ STATUS_NAMES: dict[int, str] = {
     0: "unknown", 1: "invalid_start", 2: "invalid_goal", 3: "unrecognized_goal_type", 4: "timeout",
     5: "approximate", 6: "exact", 7: "crash", 8: "abort", 9: "infeasible",
 }
+#: The same vocabulary the other way: codes by name.
+STATUS_CODES: dict[str, int] = {name: code for code, name in STATUS_NAMES.items()}
 
 
 def status_name(status: ob.PlannerStatus | int) -> str:

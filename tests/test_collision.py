@@ -213,8 +213,8 @@ def test_validity_checker_agrees_with_path_clearance_on_random_paths(name):
     assert agreed > 200
 
 
-def test_fcl_and_closed_form_agree_on_random_clear_paths():
-    scene = load_scene(SCENES / "paper_multi_obstacle.yaml")
+def test_fcl_and_closed_form_agree_on_random_clear_paths(shipped_scene):
+    scene = shipped_scene("paper_multi_obstacle")
     rng = np.random.default_rng(3)
     compared = 0
     for _ in range(300):

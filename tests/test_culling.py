@@ -198,11 +198,11 @@ def test_default_sds_is_exact_and_free_by_a_dense_check_of_its_own(count):
             assert np.all((points >= scene.low) & (points <= scene.high))
 
 
-def test_cull_reports_what_is_in_force():
+def test_cull_reports_what_is_in_force(shipped_scene):
     """On from CULL_FROM_OBSTACLES obstacles by default, off wherever it cannot apply, whatever was asked."""
     from sds_ompl.planners import CULL_FROM_OBSTACLES, SDS, SDSSearch, scene_setup
 
-    few = load_scene(SCENES / "paper_multi_obstacle.yaml")
+    few = shipped_scene("paper_multi_obstacle")
     many = _dense_scene(CULL_FROM_OBSTACLES, 0)
     cases = [
         (few, SDSSearch(), False), (few, SDSSearch(cull=True), True), (many, SDSSearch(), True),

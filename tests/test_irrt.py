@@ -65,8 +65,8 @@ def test_goal_bias_one_grows_straight_at_the_goal():
     np.testing.assert_allclose(first / np.linalg.norm(first), direction, atol=1e-12)
 
 
-def test_subtarget_samples_lie_ahead_of_the_node_nearest_the_goal():
-    scene = load_scene(SCENES / "paper_single_cuboid.yaml")
+def test_subtarget_samples_lie_ahead_of_the_node_nearest_the_goal(shipped_scene):
+    scene = shipped_scene("paper_single_cuboid")
     step = 0.5
     settings = IRRTSettings(step, goal_bias=0.0, subtarget_bias=1.0, subtarget_spread=0.1)
     rng = np.random.default_rng(1)
@@ -99,7 +99,7 @@ def test_tight_time_limit_never_claims_exact_without_the_goal():
     [({"goal_bias": 1.5}, "goal_bias must be in"), ({"goal_bias": 0.6, "subtarget_bias": 0.6}, "must be <= 1"),
      ({"range": 0.0}, "range must be > 0"), ({"screen_radius": -1.0}, "screen_radius must be > 0")],
 )
-def test_bad_parameters(options, message):
-    setup, _ = scene_setup(load_scene(SCENES / "paper_single_cuboid.yaml"))
+def test_bad_parameters(shipped_scene, options, message):
+    setup, _ = scene_setup(shipped_scene("paper_single_cuboid"))
     with pytest.raises(ValueError, match=message):
         IRRT(setup.getSpaceInformation(), **options)

@@ -70,9 +70,9 @@ def test_sds_solves_paper_scenes_exactly(paper_scene, search):
     assert planner.iterations == run.iterations >= 1
 
 
-def test_plain_scheme_that_collides_returns_its_valid_prefix_as_approximate():
+def test_plain_scheme_that_collides_returns_its_valid_prefix_as_approximate(shipped_scene):
     # Fixed step 0.1 without refinement converges with nodes inside the cuboid (0.35 deep with the default calibration, see the README).
-    scene = load_scene(SCENES / "paper_single_cuboid.yaml")
+    scene = shipped_scene("paper_single_cuboid")
     setup, planner, status, _ = solve(scene, repair=SDSRepair(refinements=0), fallback_planner=None)
     assert status.getStatus() == APPROXIMATE
     assert not setup.haveExactSolutionPath()
@@ -128,10 +128,10 @@ def test_the_default_falls_back_on_rrtconnect_where_the_energy_minimum_collides(
     assert planner.settings()["fallback_planner"] == "RRTConnect"
 
 
-def test_the_fallback_is_not_used_where_the_search_succeeds():
+def test_the_fallback_is_not_used_where_the_search_succeeds(shipped_scene):
     from sds_ompl.planners import make_planner
 
-    scene = load_scene(SCENES / "paper_single_cuboid.yaml")
+    scene = shipped_scene("paper_single_cuboid")
     setup, checker = scene_setup(scene)
     planner = make_planner("sds", setup.getSpaceInformation(), scene)
     setup.setPlanner(planner)
@@ -139,9 +139,9 @@ def test_the_fallback_is_not_used_where_the_search_succeeds():
     assert not planner.last_run.used_fallback and planner.last_run.returned == "search"
 
 
-def test_a_termination_condition_that_fires_ends_the_search():
+def test_a_termination_condition_that_fires_ends_the_search(shipped_scene):
     # How promptly it returns is measured in benchmarks/time_limits.py.
-    scene = load_scene(SCENES / "paper_single_cuboid.yaml")
+    scene = shipped_scene("paper_single_cuboid")
     setup, checker = scene_setup(scene)
     planner = SDS(setup.getSpaceInformation(), scene, search=SDSSearch(step=0.001, max_iterations=1_000_000))
     setup.setPlanner(planner)
@@ -152,8 +152,8 @@ def test_a_termination_condition_that_fires_ends_the_search():
     assert planner.iterations < 1_000_000
 
 
-def test_runs_in_ompl_benchmark_beside_rrt_and_rrtconnect(tmp_path):
-    scene = load_scene(SCENES / "paper_multi_obstacle.yaml")
+def test_runs_in_ompl_benchmark_beside_rrt_and_rrtconnect(shipped_scene, tmp_path):
+    scene = shipped_scene("paper_multi_obstacle")
     setup, checker = scene_setup(scene)
     si = setup.getSpaceInformation()
     benchmark = ot.Benchmark(setup, "sds-beside-rrt")
@@ -177,8 +177,8 @@ def test_runs_in_ompl_benchmark_beside_rrt_and_rrtconnect(tmp_path):
     assert all(run["iterations"] >= 1 and run["invalid_segments"] == 0 for run in planners[0].run_log)
 
 
-def test_clear_resets_and_solves_again():
-    scene = load_scene(SCENES / "paper_multi_obstacle.yaml")
+def test_clear_resets_and_solves_again(shipped_scene):
+    scene = shipped_scene("paper_multi_obstacle")
     setup, planner, status, _ = solve(scene)
     first = path_to_array(setup.getSolutionPath())
     setup.clear()
@@ -187,8 +187,8 @@ def test_clear_resets_and_solves_again():
     np.testing.assert_array_equal(path_to_array(setup.getSolutionPath()), first)  # deterministic
 
 
-def test_the_option_groups_are_replaced_and_the_values_in_force_are_read_only():
-    scene = load_scene(SCENES / "paper_multi_obstacle.yaml")
+def test_the_option_groups_are_replaced_and_the_values_in_force_are_read_only(shipped_scene):
+    scene = shipped_scene("paper_multi_obstacle")
     setup, _ = scene_setup(scene)
     planner = SDS(setup.getSpaceInformation(), scene, energy=SDSEnergy(nodes=60),
                   search=SDSSearch(step=0.05, variable_step=True))
@@ -210,10 +210,10 @@ def test_the_option_groups_are_replaced_and_the_values_in_force_are_read_only():
         SDSEnergy(nodes=2)
 
 
-def test_seed_path():
-    scene = load_scene(SCENES / "paper_single_cuboid.yaml")
+def test_an_initial_path_is_where_the_search_starts(shipped_scene):
+    scene = shipped_scene("paper_single_cuboid")
     seed = np.array([[0, 0, 0], [0, 0, 9], [10, 10, 9], [10, 10, 10]], dtype=float)
-    setup, planner, status, _ = solve(scene, seed_path=seed, repair=SDSRepair(refinements=0))
+    setup, planner, status, _ = solve(scene, initial_path=seed, repair=SDSRepair(refinements=0))
     assert status.getStatus() == EXACT
     assert path_to_array(setup.getSolutionPath())[:, 2].max() > 8  # it went over the top, as seeded
 
@@ -253,16 +253,16 @@ def test_clearance_fallback_in_a_users_own_pipeline():
     assert np.linalg.norm(path - checker.center, axis=1).min() > checker.radius
 
 
-def test_array_path_round_trip():
-    scene = load_scene(SCENES / "paper_single_cuboid.yaml")
+def test_array_path_round_trip(shipped_scene):
+    scene = shipped_scene("paper_single_cuboid")
     setup, _ = scene_setup(scene)
     points = np.random.default_rng(7).uniform(0, 10, (12, 3))
     np.testing.assert_array_equal(path_to_array(array_to_path(setup.getSpaceInformation(), points)), points)
 
 
 @pytest.mark.parametrize("mode", ["weight", "step"])
-def test_a_repaired_run_reports_the_papers_energy_of_its_path(mode):
-    scene = load_scene(SCENES / "paper_single_cuboid.yaml")  # the fixed step's minimum collides here
+def test_a_repaired_run_reports_the_papers_energy_of_its_path(shipped_scene, mode):
+    scene = shipped_scene("paper_single_cuboid")  # the fixed step's minimum collides here
     setup, planner, status, _ = solve(scene, repair=SDSRepair(mode=mode))
     run = planner.last_run
     assert status.getStatus() == EXACT and run.refinements_used >= 1
@@ -274,10 +274,10 @@ def test_a_repaired_run_reports_the_papers_energy_of_its_path(mode):
     assert planner.run_log[-1]["initial_energy"] == pytest.approx(13.18, abs=0.01)
 
 
-def test_coarse_levels_follow_the_node_count_and_the_paper_schemes_have_none():
+def test_coarse_levels_follow_the_node_count_and_the_paper_schemes_have_none(shipped_scene):
     from sds_ompl.planners import make_planner
 
-    scene = load_scene(SCENES / "paper_single_cuboid.yaml")
+    scene = shipped_scene("paper_single_cuboid")
     setup, _ = scene_setup(scene)
     si = setup.getSpaceInformation()
     planner = SDS(si, scene)
@@ -298,8 +298,8 @@ def test_coarse_levels_follow_the_node_count_and_the_paper_schemes_have_none():
         SDSRepair(mode="louder")
 
 
-def test_smoothing_takes_true_false_or_a_scope_and_nothing_else():
-    scene = load_scene(SCENES / "paper_single_cuboid.yaml")
+def test_smoothing_takes_true_false_or_a_scope_and_nothing_else(shipped_scene):
+    scene = shipped_scene("paper_single_cuboid")
     setup, _ = scene_setup(scene)
     si = setup.getSpaceInformation()
     values = (True, False, "run", "path")

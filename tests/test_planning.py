@@ -49,8 +49,8 @@ def test_registry_names_the_paper_schemes(multi):
         make_planner("irrt-x", setup.getSpaceInformation(), multi)
 
 
-def test_sds_step_scales_with_the_scene_length_scale():
-    scene = load_scene(SCENES / "paper_rv2f_cylinder.yaml")  # length_scale 20 (mm per model unit)
+def test_sds_step_scales_with_the_scene_length_scale(shipped_scene):
+    scene = shipped_scene("paper_rv2f_cylinder")  # length_scale 20 (mm per model unit)
     setup, _ = scene_setup(scene)
     si = setup.getSpaceInformation()
     assert make_planner("sds", si, scene).step == pytest.approx(2.0)
@@ -93,9 +93,9 @@ def test_seed_is_set_once_per_process():
     [("sds-reduce-fixed", "approximate"), ("sds-reduce", "exact")],
     ids=["on-fixed-step", "on-variable-step"],
 )
-def test_the_two_readings_of_node_reduction_on_the_single_cuboid(name, expected_status):
+def test_the_two_readings_of_node_reduction_on_the_single_cuboid(shipped_scene, name, expected_status):
     # Table 2 says node reduction avoids the cuboid; only the reading on the variable step does (README).
-    scene = load_scene(SCENES / "paper_single_cuboid.yaml")
+    scene = shipped_scene("paper_single_cuboid")
     report = plan(scene, name, time_limit=1.0)
     assert report["status"] == expected_status
     if expected_status == "exact":

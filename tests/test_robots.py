@@ -260,13 +260,13 @@ def test_the_joint_space_checker_agrees_with_the_link_capsule_distances(arm_scen
     assert agreed == 300
 
 
-def test_sds_plans_in_the_joint_space():
+def test_sds_plans_in_the_joint_space(shipped_scene):
     from ompl import base as ob
 
     from sds_ompl.planners import SDS, path_to_array
     from sds_ompl.robots.joint_space import arm_clearance_fn, joint_space_setup
 
-    scene = load_scene(SCENES / "paper_rv2f_cylinder.yaml")
+    scene = shipped_scene("paper_rv2f_cylinder")
     start, goal = np.radians([-18.4, -12.5, 153.8, 0.0, 38.7, 161.6]), np.radians([23.2, 28.4, 63.1, 0.0, 88.5, 203.2])
     setup, checker = joint_space_setup(ROBOT, scene, start, goal)
     si = setup.getSpaceInformation()

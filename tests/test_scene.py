@@ -44,8 +44,8 @@ def test_every_shipped_scene_loads(path):
     assert not any(obstacle.contains(scene.start)[0] or obstacle.contains(scene.goal)[0] for obstacle in scene.obstacles)
 
 
-def test_units_are_kept_not_converted():
-    scene = load_scene(SCENES / "paper_rv2f_cylinder.yaml")
+def test_units_are_kept_not_converted(shipped_scene):
+    scene = shipped_scene("paper_rv2f_cylinder")
     assert scene.units == "mm"
     np.testing.assert_array_equal(scene.start, [150, -50, 170])
     assert scene.obstacles[0].radius == 20

@@ -248,7 +248,7 @@ def test_a_single_search_run(multi):
     assert planner.iterations == run.iterations == result.iterations >= 1
     assert len(run.energy_history) == run.iterations + 1  # the straight line's row, then one per sweep
     np.testing.assert_array_equal(run.energy_history, result.total_energy)
-    assert run.initial_energy == pytest.approx(10.815, abs=0.01) == run.energy_history[0]
+    assert run.initial_energy == run.energy_history[0] == pytest.approx(10.815, abs=0.01)
     assert run.final_energy == pytest.approx(run.energy_history[-1], rel=1e-12)
     assert run.final_energy == pytest.approx(multi.energy().evaluate(run.path).total_energy, rel=1e-10)
     assert run.unsmoothed_path is None and run.time_split["repairs"] == run.time_split["fallback"] == 0.0

@@ -76,7 +76,7 @@ def test_a_staircase_in_free_space_becomes_one_segment():
     steps = [[1, 1, 1], [2, 1, 1], [2, 2, 1], [2, 2, 2], [5, 5, 5], [9, 9, 9]]
     smoothed = shortcut_keeping_clearance(steps, lambda points: np.full(len(points), np.inf),
                                           lambda starts, ends, thresholds: np.ones(len(starts), dtype=bool),
-                                          lambda points: np.ones(len(points) - 1, dtype=bool))
+                                          lambda points: np.ones(len(points) - 1, dtype=bool), scope="run")
     np.testing.assert_array_equal(smoothed, [[1, 1, 1], [9, 9, 9]])
 
 
@@ -84,7 +84,7 @@ def test_an_invalid_path_is_returned_unchanged():
     path = np.array([[0.0, 0, 0], [1, 0, 0], [2, 0, 0]])
     smoothed = shortcut_keeping_clearance(path, lambda points: np.ones(len(points)),
                                           lambda starts, ends, thresholds: np.ones(len(starts), dtype=bool),
-                                          lambda points: np.array([True, False]))
+                                          lambda points: np.array([True, False]), scope="run")
     np.testing.assert_array_equal(smoothed, path)
 
 

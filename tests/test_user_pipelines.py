@@ -438,8 +438,8 @@ def test_approximate_solutions_are_valid_and_the_refiner_never_worsens_its_seed(
             np.testing.assert_allclose(path[-1], goal)
         if refiner and planner.last_run.seed_path is not None:
             assert status.getStatus() == EXACT
-            seed_energy = planner.path_energy(planner.last_run.seed_path)
-            assert planner.path_energy(path) <= seed_energy + 1e-12
+            seed_energy = planner.total_energy(planner.last_run.seed_path)
+            assert planner.total_energy(path) <= seed_energy + 1e-12
 
 
 # --- the worlds users reported, with their own Python checker (sds_ompl.bench.user_worlds) -------------------

@@ -41,8 +41,7 @@ from ..files import write_points_csv
 from ..planners.base import PythonPlanner
 from ..planners.problem import array_to_path, path_to_array, scene_setup
 from ..planners.registry import make_planner
-from ..query import measure_path, warm_up
-from .supervisor import STATUS_CODES
+from ..query import STATUS_CODES, measure_path, warm_up
 
 if TYPE_CHECKING:
     from collections.abc import Callable, Iterable

@@ -23,9 +23,11 @@ import time
 from collections.abc import Callable, Mapping
 from typing import Any, Literal
 
+from ..query import STATUS_CODES
+
 __all__ = [
     "DEFAULT_GRACE", "SETUP_TIMEOUT", "MEASURE_TIMEOUT", "WorkerProcess", "SceneResult", "supervise_scene",
-    "stop_all_workers", "failed_record", "STATUS_CODES",
+    "stop_all_workers", "failed_record",
     "write_heartbeat", "read_heartbeat", "IDLE", "SOLVING", "MEASURING", "HEARTBEAT_SIZE",
 ]
 
@@ -38,8 +40,6 @@ MEASURE_TIMEOUT = 600.0
 
 #: Seconds between looks at a quiet worker's heartbeat.
 POLL_INTERVAL = 0.1
-#: OMPL's ``PlannerStatus`` codes of the records this module makes.
-STATUS_CODES = {"timeout": 4, "crash": 7}
 
 # The heartbeat: a few bytes of shared memory the worker writes at each phase, so the watch costs the solves
 # nothing (a pipe message at each start made the next solves about 8 % slower, by waking this process).

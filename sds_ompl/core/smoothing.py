@@ -43,7 +43,8 @@ def shortcut_keeping_clearance(
     node_clearance: Callable[[NDArray[np.float64]], NDArray[np.float64]],
     segments_reach: Callable[[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]], NDArray[np.bool_]],
     segments_valid: Callable[[NDArray[np.float64]], NDArray[np.bool_]],
-    scope: str = "run",
+    *,
+    scope: str,
     segment_clearance: Callable[[NDArray[np.float64], NDArray[np.float64]], NDArray[np.float64]] | None = None,
 ) -> NDArray[np.float64]:
     """Shortcut a valid path without lowering its clearance where it is shortcut, or anywhere below its own.
@@ -68,6 +69,7 @@ def shortcut_keeping_clearance(
     segments_valid : callable
         ``(m, n) -> (m - 1,) bool``: which segments of a polyline are valid (the motion validator).
     scope : {"run", "path"}
+        Required: the two rules differ (``SDSSmoothing(scope=True)`` means ``"path"``).
     segment_clearance : callable or None
         ``(starts (k, n), ends (k, n)) -> (k,)``: each segment's minimum distance to the obstacles; needed
         for ``scope="path"`` (asked only for the segments that the node distances cannot rule out).

@@ -17,7 +17,6 @@ Its settings come in four groups (:mod:`sds_ompl.planners.sds_options`):
 """
 
 import collections
-import functools
 import time
 from collections.abc import Callable
 from dataclasses import replace
@@ -38,9 +37,9 @@ from ..geometry.world import ObstacleGeometry
 from .base import PythonPlanner
 from .problem import array_to_path, path_planner_data, segments_valid_function
 from .sds_energy import SDSWarning, bounds_scale, check_obstacle_dimension, search_energy
-from .sds_options import PAPER_STEP, SDSEnergy, SDSRepair, SDSSearch, SDSSmoothing
+from .sds_options import PAPER_STEP, SDSEnergy, SDSRepair, SDSSearch, SDSSmoothing, check_group, core_options, in_force
 from .sds_run import TIME_SPLIT, SDSRun
-from .sds_seeding import DEFAULT_FALLBACK, helper_planner, refine_seed, seed_path
+from .sds_seeding import DEFAULT_FALLBACK, helper_path, helper_planner, refine_seed
 from .validity import space_bounds
 
 __all__ = [
@@ -59,16 +58,6 @@ RUN_LOG_KEPT = 10_000
 #: (``benchmarks/sds_scaling.py``'s, the search alone): culling costs more than the uncut sweep at 12 obstacles
 #: and less from about 48 on; on the paper's scenes (1 and 3 obstacles) more.
 CULL_FROM_OBSTACLES = 16
-
-
-def _check_group(value, kind, name):
-    if not isinstance(value, kind):
-        raise TypeError(f"{name} must be an {kind.__name__}, got {type(value).__name__}")
-
-
-@functools.lru_cache(maxsize=64)
-def _core_options(search: SDSSearch, step: float, coarse_nodes: tuple[int, ...], cull: bool) -> SearchOptions:
-    return search.options(step, coarse_nodes, cull)
 
 
 class SDS(PythonPlanner):
@@ -119,7 +108,7 @@ class SDS(PythonPlanner):
         RRT-Connect, so ``SDS(si)`` is exact wherever RRT-Connect is.
         ``None``: the paper's plain scheme (a search in collision returns the
         valid prefix as an approximate solution).
-    seed_path : (m, n) float or None
+    initial_path : (m, n) float or None
         Initial path instead of the straight start-goal line; resampled to the
         energy's nodes and its end points replaced by the problem's start and
         goal.
@@ -151,7 +140,7 @@ class SDS(PythonPlanner):
         self, si: ob.SpaceInformation, obstacles: Any = None, *, energy: SDSEnergy | None = None,
         search: SDSSearch | None = None, repair: SDSRepair | None = None, smoothing: SDSSmoothing | None = None,
         clearance_fn: Callable | None = None, seed_planner: ob.Planner | None = None,
-        fallback_planner: ob.Planner | str | None = DEFAULT_FALLBACK, seed_path: ArrayLike | None = None,
+        fallback_planner: ob.Planner | str | None = DEFAULT_FALLBACK, initial_path: ArrayLike | None = None,
         name: str = "SDS",
     ) -> None:
         super().__init__(si, name)
@@ -171,7 +160,7 @@ class SDS(PythonPlanner):
         self.smoothing = smoothing or SDSSmoothing()
         self.seed_planner = seed_planner
         self.fallback_planner = helper_planner(si, fallback_planner)
-        self.seed_path = seed_path
+        self.initial_path = initial_path
         self._ready_helpers: set[int] = set()  # ids of seed or fallback planners set up already
         self._warned = False
         self._runs: collections.deque[SDSRun] = collections.deque(maxlen=RUN_LOG_KEPT)
@@ -186,7 +175,7 @@ class SDS(PythonPlanner):
 
     @energy.setter
     def energy(self, value: SDSEnergy) -> None:
-        _check_group(value, SDSEnergy, "energy")
+        check_group(value, SDSEnergy, "energy")
         section = getattr(self._obstacles, "energy_overrides", None)
         overrides = value.overrides()
         if "length_scale" not in overrides and section is None:
@@ -202,7 +191,7 @@ class SDS(PythonPlanner):
 
     @search.setter
     def search(self, value: SDSSearch) -> None:
-        _check_group(value, SDSSearch, "search")
+        check_group(value, SDSSearch, "search")
         self._search = value
 
     @property
@@ -212,7 +201,7 @@ class SDS(PythonPlanner):
 
     @repair.setter
     def repair(self, value: SDSRepair) -> None:
-        _check_group(value, SDSRepair, "repair")
+        check_group(value, SDSRepair, "repair")
         self._repair = value
 
     @property
@@ -222,11 +211,19 @@ class SDS(PythonPlanner):
 
     @smoothing.setter
     def smoothing(self, value: SDSSmoothing) -> None:
-        _check_group(value, SDSSmoothing, "smoothing")
+        check_group(value, SDSSmoothing, "smoothing")
         if value.scope and (self._obstacles is None or isinstance(self._obstacles, PackedObstacles)
                             or self.dimension != 3):
             raise ValueError("smoothing needs obstacles in 3-D: the pass keeps their exact segment distances")
         self._smoothing = value
+
+    temperature = in_force("energy", "temperature")
+    collision_weight = in_force("energy", "collision_weight")
+    nodes = in_force("energy", "nodes")
+    variable_step = in_force("search", "variable_step")
+    node_reduction = in_force("search", "node_reduction")
+    max_iterations = in_force("search", "max_iterations")
+    tolerance = in_force("search", "tolerance")
 
     @property
     def energy_params(self) -> EnergyParams:
@@ -252,12 +249,12 @@ class SDS(PythonPlanner):
     @property
     def search_options(self) -> SearchOptions:
         """SearchOptions: how a search from the straight line runs (seed paths are refined without coarse levels)."""
-        return _core_options(self._search, self.step, self.coarse_nodes, self.cull)
+        return core_options(self._search, self.step, self.coarse_nodes, self.cull)
 
     @property
     def refine_options(self) -> SearchOptions:
-        """SearchOptions: how a seed path (``seed_path``, a seed or fallback planner's) is refined."""
-        return _core_options(self._search, self.step, (), self.cull)
+        """SearchOptions: how a given path (``initial_path``, a seed or fallback planner's) is refined."""
+        return core_options(self._search, self.step, (), self.cull)
 
     @property
     def cull(self) -> bool:
@@ -355,7 +352,7 @@ class SDS(PythonPlanner):
             run.returned = "start"
             return self._add(np.array([query.start]), exact=True)
         should_stop = lambda: bool(ptc())  # noqa: E731
-        seed = seed_path(self, query, ptc, self.seed_planner) if self.seed_planner is not None else None
+        seed = helper_path(self, query, ptc, self.seed_planner) if self.seed_planner is not None else None
         if seed is not None:
             return refine_seed(self, seed, should_stop)
         best = None
@@ -370,7 +367,7 @@ class SDS(PythonPlanner):
         difference, path, exact, results, invalid = best
         if not exact and self.fallback_planner is not None and not should_stop():
             fallback_started = time.perf_counter()
-            seed = seed_path(self, query, ptc, self.fallback_planner)
+            seed = helper_path(self, query, ptc, self.fallback_planner)
             if seed is not None:
                 run.used_fallback = True
                 status = refine_seed(self, seed, should_stop)
@@ -388,8 +385,8 @@ class SDS(PythonPlanner):
     def _search_to(self, start, goal, should_stop):
         """(difference, followable path or None, exact, results, invalid segments) of one search to ``goal``."""
         si, split = self.getSpaceInformation(), self.last_run.time_split
-        if self.seed_path is not None:
-            initial = np.array(self.seed_path, dtype=float)
+        if self.initial_path is not None:
+            initial = np.array(self.initial_path, dtype=float)
             initial[0], initial[-1] = start, goal
             options = self.refine_options
         else:

@@ -6,6 +6,7 @@ not at the first solve.  :func:`sds_keywords` turns the flat names of the comman
 (``step=0.01, refinements=0``) into the groups.
 """
 
+import functools
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, fields, replace
 from typing import Any
@@ -80,7 +81,7 @@ class SDSSearch:
         Coarse-to-fine levels of a search from the straight line (see
         :class:`~sds_ompl.core.search_options.SearchOptions`): ``None`` is one level at a quarter of the
         nodes (25 of 100), none below 20 nodes or with ``node_reduction``; ``()`` none, the paper's schemes.
-        Seed paths (``seed_path``, a seed or fallback planner's) are refined at the full count.
+        Given paths (``initial_path``, a seed or fallback planner's) are refined at the full count.
     max_iterations : int
         Sweep limit.
     tolerance : float
@@ -207,7 +208,7 @@ def sds_keywords(base: Mapping[str, Any] | None = None, **flat: Any) -> dict[str
     **flat
         Settings by their flat names: the fields of :class:`SDSEnergy` and :class:`SDSSearch`,
         ``refinements`` and ``repair`` (:class:`SDSRepair`'s ``mode``), ``smooth`` and ``simplify_seed``
-        (:class:`SDSSmoothing`); any other name (``fallback_planner``, ``seed_planner``, ``seed_path``,
+        (:class:`SDSSmoothing`); any other name (``fallback_planner``, ``seed_planner``, ``initial_path``,
         ``clearance_fn``, ``name``) is passed through.
 
     Returns
@@ -226,3 +227,26 @@ def sds_keywords(base: Mapping[str, Any] | None = None, **flat: Any) -> dict[str
     for group, values in changes.items():
         keywords[group] = replace(keywords.get(group) or _GROUPS[group](), **values)
     return keywords
+
+
+def in_force(group: str, name: str) -> property:
+    """A read-only value in force; assigning it says where the setting lives now (not a silent new attribute)."""
+
+    def read(planner):
+        return getattr(planner.energy_params if group == "energy" else planner.search_options, name)
+
+    def refuse(planner, value):
+        raise AttributeError(f"SDS.{name} is read-only: set planner.{group} = "
+                             f"dataclasses.replace(planner.{group}, {name}={value!r})")
+
+    return property(read, refuse, doc=f"The {name} in force (set it through ``planner.{group}``).")
+
+
+def check_group(value, kind, name):
+    if not isinstance(value, kind):
+        raise TypeError(f"{name} must be an {kind.__name__}, got {type(value).__name__}")
+
+
+@functools.lru_cache(maxsize=64)
+def core_options(search: SDSSearch, step: float, coarse_nodes: tuple[int, ...], cull: bool) -> SearchOptions:
+    return search.options(step, coarse_nodes, cull)

@@ -15,7 +15,7 @@ from ..core.refine import search_with_refinement
 from .problem import path_to_array, segments_valid_function
 from .validity import space_bounds
 
-__all__ = ["DEFAULT_FALLBACK", "helper_planner", "refine_seed", "seed_path"]
+__all__ = ["DEFAULT_FALLBACK", "helper_path", "helper_planner", "refine_seed"]
 
 # ``sds`` below is an sds_ompl.planners.SDS (typed Any: this module sits below it, and importing it back would
 # be a cycle).
@@ -41,7 +41,7 @@ def helper_planner(si: ob.SpaceInformation, planner: ob.Planner | str | None) ->
                      f"class (such as {DEFAULT_FALLBACK!r}) or None, got {planner!r}")
 
 
-def seed_path(sds: Any, query, ptc: ob.PlannerTerminationCondition, planner: ob.Planner):
+def helper_path(sds: Any, query, ptc: ob.PlannerTerminationCondition, planner: ob.Planner):
     """(m, n) float or None: ``planner``'s exact path on ``sds``'s start and goal."""
     si = sds.getSpaceInformation()
     seed_pdef = ob.ProblemDefinition(si)
