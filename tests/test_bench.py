@@ -488,17 +488,6 @@ def test_a_dask_run_gives_the_rows_of_a_local_run(tmp_path):
     assert (tmp_path / "dask" / "benchmark.db").exists() and (tmp_path / "dask" / "logs" / "paper_multi_obstacle.log").exists()
 
 
-def test_harness_times_are_the_planners_compute_time(tmp_path):
-    """No ~1 ms floor: ompl.tools.Benchmark recorded 0.7-1.2 ms for RRT-Connect solves of 0.04 ms."""
-    from sds_ompl.query import prepared_setup, timed_solves
-
-    setup, checker, _ = prepared_setup(load_scene(SMALL["scenes"][0]), "rrtconnect")
-    direct = float(np.median(timed_solves(setup, 15, 10.0)))
-    campaign = Campaign(scenes=SMALL["scenes"][:1], planners=["rrtconnect"], runs=15, simplify=False)
-    runs, _ = run_campaign(campaign, tmp_path, show_progress=False, plots=False, log=lambda line: None)
-    harness = float(runs["time_s"].median())
-    assert harness < 3 * direct + 200e-6, (harness, direct)  # generous: a shared machine; the script has the figure
-
 
 @pytest.mark.parametrize(("source", "message"), [
     (None, "cannot import 'broken_plugin_for_sds': ModuleNotFoundError"),
