@@ -4,6 +4,8 @@ repo_url: ""
 docs_dir: docs
 site_dir: site
 strict: true
+exclude_docs: |
+  hooks.py
 
 theme:
   name: material
@@ -22,6 +24,7 @@ nav:
       - Using SDS in your OMPL code: ompl-usage.md
       - The benchmark: benchmark.md
       - The RV-2F-D arm: arm.md
+      - Viewer and report: viz.md
   - How it works:
       - The energy model: energy.md
       - Collision and clearance: clearance.md
@@ -43,6 +46,7 @@ nav:
       - planners: api/planners.md
       - robots: api/robots.md
       - query: api/query.md
+      - viz: api/viz.md
       - bench: api/bench.md
 
 markdown_extensions:
@@ -54,6 +58,9 @@ markdown_extensions:
   - pymdownx.snippets:
       base_path: [docs]
       check_paths: true
+
+hooks:
+  - docs/hooks.py
 
 plugins:
   - search
@@ -70,3 +77,6 @@ plugins:
             filters: ["!^_"]
             show_if_no_docstring: false
             merge_init_into_class: true
+            docstring_section_style: list
+            separate_signature: true
+            show_signature_annotations: true

@@ -4,7 +4,7 @@ Prints (and writes as CSV under --out):
 
 1. the median time of ``SimpleSetup.solve`` per SDS scheme and paper scene,
    beside RRT-Connect with the same validity checker measured in the same run
-   (the 1 ms target of issue 3 is for fixed step 0.1 on the single cuboid);
+   (the 1 ms target is for fixed step 0.1 on the single cuboid);
 2. the time of one full sweep against the node count (50 to 2000);
 3. the time of one full sweep against the obstacle count (1 to 200 random boxes).
 
@@ -169,7 +169,7 @@ def main(argv=None):
     solves.print()
     target = schemes.query("scene == 'paper_single_cuboid' and planner == 'SDS fixed 0.1'")["median_ms"].iloc[0]
     goals = ResultTable("sds_speed_goals", ["goal", "target", "result", "met"])
-    goals.add("1 ms (issue 3)", "SDS fixed 0.1 on paper_single_cuboid <= 1 ms",
+    goals.add("fixed step 0.1 in 1 ms", "SDS fixed 0.1 on paper_single_cuboid <= 1 ms",
               f"{target:.3f} ms" + ("" if target <= 1.0 else f", missed by {target - 1.0:.3f} ms"),
               "met" if target <= 1.0 else "NOT met")
     print()

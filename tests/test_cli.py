@@ -312,6 +312,13 @@ BAD_INPUTS = [
     ("bench: unknown planner", ["bench", CUBOID, "--planners", "nope", "--out", "{folder}/out"]),
     ("bench: zero runs", ["bench", CUBOID, "--runs", "0", "--out", "{folder}/out"]),
     ("bench: out is a file", ["bench", CUBOID, "--runs", "1", "--planners", "rrt", "--out", "{a_file}"]),
+    ("view: missing path file", ["view", CUBOID, "{missing}", "--out", "{folder}/v.html"]),
+    ("view: short CSV row", ["view", CUBOID, "{bad_csv}", "--out", "{folder}/v.html"]),
+    ("view: arm without a robot", ["view", CUBOID, "{good_csv}", "--arm", "--out", "{folder}/v.html"]),
+    ("view: out in no folder", ["view", CUBOID, "--out", "{folder}/no/v.html"]),
+    ("view: no out", ["view", CUBOID]),
+    ("report: not a folder", ["report", "{a_file}"]),
+    ("report: a folder with no campaign", ["report", "{folder}"]),
 ]
 
 

@@ -20,8 +20,10 @@ ALLOWED = {
     "planners": {"core", "geometry", "scene", "planners"},
     "robots": {"core", "geometry", "scene", "planners", "robots"},
     "query": {"core", "geometry", "scene", "planners", "robots", "query"},
-    "bench": {"core", "geometry", "scene", "planners", "robots", "query", "bench", "errors", "files", "shutdown"},
-    "cli": {"core", "geometry", "scene", "planners", "robots", "query", "bench", "cli", "errors", "files", "shutdown"},
+    "viz": {"core", "geometry", "scene", "robots", "viz", "errors", "files"},
+    "bench": {"core", "geometry", "scene", "planners", "robots", "query", "viz", "bench", "errors", "files", "shutdown"},
+    "cli": {"core", "geometry", "scene", "planners", "robots", "query", "viz", "bench", "cli", "errors", "files",
+            "shutdown"},
     "__init__": {"core", "geometry", "scene", "planners", "errors"},
 }
 #: Third-party packages each part must not import, at any depth of the module (late imports included).
@@ -30,6 +32,7 @@ FORBIDDEN = {
     "geometry": {"ompl"},
     "scene": {"ompl", "fcl"},
     "robots": {"fcl"},
+    "viz": {"ompl", "fcl"},
 }
 
 
@@ -100,7 +103,8 @@ def test_no_import_cycles_between_modules():
             visit(node, [])
 
 
-@pytest.mark.parametrize("module", ["sds_ompl.core", "sds_ompl.core.search", "sds_ompl", "sds_ompl.geometry"])
+@pytest.mark.parametrize("module", ["sds_ompl.core", "sds_ompl.core.search", "sds_ompl", "sds_ompl.geometry",
+                                    "sds_ompl.viz"])
 def test_the_core_and_the_package_import_without_ompl_or_fcl(module):
     program = (
         f"import sys, {module}\n"

@@ -23,7 +23,7 @@ __all__ = ["CampaignFolderError", "TOOL_OUTPUTS", "prepare_folder", "environment
 #: Every file or folder the harness and the main job write into a campaign folder.
 TOOL_OUTPUTS = (
     "campaign.json", "environment.json", "runs.csv", "summary.csv", "benchmark.db", ".benchmark.db.tmp",
-    "logs", "parts", "paths", "plots", "paper_tables.md", "paper_tables.csv", "paper_table3.csv",
+    "logs", "parts", "paths", "plots", "report.html", "paper_tables.md", "paper_tables.csv", "paper_table3.csv",
     "arm_section4.csv", "paper_rv2f_cylinder_sds.prg", "paper_rv2f_cylinder_sds_trajectory.csv",
     *(f"{table}.{suffix}" for table in ("paper_tables_straight_line", "paper_tables_table12", "paper_tables_table3",
                                         "paper_tables_claims", "arm_section4_planners") for suffix in ("csv", "md")),

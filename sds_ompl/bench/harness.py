@@ -113,6 +113,7 @@ def run_campaign(
     scheduler: str | None = None,
     plots: bool = True,
     log: Callable[[str], Any] = print,
+    report: bool | None = None,
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Run a campaign and write every output (see the module text).
 
@@ -138,6 +139,9 @@ def run_campaign(
         which writes the logs, the tables and the database.  Needs the ``dist`` extra.
     plots : bool
         Write the PNG plots.
+    report : bool or None
+        Write ``report.html`` (:func:`sds_ompl.viz.report.write_report`: the campaign in one page, with its
+        interactive plots and 3-D views); ``None``: whenever ``plots`` is on.
     log : callable
         Receives one line per finished or skipped scene, and one per run that hung or crashed.
 
@@ -155,13 +159,14 @@ def run_campaign(
     client = _dask_client(scheduler) if scheduler is not None else None  # unreachable: refused before any file
     try:
         return _run_campaign(campaign, scenes, out_dir, config, resume, jobs, show_progress, overwrite, client,
-                             plots, log)
+                             plots, log, plots if report is None else report)
     finally:
         if client is not None:
             client.close()
 
 
-def _run_campaign(campaign, scenes, out_dir, config, resume, jobs, show_progress, overwrite, client, plots, log):
+def _run_campaign(campaign, scenes, out_dir, config, resume, jobs, show_progress, overwrite, client, plots, log,
+                  report):
     prepare_folder(out_dir, {**config, "scenes": [scene.name for scene in scenes]}, resume=resume,
                    overwrite=overwrite)
     write_environment(out_dir, campaign.seed)
@@ -206,4 +211,11 @@ def _run_campaign(campaign, scenes, out_dir, config, resume, jobs, show_progress
             write_plots(runs, scenes, out_dir)
         except Exception as error:
             log(f"plots: not written ({type(error).__name__}: {error})")
+    if report and len(runs):
+        from ..viz.report import write_report  # noqa: PLC0415 - plotly loads only when a report is written
+
+        try:
+            write_report(out_dir, scene_files=campaign.scenes)
+        except Exception as error:
+            log(f"report: not written ({type(error).__name__}: {error})")
     return runs, summary

@@ -40,10 +40,12 @@ from .commands import (
     _cmd_clearance,
     _cmd_energy,
     _cmd_plan,
+    _cmd_report,
     _cmd_scene_check,
     _cmd_scene_import,
     _cmd_scene_random,
     _cmd_scene_world,
+    _cmd_view,
 )
 
 __all__ = ["main", "build_parser", "console_main"]
@@ -193,7 +195,24 @@ def build_parser() -> argparse.ArgumentParser:
                        help="run the scenes on a dask.distributed cluster (tcp://host:8786; the dist extra)")
     bench.add_argument("--overwrite", action="store_true",
                        help="replace the campaign in DIR (removes what the tool wrote there, nothing else)")
+    bench.add_argument("--no-report", action="store_true",
+                       help="do not write report.html (the campaign in one page, interactive; plotly)")
     bench.set_defaults(handler=_cmd_bench)
+
+    view = commands.add_parser("view", help="a scene and its paths in 3-D, one self-contained HTML file")
+    view.add_argument("scene", metavar="SCENE")
+    view.add_argument("paths", nargs="*", metavar="PATH.csv", help="paths (x,y,z), each labelled by its file name")
+    view.add_argument("--arm", action="store_true", help="the scene's robot follows the first path (a slider)")
+    view.add_argument("--out", required=True, metavar="FILE.html", help="the page to write")
+    view.set_defaults(handler=_cmd_view)
+
+    report = commands.add_parser("report", help="a campaign folder in one HTML page: tables, plots, 3-D views")
+    report.add_argument("results", metavar="RESULTS", help="a campaign folder (sds-ompl bench --out)")
+    report.add_argument("--out", default=None, metavar="FILE.html", help="the page (default RESULTS/report.html)")
+    report.add_argument("--scenes", nargs="+", default=None, metavar="SCENE",
+                        help="the campaign's scene files, for its 3-D views (default: looked for by name in "
+                             "RESULTS, RESULTS/scenes and ./scenes)")
+    report.set_defaults(handler=_cmd_report)
     return parser
 
 

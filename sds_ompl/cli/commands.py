@@ -214,6 +214,35 @@ def _cmd_clearance(args):
     return 0
 
 
+def _cmd_view(args):
+    from ..viz.html import view_scene  # noqa: PLC0415 - plotly loads only for the commands that draw
+
+    _check_output_file(args.out)
+    out = view_scene(args.scene, args.paths, arm=args.arm, out=args.out)
+    print(f"wrote {out} ({out.stat().st_size / 1e6:.1f} MB; opens offline in a browser)")
+    return 0
+
+
+def _cmd_report(args):
+    from ..viz.report import write_report  # noqa: PLC0415 - plotly loads only for the commands that draw
+
+    if not Path(args.results).is_dir():
+        raise InputError(args.results, "", "not a folder: name a campaign folder (sds-ompl bench --out)")
+    out = Path(args.out) if args.out is not None else Path(args.results) / "report.html"
+    _check_output_file(out)
+    written = write_report(args.results, out, scene_files=args.scenes or None)
+    print(f"wrote {written} ({written.stat().st_size / 1e6:.1f} MB; opens offline in a browser)")
+    return 0
+
+
+def _check_output_file(out):
+    folder = Path(out).parent
+    if not folder.is_dir():
+        raise InputError(str(out), "", f"the folder {folder} does not exist")
+    if Path(out).is_dir():
+        raise InputError(str(out), "", "is a folder: name the HTML file to write")
+
+
 def _cmd_scene_random(args):
     from ..scene.random_scenes import write_random_scene  # noqa: PLC0415 - only this command writes scenes
 
@@ -305,7 +334,7 @@ def _cmd_bench(args):
     try:
         runs, summary = run_campaign(
             campaign, args.out, resume=args.resume, overwrite=args.overwrite, jobs=args.jobs, show_progress=True,
-            log=lambda line: print(line, file=sys.stderr), scheduler=args.scheduler,
+            log=lambda line: print(line, file=sys.stderr), scheduler=args.scheduler, report=not args.no_report,
         )
     except CampaignFolderError as error:
         raise InputError(args.out, "", str(error).removeprefix(f"{args.out} ")) from None
@@ -318,7 +347,8 @@ def _cmd_bench(args):
                "iterations_median", "path_length_median", "min_clearance_median"]
     if len(summary):
         print(summary[columns].to_string(index=False, float_format=lambda v: f"{v:.4g}"))
-    print(f"wrote {args.out}/runs.csv, summary.csv, benchmark.db, logs/, paths/, plots/")
+    print(f"wrote {args.out}/runs.csv, summary.csv, benchmark.db, logs/, paths/, plots/"
+          + ("" if args.no_report else ", report.html"))
     return 0
 
 

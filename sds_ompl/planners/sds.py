@@ -1,25 +1,18 @@
 """SDS as an ``ompl.base.Planner``: a thin adapter over the OMPL-free core.
 
-The planner reads the start and goals from the problem definition, runs
-:func:`sds_ompl.core.refine.search_with_refinement` with OMPL's termination
-condition and the space information's segment checks, and returns only a
-path that can be followed: the whole path as an exact solution when every
-segment passes the motion validator and its end satisfies the goal, else
-the valid part from the start up to the first invalid segment as an
-approximate solution (OMPL's meaning: valid, short of the goal), else no
-solution.  What the solve did, the full search included, is the planner's
-:attr:`SDS.last_run` (:class:`~sds_ompl.planners.sds_run.SDSRun`).
-
-Its settings come in four groups (:mod:`sds_ompl.planners.sds_options`):
-:class:`SDSEnergy`, :class:`SDSSearch`, :class:`SDSRepair` and
-:class:`SDSSmoothing`; the seed and fallback planners are in
-:mod:`sds_ompl.planners.sds_seeding`.
+It reads the start and goals from the problem definition, runs :func:`sds_ompl.core.refine.search_with_refinement`
+with OMPL's termination condition and the space information's segment checks, and returns only a path that can
+be followed: the whole path as an exact solution when every segment passes the motion validator and its end
+satisfies the goal, else the valid part from the start up to the first invalid segment as an approximate
+solution (OMPL's meaning: valid, short of the goal), else none.  What a solve did is :attr:`SDS.last_run`.
+Its settings (:mod:`~sds_ompl.planners.sds_options`), run record (:mod:`~sds_ompl.planners.sds_run`), energy
+sources (:mod:`~sds_ompl.planners.sds_energy`) and seed and fallback planners
+(:mod:`~sds_ompl.planners.sds_seeding`) have their own modules.
 """
 
 import collections
 import time
 from collections.abc import Callable
-from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -30,14 +23,24 @@ from ..core.clearance_energy import clearance_energy
 from ..core.energy import EnergyParams, ObstacleEnergy, PackedObstacles, path_energy
 from ..core.paths import resample_path, straight_line
 from ..core.refine import search_with_refinement
-from ..core.search import SearchOptions, six_direction_search
+from ..core.search import SearchOptions
 from ..core.smoothing import shortcut_keeping_clearance
 from ..geometry.clearance import point_distances, segment_distances, segments_reach
 from ..geometry.world import ObstacleGeometry
 from .base import PythonPlanner
 from .problem import array_to_path, path_planner_data, segments_valid_function
-from .sds_energy import SDSWarning, bounds_scale, check_obstacle_dimension, search_energy
-from .sds_options import PAPER_STEP, SDSEnergy, SDSRepair, SDSSearch, SDSSmoothing, check_group, core_options, in_force
+from .sds_energy import SDSWarning, bounds_scale, check_obstacle_dimension, search_energy, warm_kernels
+from .sds_options import (
+    PAPER_STEP,
+    SDSEnergy,
+    SDSRepair,
+    SDSSearch,
+    SDSSmoothing,
+    add_moved_settings,
+    check_group,
+    core_options,
+    misplaced_settings,
+)
 from .sds_run import TIME_SPLIT, SDSRun
 from .sds_seeding import DEFAULT_FALLBACK, helper_path, helper_planner, refine_seed
 from .validity import space_bounds
@@ -60,6 +63,7 @@ RUN_LOG_KEPT = 10_000
 CULL_FROM_OBSTACLES = 16
 
 
+@add_moved_settings
 class SDS(PythonPlanner):
     """Six-Direction Search (Li et al., Sensors 2024) as an OMPL geometric planner.
 
@@ -141,8 +145,10 @@ class SDS(PythonPlanner):
         search: SDSSearch | None = None, repair: SDSRepair | None = None, smoothing: SDSSmoothing | None = None,
         clearance_fn: Callable | None = None, seed_planner: ob.Planner | None = None,
         fallback_planner: ob.Planner | str | None = DEFAULT_FALLBACK, initial_path: ArrayLike | None = None,
-        name: str = "SDS",
+        name: str = "SDS", **misplaced: Any,
     ) -> None:
+        if misplaced:  # the flat settings of earlier versions: say which group each is in now
+            raise misplaced_settings(misplaced)
         super().__init__(si, name)
         if obstacles is not None and clearance_fn is not None:
             raise ValueError("give SDS either obstacles or a clearance_fn, not both")
@@ -159,7 +165,7 @@ class SDS(PythonPlanner):
         self.repair = repair or SDSRepair()
         self.smoothing = smoothing or SDSSmoothing()
         self.seed_planner = seed_planner
-        self.fallback_planner = helper_planner(si, fallback_planner)
+        self.fallback_planner = fallback_planner
         self.initial_path = initial_path
         self._ready_helpers: set[int] = set()  # ids of seed or fallback planners set up already
         self._warned = False
@@ -205,6 +211,27 @@ class SDS(PythonPlanner):
         self._repair = value
 
     @property
+    def seed_planner(self) -> ob.Planner | None:
+        """ompl.base.Planner or None: the planner whose path SDS refines (SDS as a refiner)."""
+        return self._seed_planner
+
+    @seed_planner.setter
+    def seed_planner(self, value: ob.Planner | None) -> None:
+        if value is not None and not isinstance(value, ob.Planner):
+            raise TypeError(f"seed_planner must be an ompl.base.Planner or None, got {type(value).__name__}")
+        self._seed_planner = value
+
+    @property
+    def fallback_planner(self) -> ob.Planner | None:
+        """ompl.base.Planner or None: the planner whose path SDS refines when its own search fails; assigning a
+        string builds that ``ompl.geometric`` class, as the constructor does."""
+        return self._fallback_planner
+
+    @fallback_planner.setter
+    def fallback_planner(self, value: ob.Planner | str | None) -> None:
+        self._fallback_planner = helper_planner(self.getSpaceInformation(), value)
+
+    @property
     def smoothing(self) -> SDSSmoothing:
         """SDSSmoothing: the smoothing settings."""
         return self._smoothing
@@ -216,14 +243,6 @@ class SDS(PythonPlanner):
                             or self.dimension != 3):
             raise ValueError("smoothing needs obstacles in 3-D: the pass keeps their exact segment distances")
         self._smoothing = value
-
-    temperature = in_force("energy", "temperature")
-    collision_weight = in_force("energy", "collision_weight")
-    nodes = in_force("energy", "nodes")
-    variable_step = in_force("search", "variable_step")
-    node_reduction = in_force("search", "node_reduction")
-    max_iterations = in_force("search", "max_iterations")
-    tolerance = in_force("search", "tolerance")
 
     @property
     def energy_params(self) -> EnergyParams:
@@ -300,14 +319,7 @@ class SDS(PythonPlanner):
         super().setup()
         energy = self._energy()
         if self._kernels_run_on is not energy:
-            # numba loads a kernel from its disk cache at its first call, and its first kernel in a process
-            # loads numba's typing machinery too (0.3-0.7 s in all): here, not in the first solve's time
-            low, high = space_bounds(self.getSpaceInformation())
-            line = straight_line(np.where(np.isfinite(low), low, 0.0), np.where(np.isfinite(high), high, 1.0), 8)
-            resample_path(line, 3)  # every search resamples
-            if isinstance(energy, PackedObstacles) and energy.dimension == 3:
-                six_direction_search(line, energy, replace(self._params, nodes=8),
-                                     replace(self.search_options, coarse_nodes=(), max_iterations=1))
+            warm_kernels(self, energy)
             self._kernels_run_on = energy
 
     def _energy(self):
@@ -480,16 +492,8 @@ class SDS(PythonPlanner):
 
     def graph_size(self) -> tuple[int, int]:
         """(vertices, edges) of the returned path as a chain (see :meth:`planner_data`)."""
-        path = None if self.last_run is None else self.last_run.path
-        vertices = 0 if path is None else len(path)
-        return vertices, max(0, vertices - 1)
+        return (0, 0) if self.last_run is None else self.last_run.graph_size()
 
     def run_report(self) -> dict[str, Any]:
         """dict: ``returned``, ``fallback``, and the search's own ``initial_energy`` and ``final_energy``."""
-        run = self.last_run
-        if run is None:
-            return {}
-        report: dict[str, Any] = {"returned": run.returned, "fallback": bool(run.used_fallback)}
-        if run.results:  # the search's energies, from the path it started from (the seed planner's for a refiner)
-            report.update(initial_energy=run.initial_energy, final_energy=run.final_energy)
-        return report
+        return {} if self.last_run is None else self.last_run.report()

@@ -2,6 +2,7 @@
 validity checker's ``clearance()`` (slow: one Python call a point), each made once and kept."""
 
 import warnings
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -9,11 +10,14 @@ from ompl import base as ob
 
 from ..core.clearance_energy import clearance_energy
 from ..core.energy import PackedObstacles
+from ..core.paths import resample_path, straight_line
+from ..core.search import six_direction_search
+from ..geometry.clearance import point_distances, segment_distances, segments_reach
 from ..geometry.primitives import obstacle_dimension
-from .problem import set_state
-from .validity import space_bounds
+from .problem import segments_valid_function, set_state
+from .validity import ExactMotionValidator, space_bounds
 
-__all__ = ["SDSWarning", "bounds_scale", "check_obstacle_dimension", "search_energy"]
+__all__ = ["SDSWarning", "bounds_scale", "check_obstacle_dimension", "search_energy", "warm_kernels"]
 
 # ``sds`` below is an sds_ompl.planners.SDS (typed Any: this module sits below it).
 
@@ -89,3 +93,31 @@ def check_obstacle_dimension(obstacles: Any, dimension: int) -> None:
         found = obstacle_dimension(obstacles, default=dimension)
     if found != dimension:
         raise ValueError(f"the obstacles are {found}-D but the state space is {dimension}-D")
+
+
+def warm_kernels(sds: Any, energy) -> None:
+    """Load (or, the first time after an install, compile) every compiled kernel a solve of ``sds`` calls:
+    numba loads a kernel from its disk cache at its first call, and its first kernel in a process loads numba's
+    typing machinery too, so without this the first solve would spend that inside its termination condition.
+
+    The search's (uncut, or culled where culling is in force) on a short line between the bounds' corners, the
+    motion validator's batch segment check, and with smoothing the clearance kernels; nothing of the problem is
+    searched.
+    """
+    si = sds.getSpaceInformation()
+    low, high = space_bounds(si)
+    line = straight_line(np.where(np.isfinite(low), low, 0.0), np.where(np.isfinite(high), high, 1.0), 8)
+    resample_path(line, 3)  # every search resamples
+    if isinstance(energy, PackedObstacles) and energy.dimension == 3:
+        params = replace(sds.energy_params, nodes=8)
+        six_direction_search(line, energy, params, replace(sds.search_options, coarse_nodes=(), max_iterations=1))
+        for level in sds.coarse_nodes:  # each level's network (its weight differs) and its arrays' sizes
+            six_direction_search(resample_path(line, level), energy, replace(params, nodes=level),
+                                 replace(sds.search_options, coarse_nodes=(), max_iterations=1))
+    if isinstance(si.getMotionValidator(), ExactMotionValidator):  # a user's Python validator has no kernels
+        segments_valid_function(si)(line)
+    if sds.smoothing.scope:
+        world = sds._obstacle_geometry().clearance
+        point_distances(world, line)
+        segment_distances(world, line[:-1], line[1:])
+        segments_reach(world, line[:-1], line[1:], np.zeros(len(line) - 1))

@@ -7,6 +7,7 @@ not at the first solve.  :func:`sds_keywords` turns the flat names of the comman
 """
 
 import functools
+import operator
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, fields, replace
 from typing import Any
@@ -229,17 +230,52 @@ def sds_keywords(base: Mapping[str, Any] | None = None, **flat: Any) -> dict[str
     return keywords
 
 
-def in_force(group: str, name: str) -> property:
-    """A read-only value in force; assigning it says where the setting lives now (not a silent new attribute)."""
-
-    def read(planner):
-        return getattr(planner.energy_params if group == "energy" else planner.search_options, name)
+def _moved(name: str, read) -> property:
+    """A read-only value in force; assigning it says where the setting lives now (never a silent new attribute)."""
+    group, field = _FLAT[name]
 
     def refuse(planner, value):
         raise AttributeError(f"SDS.{name} is read-only: set planner.{group} = "
-                             f"dataclasses.replace(planner.{group}, {name}={value!r})")
+                             f"dataclasses.replace(planner.{group}, {field}={value!r})")
 
     return property(read, refuse, doc=f"The {name} in force (set it through ``planner.{group}``).")
+
+
+#: The old flat settings of ``SDS``, read in force; each refuses assignment with where the setting lives now.
+_MOVED = {
+    **{name: operator.attrgetter(f"energy_params.{name}")
+       for name in ("temperature", "collision_weight", "nodes", "sphere_exponent", "length_scale")},
+    **{name: operator.attrgetter(f"search_options.{name}")
+       for name in ("variable_step", "node_reduction", "max_iterations", "tolerance", "node_order")},
+    "step_floor": operator.attrgetter("search_options.floor"),
+    "model_step": operator.attrgetter("search.model_step"),
+    "refinements": operator.attrgetter("repair.refinements"),
+    "smooth": operator.attrgetter("smoothing.scope"),
+    "simplify_seed": operator.attrgetter("smoothing.simplify_seed"),
+}
+
+
+def add_moved_settings(cls):
+    """Give ``cls`` (SDS) the old flat settings as :func:`_moved` properties, its own computed ``step``,
+    ``coarse_nodes`` and ``cull`` included; returns ``cls``."""
+    for name, read in _MOVED.items():
+        setattr(cls, name, _moved(name, read))
+    for name in ("step", "coarse_nodes", "cull"):
+        setattr(cls, name, _moved(name, getattr(cls, name).fget))
+    return cls
+
+
+def misplaced_settings(names) -> TypeError:
+    """The error for flat settings given to ``SDS(...)``: which group each belongs to."""
+    parts = []
+    for name in names:
+        if name in _FLAT:
+            group, field = _FLAT[name]
+            parts.append(f"{name} is {_GROUPS[group].__name__}({field}=...), passed as {group}=")
+        else:
+            parts.append(f"{name} is not a setting of SDS")
+    return TypeError("SDS takes its settings in four groups (energy, search, repair, smoothing): " + "; ".join(parts)
+                     + "; or SDS(si, obstacles, **sds_keywords(name=value, ...)) maps flat names onto the groups")
 
 
 def check_group(value, kind, name):

@@ -102,6 +102,19 @@ class SDSRun:
         length, collision, _ = result.final_energies
         return float(length + self.collision_weight * collision)
 
+    def graph_size(self) -> tuple[int, int]:
+        """(vertices, edges) of the returned path as a chain."""
+        vertices = 0 if self.path is None else len(self.path)
+        return vertices, max(0, vertices - 1)
+
+    def report(self) -> dict[str, Any]:
+        """dict: ``returned``, ``fallback``, and with a search the search's own ``initial_energy`` and
+        ``final_energy`` (from the path it started from: the seed planner's for a refiner)."""
+        report: dict[str, Any] = {"returned": self.returned, "fallback": bool(self.used_fallback)}
+        if self.results:
+            report.update(initial_energy=self.initial_energy, final_energy=self.final_energy)
+        return report
+
     def summary(self) -> dict[str, Any]:
         """dict: what ``SDS.run_log`` keeps of the run (its energies are evaluated when asked for)."""
         result = self.result
