@@ -30,8 +30,10 @@ def _commit() -> str:
     try:
         head = subprocess.run(["git", "-C", str(root), "rev-parse", "--short=10", "HEAD"], capture_output=True,
                               text=True, timeout=10, check=False)
-        changes = subprocess.run(["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
-                                 capture_output=True, text=True, timeout=10, check=False)
+        # the tables being published are not changes of the code that measured them
+        changes = subprocess.run(["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no", "--",
+                                  ".", ":(exclude)docs/results"], capture_output=True, text=True, timeout=10,
+                                 check=False)
     except (OSError, subprocess.SubprocessError):
         return "unknown"
     if head.returncode != 0:

@@ -106,14 +106,14 @@ def warm_kernels(sds: Any, energy) -> None:
     """
     si = sds.getSpaceInformation()
     low, high = space_bounds(si)
-    line = straight_line(np.where(np.isfinite(low), low, 0.0), np.where(np.isfinite(high), high, 1.0), 8)
+    corners = np.where(np.isfinite(low), low, 0.0), np.where(np.isfinite(high), high, 1.0)
+    line = straight_line(*corners, 8)
     resample_path(line, 3)  # every search resamples
     if isinstance(energy, PackedObstacles) and energy.dimension == 3:
-        params = replace(sds.energy_params, nodes=8)
-        six_direction_search(line, energy, params, replace(sds.search_options, coarse_nodes=(), max_iterations=1))
-        for level in sds.coarse_nodes:  # each level's network (its weight differs) and its arrays' sizes
-            six_direction_search(resample_path(line, level), energy, replace(params, nodes=level),
-                                 replace(sds.search_options, coarse_nodes=(), max_iterations=1))
+        # One sweep of each level at the real node counts and steps: the culled sweep keeps its arrays per
+        # network, step and node count, and allocating them at a thousand obstacles costs milliseconds.
+        six_direction_search(straight_line(*corners, sds.energy_params.nodes), energy, sds.energy_params,
+                             replace(sds.search_options, max_iterations=1))
     if isinstance(si.getMotionValidator(), ExactMotionValidator):  # a user's Python validator has no kernels
         segments_valid_function(si)(line)
     if sds.smoothing.scope:
