@@ -210,7 +210,7 @@ def report(table, schemes, suite):
               ", ".join(f"{value:.3f}x" for value in table.length_ratio),
               verdict(bool((table.length_ratio <= 1.05).all())))
     if suite is not None:
-        goals.add("4. the paper's scale", "sds_vs_peers suite median <= 1x", f"{suite:.2f}x", verdict(suite <= 1.0))
+        goals.add("4. the paper's scale", "sds_vs_peers suite median <= 1x (its own run of the suite, --runs a scene)", f"{suite:.2f}x", verdict(suite <= 1.0))
     ties = "".join(f"; {row.scheme} on {row.scene}: {row.culled_sweeps} sweeps (uncut {row.sweeps}), nodes apart "
                    f"by at most {row.largest_difference:.3g} (a tie within rounding)"
                    for row in schemes[~schemes.same_path].itertuples())
