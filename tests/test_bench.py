@@ -394,7 +394,10 @@ def test_ctrl_c_stops_at_once_with_130_and_the_folder_resumes(tmp_path):
     scenes = [str(SCENES / "paper_single_cuboid.yaml"), str(SCENES / "paper_multi_obstacle.yaml")]
     command = [sys.executable, "-c", "from sds_ompl.cli import console_main; console_main()", "bench", *scenes,
                "--planners", "rrtstar", "--runs", "3", "--time-limit", "0.5", "--no-simplify", "--out", str(tmp_path)]
-    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # Ctrl-C's default action in the child even where this process was started with SIGINT ignored (a
+    # background job of a non-interactive shell), which the child would inherit and so never see the signal
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 120
     while not (tmp_path / "parts" / "paper_single_cuboid.csv").exists() and time.monotonic() < deadline:
         time.sleep(0.02)
