@@ -128,6 +128,43 @@ def test_culled_sweep_takes_the_uncut_sweeps_moves(scene_name, coarse):
         assert counts.evaluations == counts.first_tier + counts.later_tiers + counts.full
 
 
+@pytest.mark.parametrize("anchors_a_call", [1, 3])
+def test_a_culled_sweep_left_part_of_the_way_goes_on_as_if_it_had_not_stopped(anchors_a_call, monkeypatch):
+    """Under a termination condition a culled call anchors a bounded number of nodes, then returns mid-sweep
+    (so that a first sweep at a thousand obstacles cannot outlast a limit of milliseconds); the next call
+    continues that sweep: the same moves, sweep count and history as one uninterrupted call."""
+    import sds_ompl.core.compiled_sweep as compiled
+
+    calls = []
+    real_run = compiled.run_culled
+
+    def counting_run(*arguments):
+        calls.append(arguments[-1])
+        return real_run(*arguments)
+
+    monkeypatch.setattr(compiled, "run_culled", counting_run)
+    monkeypatch.setattr(compiled, "_FIRST_ANCHORS", anchors_a_call)
+    monkeypatch.setattr(compiled, "_SECONDS_PER_ANCHOR", {})
+    monkeypatch.setattr(compiled, "_POLL_SECONDS", 0.0)  # every later call: one anchor
+    for seed in range(2):
+        scene = _dense_scene(240, seed)
+        params = scene.energy_params()
+        packed = scene.geometry.energy_obstacles(params.length_scale)
+        line = straight_line(scene.start, scene.goal, params.nodes)
+        options = SearchOptions(step=0.1, coarse_nodes=(25,), cull=True)
+        whole = six_direction_search(line, packed, params, options, bounds=(scene.low, scene.high))
+        unlimited_calls = len(calls)
+        parted = six_direction_search(line, packed, params, options, bounds=(scene.low, scene.high),
+                                      should_stop=lambda: False)
+        assert len(calls) - unlimited_calls > whole.iterations + 2  # the limited search did stop mid-sweep
+        assert max(calls[unlimited_calls:]) <= anchors_a_call
+        assert np.array_equal(parted.path, whole.path)
+        assert parted.phase_iterations == whole.phase_iterations and parted.status == whole.status
+        assert np.array_equal(parted.path_energy, whole.path_energy)
+        assert parted.cull_counts.anchors == whole.cull_counts.anchors
+        calls.clear()
+
+
 def test_culled_repairs_take_the_uncut_repairs_moves():
     """The weight repairs (which reuse the anchors of the search before them) move as uncut repairs do."""
     for seed in range(3):

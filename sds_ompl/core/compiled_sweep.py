@@ -13,7 +13,7 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
-from .culled_sweep import CullCounts, HistoryRows, cull_sweep, culled_nodes, run_culled
+from .culled_sweep import NO_ANCHOR_LIMIT, CullCounts, HistoryRows, cull_sweep, culled_nodes, run_culled
 from .energy import cylinder_radial_neuron, sigmoid_scalar, sphere_output
 from .energy import node_segments_energy as _segment_energy
 from .energy import path_energy_compiled as _path_energy
@@ -261,6 +261,33 @@ class _Chunks:
             _SECONDS_PER_NODE[self.key] = self.seconds_per_sweep / self.nodes
 
 
+_SECONDS_PER_ANCHOR: dict = {}  # id(network) -> seconds a culled call took per anchor it made (an upper estimate)
+_FIRST_ANCHORS = 8  # a network's first call under a termination condition, before its anchors' cost is known
+
+
+class _AnchorBudget:
+    """How many nodes a culled call may anchor before it returns to ask ``should_stop``: anchoring a node bounds
+    every obstacle near its face slabs, so at a thousand obstacles a first sweep of 100 nodes, all anchored,
+    outlasts a termination condition of milliseconds unless it can stop part of the way (about every
+    :data:`_POLL_SECONDS` of anchors)."""
+
+    def __init__(self, key, limited):
+        self.key, self.limited = key, limited
+
+    def size(self):
+        if not self.limited:
+            return NO_ANCHOR_LIMIT
+        per_anchor = _SECONDS_PER_ANCHOR.get(self.key)
+        return _FIRST_ANCHORS if per_anchor is None else max(1, int(_POLL_SECONDS / per_anchor))
+
+    def record(self, elapsed, anchors):
+        if anchors:
+            latest, known = elapsed / anchors, _SECONDS_PER_ANCHOR.get(self.key)
+            if len(_SECONDS_PER_ANCHOR) > 4 * NETWORKS_KEPT:
+                _SECONDS_PER_ANCHOR.clear()
+            _SECONDS_PER_ANCHOR[self.key] = latest if known is None else max(latest, 0.5 * known)
+
+
 def _run_chunked(run_chunk, key, nodes, budget, history, should_stop):
     """(sweeps, status) of a compiled phase: ``run_chunk(chunk) -> (done, converged)`` runs up to ``chunk``
     sweeps and writes their history rows, between checks of ``should_stop`` (see :class:`_Chunks`)."""
@@ -272,7 +299,8 @@ def _run_chunked(run_chunk, key, nodes, budget, history, should_stop):
             break
         started = time.perf_counter()
         done, converged = run_chunk(chunks.size(budget - sweeps))
-        chunks.record(time.perf_counter() - started, done)
+        if done or converged:  # a call that only went part of a sweep (the culled sweep's anchors) says little
+            chunks.record(time.perf_counter() - started, done)
         sweeps += done
         history.rows += done
         if converged:
@@ -323,10 +351,15 @@ def _phase_culled(path, packed, params, options, budget, history, should_stop, b
     sweep = cull_sweep(network, step, float(options.tolerance), float(params.collision_weight),
                        np.asarray(low, dtype=float) / scale, np.asarray(high, dtype=float) / scale)
     history.start(_path_energy(nodes.path), np.nan, sweep.weight, step)
-    sweeps, status = _run_chunked(
-        lambda chunk: run_culled(nodes, network, index, sweep, history.rows_of, history.rows, chunk),
-        ("culled", id(network)), len(path), budget, history, should_stop,
-    )
+    anchors = _AnchorBudget(id(network), should_stop is not None)
+
+    def run_chunk(chunk):
+        started, made = time.perf_counter(), int(nodes.counts[4])
+        result = run_culled(nodes, network, index, sweep, history.rows_of, history.rows, chunk, anchors.size())
+        anchors.record(time.perf_counter() - started, int(nodes.counts[4]) - made)
+        return result
+
+    sweeps, status = _run_chunked(run_chunk, ("culled", id(network)), len(path), budget, history, should_stop)
     history.add_counts(nodes.counts)
     history.cull_state = (network, step, nodes)
     return nodes.path * scale, sweeps, status

@@ -69,6 +69,7 @@ class CulledNodes(NamedTuple):
     changes: np.ndarray  # (N, T, 6): the collision-energy changes of each move, through tier t, at the node
     tiers_done: np.ndarray  # (N,) int64: tiers whose changes hold for the node's position
     before: np.ndarray  # (N, 3): the path at the start of the sweep
+    resume: np.ndarray  # (4,): a sweep left before node resume[0] > 0, with its moves and decrease bounds so far
 
 
 class CullCounts(NamedTuple):
@@ -126,7 +127,7 @@ def _workspace(network, step, n):
         tier_buffers=np.empty((len(CULL.tiers), obstacles), dtype=np.int64),
         tier_sizes=np.zeros(len(CULL.tiers) + 1, dtype=np.int64), tier_sums=np.zeros((len(CULL.tiers) + 1, 3)),
         before=np.empty((n, 3)),
-        changes=np.empty((n, len(CULL.tiers), 6)), tiers_done=np.zeros(n, dtype=np.int64),
+        changes=np.empty((n, len(CULL.tiers), 6)), tiers_done=np.zeros(n, dtype=np.int64), resume=np.zeros(4),
     )
     if len(_WORKSPACES) >= _WORKSPACES_KEPT:
         _WORKSPACES.pop(next(iter(_WORKSPACES)))
@@ -151,6 +152,7 @@ def culled_nodes(model_path, network, step, carried=None):
     nodes.path[:] = model_path
     nodes.dirty[:] = True
     nodes.counts[:] = 0
+    nodes.resume[:] = 0.0  # a phase starts a sweep of its own
     return nodes
 
 
@@ -182,10 +184,14 @@ def _new_cull_sweep(network, step, tolerance, weight, low, high, tolerances):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def run_culled_sweeps(nodes, network, index, sweep, history, first, max_sweeps):
+def run_culled_sweeps(nodes, network, index, sweep, history, first, max_sweeps, max_anchors):
     """Up to ``max_sweeps`` culled sweeps, writing history rows from ``first`` (L exact, C and E NaN).
 
-    Returns (sweeps that changed the path, converged flag).
+    A node to anchor beyond the ``max_anchors``-th of the call leaves the sweep there (``nodes.resume``), so that
+    a call returns in bounded time however many nodes need anchors; the next call goes on with that sweep, node
+    for node as if it had not stopped (the moves do not depend on where calls end).
+
+    Returns (sweeps that changed the path and ended, converged flag).
     """
     path, dirty, counts = nodes.path, nodes.dirty, nodes.counts
     anchors, kept, tier_ends, left, before = nodes.anchor, nodes.kept, nodes.tier_ends, nodes.left, nodes.before
@@ -200,18 +206,29 @@ def run_culled_sweeps(nodes, network, index, sweep, history, first, max_sweeps):
     gains = np.empty(6)
     change = np.empty(6)
     allowed = np.empty(6, dtype=np.bool_)
+    resume = nodes.resume
     done = 0
+    anchored = 0
     while done < max_sweeps:
-        moved = 0
-        decrease_low = decrease_high = 0.0
-        before[:, :] = path
-        for i in range(1, n - 1):
+        if resume[0] > 0:  # the sweep an earlier call left
+            start, moved = int(resume[0]), int(resume[1])
+            decrease_low, decrease_high = resume[2], resume[3]
+            resume[0] = 0.0
+        else:
+            start, moved = 1, 0
+            decrease_low = decrease_high = 0.0
+            before[:, :] = path
+        for i in range(start, n - 1):
             if not dirty[i]:
                 continue
             x, y, z = path[i, 0], path[i, 1], path[i, 2]
             if not (abs(x - anchors[i, 0]) <= drift and abs(y - anchors[i, 1]) <= drift
                     and abs(z - anchors[i, 2]) <= drift):
+                if anchored >= max_anchors:  # this call's anchors are spent: leave the sweep here
+                    resume[0], resume[1], resume[2], resume[3] = i, moved, decrease_low, decrease_high
+                    return done, False
                 _anchor(nodes, i, network, index, sweep)  # also when unanchored (NaN compares False)
+                anchored += 1
             counts[0] += 1
             here = _segment_energy(x, y, z, path, i)
             for d in range(6):
@@ -293,22 +310,26 @@ class HistoryRows(NamedTuple):
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def _run_unpacked(path, dirty, anchor, kept, tier_ends, left, factors, counts, scratch, spread, gaps, tier_buffers,
-                  tier_sizes, tier_sums, before, changes, tiers_done, neuron_planes, offsets, spheres, cylinders,
-                  inverse_t, exponent, kinds, low, high, plane_norms, step, tolerance, weight, bounds_low, bounds_high,
-                  drift, half_width, tiers, margin, remote_gap, remote, move_factor, total, path_rows,
-                  collision, step_rows, first, max_sweeps):
+                  tier_sizes, tier_sums, changes, tiers_done, before, resume, neuron_planes, offsets, spheres,
+                  cylinders, inverse_t, exponent, kinds, low, high, plane_norms, step, tolerance, weight, bounds_low,
+                  bounds_high, drift, half_width, tiers, margin, remote_gap, remote, move_factor, total, path_rows,
+                  collision, step_rows, first, max_sweeps, max_anchors):
     nodes = CulledNodes(path, dirty, anchor, kept, tier_ends, left, factors, counts, scratch, spread, gaps,
-                        tier_buffers, tier_sizes, tier_sums, before, changes, tiers_done)
+                        tier_buffers, tier_sizes, tier_sums, changes, tiers_done, before, resume)
     network = Network(neuron_planes, offsets, spheres, cylinders, inverse_t, exponent)
     index = ObstacleIndex(kinds, low, high, plane_norms)
     sweep = CullSweep(step, tolerance, weight, bounds_low, bounds_high, drift, half_width, tiers, margin, remote_gap,
                       remote, move_factor)
     return run_culled_sweeps(nodes, network, index, sweep, HistoryRows(total, path_rows, collision, step_rows), first,
-                             max_sweeps)
+                             max_sweeps, max_anchors)
 
 
-def run_culled(nodes, network, index, sweep, history, first, max_sweeps):
+#: ``max_anchors`` of a call that need not return early.
+NO_ANCHOR_LIMIT = 2**62
+
+
+def run_culled(nodes, network, index, sweep, history, first, max_sweeps, max_anchors=NO_ANCHOR_LIMIT):
     """:func:`run_culled_sweeps` called with every array as an argument of its own: numba unboxes a named tuple
     of arrays several times slower than the same arrays one by one (20 us against 7 us a call here), and a
     phase calls it once per 0.2 ms of sweeps."""
-    return _run_unpacked(*nodes, *network, *index, *sweep, *history, first, max_sweeps)
+    return _run_unpacked(*nodes, *network, *index, *sweep, *history, first, max_sweeps, max_anchors)
