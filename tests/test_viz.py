@@ -103,7 +103,8 @@ def test_each_path_has_its_colour_and_legend_name_and_its_nearest_approach_at_pa
     assert len(figure.data) == trace_count(hand_made, 2)
     for label, points in paths.items():
         clearance = path_clearance(hand_made, np.array(points, dtype=float))
-        path = next(trace for trace in figure.data if trace.name.startswith(f"{label}: clearance"))
+        legend = f"{label}: clearance" if clearance.collision_free else f"{label}: in collision"
+        path = next(trace for trace in figure.data if trace.name.startswith(legend))
         near = _trace(figure, f"{label}: nearest approach")
         assert path.line.color == near.line.color
         assert np.allclose(np.column_stack([near.x, near.y, near.z]), clearance.nearest_points)

@@ -182,7 +182,7 @@ def scene_table(scene_runs: pd.DataFrame, scene_summary: pd.DataFrame, planners:
     """HTML table: per planner its runs, success, crashes, and median [q1, q3] of time, length, clearance,
     smoothness and energy over the exact runs (``summary.csv``'s rates, ``runs.csv``'s values)."""
     header = ["planner", "runs", "success", "exact and collision-free", "crashes", "time (s)",
-              f"length ({units})", f"clearance ({units})", "smoothness", "energy"]
+              f"length ({units})", f"clearance ({units})", "smoothness (lower is smoother)", "energy"]
     rows = []
     for planner in planners:
         summary = scene_summary[scene_summary["planner"] == planner]
@@ -197,7 +197,8 @@ def scene_table(scene_runs: pd.DataFrame, scene_summary: pd.DataFrame, planners:
             *(_quartiles(exact[column]) if column in exact else "" for column in
               ("time_s", "path_length", "min_clearance", "smoothness", "total_energy")),
         ])
-    return _table(header, rows)
+    return _table(header, rows) + ("<p class=\"muted\">Medians over the exact runs, with the first and third quartiles "
+                                   "in brackets.</p>")
 
 
 def _key_values(data: Mapping[str, Any]) -> str:
@@ -297,7 +298,7 @@ def write_report(results_folder: str | os.PathLike[str], out: str | os.PathLike[
         body.append("</div></div>")
         if scene is None:
             body.append(f"<p class=\"muted\">No 3-D view: the scene file of {html.escape(name)} was not found "
-                        "(give it to write_report's scene_files).</p>")
+                        "(name it with sds-ompl report --scenes FILE ..., or write_report's scene_files).</p>")
         else:
             paths = _scene_paths(folder, name, planners)
             figure = scene_figure(scene, paths, title=f"{name}: run 0 of each planner" if paths else name,

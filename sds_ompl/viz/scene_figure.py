@@ -157,7 +157,12 @@ def add_path(figure: Any, scene: Scene, label: str, points: ArrayLike, colour: s
     points = check_points(points)
     units = scene.units
     clearance = path_clearance(scene, points) if scene.obstacles else None
-    name = label if clearance is None else f"{label}: clearance {clearance.min_clearance:.3g} {units}"
+    if clearance is None:
+        name = label
+    elif clearance.collision_free:
+        name = f"{label}: clearance {clearance.min_clearance:.3g} {units}"
+    else:
+        name = f"{label}: in collision, {-clearance.min_clearance:.3g} {units} deep"
     figure.add_trace(go.Scatter3d(
         x=points[:, 0], y=points[:, 1], z=points[:, 2], mode="lines+markers", name=name, legendgroup=label,
         line={"color": colour, "width": 5}, marker={"size": 2.5, "color": colour},
