@@ -90,7 +90,15 @@ def array_to_path(si: ob.SpaceInformation, points: ArrayLike) -> og.PathGeometri
     state = si.allocState()  # append() copies the state, so one scratch state serves every waypoint
     append = path.append  # bound once: the loop is most of a short SDS solve's own time
     # (the space that si.getStateSpace() returns crashes in copyFromReals in the 2.0.1 wheel)
-    for point in np.asarray(points, dtype=float).tolist():
+    rows = np.asarray(points, dtype=float).tolist()
+    if rows and len(rows[0]) == 3:  # unpacked: 0.37 us a state against 0.64 for the loop over axes
+        for x, y, z in rows:
+            state[0] = x
+            state[1] = y
+            state[2] = z
+            append(state)
+        return path
+    for point in rows:
         for axis, value in enumerate(point):
             state[axis] = value
         append(state)
