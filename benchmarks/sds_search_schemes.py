@@ -1,7 +1,7 @@
 """How the default ``sds`` search was chosen: coarse-to-fine levels and repair policies, search core alone.
 
 On the 22 scenes of ``benchmarks/sds_vs_peers.py`` (the two paper scenes and ``scenes/random/*.yaml``), each
-variant runs ``sds_ompl.core.refine.search_with_refinement`` from the straight line (100 nodes, fixed step
+variant runs ``sds_ompl.core.repair.search_with_repairs`` from the straight line (100 nodes, fixed step
 0.1, up to 4 repairs, the scene's bounds) with the scene's exact segment check (``CollisionWorld``), no OMPL
 around it: so the times are the search's and the repairs' own, not a planner's (``sds_vs_peers.py`` times
 the planner). Each variant gets ``--repeats`` timed runs per scene after one untimed run; the variants of a
@@ -24,7 +24,7 @@ from sds_vs_peers import suite_files
 
 from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
 from sds_ompl.core.paths import straight_line
-from sds_ompl.core.refine import search_with_refinement
+from sds_ompl.core.repair import search_with_repairs
 from sds_ompl.core.search import SearchOptions
 from sds_ompl.geometry.clearance import path_clearance
 from sds_ompl.planners.validity import CollisionWorld
@@ -51,7 +51,7 @@ def run_variant(scene, model, world, coarse, repair, repeats):
     options = SearchOptions(step=0.1, coarse_nodes=coarse)
 
     def search():
-        return search_with_refinement(line, model.packed, model.params, options, world.segments_valid, 4,
+        return search_with_repairs(line, model.packed, model.params, options, world.segments_valid, 4,
                                       bounds=(scene.low, scene.high), repair=repair)
 
     refined = search()

@@ -17,7 +17,7 @@ from sds_ompl.core.culling import (
 from sds_ompl.core.energy import EnergyParams, ObstacleEnergy, sigmoid
 from sds_ompl.core.network import build_network
 from sds_ompl.core.paths import straight_line
-from sds_ompl.core.refine import search_with_refinement
+from sds_ompl.core.repair import search_with_repairs
 from sds_ompl.core.search import SIX_DIRECTIONS, SearchOptions, six_direction_search
 from sds_ompl.geometry.shapes import Box, Cylinder, Sphere
 from sds_ompl.geometry.world import ObstacleGeometry
@@ -179,7 +179,7 @@ def test_culled_repairs_take_the_uncut_repairs_moves():
             return np.linalg.norm(0.5 * (path[1:] + path[:-1]) - centre, axis=1) > 1.5
 
         options = SearchOptions(step=0.1, coarse_nodes=(25,))
-        runs = [search_with_refinement(line, packed, params, replace(options, cull=cull), segments_valid, 3,
+        runs = [search_with_repairs(line, packed, params, replace(options, cull=cull), segments_valid, 3,
                                        bounds=(scene.low, scene.high)) for cull in (False, True)]
         assert len(runs[0].results) == len(runs[1].results)
         for uncut, culled in zip(runs[0].results, runs[1].results):

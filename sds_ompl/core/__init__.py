@@ -3,7 +3,7 @@
 * :mod:`~sds_ompl.core.energy`: the obstacle network (eqs. 1-6) and path energy (eq. 7);
 * :mod:`~sds_ompl.core.search`: the six-direction search (eq. 8), variable step (eq. 9) and path node
   reduction (Algorithm 1), on plain arrays;
-* :mod:`~sds_ompl.core.refine`: the repair policy (heavier weight or half the step) over an injected ``segments_valid``;
+* :mod:`~sds_ompl.core.repair`: the repair policy (heavier weight or half the step) over an injected ``segments_valid``;
 * :mod:`~sds_ompl.core.irrt`: the IRRT tree search over injected sampling and validity callables;
 * :mod:`~sds_ompl.core.paths`: straight line, resampling, length;
 * :mod:`~sds_ompl.core.tolerances`: every numerical tolerance, named.
@@ -12,7 +12,7 @@
 from .energy import EnergyParams, ObstacleEnergy, PackedObstacles, PathEnergy, pack_obstacles, path_energy
 from .irrt import IRRTSettings, IRRTTree, irrt_search
 from .paths import check_points, path_length, resample_path, straight_line
-from .refine import RefinedSearch, search_with_refinement
+from .repair import RepairedSearch, search_with_repairs
 from .search import SearchOptions, SearchResult, evaluate_path, six_direction_search
 from .tolerances import TOL, Tolerances
 
@@ -30,8 +30,8 @@ __all__ = [
     "path_length",
     "resample_path",
     "straight_line",
-    "RefinedSearch",
-    "search_with_refinement",
+    "RepairedSearch",
+    "search_with_repairs",
     "SearchOptions",
     "SearchResult",
     "evaluate_path",

@@ -1,6 +1,6 @@
 """SDS as an ``ompl.base.Planner``: a thin adapter over the OMPL-free core.
 
-It reads the start and goals from the problem definition, runs :func:`sds_ompl.core.refine.search_with_refinement`
+It reads the start and goals from the problem definition, runs :func:`sds_ompl.core.repair.search_with_repairs`
 with OMPL's termination condition and the space information's segment checks, and returns only a path that can
 be followed: the whole path as an exact solution when every segment passes the motion validator and its end
 satisfies the goal, else the valid part from the start up to the first invalid segment as an approximate
@@ -22,7 +22,7 @@ from ompl import base as ob
 from ..core.clearance_energy import clearance_energy
 from ..core.energy import EnergyParams, ObstacleEnergy, PackedObstacles, path_energy
 from ..core.paths import resample_path, straight_line
-from ..core.refine import search_with_refinement
+from ..core.repair import search_with_repairs
 from ..core.search import SearchOptions
 from ..core.smoothing import shortcut_keeping_clearance
 from ..geometry.clearance import point_distances, segment_distances, segments_reach
@@ -404,7 +404,7 @@ class SDS(PythonPlanner):
         else:
             initial = straight_line(start, goal, self._params.nodes)
             options = self.search_options
-        refined = search_with_refinement(
+        refined = search_with_repairs(
             initial, self._energy(), self._params, options, segments_valid_function(si, should_stop),
             self._repair.refinements, should_stop=should_stop, bounds=space_bounds(si),
             retry_without_coarse=self.fallback_planner is None, repair=self._repair.mode,

@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from ..core.energy import EnergyParams
-from ..core.refine import REPAIRS
+from ..core.repair import REPAIRS
 from ..core.search_options import SearchOptions
 from ..core.smoothing import SCOPES
 
@@ -144,8 +144,8 @@ class SDSRepair:
         and its own repairs.
     mode : {"weight", "step"}
         Each repair multiplies the collision weight by
-        :data:`~sds_ompl.core.refine.REPAIR_WEIGHT_FACTOR` (4), or halves the step
-        (:func:`~sds_ompl.core.refine.search_with_refinement`).
+        :data:`~sds_ompl.core.repair.REPAIR_WEIGHT_FACTOR` (4), or halves the step
+        (:func:`~sds_ompl.core.repair.search_with_repairs`).
     """
 
     refinements: int = 4

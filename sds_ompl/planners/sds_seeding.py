@@ -11,7 +11,7 @@ from ompl import geometric as og
 
 from ..core.energy import PackedObstacles
 from ..core.paths import resample_path
-from ..core.refine import search_with_refinement
+from ..core.repair import search_with_repairs
 from .problem import path_to_array, segments_valid_function
 from .validity import space_bounds
 
@@ -72,7 +72,7 @@ def refine_seed(sds: Any, seed, should_stop) -> ob.PlannerStatus:
     si = sds.getSpaceInformation()
     energy, params, run = sds._energy(), sds.energy_params, sds.last_run
     initial = resample_path(seed, params.nodes)
-    refined = search_with_refinement(
+    refined = search_with_repairs(
         initial, energy, params, sds.refine_options, segments_valid_function(si, should_stop),
         sds.repair.refinements, should_stop=should_stop, bounds=space_bounds(si), repair=sds.repair.mode,
     )

@@ -23,7 +23,7 @@ from numpy.typing import ArrayLike, NDArray
 from .energy import EnergyParams, PackedObstacles
 from .search import SearchOptions, SearchResult, six_direction_search
 
-__all__ = ["REPAIR_RADIUS", "REPAIR_WEIGHT_FACTOR", "REPAIRS", "RefinedSearch", "search_with_refinement"]
+__all__ = ["REPAIR_RADIUS", "REPAIR_WEIGHT_FACTOR", "REPAIRS", "RepairedSearch", "search_with_repairs"]
 
 #: The ways to repair a colliding minimum, see the module text.
 REPAIRS = ("weight", "step")
@@ -40,8 +40,8 @@ REPAIR_RADIUS = 2
 
 
 @dataclass
-class RefinedSearch:
-    """Every search of one refined run.
+class RepairedSearch:
+    """Every search of one repaired run.
 
     Attributes
     ----------
@@ -115,7 +115,7 @@ def _replaced(value, **changes):
 
 
 class _Clock:
-    """Wall time of the searches and of the validity checks of one refined run."""
+    """Wall time of the searches and of the validity checks of one repaired run."""
 
     def __init__(self):
         self.search_seconds, self.check_seconds = [], 0.0
@@ -133,7 +133,7 @@ class _Clock:
         return invalid
 
 
-def search_with_refinement(
+def search_with_repairs(
     initial_path: ArrayLike,
     energy: PackedObstacles | Callable[[NDArray[np.float64]], ArrayLike],
     params: EnergyParams,
@@ -144,11 +144,11 @@ def search_with_refinement(
     bounds: tuple[ArrayLike, ArrayLike] | None = None,
     retry_without_coarse: bool = False,
     repair: str = "weight",
-) -> RefinedSearch:
+) -> RepairedSearch:
     """Six-direction search, then up to ``refinements`` repairs while the path collides.
 
     With ``retry_without_coarse``, a coarse-to-fine search whose path still
-    collides after its refinements is followed by the full-count search from
+    collides after its repairs is followed by the full-count search from
     the same initial path, with its own refinements: coarse levels can settle
     at a saddle of the energy that the full count passes (a straight line
     through the middle of a symmetric obstacle).
@@ -180,7 +180,7 @@ def search_with_refinement(
 
     Returns
     -------
-    refined : RefinedSearch
+    refined : RepairedSearch
     """
     if repair not in REPAIRS:
         raise ValueError(f"repair must be one of {REPAIRS}, got {repair!r}")
@@ -223,4 +223,4 @@ def search_with_refinement(
             invalid = clock.invalid(checks, result.path)
         if not invalid:
             break
-    return RefinedSearch(results, invalid, clock.search_seconds, clock.check_seconds)
+    return RepairedSearch(results, invalid, clock.search_seconds, clock.check_seconds)
