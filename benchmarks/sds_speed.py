@@ -32,8 +32,8 @@ from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
 from sds_ompl.core.energy import EnergyParams
 from sds_ompl.core.paths import straight_line
 from sds_ompl.core.search import SearchOptions, six_direction_search
+from sds_ompl.geometry.obstacle_geometry import ObstacleGeometry
 from sds_ompl.geometry.shapes import Box
-from sds_ompl.geometry.world import ObstacleGeometry
 from sds_ompl.planners import scene_setup
 from sds_ompl.query import prepared_setup, quiet_ompl, timed_solves
 from sds_ompl.scene import load_scene

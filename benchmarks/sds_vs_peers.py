@@ -49,8 +49,8 @@ from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
 from sds_ompl.core.energy import EnergyParams, ObstacleEnergy
 from sds_ompl.core.paths import straight_line
 from sds_ompl.core.search import SIX_DIRECTIONS, SearchOptions, six_direction_search
+from sds_ompl.geometry.obstacle_geometry import ObstacleGeometry
 from sds_ompl.geometry.shapes import Box
-from sds_ompl.geometry.world import ObstacleGeometry
 from sds_ompl.query import quiet_ompl, seed_ompl
 from sds_ompl.scene import load_scene
 from sds_ompl.shutdown import exit_now

@@ -19,8 +19,8 @@ from sds_ompl.core.network import build_network
 from sds_ompl.core.paths import straight_line
 from sds_ompl.core.repair import search_with_repairs
 from sds_ompl.core.search import SIX_DIRECTIONS, SearchOptions, six_direction_search
+from sds_ompl.geometry.obstacle_geometry import ObstacleGeometry
 from sds_ompl.geometry.shapes import Box, Cylinder, Sphere
-from sds_ompl.geometry.world import ObstacleGeometry
 from sds_ompl.scene import constant_density_scene_document, load_scene, scene_from_dict
 
 PAPER_SCENES = ["paper_single_cuboid.yaml", "paper_multi_obstacle.yaml"]

@@ -11,8 +11,8 @@ from hypothesis.extra.numpy import arrays
 from sds_ompl.core.energy import EnergyParams, ObstacleEnergy, path_energy
 from sds_ompl.core.paths import straight_line
 from sds_ompl.core.search import evaluate_path
+from sds_ompl.geometry.obstacle_geometry import ObstacleGeometry
 from sds_ompl.geometry.shapes import Box, ConvexPolytope, Cylinder, Sphere
-from sds_ompl.geometry.world import ObstacleGeometry
 from sds_ompl.scene import load_scene
 
 T = 0.2

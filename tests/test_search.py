@@ -16,8 +16,8 @@ from sds_ompl.core.search import (
     supplement_nodes,
     variable_step,
 )
+from sds_ompl.geometry.obstacle_geometry import ObstacleGeometry
 from sds_ompl.geometry.shapes import Box, Sphere
-from sds_ompl.geometry.world import ObstacleGeometry
 from sds_ompl.scene import load_scene
 
 SCHEMES = {

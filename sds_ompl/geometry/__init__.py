@@ -6,15 +6,15 @@
 * :mod:`~sds_ompl.geometry.primitives`: the one flattening of obstacles into convex primitives;
 * :mod:`~sds_ompl.geometry.intersection`: compiled exact point and segment tests;
 * :mod:`~sds_ompl.geometry.clearance`: exact signed distances and path clearance;
-* :mod:`~sds_ompl.geometry.world`: every layout of a scene's obstacles, built once;
+* :mod:`~sds_ompl.geometry.obstacle_geometry`: every layout of a scene's obstacles, built once;
 * :mod:`~sds_ompl.geometry.fcl_check`: the same questions asked of FCL (imported on first use).
 """
 
 from .clearance import ClearanceWorld, PathClearance, path_clearance
+from .obstacle_geometry import ObstacleGeometry
 from .primitives import Primitive, flatten_obstacles
 from .shapes import Box, ConvexPolytope, Cylinder, MeshObstacle, Sphere
 from .transforms import quaternion_to_matrix
-from .world import ObstacleGeometry
 
 __all__ = [
     "ClearanceWorld",

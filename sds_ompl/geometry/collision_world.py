@@ -23,7 +23,7 @@ from .intersection import (
     segments_hit_world,
     segments_hit_world_near,
 )
-from .world import ObstacleGeometry
+from .obstacle_geometry import ObstacleGeometry
 
 __all__ = ["CollisionWorld"]
 
@@ -114,7 +114,7 @@ class CollisionWorld:
     def point_clearance(self, point: ArrayLike) -> float:
         """float: exact signed distance to the nearest obstacle surface, negative inside (penetration depth).
 
-        Closed form (:meth:`sds_ompl.geometry.world.ObstacleGeometry.signed_distances`), not FCL's
+        Closed form (:meth:`sds_ompl.geometry.obstacle_geometry.ObstacleGeometry.signed_distances`), not FCL's
         ``distance``: FCL's ``Convex`` distance is wrong outside slanted faces and its cylinder distance is
         off by up to 7e-4; the tests hold the closed form against FCL where FCL is right.
         """

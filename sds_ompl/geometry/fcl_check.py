@@ -146,7 +146,7 @@ def fcl_points_collide(geometry, points: ArrayLike) -> NDArray[np.bool_]:
 
     Parameters
     ----------
-    geometry : sds_ompl.geometry.world.ObstacleGeometry
+    geometry : sds_ompl.geometry.obstacle_geometry.ObstacleGeometry
         Convex pieces go to FCL as solid ``fcl.Convex`` (right for collision queries).
     points : (n, 3) float
 

@@ -26,7 +26,7 @@ from ..core.repair import search_with_repairs
 from ..core.search import SearchOptions
 from ..core.smoothing import shortcut_keeping_clearance
 from ..geometry.clearance import point_distances, segment_distances, segments_reach
-from ..geometry.world import ObstacleGeometry
+from ..geometry.obstacle_geometry import ObstacleGeometry
 from .base import PythonPlanner
 from .problem import array_to_path, path_planner_data, segments_valid_function
 from .sds_energy import SDSWarning, bounds_scale, check_obstacle_dimension, search_energy, warm_kernels

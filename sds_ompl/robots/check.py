@@ -22,8 +22,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..core.paths import check_points
 from ..geometry.clearance import ClearanceWorld, segment_distances
+from ..geometry.obstacle_geometry import ObstacleGeometry
 from ..geometry.transforms import check_unit_quaternion, quaternion_to_matrix
-from ..geometry.world import ObstacleGeometry
 from .rv2f import POINTING_DOWN, RV2F
 from .timing import timed_path
 

@@ -45,7 +45,7 @@ class ArmValidityChecker(ob.StateValidityChecker):
     ----------
     si : ompl.base.SpaceInformation
     robot : RV2F
-    world : sds_ompl.geometry.world.ObstacleGeometry
+    world : sds_ompl.geometry.obstacle_geometry.ObstacleGeometry
     """
 
     def __init__(self, si: ob.SpaceInformation, robot: RV2F, world) -> None:

@@ -24,9 +24,9 @@ from jsonschema import Draft202012Validator
 from ..core.energy import EnergyParams, ObstacleEnergy
 from ..errors import MeshWarning, SceneError
 from ..geometry.meshes import MESH_SEAM_CLOSURE, convex_pieces, load_mesh_file
+from ..geometry.obstacle_geometry import ObstacleGeometry
 from ..geometry.shapes import Box, ConvexPolytope, Cylinder, MeshObstacle, Sphere
 from ..geometry.transforms import check_unit_quaternion, matrix_to_quaternion, quaternion_to_matrix
-from ..geometry.world import ObstacleGeometry
 
 __all__ = ["Scene", "scene_schema", "load_scene", "scene_from_dict"]
 
