@@ -61,3 +61,11 @@ def test_a_box_by_its_corners_is_written_by_centre_and_size():
     document["obstacles"] = [{"type": "box", "min": [1, 2, 3], "max": [3, 6, 4]}]
     written = scene_from_dict(document).to_dict()["obstacles"][0]
     assert written == {"type": "box", "center": [2.0, 4.0, 3.5], "size": [2.0, 4.0, 1.0], "rotation": [1.0, 0.0, 0.0, 0.0]}
+
+
+def test_the_installed_copies_of_the_paper_scenes_are_the_repositorys():
+    """An installed package benchmarks the paper's scenes without the repository: its copies must not drift."""
+    copies = sorted((Path(__file__).resolve().parents[1] / "sds_ompl" / "scene" / "paper").glob("*.yaml"))
+    assert [path.name for path in copies] == [path.name for path in sorted(SCENES.glob("paper_*.yaml"))]
+    for copy in copies:
+        assert copy.read_bytes() == (SCENES / copy.name).read_bytes(), copy.name

@@ -353,8 +353,10 @@ def _cmd_bench(args):
 
 
 def default_bench_scenes() -> list[Path]:
-    """list of Path: the paper's scenes, from the repository's or the working folder's ``scenes/``."""
-    for folder in (Path(__file__).resolve().parents[2] / "scenes", Path("scenes")):
+    """list of Path: the paper's scenes: the repository's ``scenes/`` in a clone, the working folder's, else the
+    copies an installed package carries (``sds_ompl/scene/paper/``, held equal to ``scenes/paper_*.yaml``)."""
+    package = Path(__file__).resolve().parents[1]
+    for folder in (package.parent / "scenes", Path("scenes"), package / "scene" / "paper"):
         found = sorted(folder.glob("paper_*.yaml"))
         if found:
             return found
