@@ -316,6 +316,8 @@ BAD_INPUTS = [
     ("view: short CSV row", ["view", CUBOID, "{bad_csv}", "--out", "{folder}/v.html"]),
     ("view: arm without a robot", ["view", CUBOID, "{good_csv}", "--arm", "--out", "{folder}/v.html"]),
     ("view: out in no folder", ["view", CUBOID, "--out", "{folder}/no/v.html"]),
+    ("view: out in an unwritable place", ["view", CUBOID, "--out", "/proc/v.html"]),
+    ("view: out is a folder", ["view", CUBOID, "--out", "{folder}"]),
     ("view: no out", ["view", CUBOID]),
     ("report: not a folder", ["report", "{a_file}"]),
     ("report: a folder with no campaign", ["report", "{folder}"]),

@@ -437,3 +437,12 @@ def test_bench_writes_the_report_beside_its_summary_unless_told_not_to(campaign,
          "--no-simplify", "--no-report"], capture_output=True, text=True, timeout=600, cwd=REPO)
     assert result.returncode == 0, result.stderr
     assert (out / "summary.csv").is_file() and not (out / "report.html").exists()
+
+
+def test_the_report_command_names_a_page_it_cannot_write(campaign, tmp_path, capsys):
+    from sds_ompl.cli import main
+
+    assert main(["report", str(campaign), "--out", str(tmp_path / "no" / "report.html")]) == 2
+    lines = [line for line in capsys.readouterr().err.splitlines() if line.strip()]
+    assert lines == [f"sds-ompl: error: {tmp_path / 'no' / 'report.html'}: cannot write the page: "
+                     "No such file or directory"]

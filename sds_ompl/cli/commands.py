@@ -217,8 +217,10 @@ def _cmd_clearance(args):
 def _cmd_view(args):
     from ..viz.html import view_scene  # noqa: PLC0415 - plotly loads only for the commands that draw
 
-    _check_output_file(args.out)
-    out = view_scene(args.scene, args.paths, arm=args.arm, out=args.out)
+    try:
+        out = view_scene(args.scene, args.paths, arm=args.arm, out=args.out)
+    except OSError as error:  # the reads say which input failed (InputError); this is the page's write
+        raise InputError(args.out, "", f"cannot write the page: {error.strerror or error}") from None
     print(f"wrote {out} ({out.stat().st_size / 1e6:.1f} MB; opens offline in a browser)")
     return 0
 
@@ -229,18 +231,12 @@ def _cmd_report(args):
     if not Path(args.results).is_dir():
         raise InputError(args.results, "", "not a folder: name a campaign folder (sds-ompl bench --out)")
     out = Path(args.out) if args.out is not None else Path(args.results) / "report.html"
-    _check_output_file(out)
-    written = write_report(args.results, out, scene_files=args.scenes or None)
+    try:
+        written = write_report(args.results, out, scene_files=args.scenes or None)
+    except OSError as error:  # as for view
+        raise InputError(str(out), "", f"cannot write the page: {error.strerror or error}") from None
     print(f"wrote {written} ({written.stat().st_size / 1e6:.1f} MB; opens offline in a browser)")
     return 0
-
-
-def _check_output_file(out):
-    folder = Path(out).parent
-    if not folder.is_dir():
-        raise InputError(str(out), "", f"the folder {folder} does not exist")
-    if Path(out).is_dir():
-        raise InputError(str(out), "", "is a folder: name the HTML file to write")
 
 
 def _cmd_scene_random(args):
