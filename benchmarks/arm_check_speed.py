@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
+from sds_ompl.bench.tables import ResultTable, add_publish_option, make_out_folder, save_tables
 from sds_ompl.query import plan, quiet_ompl
 from sds_ompl.robots import RV2F, check_scene_path, link_clearances
 from sds_ompl.robots.check import nearest_link_clearance
@@ -50,10 +50,7 @@ def main(argv=None):
                         help="folder for the table arm_check_speed.csv and .md (default results/arm_check_speed)")
     add_publish_option(parser, DOCS_RESULTS)
     args = parser.parse_args(argv)
-    try:  # before the runs, so that a folder that cannot be made costs no benchmark
-        args.out.mkdir(parents=True, exist_ok=True)
-    except OSError as error:
-        parser.error(f"--out {args.out}: cannot make the folder ({error.strerror})")
+    make_out_folder(parser, args.out)
     quiet_ompl()
     scene = load_scene(REPO / "scenes" / "paper_rv2f_cylinder.yaml")
     robot = RV2F()

@@ -19,7 +19,7 @@ import numpy as np
 from ompl import base as ob
 from ompl import geometric as og
 
-from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
+from sds_ompl.bench.tables import ResultTable, add_publish_option, make_out_folder, save_tables
 from sds_ompl.planners import SDS, SDSSearch, path_to_array
 from sds_ompl.query import quiet_ompl, seed_ompl
 from sds_ompl.robots import robot_for_scene
@@ -62,10 +62,7 @@ def main(argv=None):
                              ".md; default results/arm_joint_space)")
     add_publish_option(parser, DOCS_RESULTS)
     args = parser.parse_args(argv)
-    try:  # before the runs, so that a folder that cannot be made costs no benchmark
-        args.out.mkdir(parents=True, exist_ok=True)
-    except OSError as error:
-        parser.error(f"--out {args.out}: cannot make the folder ({error.strerror})")
+    make_out_folder(parser, args.out)
     quiet_ompl()
     seed_ompl(args.seed)
     scene = load_scene(REPO / "scenes" / "paper_rv2f_cylinder.yaml")

@@ -20,7 +20,7 @@ from pathlib import Path
 import pandas as pd
 
 from sds_ompl.bench import Campaign, run_campaign
-from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
+from sds_ompl.bench.tables import ResultTable, add_publish_option, make_out_folder, save_tables
 from sds_ompl.shutdown import exit_now
 
 REPO = Path(__file__).resolve().parents[1]
@@ -54,10 +54,7 @@ def main(argv=None):
                         help="folder for the table campaign_workers.csv and .md (default results/campaign_workers)")
     add_publish_option(parser, DOCS_RESULTS)
     args = parser.parse_args(argv)
-    try:  # before the runs, so that a folder that cannot be made costs no benchmark
-        args.out.mkdir(parents=True, exist_ok=True)
-    except OSError as error:
-        parser.error(f"--out {args.out}: cannot make the folder ({error.strerror})")
+    make_out_folder(parser, args.out)
     scenes = args.scenes or [str(path) for path in [*sorted((REPO / "scenes" / "random").glob("*.yaml")),
                                                     *sorted((REPO / "scenes").glob("mesh_*.yaml"))]]
     campaign = Campaign(scenes=scenes, planners=args.planners.split(","), runs=args.runs,

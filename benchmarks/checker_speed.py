@@ -21,7 +21,7 @@ import numpy as np
 from ompl import base as ob
 from ompl import geometric as og
 
-from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
+from sds_ompl.bench.tables import ResultTable, add_publish_option, make_out_folder, save_tables
 from sds_ompl.planners import scene_setup, scene_space
 from sds_ompl.query import quiet_ompl, timed_solves, warm_up
 from sds_ompl.scene import load_scene
@@ -79,10 +79,7 @@ def main(argv=None):
                              "results/checker_speed)")
     add_publish_option(parser, DOCS_RESULTS)
     args = parser.parse_args(argv)
-    try:  # before the runs, so that a folder that cannot be made costs no benchmark
-        args.out.mkdir(parents=True, exist_ok=True)
-    except OSError as error:
-        parser.error(f"--out {args.out}: cannot make the folder ({error.strerror})")
+    make_out_folder(parser, args.out)
     quiet_ompl()
     table = ResultTable("checker_speed", ["scene", "plain analytic ms, median", "shared exact ms, median",
                                           "ratio shared / plain"])

@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from sds_ompl.bench import Campaign, run_campaign
-from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
+from sds_ompl.bench.tables import ResultTable, add_publish_option, make_out_folder, save_tables
 from sds_ompl.query import prepared_setup, quiet_ompl, seed_ompl, timed_solves
 from sds_ompl.scene import load_scene
 from sds_ompl.shutdown import exit_now
@@ -77,10 +77,7 @@ def main(argv=None):
         median = compute_time_here(load_scene(scene_file), name, int(runs), float(time_limit))
         print(json.dumps({"median_s": median}))
         return 0
-    try:  # before the runs, so that a folder that cannot be made costs no benchmark
-        args.out.mkdir(parents=True, exist_ok=True)
-    except OSError as error:
-        parser.error(f"--out {args.out}: cannot make the folder ({error.strerror})")
+    make_out_folder(parser, args.out)
     seed_ompl(args.seed)
     table = ResultTable("harness_timing", ["scene", "planner", "compute ms", "harness ms", "ratio", "within goal"])
     for path in sorted((REPO / "scenes").glob("paper_*.yaml")):

@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
+from sds_ompl.bench.tables import ResultTable, add_publish_option, make_out_folder, save_tables
 from sds_ompl.query import plan, quiet_ompl, seed_ompl
 from sds_ompl.scene import load_scene
 from sds_ompl.scene.mesh_worlds import MESH_WORLDS, mesh_world
@@ -122,10 +122,7 @@ def main(argv=None):
     unknown = [name for name in chosen if name not in WORLDS]
     if unknown:
         parser.error(f"--worlds: unknown {', '.join(unknown)} (known: {', '.join(WORLDS)})")
-    try:  # before the runs, so that a folder that cannot be made costs no benchmark
-        args.out.mkdir(parents=True, exist_ok=True)
-    except OSError as error:
-        parser.error(f"--out {args.out}: cannot make the folder ({error.strerror})")
+    make_out_folder(parser, args.out)
     quiet_ompl()
     seed_ompl(args.seed + 1)  # once a process: the runs follow OMPL's stream
     import trimesh

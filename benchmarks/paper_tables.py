@@ -35,7 +35,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
+from sds_ompl.bench.tables import ResultTable, add_publish_option, make_out_folder, save_tables
 from sds_ompl.core.energy import EnergyParams
 from sds_ompl.core.paths import path_length, straight_line
 from sds_ompl.planners.irrt import IRRT
@@ -312,10 +312,7 @@ def main(argv=None):
     parser.add_argument("--seed", type=int, default=1, help="OMPL's seed for Table 3's RRT (default 1)")
     add_publish_option(parser, DOCS_RESULTS)
     args = parser.parse_args(argv)
-    try:  # before the runs, so that a folder that cannot be made costs no benchmark
-        args.out.mkdir(parents=True, exist_ok=True)
-    except OSError as error:
-        parser.error(f"--out {args.out}: cannot make the folder ({error.strerror})")
+    make_out_folder(parser, args.out)
     quiet_ompl()
     seed_ompl(args.seed)
     scene = load_scene(REPO / "scenes" / "paper_single_cuboid.yaml")

@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
+from sds_ompl.bench.tables import ResultTable, add_publish_option, make_out_folder, save_tables
 from sds_ompl.planners import SDS, SDSSearch
 from sds_ompl.query import prepared_setup, quiet_ompl, timed_solves
 from sds_ompl.scene import load_scene
@@ -49,10 +49,7 @@ def main(argv=None):
                         help="folder for the table (default results/sds_energy_sources)")
     add_publish_option(parser, DOCS_RESULTS)
     args = parser.parse_args(argv)
-    try:  # before the runs, so that a folder that cannot be made costs no benchmark
-        args.out.mkdir(parents=True, exist_ok=True)
-    except OSError as error:
-        parser.error(f"--out {args.out}: cannot make the folder ({error.strerror})")
+    make_out_folder(parser, args.out)
     quiet_ompl()
     scene = load_scene(REPO / "scenes" / "paper_single_cuboid.yaml")
     box = scene.obstacles[0]

@@ -42,7 +42,7 @@ import pandas as pd
 from ompl import base as ob
 from ompl import geometric as og
 
-from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
+from sds_ompl.bench.tables import ResultTable, add_publish_option, make_out_folder, save_tables
 from sds_ompl.core.paths import path_length
 from sds_ompl.geometry.clearance import path_clearance
 from sds_ompl.planners import SDS, path_to_array
@@ -212,10 +212,7 @@ def main(argv=None):
         parser.error(f"--runs must be >= 1, got {args.runs}")
     if not args.time_limit > 0:
         parser.error(f"--time-limit must be > 0, got {args.time_limit}")
-    try:  # before the runs, so that a folder that cannot be made costs no benchmark
-        args.out.mkdir(parents=True, exist_ok=True)
-    except OSError as error:
-        parser.error(f"--out {args.out}: cannot make the folder ({error.strerror})")
+    make_out_folder(parser, args.out)
     quiet_ompl()
     seed_ompl(args.seed)
     runs = run_suite(scene_files(), PLANNERS, args.runs, args.time_limit)

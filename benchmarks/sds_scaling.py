@@ -41,7 +41,7 @@ import pandas as pd
 from ompl import base as ob
 from ompl import geometric as og
 
-from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
+from sds_ompl.bench.tables import ResultTable, add_publish_option, make_out_folder, save_tables
 from sds_ompl.core.paths import path_length
 from sds_ompl.geometry.clearance import path_clearance
 from sds_ompl.planners import SDS, path_to_array, sds_keywords
@@ -260,10 +260,7 @@ def main(argv=None):
         parser.error(f"--time-limit must be a number > 0, got {args.time_limit}")
     if args.coarse_nodes is not None and args.coarse_nodes != 0 and not 3 <= args.coarse_nodes < 100:
         parser.error(f"--coarse-nodes must be 0 or from 3 to 99, got {args.coarse_nodes}")
-    try:  # before the runs, so that a folder that cannot be made costs no benchmark
-        args.out.mkdir(parents=True, exist_ok=True)
-    except OSError as error:
-        parser.error(f"--out {args.out}: cannot make the folder ({error.strerror})")
+    make_out_folder(parser, args.out)
     quiet_ompl()
     seed_ompl(args.seed)
     rows = []

@@ -22,7 +22,7 @@ import numpy as np
 import pandas as pd
 from sds_vs_peers import suite_files
 
-from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
+from sds_ompl.bench.tables import ResultTable, add_publish_option, make_out_folder, save_tables
 from sds_ompl.core.paths import straight_line
 from sds_ompl.core.repair import search_with_repairs
 from sds_ompl.core.search import SearchOptions
@@ -77,10 +77,7 @@ def main(argv=None):
     args = parser.parse_args(argv)
     if args.repeats < 1:
         parser.error(f"--repeats must be >= 1, got {args.repeats}")
-    try:  # before the runs, so that a folder that cannot be made costs no benchmark
-        args.out.mkdir(parents=True, exist_ok=True)
-    except OSError as error:
-        parser.error(f"--out {args.out}: cannot make the folder ({error.strerror})")
+    make_out_folder(parser, args.out)
     rows = []
     for file in suite_files():
         scene = load_scene(file)

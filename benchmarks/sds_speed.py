@@ -28,7 +28,7 @@ import numpy as np
 import pandas as pd
 from ompl import geometric as og
 
-from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
+from sds_ompl.bench.tables import ResultTable, add_publish_option, make_out_folder, save_tables
 from sds_ompl.core.energy import EnergyParams
 from sds_ompl.core.paths import straight_line
 from sds_ompl.core.search import SearchOptions, six_direction_search
@@ -154,10 +154,7 @@ def main(argv=None):
     add_publish_option(parser, DOCS_RESULTS)
     args = parser.parse_args(argv)
     quiet_ompl()
-    try:  # before the runs, so that a folder that cannot be made costs no benchmark
-        args.out.mkdir(parents=True, exist_ok=True)
-    except OSError as error:
-        parser.error(f"--out {args.out}: cannot make the folder ({error.strerror})")
+    make_out_folder(parser, args.out)
 
     schemes = scheme_table(args.repeats)
     schemes.to_csv(args.out / "sds_speed_schemes.csv", index=False)

@@ -45,7 +45,7 @@ import pandas as pd
 from sds_refiner_suite import run_suite, summarise_scenes
 from sds_speed import first_sweep_time, random_boxes
 
-from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
+from sds_ompl.bench.tables import ResultTable, add_publish_option, make_out_folder, save_tables
 from sds_ompl.core.energy import EnergyParams, ObstacleEnergy
 from sds_ompl.core.paths import straight_line
 from sds_ompl.core.search import SIX_DIRECTIONS, SearchOptions, six_direction_search
@@ -314,10 +314,7 @@ def main(argv=None):
         parser.error(f"--runs and --repeats must be >= 1, got {args.runs} and {args.repeats}")
     if not args.time_limit > 0:
         parser.error(f"--time-limit must be > 0, got {args.time_limit}")
-    try:  # before the runs, so that a folder that cannot be made costs no benchmark
-        args.out.mkdir(parents=True, exist_ok=True)
-    except OSError as error:
-        parser.error(f"--out {args.out}: cannot make the folder ({error.strerror})")
+    make_out_folder(parser, args.out)
     quiet_ompl()
     seed_ompl(args.seed)
     runs = run_suite(suite_files(), [args.sds, *PEERS[1:]], args.runs, args.time_limit)

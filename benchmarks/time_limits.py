@@ -45,7 +45,7 @@ import numpy as np
 from ompl import base as ob
 from ompl import geometric as og
 
-from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
+from sds_ompl.bench.tables import ResultTable, add_publish_option, make_out_folder, save_tables
 from sds_ompl.bench.user_worlds import ENERGY_SOURCES, busy_wait, energy_options, user_setup, user_world
 from sds_ompl.planners import IRRT, SDS, SDSEnergy, SDSSearch
 from sds_ompl.planners.problem import scene_space, set_state
@@ -123,10 +123,7 @@ def main(argv=None):
     args = parser.parse_args(argv)
     if args.repeats < 1:
         parser.error(f"--repeats must be >= 1, got {args.repeats}")
-    try:  # before the runs, so that a folder that cannot be made costs no benchmark
-        args.out.mkdir(parents=True, exist_ok=True)
-    except OSError as error:
-        parser.error(f"--out {args.out}: cannot make the folder ({error.strerror})")
+    make_out_folder(parser, args.out)
     quiet_ompl()
     every, by_source = [], {}
     users = ResultTable("time_limits_user_worlds",

@@ -32,7 +32,7 @@ import numpy as np
 from ompl import base as ob
 from ompl import geometric as og
 
-from sds_ompl.bench.tables import ResultTable, add_publish_option, save_tables
+from sds_ompl.bench.tables import ResultTable, add_publish_option, make_out_folder, save_tables
 from sds_ompl.bench.user_worlds import ENERGY_SOURCES, energy_options, user_setup, user_world
 from sds_ompl.planners import SDS
 from sds_ompl.query import quiet_ompl
@@ -80,10 +80,7 @@ def main(argv=None):
     args = parser.parse_args(argv)
     if args.repeats < 1 or not args.time_limit > 0:
         parser.error("--repeats must be >= 1 and --time-limit > 0")
-    try:  # before the runs, so that a folder that cannot be made costs no benchmark
-        args.out.mkdir(parents=True, exist_ok=True)
-    except OSError as error:
-        parser.error(f"--out {args.out}: cannot make the folder ({error.strerror})")
+    make_out_folder(parser, args.out)
     quiet_ompl()
     table = ResultTable("user_checker_cost", [
         "world", "planner", "time ms", "ratio", "exact", "own search", "checker calls",

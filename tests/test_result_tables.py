@@ -72,3 +72,16 @@ def test_save_tables_writes_the_out_folder_and_the_published_one(table, tmp_path
     assert (tmp_path / "docs" / "speed.csv").is_file()
     save_tables([table], tmp_path / "only", None)
     assert sorted(path.name for path in (tmp_path / "only").iterdir()) == ["speed.csv", "speed.md"]
+
+
+def test_make_out_folder_makes_it_or_is_the_parsers_one_line_error(tmp_path, capsys):
+    import argparse
+
+    from sds_ompl.bench.tables import make_out_folder
+
+    parser = argparse.ArgumentParser(prog="bench.py")
+    assert make_out_folder(parser, tmp_path / "a" / "b") == tmp_path / "a" / "b" and (tmp_path / "a" / "b").is_dir()
+    (tmp_path / "file").write_text("")
+    with pytest.raises(SystemExit, match="2"):
+        make_out_folder(parser, tmp_path / "file" / "out")
+    assert "bench.py: error: --out " in capsys.readouterr().err

@@ -18,7 +18,10 @@ from pathlib import Path
 from ..files import write_text_atomic
 from .folder import cpu_model
 
-__all__ = ["PROVENANCE_COLUMNS", "ResultTable", "add_publish_option", "provenance", "render_markdown", "save_tables"]
+__all__ = [
+    "PROVENANCE_COLUMNS", "ResultTable", "add_publish_option", "make_out_folder", "provenance", "render_markdown",
+    "save_tables",
+]
 
 #: The columns of a result CSV after the table's own: the UTC date, the git commit (``+changes`` when the
 #: working tree differed from it), the machine (CPU model and core count) and the command that measured it.
@@ -158,6 +161,17 @@ def add_publish_option(parser, folder) -> None:
     parser.add_argument("--publish", action="store_const", const=Path(folder), default=None,
                         help=f"also write the tables (Markdown and CSV) into {Path(folder).name}/ of the "
                              "documentation, which includes them")
+
+
+def make_out_folder(parser, folder) -> Path:
+    """Make a benchmark script's ``--out`` folder before it measures (so that a folder that cannot be made costs no
+    benchmark); a folder that cannot be made is the parser's one-line error.  Returns the folder."""
+    folder = Path(folder)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        parser.error(f"--out {folder}: cannot make the folder ({error.strerror})")
+    return folder
 
 
 def save_tables(tables, out, publish=None) -> None:
