@@ -228,8 +228,6 @@ def _cmd_view(args):
 def _cmd_report(args):
     from ..viz.report import write_report  # noqa: PLC0415 - plotly loads only for the commands that draw
 
-    if not Path(args.results).is_dir():
-        raise InputError(args.results, "", "not a folder: name a campaign folder (sds-ompl bench --out)")
     out = Path(args.out) if args.out is not None else Path(args.results) / "report.html"
     try:
         written = write_report(args.results, out, scene_files=args.scenes or None)
