@@ -14,7 +14,8 @@ validator (``sds_ompl.planners.scene_setup``), it runs four planners:
 * ``sds``: plain SDS from the straight line, for reference.
 
 Each planner gets ``--runs`` runs per scene (default 5) after one warm-up run that is not counted, in a
-fresh ``SimpleSetup`` per scene and planner, with ``setup.clear()`` before every solve. Time is
+fresh ``SimpleSetup`` per scene and planner, with ``setup.clear()`` before every solve; on a scene the
+planners take turns run by run (the order reversed every other run). Time is
 ``time.perf_counter()`` around ``setup.solve(ob.timedPlannerTerminationCondition(limit))`` (the thread-free
 termination condition; ``--time-limit``, default 2 s), plus, for the simplified row, around the copy and the
 simplification; the compiled kernels are loaded before anything is timed. OMPL is seeded once per process
@@ -71,13 +72,12 @@ def scene_files():
     return files + [REPO / "scenes" / "mesh_arch.yaml", REPO / "scenes" / "mesh_corner_trap.yaml"]
 
 
-def run_planner(scene, row_name, runs, time_limit):
-    """The measured runs of one planner on one scene (a warm-up run first, not counted)."""
+def planner_runs(scene, row_name, runs, time_limit):
+    """The measured runs of one planner on one scene, one row at a time (a warm-up run first, not counted)."""
     registry_name, simplify, options = PLANNERS[row_name]
     setup, checker, planner = prepared_setup(scene, registry_name, **options)
     si = setup.getSpaceInformation()
     simplifier = og.PathSimplifier(si) if simplify else None
-    rows = []
     for run in range(runs + 1):
         setup.clear()
         path = None
@@ -106,17 +106,22 @@ def run_planner(scene, row_name, runs, time_limit):
                 min_clearance=float(clearance.min_clearance), collision_free=bool(clearance.collision_free),
                 smoothness=float(path.smoothness()),
             )
-        rows.append(row)
-    return rows
+        yield row
 
 
 def run_suite(files, planners, runs, time_limit):
-    """pandas.DataFrame: the runs of every planner (row names of ``PLANNERS``) on every scene file."""
+    """pandas.DataFrame: the runs of every planner (row names of ``PLANNERS``) on every scene file.
+
+    On a scene the planners take turns, run by run, the order reversed every other run, so that a slow spell
+    of a shared machine falls on every planner of a ratio alike.
+    """
     rows = []
     for file in files:
         scene = load_scene(file)
-        for planner in planners:
-            rows.extend(run_planner(scene, planner, runs, time_limit))
+        streams = [planner_runs(scene, planner, runs, time_limit) for planner in planners]
+        for run in range(runs):
+            for stream in streams if run % 2 == 0 else streams[::-1]:
+                rows.append(next(stream))
         print(f"{scene.name}: done", file=sys.stderr, flush=True)
     return pd.DataFrame(rows)
 

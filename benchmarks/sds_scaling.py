@@ -6,8 +6,8 @@ goal at opposite corners), ``--seeds`` seeds (default 5) for each obstacle count
 12, 48, 120, 240, 480). On each scene, in one process and with the scene's shared exact validity checker and
 motion validator, ``sds`` (the registry's default: ``SDS(si, scene)`` with its RRT-Connect fallback) and
 ``rrtconnect+simplify`` (OMPL's RRT-Connect, then ``PathSimplifier.simplify`` of a copy of its path, timed
-with it) each get ``--runs`` runs (default 5) after a warm-up run that is not counted; the time of a run is
-``time.perf_counter()`` around ``SimpleSetup.solve`` with the thread-free termination condition (and the
+with it) each get ``--runs`` runs (default 5), taking turns run by run, after a warm-up run each that is not
+counted; the time of a run is ``time.perf_counter()`` around ``SimpleSetup.solve`` with the thread-free termination condition (and the
 simplification), as in ``benchmarks/sds_refiner_suite.py``.
 
 Per run: exact (the planner's status, and the path free by the exact clearance of every whole segment,
@@ -59,18 +59,14 @@ SIMPLIFY_SECONDS = 1.0
 PARTS = [part for part in TIME_SPLIT if part != "total"]
 
 
-def measured_runs(scene, planner_name, runs, time_limit, sds_options=None):
-    """The counted runs of one planner on one scene (rows of ``runs.csv``); ``sds_options`` go to ``sds``.
-
-    Every run is solved first and measured afterwards, as the harness does: measuring a path between solves
-    slows the next solve (``sds_ompl.bench.runs``).
-    """
+def _solver(scene, planner_name, sds_options):
+    """(solve, planner): ``solve()`` runs one solve from a cleared setup and returns (row, path or None)."""
     simplify = planner_name == "rrtconnect+simplify"
     setup, checker, planner = prepared_setup(scene, "rrtconnect" if simplify else planner_name,
                                              **({} if simplify else sds_options or {}))
     simplifier = og.PathSimplifier(setup.getSpaceInformation()) if simplify else None
-    solved = []
-    for run in range(runs + 1):
+
+    def solve(time_limit):
         setup.clear()
         started = time.perf_counter()
         status = setup.solve(ob.timedPlannerTerminationCondition(float(time_limit)))
@@ -79,11 +75,9 @@ def measured_runs(scene, planner_name, runs, time_limit, sds_options=None):
             path = og.PathGeometric(setup.getSolutionPath())
             simplifier.simplify(path, SIMPLIFY_SECONDS)
         elapsed = time.perf_counter() - started
-        if run == 0:
-            continue  # warm-up
         if path is None and setup.haveSolutionPath():
             path = setup.getSolutionPath()
-        row = {"scene": scene.name, "obstacles": len(scene.obstacles), "planner": planner_name, "run": run,
+        row = {"scene": scene.name, "obstacles": len(scene.obstacles), "planner": planner_name,
                "status": status_name(status), "time_ms": 1e3 * elapsed, "exact": False, "min_clearance": np.nan,
                "length": np.nan}
         if isinstance(planner, SDS):
@@ -94,7 +88,29 @@ def measured_runs(scene, planner_name, runs, time_limit, sds_options=None):
             row["sweeps"] = planner.iterations
             row["repairs"] = planner.last_run.refinements_used
             row["culled"] = planner.cull
-        solved.append((row, None if path is None else path_to_array(path)))
+        return row, None if path is None else path_to_array(path)
+
+    return solve, (setup, checker, planner)
+
+
+def measured_runs(scene, planner_names, runs, time_limit, sds_options=None):
+    """The counted runs of the planners on one scene (rows of ``runs.csv``); ``sds_options`` go to ``sds``.
+
+    The planners take turns, run by run (after one warm-up run each that is not counted), the order flipped
+    every run, so that a slow spell of a shared machine falls on both sides of a ratio; every run is solved
+    first and measured afterwards, as the harness does: measuring a path between solves slows the next solve
+    (``sds_ompl.bench.runs``).
+    """
+    prepared = [_solver(scene, name, sds_options) for name in planner_names]  # the setups and checkers stay alive
+    solvers = [solve for solve, _ in prepared]
+    for solve in solvers:
+        solve(time_limit)  # warm-up
+    solved = []
+    for run in range(1, runs + 1):
+        for solve in (solvers if run % 2 else solvers[::-1]):
+            row, points = solve(time_limit)
+            row["run"] = run
+            solved.append((row, points))
     rows = []
     for row, points in solved:
         if points is not None:
@@ -271,8 +287,8 @@ def main(argv=None):
                 "coarse_nodes": (args.coarse_nodes,) if args.coarse_nodes else ()}
             if args.no_cull:
                 sds_options["cull"] = False
-            for name in ("sds", "rrtconnect+simplify"):
-                rows.extend(measured_runs(scene, name, args.runs, args.time_limit, sds_options))
+            rows.extend(measured_runs(scene, ("sds", "rrtconnect+simplify"), args.runs, args.time_limit,
+                                      sds_options))
             print(f"{scene.name}: done", file=sys.stderr, flush=True)
     runs = pd.DataFrame(rows)
     table = scaling_rows(runs)
