@@ -7,8 +7,8 @@ goal at opposite corners), ``--seeds`` seeds (default 5) for each obstacle count
 motion validator, ``sds`` (the registry's default: ``SDS(si, scene)`` with its RRT-Connect fallback) and
 ``rrtconnect+simplify`` (OMPL's RRT-Connect, then ``PathSimplifier.simplify`` of a copy of its path, timed
 with it) each get ``--runs`` runs (default 5), taking turns run by run, after a warm-up run each that is not
-counted; the time of a run is ``time.perf_counter()`` around ``SimpleSetup.solve`` with the thread-free termination condition (and the
-simplification), as in ``benchmarks/sds_refiner_suite.py``.
+counted; the time of a run is ``time.perf_counter()`` around ``SimpleSetup.solve`` with the thread-free
+termination condition (and the simplification), as in ``benchmarks/sds_refiner_suite.py``.
 
 Per run: exact (the planner's status, and the path free by the exact clearance of every whole segment,
 ``sds_ompl.geometry.clearance.path_clearance``), minimum clearance, length, and for ``sds`` where its time
@@ -60,7 +60,8 @@ PARTS = [part for part in TIME_SPLIT if part != "total"]
 
 
 def _solver(scene, planner_name, sds_options):
-    """(solve, planner): ``solve()`` runs one solve from a cleared setup and returns (row, path or None)."""
+    """(solve, (setup, checker, planner)): ``solve(time_limit)`` runs one solve from a cleared setup and returns
+    (row, path or None); the caller keeps the second item alive while it solves."""
     simplify = planner_name == "rrtconnect+simplify"
     setup, checker, planner = prepared_setup(scene, "rrtconnect" if simplify else planner_name,
                                              **({} if simplify else sds_options or {}))
@@ -96,8 +97,8 @@ def _solver(scene, planner_name, sds_options):
 def measured_runs(scene, planner_names, runs, time_limit, sds_options=None):
     """The counted runs of the planners on one scene (rows of ``runs.csv``); ``sds_options`` go to ``sds``.
 
-    The planners take turns, run by run (after one warm-up run each that is not counted), the order flipped
-    every run, so that a slow spell of a shared machine falls on both sides of a ratio; every run is solved
+    The planners take turns, run by run (after one warm-up run each that is not counted), the order reversed
+    every other run, so that a slow spell of a shared machine falls on both sides of a ratio; every run is solved
     first and measured afterwards, as the harness does: measuring a path between solves slows the next solve
     (``sds_ompl.bench.runs``).
     """
