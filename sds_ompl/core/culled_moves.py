@@ -25,7 +25,9 @@ __all__: list[str] = []  # kernels of run_culled_sweeps
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def _anchor(nodes, i, network, index, sweep):
-    """Make node ``i``'s tiers and left-out bounds for the cube round its position."""
+    """Make node ``i``'s tiers and left-out bounds for the cube round its position, and for each obstacle of a
+    tier the axes whose moves it changes by more than the last tier (``nodes.kept_axes``, bit ``a`` for axis
+    ``a``): the moves along the others are not evaluated."""
     x, y, z = nodes.path[i, 0], nodes.path[i, 1], nodes.path[i, 2]
     h, step, inverse_t = sweep.half_width, sweep.step, network.inverse_t
     first_sphere = network.offsets.shape[0] - 1  # polytopes, then spheres, then cylinders
@@ -34,6 +36,8 @@ def _anchor(nodes, i, network, index, sweep):
     spheres, cylinders, exponent = network.spheres, network.cylinders, network.exponent
     remote_gap, remote = sweep.remote_gap, sweep.remote
     count = tiers.shape[0]
+    last_tier = tiers[count - 1]
+    axis_buffers = nodes.axis_buffers
     sizes, sums = nodes.tier_sizes, nodes.tier_sums
     remote_bound = 0.0
     left = nodes.left
@@ -65,6 +69,15 @@ def _anchor(nodes, i, network, index, sweep):
             tier += 1
         if tier < count:
             buffers[tier, sizes[tier]] = j
+            # an axis whose spread is below the last tier is not evaluated: its bound joins what every tier leaves
+            # out (and stays in this tier's sum too, which only earlier tiers read)
+            axes = 0
+            for a in range(3):
+                if spread[a] > last_tier:
+                    axes |= 1 << a
+                else:
+                    sums[count, a] += spread[a]
+            axis_buffers[tier, sizes[tier]] = axes
         sizes[tier] += 1
         sums[tier, 0] += spread[0]
         sums[tier, 1] += spread[1]
@@ -80,6 +93,7 @@ def _anchor(nodes, i, network, index, sweep):
     for t in range(count):
         for m in range(sizes[t]):
             nodes.kept[i, end + m] = buffers[t, m]
+            nodes.kept_axes[i, end + m] = axis_buffers[t, m]
         end += sizes[t]
         nodes.tier_ends[i, t] = end
     nodes.anchor[i, 0], nodes.anchor[i, 1], nodes.anchor[i, 2] = x, y, z
@@ -88,9 +102,17 @@ def _anchor(nodes, i, network, index, sweep):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def _add_box_changes(x, y, z, low, high, j, inverse_t, into, away, change):
-    """``change[d] += o(candidate d) - o(x, y, z)`` of the axis-aligned box ``j`` (eqs. 3, 5): a move along an
-    axis changes only that axis's two face neurons; ``into = exp(-delta / T)``, ``away = exp(delta / T)``."""
+def _box_moved(rest, low_exponential, high_exponential, inverse_t):
+    """A box's output after a move along one axis: ``rest`` is the other axes' neurons less the threshold, the
+    exponentials those of the moved axis's two faces at the candidate."""
+    return sigmoid_scalar((rest + 1.0 / (1.0 + low_exponential) + 1.0 / (1.0 + high_exponential)) * inverse_t)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _add_box_changes(x, y, z, low, high, j, axes, inverse_t, into, away, change):
+    """``change[d] += o(candidate d) - o(x, y, z)`` of the axis-aligned box ``j`` (eqs. 3, 5) for the moves along
+    the axes of the bit mask ``axes``: a move along an axis changes only that axis's two face neurons;
+    ``into = exp(-delta / T)``, ``away = exp(delta / T)``."""
     ex_low, ex_high = math.exp(-(x - low[j, 0]) * inverse_t), math.exp(-(high[j, 0] - x) * inverse_t)
     ey_low, ey_high = math.exp(-(y - low[j, 1]) * inverse_t), math.exp(-(high[j, 1] - y) * inverse_t)
     ez_low, ez_high = math.exp(-(z - low[j, 2]) * inverse_t), math.exp(-(high[j, 2] - z) * inverse_t)
@@ -98,33 +120,36 @@ def _add_box_changes(x, y, z, low, high, j, inverse_t, into, away, change):
     uy = 1.0 / (1.0 + ey_low) + 1.0 / (1.0 + ey_high)
     uz = 1.0 / (1.0 + ez_low) + 1.0 / (1.0 + ez_high)
     here = sigmoid_scalar((ux + uy + uz - 5.5) * inverse_t)
-    rest = uy + uz - 5.5
-    change[0] += sigmoid_scalar((rest + 1.0 / (1.0 + ex_low * into) + 1.0 / (1.0 + ex_high * away)) * inverse_t) - here
-    change[1] += sigmoid_scalar((rest + 1.0 / (1.0 + ex_low * away) + 1.0 / (1.0 + ex_high * into)) * inverse_t) - here
-    rest = ux + uz - 5.5
-    change[2] += sigmoid_scalar((rest + 1.0 / (1.0 + ey_low * into) + 1.0 / (1.0 + ey_high * away)) * inverse_t) - here
-    change[3] += sigmoid_scalar((rest + 1.0 / (1.0 + ey_low * away) + 1.0 / (1.0 + ey_high * into)) * inverse_t) - here
-    rest = ux + uy - 5.5
-    change[4] += sigmoid_scalar((rest + 1.0 / (1.0 + ez_low * into) + 1.0 / (1.0 + ez_high * away)) * inverse_t) - here
-    change[5] += sigmoid_scalar((rest + 1.0 / (1.0 + ez_low * away) + 1.0 / (1.0 + ez_high * into)) * inverse_t) - here
+    if axes & 1:
+        change[0] += _box_moved(uy + uz - 5.5, ex_low * into, ex_high * away, inverse_t) - here
+        change[1] += _box_moved(uy + uz - 5.5, ex_low * away, ex_high * into, inverse_t) - here
+    if axes & 2:
+        change[2] += _box_moved(ux + uz - 5.5, ey_low * into, ey_high * away, inverse_t) - here
+        change[3] += _box_moved(ux + uz - 5.5, ey_low * away, ey_high * into, inverse_t) - here
+    if axes & 4:
+        change[4] += _box_moved(ux + uy - 5.5, ez_low * into, ez_high * away, inverse_t) - here
+        change[5] += _box_moved(ux + uy - 5.5, ez_low * away, ez_high * into, inverse_t) - here
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def _add_sphere_changes(x, y, z, spheres, s, inverse_t, exponent, step, change):
-    """``change[d] += o(candidate d) - o(x, y, z)`` of sphere ``s`` (eqs. 4-5)."""
+def _add_sphere_changes(x, y, z, spheres, s, axes, inverse_t, exponent, step, change):
+    """``change[d] += o(candidate d) - o(x, y, z)`` of sphere ``s`` (eqs. 4-5), moves along the axes ``axes``."""
     here = sphere_output(x, y, z, spheres, s, inverse_t, exponent)
-    change[0] += sphere_output(x + step, y, z, spheres, s, inverse_t, exponent) - here
-    change[1] += sphere_output(x - step, y, z, spheres, s, inverse_t, exponent) - here
-    change[2] += sphere_output(x, y + step, z, spheres, s, inverse_t, exponent) - here
-    change[3] += sphere_output(x, y - step, z, spheres, s, inverse_t, exponent) - here
-    change[4] += sphere_output(x, y, z + step, spheres, s, inverse_t, exponent) - here
-    change[5] += sphere_output(x, y, z - step, spheres, s, inverse_t, exponent) - here
+    if axes & 1:
+        change[0] += sphere_output(x + step, y, z, spheres, s, inverse_t, exponent) - here
+        change[1] += sphere_output(x - step, y, z, spheres, s, inverse_t, exponent) - here
+    if axes & 2:
+        change[2] += sphere_output(x, y + step, z, spheres, s, inverse_t, exponent) - here
+        change[3] += sphere_output(x, y - step, z, spheres, s, inverse_t, exponent) - here
+    if axes & 4:
+        change[4] += sphere_output(x, y, z + step, spheres, s, inverse_t, exponent) - here
+        change[5] += sphere_output(x, y, z - step, spheres, s, inverse_t, exponent) - here
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def _add_cylinder_changes(x, y, z, cylinders, c, planes, caps, factors, inverse_t, step, change):
+def _add_cylinder_changes(x, y, z, cylinders, c, axes, planes, caps, factors, inverse_t, step, change):
     """``change[d] += o(candidate d) - o(x, y, z)`` of cylinder ``c``, whose cap planes are rows ``caps`` and
-    ``caps + 1`` of ``planes``."""
+    ``caps + 1`` of ``planes``, moves along the axes ``axes``."""
     base, top = caps, caps + 1
     signed_base = planes[base, 0] * x + planes[base, 1] * y + planes[base, 2] * z + planes[base, 3]
     signed_top = planes[top, 0] * x + planes[top, 1] * y + planes[top, 2] * z + planes[top, 3]
@@ -133,6 +158,8 @@ def _add_cylinder_changes(x, y, z, cylinders, c, planes, caps, factors, inverse_
     radial = cylinder_radial_neuron(x, y, z, cylinders, c, inverse_t)
     here = sigmoid_scalar((radial + base_neuron + top_neuron - 2.5) * inverse_t)
     for d in range(6):
+        if not axes & (1 << (d // 2)):
+            continue
         cx, cy, cz = axis_move(x, y, z, d, step)
         base_factor, top_factor = factors[d, base], factors[d, top]
         moved_base = base_neuron if base_factor == 1.0 else 1.0 / (1.0 + base_exponential * base_factor)
@@ -142,8 +169,9 @@ def _add_cylinder_changes(x, y, z, cylinders, c, planes, caps, factors, inverse_
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _add_polytope_changes(x, y, z, first, last, planes, factors, inverse_t, scratch, change):
-    """``change[d] += o(candidate d) - o(x, y, z)`` of the convex obstacle of planes ``first:last`` (eqs. 3, 5).
+def _add_polytope_changes(x, y, z, first, last, axes, planes, factors, inverse_t, scratch, change):
+    """``change[d] += o(candidate d) - o(x, y, z)`` of the convex obstacle of planes ``first:last`` (eqs. 3, 5),
+    moves along the axes ``axes``.
 
     Array arguments only: a call that passes the sweep's named tuples counts references to each of their
     arrays, which costs more than this obstacle's arithmetic.
@@ -159,6 +187,8 @@ def _add_polytope_changes(x, y, z, first, last, planes, factors, inverse_t, scra
     threshold = last - first - 0.5
     here = sigmoid_scalar((neuron_sum - threshold) * inverse_t)
     for d in range(6):
+        if not axes & (1 << (d // 2)):
+            continue
         moved_sum = 0.0
         for k in range(first, last):
             factor = factors[d, k]
@@ -209,24 +239,25 @@ def _certified_choice(gains, allowed, left, i, tier, weight, margin):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def _add_changes(x, y, z, j, kinds, low, high, offsets, planes, spheres, cylinders, factors, scratch, inverse_t,
-                 exponent, step, into, away, change):
-    """``change[d] += o_j(candidate d) - o_j(x, y, z)`` of obstacle ``j`` for the six moves (eq. 5).
+def _add_changes(x, y, z, j, axes, kinds, low, high, offsets, planes, spheres, cylinders, factors, scratch,
+                 inverse_t, exponent, step, into, away, change):
+    """``change[d] += o_j(candidate d) - o_j(x, y, z)`` of obstacle ``j`` for the moves along the axes of the bit
+    mask ``axes`` (eq. 5).
 
     Arrays come one by one, taken out of the sweep's named tuples once per call of the sweep: each read of an
     array from a named tuple counts a reference, which costs more than an obstacle's arithmetic.
     """
     polytopes = offsets.shape[0] - 1
     if kinds[j] == 1:
-        _add_box_changes(x, y, z, low, high, j, inverse_t, into, away, change)
+        _add_box_changes(x, y, z, low, high, j, axes, inverse_t, into, away, change)
     elif j < polytopes:
-        _add_polytope_changes(x, y, z, offsets[j], offsets[j + 1], planes, factors, inverse_t, scratch, change)
+        _add_polytope_changes(x, y, z, offsets[j], offsets[j + 1], axes, planes, factors, inverse_t, scratch, change)
     elif j < polytopes + spheres.shape[0]:
-        _add_sphere_changes(x, y, z, spheres, j - polytopes, inverse_t, exponent, step, change)
+        _add_sphere_changes(x, y, z, spheres, j - polytopes, axes, inverse_t, exponent, step, change)
     else:
         c = j - polytopes - spheres.shape[0]
-        _add_cylinder_changes(x, y, z, cylinders, c, planes, offsets[polytopes] + 2 * c, factors, inverse_t, step,
-                              change)
+        _add_cylinder_changes(x, y, z, cylinders, c, axes, planes, offsets[polytopes] + 2 * c, factors, inverse_t,
+                              step, change)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")

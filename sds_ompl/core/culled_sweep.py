@@ -56,6 +56,7 @@ class CulledNodes(NamedTuple):
     dirty: np.ndarray  # (N,) bool, as in the uncut sweep
     anchor: np.ndarray  # (N, 3); NaN: not anchored yet
     kept: np.ndarray  # (N, J) int64: the tiers' obstacles, tier after tier
+    kept_axes: np.ndarray  # (N, J) int64: bit mask of the axes along which each kept obstacle is evaluated
     tier_ends: np.ndarray  # (N, T) int64: where each tier ends in kept[i]
     left: np.ndarray  # (N, T, 3): spread bounds, per axis, of every obstacle after tier t
     factors: np.ndarray  # (7, P + 2C): exp(-delta w_k[axis] / T) of each move, then ones
@@ -64,6 +65,7 @@ class CulledNodes(NamedTuple):
     spread: np.ndarray  # (3,)
     gaps: np.ndarray  # (3,)
     tier_buffers: np.ndarray  # (T, J) int64
+    axis_buffers: np.ndarray  # (T, J) int64: the axis masks of tier_buffers
     tier_sizes: np.ndarray  # (T + 1,) int64: obstacles per tier, then of no tier
     tier_sums: np.ndarray  # (T + 1, 3): their spread bounds summed per axis
     changes: np.ndarray  # (N, T, 6): the collision-energy changes of each move, through tier t, at the node
@@ -121,10 +123,12 @@ def _workspace(network, step, n):
         factors[d] = np.exp(-signed * network.neuron_planes[:, d // 2] * network.inverse_t)
     nodes = CulledNodes(
         path=np.empty((n, 3)), dirty=np.ones(n, dtype=np.bool_), anchor=np.full((n, 3), np.nan),
-        kept=np.empty((n, obstacles), dtype=np.int64), tier_ends=np.zeros((n, len(CULL.tiers)), dtype=np.int64),
+        kept=np.empty((n, obstacles), dtype=np.int64), kept_axes=np.empty((n, obstacles), dtype=np.int64),
+        tier_ends=np.zeros((n, len(CULL.tiers)), dtype=np.int64),
         left=np.zeros((n, len(CULL.tiers), 3)), factors=factors, counts=np.zeros(6, dtype=np.int64),
         scratch=np.empty((2, faces + 1)), spread=np.empty(3), gaps=np.empty(3),
         tier_buffers=np.empty((len(CULL.tiers), obstacles), dtype=np.int64),
+        axis_buffers=np.empty((len(CULL.tiers), obstacles), dtype=np.int64),
         tier_sizes=np.zeros(len(CULL.tiers) + 1, dtype=np.int64), tier_sums=np.zeros((len(CULL.tiers) + 1, 3)),
         before=np.empty((n, 3)),
         changes=np.empty((n, len(CULL.tiers), 6)), tiers_done=np.zeros(n, dtype=np.int64), resume=np.zeros(4),
@@ -195,6 +199,7 @@ def run_culled_sweeps(nodes, network, index, sweep, history, first, max_sweeps, 
     """
     path, dirty, counts = nodes.path, nodes.dirty, nodes.counts
     anchors, kept, tier_ends, left, before = nodes.anchor, nodes.kept, nodes.tier_ends, nodes.left, nodes.before
+    kept_axes = nodes.kept_axes
     changes, tiers_done = nodes.changes, nodes.tiers_done
     kinds, low, high = index.kinds, index.low, index.high
     offsets, planes, spheres, cylinders = network.offsets, network.neuron_planes, network.spheres, network.cylinders
@@ -243,8 +248,8 @@ def run_culled_sweeps(nodes, network, index, sweep, history, first, max_sweeps, 
                         change[d] = changes[i, tier, d]
                 else:
                     for m in range(start, end):
-                        _add_changes(x, y, z, kept[i, m], kinds, low, high, offsets, planes, spheres, cylinders,
-                                     factors, scratch, inverse_t, exponent, step, into, away, change)
+                        _add_changes(x, y, z, kept[i, m], kept_axes[i, m], kinds, low, high, offsets, planes, spheres,
+                                     cylinders, factors, scratch, inverse_t, exponent, step, into, away, change)
                     counts[5] += end - start
                     for d in range(6):
                         changes[i, tier, d] = change[d]
@@ -309,13 +314,13 @@ class HistoryRows(NamedTuple):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _run_unpacked(path, dirty, anchor, kept, tier_ends, left, factors, counts, scratch, spread, gaps, tier_buffers,
-                  tier_sizes, tier_sums, changes, tiers_done, before, resume, neuron_planes, offsets, spheres,
-                  cylinders, inverse_t, exponent, kinds, low, high, plane_norms, step, tolerance, weight, bounds_low,
-                  bounds_high, drift, half_width, tiers, margin, remote_gap, remote, move_factor, total, path_rows,
-                  collision, step_rows, first, max_sweeps, max_anchors):
-    nodes = CulledNodes(path, dirty, anchor, kept, tier_ends, left, factors, counts, scratch, spread, gaps,
-                        tier_buffers, tier_sizes, tier_sums, changes, tiers_done, before, resume)
+def _run_unpacked(path, dirty, anchor, kept, kept_axes, tier_ends, left, factors, counts, scratch, spread, gaps,
+                  tier_buffers, axis_buffers, tier_sizes, tier_sums, changes, tiers_done, before, resume, neuron_planes,
+                  offsets, spheres, cylinders, inverse_t, exponent, kinds, low, high, plane_norms, step, tolerance,
+                  weight, bounds_low, bounds_high, drift, half_width, tiers, margin, remote_gap, remote, move_factor,
+                  total, path_rows, collision, step_rows, first, max_sweeps, max_anchors):
+    nodes = CulledNodes(path, dirty, anchor, kept, kept_axes, tier_ends, left, factors, counts, scratch, spread,
+                        gaps, tier_buffers, axis_buffers, tier_sizes, tier_sums, changes, tiers_done, before, resume)
     network = Network(neuron_planes, offsets, spheres, cylinders, inverse_t, exponent)
     index = ObstacleIndex(kinds, low, high, plane_norms)
     sweep = CullSweep(step, tolerance, weight, bounds_low, bounds_high, drift, half_width, tiers, margin, remote_gap,
