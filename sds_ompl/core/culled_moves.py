@@ -108,64 +108,111 @@ def _box_moved(rest, low_exponential, high_exponential, inverse_t):
     return sigmoid_scalar((rest + 1.0 / (1.0 + low_exponential) + 1.0 / (1.0 + high_exponential)) * inverse_t)
 
 
+# The kernels below take and return scalars: an array passed to an inlined helper is reference-counted on every
+# call, and in the loop over a node's obstacles those counts took a fifth of the culled sweep's time (perf).
+
+
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def _add_box_changes(x, y, z, low, high, j, axes, inverse_t, into, away, change):
-    """``change[d] += o(candidate d) - o(x, y, z)`` of the axis-aligned box ``j`` (eqs. 3, 5) for the moves along
-    the axes of the bit mask ``axes``: a move along an axis changes only that axis's two face neurons;
-    ``into = exp(-delta / T)``, ``away = exp(delta / T)``."""
-    ex_low, ex_high = math.exp(-(x - low[j, 0]) * inverse_t), math.exp(-(high[j, 0] - x) * inverse_t)
-    ey_low, ey_high = math.exp(-(y - low[j, 1]) * inverse_t), math.exp(-(high[j, 1] - y) * inverse_t)
-    ez_low, ez_high = math.exp(-(z - low[j, 2]) * inverse_t), math.exp(-(high[j, 2] - z) * inverse_t)
+def _box_changes(x, y, z, low_x, low_y, low_z, high_x, high_y, high_z, axes, inverse_t, into, away):
+    """``o(candidate d) - o(x, y, z)``, ``d = 0..5``, of the axis-aligned box ``[low, high]`` (eqs. 3, 5), 0 for
+    the moves off the axes of the bit mask ``axes``: a move along an axis changes only that axis's two face
+    neurons; ``into = exp(-delta / T)``, ``away = exp(delta / T)``."""
+    ex_low, ex_high = math.exp(-(x - low_x) * inverse_t), math.exp(-(high_x - x) * inverse_t)
+    ey_low, ey_high = math.exp(-(y - low_y) * inverse_t), math.exp(-(high_y - y) * inverse_t)
+    ez_low, ez_high = math.exp(-(z - low_z) * inverse_t), math.exp(-(high_z - z) * inverse_t)
     ux = 1.0 / (1.0 + ex_low) + 1.0 / (1.0 + ex_high)
     uy = 1.0 / (1.0 + ey_low) + 1.0 / (1.0 + ey_high)
     uz = 1.0 / (1.0 + ez_low) + 1.0 / (1.0 + ez_high)
     here = sigmoid_scalar((ux + uy + uz - 5.5) * inverse_t)
+    c0 = c1 = c2 = c3 = c4 = c5 = 0.0
     if axes & 1:
-        change[0] += _box_moved(uy + uz - 5.5, ex_low * into, ex_high * away, inverse_t) - here
-        change[1] += _box_moved(uy + uz - 5.5, ex_low * away, ex_high * into, inverse_t) - here
+        c0 = _box_moved(uy + uz - 5.5, ex_low * into, ex_high * away, inverse_t) - here
+        c1 = _box_moved(uy + uz - 5.5, ex_low * away, ex_high * into, inverse_t) - here
     if axes & 2:
-        change[2] += _box_moved(ux + uz - 5.5, ey_low * into, ey_high * away, inverse_t) - here
-        change[3] += _box_moved(ux + uz - 5.5, ey_low * away, ey_high * into, inverse_t) - here
+        c2 = _box_moved(ux + uz - 5.5, ey_low * into, ey_high * away, inverse_t) - here
+        c3 = _box_moved(ux + uz - 5.5, ey_low * away, ey_high * into, inverse_t) - here
     if axes & 4:
-        change[4] += _box_moved(ux + uy - 5.5, ez_low * into, ez_high * away, inverse_t) - here
-        change[5] += _box_moved(ux + uy - 5.5, ez_low * away, ez_high * into, inverse_t) - here
+        c4 = _box_moved(ux + uy - 5.5, ez_low * into, ez_high * away, inverse_t) - here
+        c5 = _box_moved(ux + uy - 5.5, ez_low * away, ez_high * into, inverse_t) - here
+    return c0, c1, c2, c3, c4, c5
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def _add_sphere_changes(x, y, z, spheres, s, axes, inverse_t, exponent, step, change):
-    """``change[d] += o(candidate d) - o(x, y, z)`` of sphere ``s`` (eqs. 4-5), moves along the axes ``axes``."""
-    here = sphere_output(x, y, z, spheres, s, inverse_t, exponent)
-    if axes & 1:
-        change[0] += sphere_output(x + step, y, z, spheres, s, inverse_t, exponent) - here
-        change[1] += sphere_output(x - step, y, z, spheres, s, inverse_t, exponent) - here
-    if axes & 2:
-        change[2] += sphere_output(x, y + step, z, spheres, s, inverse_t, exponent) - here
-        change[3] += sphere_output(x, y - step, z, spheres, s, inverse_t, exponent) - here
-    if axes & 4:
-        change[4] += sphere_output(x, y, z + step, spheres, s, inverse_t, exponent) - here
-        change[5] += sphere_output(x, y, z - step, spheres, s, inverse_t, exponent) - here
+def _sphere_value(dx, dy, dz, power, inverse_t):
+    """Eqs. (4)-(5) of a sphere at offset ``(dx, dy, dz)`` from its centre; ``power`` is ``r**e``."""
+    return sigmoid_scalar((power - (dx * dx + dy * dy + dz * dz) - 0.5) * inverse_t)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def _add_cylinder_changes(x, y, z, cylinders, c, axes, planes, caps, factors, inverse_t, step, change):
-    """``change[d] += o(candidate d) - o(x, y, z)`` of cylinder ``c``, whose cap planes are rows ``caps`` and
-    ``caps + 1`` of ``planes``, moves along the axes ``axes``."""
-    base, top = caps, caps + 1
-    signed_base = planes[base, 0] * x + planes[base, 1] * y + planes[base, 2] * z + planes[base, 3]
-    signed_top = planes[top, 0] * x + planes[top, 1] * y + planes[top, 2] * z + planes[top, 3]
+def _sphere_changes(x, y, z, centre_x, centre_y, centre_z, radius, axes, inverse_t, exponent, step):
+    """``o(candidate d) - o(x, y, z)`` of a sphere (eqs. 4-5), 0 for the moves off the axes ``axes``."""
+    power = radius * radius * radius if exponent == 3 else radius * radius
+    dx, dy, dz = x - centre_x, y - centre_y, z - centre_z
+    here = _sphere_value(dx, dy, dz, power, inverse_t)
+    c0 = c1 = c2 = c3 = c4 = c5 = 0.0
+    if axes & 1:
+        c0 = _sphere_value((x + step) - centre_x, dy, dz, power, inverse_t) - here
+        c1 = _sphere_value((x - step) - centre_x, dy, dz, power, inverse_t) - here
+    if axes & 2:
+        c2 = _sphere_value(dx, (y + step) - centre_y, dz, power, inverse_t) - here
+        c3 = _sphere_value(dx, (y - step) - centre_y, dz, power, inverse_t) - here
+    if axes & 4:
+        c4 = _sphere_value(dx, dy, (z + step) - centre_z, power, inverse_t) - here
+        c5 = _sphere_value(dx, dy, (z - step) - centre_z, power, inverse_t) - here
+    return c0, c1, c2, c3, c4, c5
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _radial_neuron(dx, dy, dz, axis_x, axis_y, axis_z, radius, inverse_t):
+    """A cylinder's radial neuron ``sigmoid((r - rho) / T)`` at offset ``(dx, dy, dz)`` from its base centre."""
+    axial = dx * axis_x + dy * axis_y + dz * axis_z
+    rx, ry, rz = dx - axial * axis_x, dy - axial * axis_y, dz - axial * axis_z
+    return sigmoid_scalar((radius - math.sqrt(rx * rx + ry * ry + rz * rz)) * inverse_t)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _cylinder_moved(cx, cy, cz, shape, base_args, base_factor, top_factor, radial_unchanged, inverse_t):
+    """A cylinder's output change at the candidate ``(cx, cy, cz)``: its caps' exponentials scaled by the move's
+    factors, its radial neuron again unless ``radial_unchanged``."""
+    base_exponential, top_exponential, base_neuron, top_neuron, radial, here = base_args
+    base_x, base_y, base_z, axis_x, axis_y, axis_z, radius = shape
+    moved_base = base_neuron if base_factor == 1.0 else 1.0 / (1.0 + base_exponential * base_factor)
+    moved_top = top_neuron if top_factor == 1.0 else 1.0 / (1.0 + top_exponential * top_factor)
+    moved_radial = radial if radial_unchanged else _radial_neuron(cx - base_x, cy - base_y, cz - base_z, axis_x,
+                                                                  axis_y, axis_z, radius, inverse_t)
+    return sigmoid_scalar((moved_radial + moved_base + moved_top - 2.5) * inverse_t) - here
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _cylinder_changes(x, y, z, base_x, base_y, base_z, axis_x, axis_y, axis_z, radius, base_plane, top_plane,
+                      base_factors, top_factors, axes, inverse_t, step):
+    """``o(candidate d) - o(x, y, z)`` of a cylinder (eqs. 3-5), 0 for the moves off the axes ``axes``.
+
+    ``base_plane``, ``top_plane``: its caps' planes ``(w_x, w_y, w_z, sigma)``; ``*_factors``: each move's
+    ``exp(-delta w_a / T)`` of the two caps (6-tuples).  A move along z leaves the radial neuron of an
+    upright cylinder as it is.
+    """
+    signed_base = base_plane[0] * x + base_plane[1] * y + base_plane[2] * z + base_plane[3]
+    signed_top = top_plane[0] * x + top_plane[1] * y + top_plane[2] * z + top_plane[3]
     base_exponential, top_exponential = math.exp(-signed_base * inverse_t), math.exp(-signed_top * inverse_t)
     base_neuron, top_neuron = 1.0 / (1.0 + base_exponential), 1.0 / (1.0 + top_exponential)
-    radial = cylinder_radial_neuron(x, y, z, cylinders, c, inverse_t)
+    dx, dy, dz = x - base_x, y - base_y, z - base_z
+    radial = _radial_neuron(dx, dy, dz, axis_x, axis_y, axis_z, radius, inverse_t)
     here = sigmoid_scalar((radial + base_neuron + top_neuron - 2.5) * inverse_t)
-    for d in range(6):
-        if not axes & (1 << (d // 2)):
-            continue
-        cx, cy, cz = axis_move(x, y, z, d, step)
-        base_factor, top_factor = factors[d, base], factors[d, top]
-        moved_base = base_neuron if base_factor == 1.0 else 1.0 / (1.0 + base_exponential * base_factor)
-        moved_top = top_neuron if top_factor == 1.0 else 1.0 / (1.0 + top_exponential * top_factor)
-        moved_radial = cylinder_radial_neuron(cx, cy, cz, cylinders, c, inverse_t) if d < 4 else radial
-        change[d] += sigmoid_scalar((moved_radial + moved_base + moved_top - 2.5) * inverse_t) - here
+    upright = axis_x == 0.0 and axis_y == 0.0
+    base_args = (base_exponential, top_exponential, base_neuron, top_neuron, radial, here)
+    shape = (base_x, base_y, base_z, axis_x, axis_y, axis_z, radius)
+    c0 = c1 = c2 = c3 = c4 = c5 = 0.0
+    if axes & 1:
+        c0 = _cylinder_moved(x + step, y, z, shape, base_args, base_factors[0], top_factors[0], False, inverse_t)
+        c1 = _cylinder_moved(x - step, y, z, shape, base_args, base_factors[1], top_factors[1], False, inverse_t)
+    if axes & 2:
+        c2 = _cylinder_moved(x, y + step, z, shape, base_args, base_factors[2], top_factors[2], False, inverse_t)
+        c3 = _cylinder_moved(x, y - step, z, shape, base_args, base_factors[3], top_factors[3], False, inverse_t)
+    if axes & 4:
+        c4 = _cylinder_moved(x, y, z + step, shape, base_args, base_factors[4], top_factors[4], upright, inverse_t)
+        c5 = _cylinder_moved(x, y, z - step, shape, base_args, base_factors[5], top_factors[5], upright, inverse_t)
+    return c0, c1, c2, c3, c4, c5
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -236,28 +283,6 @@ def _certified_choice(gains, allowed, left, i, tier, weight, margin):
         if allowed[d] and d != best and not gains[d] - weight * left[i, tier, d // 2] > best_upper + margin:
             return -2
     return best
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def _add_changes(x, y, z, j, axes, kinds, low, high, offsets, planes, spheres, cylinders, factors, scratch,
-                 inverse_t, exponent, step, into, away, change):
-    """``change[d] += o_j(candidate d) - o_j(x, y, z)`` of obstacle ``j`` for the moves along the axes of the bit
-    mask ``axes`` (eq. 5).
-
-    Arrays come one by one, taken out of the sweep's named tuples once per call of the sweep: each read of an
-    array from a named tuple counts a reference, which costs more than an obstacle's arithmetic.
-    """
-    polytopes = offsets.shape[0] - 1
-    if kinds[j] == 1:
-        _add_box_changes(x, y, z, low, high, j, axes, inverse_t, into, away, change)
-    elif j < polytopes:
-        _add_polytope_changes(x, y, z, offsets[j], offsets[j + 1], axes, planes, factors, inverse_t, scratch, change)
-    elif j < polytopes + spheres.shape[0]:
-        _add_sphere_changes(x, y, z, spheres, j - polytopes, axes, inverse_t, exponent, step, change)
-    else:
-        c = j - polytopes - spheres.shape[0]
-        _add_cylinder_changes(x, y, z, cylinders, c, axes, planes, offsets[polytopes] + 2 * c, factors, inverse_t,
-                              step, change)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")

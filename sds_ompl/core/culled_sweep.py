@@ -31,7 +31,17 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
-from .culled_moves import _add_changes, _anchor, _certified_choice, _exact_choice, _gains, _point_energy
+from .culled_moves import (
+    _add_polytope_changes,
+    _anchor,
+    _box_changes,
+    _certified_choice,
+    _cylinder_changes,
+    _exact_choice,
+    _gains,
+    _point_energy,
+    _sphere_changes,
+)
 from .culling import (
     CULL,
     REMOTE_GAP,
@@ -208,6 +218,9 @@ def run_culled_sweeps(nodes, network, index, sweep, history, first, max_sweeps, 
     into, away = sweep.move_factor, 1.0 / sweep.move_factor
     n = path.shape[0]
     step, weight, margin, drift = sweep.step, sweep.weight, sweep.margin, sweep.drift
+    polytopes = offsets.shape[0] - 1
+    first_cylinder = polytopes + spheres.shape[0]
+    first_cap = offsets[polytopes]
     gains = np.empty(6)
     change = np.empty(6)
     allowed = np.empty(6, dtype=np.bool_)
@@ -248,8 +261,40 @@ def run_culled_sweeps(nodes, network, index, sweep, history, first, max_sweeps, 
                         change[d] = changes[i, tier, d]
                 else:
                     for m in range(start, end):
-                        _add_changes(x, y, z, kept[i, m], kept_axes[i, m], kinds, low, high, offsets, planes, spheres,
-                                     cylinders, factors, scratch, inverse_t, exponent, step, into, away, change)
+                        # dispatched here with scalars (see culled_moves): polytopes, then spheres, then cylinders
+                        j, axes = kept[i, m], kept_axes[i, m]
+                        if j < polytopes:
+                            if kinds[j] != 1:
+                                _add_polytope_changes(x, y, z, offsets[j], offsets[j + 1], axes, planes, factors,
+                                                      inverse_t, scratch, change)
+                                continue
+                            c0, c1, c2, c3, c4, c5 = _box_changes(
+                                x, y, z, low[j, 0], low[j, 1], low[j, 2], high[j, 0], high[j, 1], high[j, 2], axes,
+                                inverse_t, into, away)
+                        elif j < first_cylinder:
+                            s = j - polytopes
+                            c0, c1, c2, c3, c4, c5 = _sphere_changes(
+                                x, y, z, spheres[s, 0], spheres[s, 1], spheres[s, 2], spheres[s, 3], axes, inverse_t,
+                                exponent, step)
+                        else:
+                            c = j - first_cylinder
+                            base, top = first_cap + 2 * c, first_cap + 2 * c + 1
+                            c0, c1, c2, c3, c4, c5 = _cylinder_changes(
+                                x, y, z, cylinders[c, 0], cylinders[c, 1], cylinders[c, 2], cylinders[c, 3],
+                                cylinders[c, 4], cylinders[c, 5], cylinders[c, 6],
+                                (planes[base, 0], planes[base, 1], planes[base, 2], planes[base, 3]),
+                                (planes[top, 0], planes[top, 1], planes[top, 2], planes[top, 3]),
+                                (factors[0, base], factors[1, base], factors[2, base], factors[3, base],
+                                 factors[4, base], factors[5, base]),
+                                (factors[0, top], factors[1, top], factors[2, top], factors[3, top], factors[4, top],
+                                 factors[5, top]),
+                                axes, inverse_t, step)
+                        change[0] += c0
+                        change[1] += c1
+                        change[2] += c2
+                        change[3] += c3
+                        change[4] += c4
+                        change[5] += c5
                     counts[5] += end - start
                     for d in range(6):
                         changes[i, tier, d] = change[d]
