@@ -73,6 +73,52 @@ def test_spread_bounds_hold_for_every_kind_of_obstacle(seed):
                 assert np.all(spread <= bounds[:, axis] * (1 + 1e-9) + 1e-15), (center, axis, spread, bounds[:, axis])
 
 
+@pytest.mark.parametrize("seed", range(3))
+def test_move_change_kernels_equal_the_outputs_differences(seed):
+    """Each kind's kernel of the culled sweep gives o_j(p + delta e_a) - o_j(p) for the six moves, as eq. (5)
+    evaluated twice does, also for a tilted cylinder's moves along z, which change its radial neuron."""
+    from sds_ompl.core.culled_moves import _add_polytope_changes, _box_changes, _cylinder_changes, _sphere_changes
+    from sds_ompl.core.culled_sweep import cull_sweep, culled_nodes
+
+    rng = np.random.default_rng(seed)
+    params = EnergyParams()
+    shapes = _shapes(rng)
+    packed = ObstacleGeometry(shapes).energy_obstacles()
+    network = build_network(packed, params)
+    index = obstacle_index(network)
+    model = ObstacleEnergy(packed, params)
+    step, inverse_t = 0.1, network.inverse_t
+    factors = culled_nodes(np.zeros((3, 3)), network, step).factors
+    into = cull_sweep(network, step, 1e-9, 0.25, np.full(3, -np.inf), np.full(3, np.inf)).move_factor
+    polytopes, spheres = len(network.offsets) - 1, len(network.spheres)
+    planes, scratch = network.neuron_planes, np.empty((2, int(np.diff(network.offsets).max()) + 1))
+    centres = np.array([ObstacleGeometry([shape]).clearance.bounding_centers[0] for shape in shapes])
+    for j, centre in enumerate(centres):
+        points = centre + rng.uniform(-1.5, 1.5, (60, 3))  # round the surface, inside and out
+        for point in points:
+            x, y, z = point
+            expected = [model.obstacle_energies((point + sign * step * np.eye(3)[axis])[None])[0, j]
+                        - model.obstacle_energies(point[None])[0, j] for axis in range(3) for sign in (1.0, -1.0)]
+            if j < polytopes and index.kinds[j] == 1:
+                low, high = index.low[j], index.high[j]
+                changes = _box_changes(x, y, z, *low, *high, 7, inverse_t, into, 1.0 / into)
+            elif j < polytopes:
+                change = np.zeros(6)
+                _add_polytope_changes(x, y, z, network.offsets[j], network.offsets[j + 1], 7, planes, factors,
+                                      inverse_t, scratch, change)
+                changes = change
+            elif j < polytopes + spheres:
+                changes = _sphere_changes(x, y, z, *network.spheres[j - polytopes], 7, inverse_t, network.exponent,
+                                          step)
+            else:
+                c = j - polytopes - spheres
+                base = network.offsets[polytopes] + 2 * c
+                changes = _cylinder_changes(x, y, z, *network.cylinders[c, :7], tuple(planes[base]),
+                                            tuple(planes[base + 1]), tuple(factors[:6, base]),
+                                            tuple(factors[:6, base + 1]), 7, inverse_t, step)
+            np.testing.assert_allclose(changes, expected, rtol=1e-9, atol=1e-13, err_msg=f"{type(shapes[j])} {point}")
+
+
 def test_remote_bound_holds_for_obstacles_far_along_every_axis():
     rng = np.random.default_rng(7)
     params = EnergyParams()
@@ -97,6 +143,23 @@ def _dense_scene(count, seed):
     return scene_from_dict(constant_density_scene_document(seed, count))
 
 
+def _tilted_scene(count, seed):
+    """A dense scene whose cylinders lean 0.4 rad about x and whose every other box is turned 0.3 rad about z:
+    general cylinders and polytopes, which the culled sweep bounds and evaluates by their own kernels."""
+    document = constant_density_scene_document(seed, count)
+    lean, turn = [np.cos(0.2), np.sin(0.2), 0.0, 0.0], [np.cos(0.15), 0.0, 0.0, np.sin(0.15)]
+    boxes = 0
+    for spec in document["obstacles"]:
+        if spec["type"] == "cylinder":
+            spec["rotation"] = lean
+        elif spec["type"] == "box":
+            boxes += 1
+            if boxes % 2:
+                low, high = np.asarray(spec.pop("min")), np.asarray(spec.pop("max"))
+                spec.update(center=((low + high) / 2).tolist(), size=(high - low).tolist(), rotation=turn)
+    return scene_from_dict(document)
+
+
 def _both(scene, options):
     params = scene.energy_params()
     packed = scene.geometry.energy_obstacles(params.length_scale)
@@ -108,10 +171,12 @@ def _both(scene, options):
 
 
 @pytest.mark.parametrize("coarse", [(), (25,)], ids=["single", "coarse"])
-@pytest.mark.parametrize("scene_name", [*PAPER_SCENES, "dense_12", "dense_48", "dense_120", "dense_240"])
+@pytest.mark.parametrize("scene_name", [*PAPER_SCENES, "dense_12", "dense_48", "dense_120", "dense_240", "tilted_48"])
 def test_culled_sweep_takes_the_uncut_sweeps_moves(scene_name, coarse):
     if scene_name.startswith("dense"):
         scenes = [_dense_scene(int(scene_name.split("_")[1]), seed) for seed in range(3)]
+    elif scene_name.startswith("tilted"):
+        scenes = [_tilted_scene(int(scene_name.split("_")[1]), seed) for seed in range(3)]
     else:
         scenes = [load_scene(SCENES / scene_name)]
     for scene in scenes:
