@@ -11,11 +11,11 @@ import numba
 
 from .culling import (
     FAR_GAP,
-    box_spreads,
+    box_bounds,
     is_remote,
     obstacle_spreads,
-    sphere_spreads,
-    upright_cylinder_spreads,
+    sphere_bounds,
+    upright_cylinder_bounds,
 )
 from .energy import axis_move, cylinder_radial_neuron, sigmoid_scalar, sphere_output
 from .energy import node_segments_energy as _segment_energy
@@ -31,7 +31,7 @@ def _anchor(nodes, i, network, index, sweep):
     x, y, z = nodes.path[i, 0], nodes.path[i, 1], nodes.path[i, 2]
     h, step, inverse_t = sweep.half_width, sweep.step, network.inverse_t
     first_sphere = network.offsets.shape[0] - 1  # polytopes, then spheres, then cylinders
-    tiers, spread, buffers, gaps = sweep.tiers, nodes.spread, nodes.tier_buffers, nodes.gaps
+    tiers, spread, buffers = sweep.tiers, nodes.spread, nodes.tier_buffers
     kinds, low, high, norms = index.kinds, index.low, index.high, index.plane_norms
     spheres, cylinders, exponent = network.spheres, network.cylinders, network.exponent
     remote_gap, remote = sweep.remote_gap, sweep.remote
@@ -48,22 +48,32 @@ def _anchor(nodes, i, network, index, sweep):
         kind = kinds[j]
         if kind == 0:
             largest = obstacle_spreads(x, y, z, j, network, norms, h, step, spread)
+            spread_x, spread_y, spread_z = spread[0], spread[1], spread[2]
         else:
-            gaps[0] = max(low[j, 0] - (x + h), (x - h) - high[j, 0])
-            gaps[1] = max(low[j, 1] - (y + h), (y - h) - high[j, 1])
-            gaps[2] = max(low[j, 2] - (z + h), (z - h) - high[j, 2])
-            if remote[kind] < math.inf and is_remote(kind, gaps[0], gaps[1], gaps[2], remote_gap):
+            # scalars throughout (see culling.box_bounds); the kinds' closed forms dispatched here, not through a
+            # shared inlined helper: that cost the anchor 1.6x (measured)
+            low_x, low_y, low_z, high_x, high_y, high_z = low[j, 0], low[j, 1], low[j, 2], high[j, 0], high[j, 1], \
+                high[j, 2]
+            gap_x = max(low_x - (x + h), (x - h) - high_x)
+            gap_y = max(low_y - (y + h), (y - h) - high_y)
+            gap_z = max(low_z - (z + h), (z - h) - high_z)
+            if remote[kind] < math.inf and is_remote(kind, gap_x, gap_y, gap_z, remote_gap):
                 remote_bound += remote[kind]
                 continue
-            # the kinds' closed forms dispatched here, not through a shared inlined helper: that cost the anchor
-            # 1.6x (measured), and spread_bounds repeats this dispatch in Python for the tests
             if kind == 1:
-                largest = box_spreads(x, y, z, low, high, j, gaps, h, step, inverse_t, FAR_GAP, spread)
+                largest, spread_x, spread_y, spread_z = box_bounds(
+                    x, y, z, low_x, low_y, low_z, high_x, high_y, high_z, gap_x, gap_y, gap_z, h, step, inverse_t,
+                    FAR_GAP)
             elif kind == 3:
-                largest = upright_cylinder_spreads(x, y, z, cylinders, j - first_sphere - spheres.shape[0], low,
-                                                   high, j, gaps, h, step, inverse_t, FAR_GAP, spread)
+                c = j - first_sphere - spheres.shape[0]
+                largest, spread_x, spread_y, spread_z = upright_cylinder_bounds(
+                    x, y, z, cylinders[c, 0], cylinders[c, 1], cylinders[c, 6], low_z, high_z, gap_x, gap_y, gap_z, h,
+                    step, inverse_t, FAR_GAP)
             else:
-                largest = sphere_spreads(x, y, z, spheres, j - first_sphere, exponent, h, step, inverse_t, spread)
+                s = j - first_sphere
+                largest, spread_x, spread_y, spread_z = sphere_bounds(
+                    x, y, z, spheres[s, 0], spheres[s, 1], spheres[s, 2], spheres[s, 3], exponent, h, step,
+                    inverse_t)
         tier = 0  # count: no tier, left out by every tier
         while tier < count and not largest > tiers[tier]:
             tier += 1
@@ -72,16 +82,23 @@ def _anchor(nodes, i, network, index, sweep):
             # an axis whose spread is below the last tier is not evaluated: its bound joins what every tier leaves
             # out (and stays in this tier's sum too, which only earlier tiers read)
             axes = 0
-            for a in range(3):
-                if spread[a] > last_tier:
-                    axes |= 1 << a
-                else:
-                    sums[count, a] += spread[a]
+            if spread_x > last_tier:
+                axes |= 1
+            else:
+                sums[count, 0] += spread_x
+            if spread_y > last_tier:
+                axes |= 2
+            else:
+                sums[count, 1] += spread_y
+            if spread_z > last_tier:
+                axes |= 4
+            else:
+                sums[count, 2] += spread_z
             axis_buffers[tier, sizes[tier]] = axes
         sizes[tier] += 1
-        sums[tier, 0] += spread[0]
-        sums[tier, 1] += spread[1]
-        sums[tier, 2] += spread[2]
+        sums[tier, 0] += spread_x
+        sums[tier, 1] += spread_y
+        sums[tier, 2] += spread_z
     # what tier t leaves out: the later tiers, the obstacles of no tier and the remote ones
     left_x = left_y = left_z = remote_bound
     for t in range(count - 1, -1, -1):

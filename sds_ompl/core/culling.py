@@ -65,6 +65,9 @@ __all__ = [
     "box_spreads",
     "sphere_spreads",
     "upright_cylinder_spreads",
+    "box_bounds",
+    "sphere_bounds",
+    "upright_cylinder_bounds",
 ]
 
 
@@ -207,66 +210,105 @@ def _face_pair(position, low, high, half_width, gap, far, inverse_t):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def _output_spreads(neuron_sum_high, threshold, change_x, change_y, change_z, inverse_t, out):
-    """Eq. (5)'s output bound from its input's upper bound and the input's change per axis; returns the largest."""
+def _output_bounds(neuron_sum_high, threshold, change_x, change_y, change_z, inverse_t):
+    """Eq. (5)'s output bound from its input's upper bound and the input's change per axis:
+    (largest, x, y, z)."""
     output_high = sigmoid_upper((neuron_sum_high - threshold) * inverse_t)
     slope = min(output_high, 0.25) * inverse_t
-    out[0] = min(output_high, slope * change_x)
-    out[1] = min(output_high, slope * change_y)
-    out[2] = min(output_high, slope * change_z)
-    return max(out[0], max(out[1], out[2]))
+    spread_x = min(output_high, slope * change_x)
+    spread_y = min(output_high, slope * change_y)
+    spread_z = min(output_high, slope * change_z)
+    return max(spread_x, max(spread_y, spread_z)), spread_x, spread_y, spread_z
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _written(bounds, out):
+    """Write (largest, x, y, z) into ``out`` (3,); returns the largest."""
+    out[0], out[1], out[2] = bounds[1], bounds[2], bounds[3]
+    return bounds[0]
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def box_bounds(x, y, z, low_x, low_y, low_z, high_x, high_y, high_z, gap_x, gap_y, gap_z, half_width, step,
+               inverse_t, far):
+    """:func:`obstacle_spreads` of the axis-aligned box ``[low, high]`` in closed form, from scalars (the anchor's
+    loop: an array handed to an inlined helper costs a reference count): (largest, x, y, z).
+
+    ``gap_*``: the cube's distance to the box along each axis.
+    """
+    neurons_x, curvature_x = _face_pair(x, low_x, high_x, half_width, gap_x, far, inverse_t)
+    neurons_y, curvature_y = _face_pair(y, low_y, high_y, half_width, gap_y, far, inverse_t)
+    neurons_z, curvature_z = _face_pair(z, low_z, high_z, half_width, gap_z, far, inverse_t)
+    per_curvature = step * inverse_t
+    return _output_bounds(neurons_x + neurons_y + neurons_z, 5.5, per_curvature * curvature_x,
+                          per_curvature * curvature_y, per_curvature * curvature_z, inverse_t)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def box_spreads(x, y, z, low, high, j, gaps, half_width, step, inverse_t, far, out):
-    """:func:`obstacle_spreads` of the axis-aligned box ``[low[j], high[j]]`` in closed form; returns the largest.
+    """:func:`box_bounds` of box ``j`` of ``low``, ``high`` (J, 3) with ``gaps`` (3,), written into ``out``
+    (3,); returns the largest."""
+    return _written(box_bounds(x, y, z, low[j, 0], low[j, 1], low[j, 2], high[j, 0], high[j, 1], high[j, 2],
+                               gaps[0], gaps[1], gaps[2], half_width, step, inverse_t, far), out)
 
-    ``gaps`` (3,): the cube's distance to the box along each axis.  Rows are indexed here, not sliced by the
-    caller: a slice is an array object whose reference counting costs more than this arithmetic.
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _radial_bounds(x, y, centre_x, centre_y, radius, gap_x, gap_y, half_width, per_curvature, inverse_t, far):
+    """(upper bound, change bound) of an upright cylinder's radial neuron over the cube.
+
+    At ``far`` or more from the bounding box along x or y, the radial distance exceeds ``r`` by that much over
+    the whole cube; else it is bounded from ``rho`` at the centre (1-Lipschitz).
     """
-    neurons_x, curvature_x = _face_pair(x, low[j, 0], high[j, 0], half_width, gaps[0], far, inverse_t)
-    neurons_y, curvature_y = _face_pair(y, low[j, 1], high[j, 1], half_width, gaps[1], far, inverse_t)
-    neurons_z, curvature_z = _face_pair(z, low[j, 2], high[j, 2], half_width, gaps[2], far, inverse_t)
+    side_gap = max(gap_x, gap_y)
+    if side_gap >= far:
+        radial_high = sigmoid_upper(-side_gap * inverse_t)
+        return radial_high, per_curvature * radial_high
+    dx, dy = x - centre_x, y - centre_y
+    reach = half_width * math.sqrt(2.0)  # the radial distance changes with x and y only
+    radius_gap = radius - math.sqrt(dx * dx + dy * dy)
+    return (sigmoid_upper((radius_gap + reach) * inverse_t),
+            per_curvature * _curvature_upper(radius_gap - reach, radius_gap + reach, inverse_t))
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def upright_cylinder_bounds(x, y, z, centre_x, centre_y, radius, low_z, high_z, gap_x, gap_y, gap_z, half_width,
+                            step, inverse_t, far):
+    """:func:`obstacle_spreads` of a cylinder whose axis is +-z (base centre ``centre_*``, caps at ``low_z``
+    and ``high_z``, bounded as a box's faces on z), from scalars: (largest, x, y, z)."""
     per_curvature = step * inverse_t
-    return _output_spreads(neurons_x + neurons_y + neurons_z, 5.5, per_curvature * curvature_x,
-                           per_curvature * curvature_y, per_curvature * curvature_z, inverse_t, out)
+    radial_high, radial_change = _radial_bounds(x, y, centre_x, centre_y, radius, gap_x, gap_y, half_width,
+                                                per_curvature, inverse_t, far)
+    caps, caps_curvature = _face_pair(z, low_z, high_z, half_width, gap_z, far, inverse_t)
+    return _output_bounds(radial_high + caps, 2.5, radial_change, radial_change, per_curvature * caps_curvature,
+                          inverse_t)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def upright_cylinder_spreads(x, y, z, cylinders, c, low, high, j, gaps, half_width, step, inverse_t, far, out):
-    """:func:`obstacle_spreads` of cylinder ``c`` (network row; ``j`` its obstacle row), whose axis is +-z.
+    """:func:`upright_cylinder_bounds` of cylinder ``c`` (network row; ``j`` its obstacle row), written into
+    ``out`` (3,); returns the largest."""
+    return _written(upright_cylinder_bounds(x, y, z, cylinders[c, 0], cylinders[c, 1], cylinders[c, 6], low[j, 2],
+                                            high[j, 2], gaps[0], gaps[1], gaps[2], half_width, step, inverse_t, far),
+                    out)
 
-    The radial neuron: at ``far`` or more from the bounding box along x or y, the radial distance exceeds
-    ``r`` by that much over the whole cube; else it is bounded from ``rho`` at the centre (1-Lipschitz).
-    The caps are a box's faces on z.
-    """
-    side_gap = max(gaps[0], gaps[1])
-    per_curvature = step * inverse_t
-    if side_gap >= far:
-        radial_high = sigmoid_upper(-side_gap * inverse_t)
-        radial_change = per_curvature * radial_high
-    else:
-        dx, dy = x - cylinders[c, 0], y - cylinders[c, 1]
-        reach = half_width * math.sqrt(2.0)  # the radial distance changes with x and y only
-        radius_gap = cylinders[c, 6] - math.sqrt(dx * dx + dy * dy)
-        radial_high = sigmoid_upper((radius_gap + reach) * inverse_t)
-        radial_change = per_curvature * _curvature_upper(radius_gap - reach, radius_gap + reach, inverse_t)
-    caps, caps_curvature = _face_pair(z, low[j, 2], high[j, 2], half_width, gaps[2], far, inverse_t)
-    return _output_spreads(radial_high + caps, 2.5, radial_change, radial_change, per_curvature * caps_curvature,
-                           inverse_t, out)
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def sphere_bounds(x, y, z, centre_x, centre_y, centre_z, radius, exponent, half_width, step, inverse_t):
+    """:func:`obstacle_spreads` of a sphere (eq. 4's quadratic neuron), from scalars: (largest, x, y, z)."""
+    power = radius * radius * radius if exponent == 3 else radius * radius
+    dx, dy, dz = abs(x - centre_x), abs(y - centre_y), abs(z - centre_z)
+    gx, gy, gz = max(dx - half_width, 0.0), max(dy - half_width, 0.0), max(dz - half_width, 0.0)
+    # the neuron's change over a move: |2 delta (p_a - c_a) + delta**2| with |p_a - c_a| <= d_a + h
+    return _output_bounds(power - (gx * gx + gy * gy + gz * gz), 0.5,
+                          2.0 * step * (dx + half_width) + step * step, 2.0 * step * (dy + half_width) + step * step,
+                          2.0 * step * (dz + half_width) + step * step, inverse_t)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def sphere_spreads(x, y, z, spheres, s, exponent, half_width, step, inverse_t, out):
-    """:func:`obstacle_spreads` of sphere ``s`` (eq. 4's quadratic neuron); returns the largest."""
-    cx, cy, cz, radius = spheres[s, 0], spheres[s, 1], spheres[s, 2], spheres[s, 3]
-    power = radius * radius * radius if exponent == 3 else radius * radius
-    dx, dy, dz = abs(x - cx), abs(y - cy), abs(z - cz)
-    gx, gy, gz = max(dx - half_width, 0.0), max(dy - half_width, 0.0), max(dz - half_width, 0.0)
-    # the neuron's change over a move: |2 delta (p_a - c_a) + delta**2| with |p_a - c_a| <= d_a + h
-    return _output_spreads(power - (gx * gx + gy * gy + gz * gz), 0.5,
-                           2.0 * step * (dx + half_width) + step * step, 2.0 * step * (dy + half_width) + step * step,
-                           2.0 * step * (dz + half_width) + step * step, inverse_t, out)
+    """:func:`sphere_bounds` of sphere ``s``, written into ``out`` (3,); returns the largest."""
+    return _written(sphere_bounds(x, y, z, spheres[s, 0], spheres[s, 1], spheres[s, 2], spheres[s, 3], exponent,
+                                  half_width, step, inverse_t), out)
 
 
 def spread_bounds(network, index: ObstacleIndex, center, half_width: float, step: float) -> np.ndarray:
