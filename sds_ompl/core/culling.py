@@ -90,7 +90,7 @@ class CullTolerances(NamedTuple):
     """
 
     tiers: tuple = (2.5e-3, 2.5e-4, 2.5e-5, 2.5e-7, 2.5e-11)
-    drift_steps: float = 2.0
+    drift_steps: float = 1.5
     margin: float = 1e-9
 
 
