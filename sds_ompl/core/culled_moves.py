@@ -126,7 +126,8 @@ def _box_moved(rest, low_exponential, high_exponential, inverse_t):
 
 
 # The kernels below take and return scalars: an array passed to an inlined helper is reference-counted on every
-# call, and in the loop over a node's obstacles those counts took a fifth of the culled sweep's time (perf).
+# call, and in the loop over a node's obstacles those counts took about a sixth of the compiled code's time (perf,
+# 480 obstacles).
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")

@@ -73,7 +73,6 @@ class CulledNodes(NamedTuple):
     counts: np.ndarray  # (7,) int64: see CullCounts
     scratch: np.ndarray  # (2, F + 1): a polytope's exponentials and neurons at the node
     spread: np.ndarray  # (3,)
-    gaps: np.ndarray  # (3,)
     tier_buffers: np.ndarray  # (T, J) int64
     axis_buffers: np.ndarray  # (T, J) int64: the axis masks of tier_buffers
     tier_sizes: np.ndarray  # (T + 1,) int64: obstacles per tier, then of no tier
@@ -136,7 +135,7 @@ def _workspace(network, step, n):
         kept=np.empty((n, obstacles), dtype=np.int64), kept_axes=np.empty((n, obstacles), dtype=np.int64),
         tier_ends=np.zeros((n, len(CULL.tiers)), dtype=np.int64),
         left=np.zeros((n, len(CULL.tiers), 3)), factors=factors, counts=np.zeros(6, dtype=np.int64),
-        scratch=np.empty((2, faces + 1)), spread=np.empty(3), gaps=np.empty(3),
+        scratch=np.empty((2, faces + 1)), spread=np.empty(3),
         tier_buffers=np.empty((len(CULL.tiers), obstacles), dtype=np.int64),
         axis_buffers=np.empty((len(CULL.tiers), obstacles), dtype=np.int64),
         tier_sizes=np.zeros(len(CULL.tiers) + 1, dtype=np.int64), tier_sums=np.zeros((len(CULL.tiers) + 1, 3)),
@@ -359,13 +358,13 @@ class HistoryRows(NamedTuple):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _run_unpacked(path, dirty, anchor, kept, kept_axes, tier_ends, left, factors, counts, scratch, spread, gaps,
+def _run_unpacked(path, dirty, anchor, kept, kept_axes, tier_ends, left, factors, counts, scratch, spread,
                   tier_buffers, axis_buffers, tier_sizes, tier_sums, changes, tiers_done, before, resume, neuron_planes,
                   offsets, spheres, cylinders, inverse_t, exponent, kinds, low, high, plane_norms, step, tolerance,
                   weight, bounds_low, bounds_high, drift, half_width, tiers, margin, remote_gap, remote, move_factor,
                   total, path_rows, collision, step_rows, first, max_sweeps, max_anchors):
     nodes = CulledNodes(path, dirty, anchor, kept, kept_axes, tier_ends, left, factors, counts, scratch, spread,
-                        gaps, tier_buffers, axis_buffers, tier_sizes, tier_sums, changes, tiers_done, before, resume)
+                        tier_buffers, axis_buffers, tier_sizes, tier_sums, changes, tiers_done, before, resume)
     network = Network(neuron_planes, offsets, spheres, cylinders, inverse_t, exponent)
     index = ObstacleIndex(kinds, low, high, plane_norms)
     sweep = CullSweep(step, tolerance, weight, bounds_low, bounds_high, drift, half_width, tiers, margin, remote_gap,
