@@ -52,7 +52,7 @@ def run_variant(scene, model, world, coarse, repair, repeats):
 
     def search():
         return search_with_repairs(line, model.packed, model.params, options, world.segments_valid, 4,
-                                      bounds=(scene.low, scene.high), repair=repair)
+                                   bounds=(scene.low, scene.high), repair=repair)
 
     refined = search()
     times = []

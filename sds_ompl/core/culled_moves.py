@@ -17,7 +17,7 @@ from .culling import (
     sphere_bounds,
     upright_cylinder_bounds,
 )
-from .energy import axis_move, cylinder_radial_neuron, sigmoid_scalar, sphere_output
+from .energy import axis_move, cylinder_radial_neuron, radial_neuron, sigmoid_scalar, sphere_output, sphere_value
 from .energy import node_segments_energy as _segment_energy
 
 __all__: list[str] = []  # kernels of run_culled_sweeps
@@ -156,36 +156,22 @@ def _box_changes(x, y, z, low_x, low_y, low_z, high_x, high_y, high_z, axes, inv
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def _sphere_value(dx, dy, dz, power, inverse_t):
-    """Eqs. (4)-(5) of a sphere at offset ``(dx, dy, dz)`` from its centre; ``power`` is ``r**e``."""
-    return sigmoid_scalar((power - (dx * dx + dy * dy + dz * dz) - 0.5) * inverse_t)
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _sphere_changes(x, y, z, centre_x, centre_y, centre_z, radius, axes, inverse_t, exponent, step):
     """``o(candidate d) - o(x, y, z)`` of a sphere (eqs. 4-5), 0 for the moves off the axes ``axes``."""
     power = radius * radius * radius if exponent == 3 else radius * radius
     dx, dy, dz = x - centre_x, y - centre_y, z - centre_z
-    here = _sphere_value(dx, dy, dz, power, inverse_t)
+    here = sphere_value(dx, dy, dz, power, inverse_t)
     c0 = c1 = c2 = c3 = c4 = c5 = 0.0
     if axes & 1:
-        c0 = _sphere_value((x + step) - centre_x, dy, dz, power, inverse_t) - here
-        c1 = _sphere_value((x - step) - centre_x, dy, dz, power, inverse_t) - here
+        c0 = sphere_value((x + step) - centre_x, dy, dz, power, inverse_t) - here
+        c1 = sphere_value((x - step) - centre_x, dy, dz, power, inverse_t) - here
     if axes & 2:
-        c2 = _sphere_value(dx, (y + step) - centre_y, dz, power, inverse_t) - here
-        c3 = _sphere_value(dx, (y - step) - centre_y, dz, power, inverse_t) - here
+        c2 = sphere_value(dx, (y + step) - centre_y, dz, power, inverse_t) - here
+        c3 = sphere_value(dx, (y - step) - centre_y, dz, power, inverse_t) - here
     if axes & 4:
-        c4 = _sphere_value(dx, dy, (z + step) - centre_z, power, inverse_t) - here
-        c5 = _sphere_value(dx, dy, (z - step) - centre_z, power, inverse_t) - here
+        c4 = sphere_value(dx, dy, (z + step) - centre_z, power, inverse_t) - here
+        c5 = sphere_value(dx, dy, (z - step) - centre_z, power, inverse_t) - here
     return c0, c1, c2, c3, c4, c5
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def _radial_neuron(dx, dy, dz, axis_x, axis_y, axis_z, radius, inverse_t):
-    """A cylinder's radial neuron ``sigmoid((r - rho) / T)`` at offset ``(dx, dy, dz)`` from its base centre."""
-    axial = dx * axis_x + dy * axis_y + dz * axis_z
-    rx, ry, rz = dx - axial * axis_x, dy - axial * axis_y, dz - axial * axis_z
-    return sigmoid_scalar((radius - math.sqrt(rx * rx + ry * ry + rz * rz)) * inverse_t)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
@@ -196,7 +182,7 @@ def _cylinder_moved(cx, cy, cz, shape, base_args, base_factor, top_factor, radia
     base_x, base_y, base_z, axis_x, axis_y, axis_z, radius = shape
     moved_base = base_neuron if base_factor == 1.0 else 1.0 / (1.0 + base_exponential * base_factor)
     moved_top = top_neuron if top_factor == 1.0 else 1.0 / (1.0 + top_exponential * top_factor)
-    moved_radial = radial if radial_unchanged else _radial_neuron(cx - base_x, cy - base_y, cz - base_z, axis_x,
+    moved_radial = radial if radial_unchanged else radial_neuron(cx - base_x, cy - base_y, cz - base_z, axis_x,
                                                                   axis_y, axis_z, radius, inverse_t)
     return sigmoid_scalar((moved_radial + moved_base + moved_top - 2.5) * inverse_t) - here
 
@@ -215,7 +201,7 @@ def _cylinder_changes(x, y, z, base_x, base_y, base_z, axis_x, axis_y, axis_z, r
     base_exponential, top_exponential = math.exp(-signed_base * inverse_t), math.exp(-signed_top * inverse_t)
     base_neuron, top_neuron = 1.0 / (1.0 + base_exponential), 1.0 / (1.0 + top_exponential)
     dx, dy, dz = x - base_x, y - base_y, z - base_z
-    radial = _radial_neuron(dx, dy, dz, axis_x, axis_y, axis_z, radius, inverse_t)
+    radial = radial_neuron(dx, dy, dz, axis_x, axis_y, axis_z, radius, inverse_t)
     here = sigmoid_scalar((radial + base_neuron + top_neuron - 2.5) * inverse_t)
     upright = axis_x == 0.0 and axis_y == 0.0
     base_args = (base_exponential, top_exponential, base_neuron, top_neuron, radial, here)

@@ -70,7 +70,7 @@ class CulledNodes(NamedTuple):
     tier_ends: np.ndarray  # (N, T) int64: where each tier ends in kept[i]
     left: np.ndarray  # (N, T, 3): spread bounds, per axis, of every obstacle after tier t
     factors: np.ndarray  # (7, P + 2C): exp(-delta w_k[axis] / T) of each move, then ones
-    counts: np.ndarray  # (7,) int64: see CullCounts
+    counts: np.ndarray  # (6,) int64: see CullCounts
     scratch: np.ndarray  # (2, F + 1): a polytope's exponentials and neurons at the node
     spread: np.ndarray  # (3,)
     tier_buffers: np.ndarray  # (T, J) int64
@@ -228,14 +228,14 @@ def run_culled_sweeps(nodes, network, index, sweep, history, first, max_sweeps, 
     anchored = 0
     while done < max_sweeps:
         if resume[0] > 0:  # the sweep an earlier call left
-            start, moved = int(resume[0]), int(resume[1])
+            first_node, moved = int(resume[0]), int(resume[1])
             decrease_low, decrease_high = resume[2], resume[3]
             resume[0] = 0.0
         else:
-            start, moved = 1, 0
+            first_node, moved = 1, 0
             decrease_low = decrease_high = 0.0
             before[:, :] = path
-        for i in range(start, n - 1):
+        for i in range(first_node, n - 1):
             if not dirty[i]:
                 continue
             x, y, z = path[i, 0], path[i, 1], path[i, 2]

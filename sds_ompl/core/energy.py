@@ -45,7 +45,9 @@ __all__ = [
     "ObstacleEnergy",
     "path_energy",
     "sigmoid_scalar",
+    "sphere_value",
     "sphere_output",
+    "radial_neuron",
     "cylinder_radial_neuron",
     "path_energy_compiled",
     "node_segments_energy",
@@ -366,24 +368,40 @@ def sigmoid_scalar(x):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def sphere_value(dx, dy, dz, power, inverse_t):
+    """Eqs. (4)-(5) of a sphere at offset ``(dx, dy, dz)`` from its centre, ``power`` being ``r**e`` (model units).
+
+    Scalars in and out: an array handed to an inlined helper is reference-counted on every call, which in the
+    culled sweep's loop over obstacles cost more than the arithmetic (:mod:`sds_ompl.core.culled_moves`).
+    """
+    return sigmoid_scalar((power - (dx * dx + dy * dy + dz * dz) - 0.5) * inverse_t)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def sphere_output(x, y, z, spheres, j, inverse_t, sphere_exponent):
     """Eqs. (4)-(5) of sphere ``j`` at one point (model units): ``sigmoid((r**e - |p - c|**2 - 0.5) / T)``."""
-    dx, dy, dz = x - spheres[j, 0], y - spheres[j, 1], z - spheres[j, 2]
     radius = spheres[j, 3]
     # r * r (* r) rather than r ** e: a float power in the kernels' loops slows them about 3x
     power = radius * radius * radius if sphere_exponent == 3 else radius * radius
-    return sigmoid_scalar((power - (dx * dx + dy * dy + dz * dz) - 0.5) * inverse_t)
+    return sphere_value(x - spheres[j, 0], y - spheres[j, 1], z - spheres[j, 2], power, inverse_t)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def radial_neuron(dx, dy, dz, axis_x, axis_y, axis_z, radius, inverse_t):
+    """A cylinder's radial neuron ``sigmoid((r - rho) / T)`` at offset ``(dx, dy, dz)`` from its base centre, its
+    axis ``(axis_x, axis_y, axis_z)`` (model units; scalars, as :func:`sphere_value`)."""
+    axial = dx * axis_x + dy * axis_y + dz * axis_z
+    rx = dx - axial * axis_x
+    ry = dy - axial * axis_y
+    rz = dz - axial * axis_z
+    return sigmoid_scalar((radius - math.sqrt(rx * rx + ry * ry + rz * rz)) * inverse_t)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def cylinder_radial_neuron(x, y, z, cylinders, j, inverse_t):
     """The radial neuron ``sigmoid((r - rho) / T)`` of cylinder ``j`` (model units)."""
-    dx, dy, dz = x - cylinders[j, 0], y - cylinders[j, 1], z - cylinders[j, 2]
-    axial = dx * cylinders[j, 3] + dy * cylinders[j, 4] + dz * cylinders[j, 5]
-    rx = dx - axial * cylinders[j, 3]
-    ry = dy - axial * cylinders[j, 4]
-    rz = dz - axial * cylinders[j, 5]
-    return sigmoid_scalar((cylinders[j, 6] - math.sqrt(rx * rx + ry * ry + rz * rz)) * inverse_t)
+    return radial_neuron(x - cylinders[j, 0], y - cylinders[j, 1], z - cylinders[j, 2], cylinders[j, 3],
+                         cylinders[j, 4], cylinders[j, 5], cylinders[j, 6], inverse_t)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
