@@ -15,7 +15,7 @@ from sds_ompl.core.culling import (
     spread_bounds,
 )
 from sds_ompl.core.energy import EnergyParams, ObstacleEnergy, sigmoid
-from sds_ompl.core.network import build_network
+from sds_ompl.core.network import build_network, network_of
 from sds_ompl.core.paths import straight_line
 from sds_ompl.core.repair import search_with_repairs
 from sds_ompl.core.search import SIX_DIRECTIONS, SearchOptions, six_direction_search
@@ -191,6 +191,43 @@ def test_culled_sweep_takes_the_uncut_sweeps_moves(scene_name, coarse):
         assert culled.initial_energy == pytest.approx(uncut.initial_energy, rel=1e-12)
         counts = culled.cull_counts
         assert counts.evaluations == counts.first_tier + counts.later_tiers + counts.full
+        # the full count's anchors start from the coarse level's lists; without a coarse level there are none
+        assert (counts.coarse_anchors > 0) == bool(coarse), scene.name
+        assert counts.widened <= counts.coarse_anchors
+
+
+def test_finer_anchors_widened_to_every_obstacle_keep_the_uncut_moves(monkeypatch):
+    """A finer anchor made from too few of its coarse node's tiers cannot certify some moves: the node is then
+    anchored again from every obstacle, and the moves stay the uncut sweep's."""
+    import functools
+
+    import sds_ompl.core.compiled_sweep as compiled
+
+    monkeypatch.setattr(compiled, "parent_lists", functools.partial(compiled.parent_lists, covers=1))
+    widened = 0
+    for seed in range(3):
+        uncut, culled = _both(_dense_scene(240, seed), SearchOptions(step=0.1, coarse_nodes=(25,)))
+        assert np.array_equal(culled.path, uncut.path)
+        assert culled.phase_iterations == uncut.phase_iterations
+        widened += culled.cull_counts.widened
+    assert widened > 0
+
+
+def test_parent_lists_take_the_coarse_tiers_that_hold_the_finer_ones():
+    """parent_lists keeps the coarse tiers down to the first at or below the finer phase's covered tier."""
+    from sds_ompl.core.culled_sweep import CULL, CullState, culled_nodes, parent_lists
+
+    scene = _dense_scene(12, 0)
+    params = scene.energy_params()
+    network = network_of(scene.geometry.energy_obstacles(params.length_scale), params)
+    coarse_tiers = np.array(CULL.tiers) / 16.0  # a coarse level's weight 16 times the finer one's
+    fine_tiers = np.array(CULL.tiers)
+    state = CullState(network, 0.4, culled_nodes(np.zeros((25, 3)), network, 0.4), coarse_tiers, None)
+    # the finer third tier 2.5e-5; the coarse tiers 1.6e-4, 1.6e-5, ...: the first two hold it
+    assert parent_lists(state, fine_tiers, covers=3).tiers == 2
+    assert parent_lists(state, fine_tiers, covers=1).tiers == 1  # 1.6e-4 <= 2.5e-3 already
+    assert parent_lists(state, fine_tiers / 1e9, covers=3).tiers == len(CULL.tiers)  # none low enough: all
+    assert parent_lists(state, fine_tiers, covers=3).half_width == pytest.approx((CULL.drift_steps + 1) * 0.4)
 
 
 @pytest.mark.parametrize("anchors_a_call", [1, 3])
@@ -203,9 +240,9 @@ def test_a_culled_sweep_left_part_of_the_way_goes_on_as_if_it_had_not_stopped(an
     calls = []
     real_run = compiled.run_culled
 
-    def counting_run(*arguments):
-        calls.append(arguments[-1])
-        return real_run(*arguments)
+    def counting_run(*arguments, **keywords):
+        calls.append(arguments[-1])  # max_anchors
+        return real_run(*arguments, **keywords)
 
     monkeypatch.setattr(compiled, "run_culled", counting_run)
     monkeypatch.setattr(compiled, "_FIRST_ANCHORS", anchors_a_call)

@@ -13,7 +13,17 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
-from .culled_sweep import NO_ANCHOR_LIMIT, CullCounts, HistoryRows, cull_sweep, culled_nodes, run_culled
+from .culled_sweep import (
+    NO_ANCHOR_LIMIT,
+    NO_PARENT,
+    CullCounts,
+    CullState,
+    HistoryRows,
+    cull_sweep,
+    culled_nodes,
+    parent_lists,
+    run_culled,
+)
 from .energy import cylinder_radial_neuron, sigmoid_scalar, sphere_output
 from .energy import node_segments_energy as _segment_energy
 from .energy import path_energy_compiled as _path_energy
@@ -197,7 +207,7 @@ class _History:
         self.total, self.path, self.collision, self.step = self.rows_of
         self.rows = 0
         self.counts = None
-        self.cull_state = None  # (network, step, CulledNodes) of the last culled phase
+        self.cull_state = None  # the last culled phase's CullState
 
     def add_counts(self, counts):
         """Add a culled phase's counts (``CulledNodes.counts``)."""
@@ -336,30 +346,40 @@ def _phase_compiled(path, packed, params, options, budget, history, should_stop,
 
 def _phase_culled(path, packed, params, options, budget, history, should_stop, bounds, moving=None, warm=None):
     """The compiled sweep with certified culling (:mod:`sds_ompl.core.culled_sweep`): the moves of
-    :func:`_phase_compiled`, its history's ``C`` and ``E`` left NaN."""
+    :func:`_phase_compiled`, its history's ``C`` and ``E`` left NaN.
+
+    ``warm``: an earlier culled phase's ``history.cull_state`` over the same obstacles.  With the same step and
+    node count its nodes' anchors are kept (a repair); a phase with fewer nodes and a step at least this one's
+    (a coarse level) lends its anchors' obstacle lists to this phase's anchors (:class:`ParentLists`).
+    """
     scale = params.length_scale
     network = network_of(packed, params)
     index = obstacle_index_of(network)
     step = options.step / scale
-    carried = None
-    if warm is not None and warm[0] is network and warm[1] == step:
-        carried = warm[2]
-    nodes = culled_nodes(path / scale, network, step, carried)
-    if moving is not None:
-        nodes.dirty[:] = moving
     low, high = bounds if bounds is not None else (np.full(3, -np.inf), np.full(3, np.inf))
     sweep = cull_sweep(network, step, float(options.tolerance), float(params.collision_weight),
                        np.asarray(low, dtype=float) / scale, np.asarray(high, dtype=float) / scale)
+    carried, coarser = None, None
+    if warm is not None and warm.network is network:
+        if warm.step == step and len(warm.nodes.path) == len(path):
+            carried, coarser = warm.nodes, warm.coarser
+        elif warm.step >= step and len(warm.nodes.path) < len(path):
+            coarser = warm
+    parent = NO_PARENT if coarser is None else parent_lists(coarser, sweep.tiers)
+    nodes = culled_nodes(path / scale, network, step, carried)
+    if moving is not None:
+        nodes.dirty[:] = moving
     history.start(_path_energy(nodes.path), np.nan, sweep.weight, step)
     anchors = _AnchorBudget(id(network), should_stop is not None)
 
     def run_chunk(chunk):
         started, made = time.perf_counter(), int(nodes.counts[4])
-        result = run_culled(nodes, network, index, sweep, history.rows_of, history.rows, chunk, anchors.size())
+        result = run_culled(nodes, network, index, sweep, history.rows_of, history.rows, chunk, anchors.size(),
+                            parent=parent)
         anchors.record(time.perf_counter() - started, int(nodes.counts[4]) - made)
         return result
 
     sweeps, status = _run_chunked(run_chunk, ("culled", id(network)), len(path), budget, history, should_stop)
     history.add_counts(nodes.counts)
-    history.cull_state = (network, step, nodes)
+    history.cull_state = CullState(network, step, nodes, sweep.tiers, coarser)
     return nodes.path * scale, sweeps, status

@@ -24,10 +24,15 @@ __all__: list[str] = []  # kernels of run_culled_sweeps
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _anchor(nodes, i, network, index, sweep):
+def _anchor(nodes, i, network, index, sweep, candidates, candidate_count, base_x, base_y, base_z):
     """Make node ``i``'s tiers and left-out bounds for the cube round its position, and for each obstacle of a
     tier the axes whose moves it changes by more than the last tier (``nodes.kept_axes``, bit ``a`` for axis
-    ``a``): the moves along the others are not evaluated."""
+    ``a``): the moves along the others are not evaluated.
+
+    With ``candidate_count < 0`` every obstacle is bounded.  Otherwise only ``candidates[:candidate_count]``
+    are, and ``base_*`` bound, per axis, the spreads of every other obstacle over this node's cube and step (a
+    coarser level's left-out bounds over a cube that holds this one, see :func:`parent_row`).
+    """
     x, y, z = nodes.path[i, 0], nodes.path[i, 1], nodes.path[i, 2]
     h, step, inverse_t = sweep.half_width, sweep.step, network.inverse_t
     first_sphere = network.offsets.shape[0] - 1  # polytopes, then spheres, then cylinders
@@ -44,7 +49,10 @@ def _anchor(nodes, i, network, index, sweep):
     for t in range(count + 1):
         sizes[t] = 0
         sums[t, 0] = sums[t, 1] = sums[t, 2] = 0.0
-    for j in range(kinds.shape[0]):
+    sums[count, 0], sums[count, 1], sums[count, 2] = base_x, base_y, base_z
+    scanned = kinds.shape[0] if candidate_count < 0 else candidate_count
+    for m in range(scanned):
+        j = m if candidate_count < 0 else candidates[m]
         kind = kinds[j]
         if kind == 0:
             largest = obstacle_spreads(x, y, z, j, network, norms, h, step, spread)
@@ -116,6 +124,32 @@ def _anchor(nodes, i, network, index, sweep):
     nodes.anchor[i, 0], nodes.anchor[i, 1], nodes.anchor[i, 2] = x, y, z
     nodes.tiers_done[i] = 0
     nodes.counts[4] += 1
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def parent_row(x, y, z, i, n, parent_anchor, parent_half_width, half_width):
+    """The coarser level's node whose anchor cube holds the cube of half-width ``half_width`` round
+    ``(x, y, z)`` (node ``i`` of ``n``), or -1.
+
+    A coarse-to-fine search resamples the coarse path, so node ``i`` lies near coarse node ``i (M - 1) / (n -
+    1)``: the two on either side of it and their neighbours are tried.  The coarse node's tiers hold every
+    obstacle whose spread over its cube exceeds its last tier; a spread bound over a cube and a step bounds it
+    over any cube inside and any smaller step, so those obstacles are the only ones the finer node must bound.
+    """
+    coarse = parent_anchor.shape[0]
+    if coarse < 2:
+        return -1
+    reach = parent_half_width - half_width
+    centre = int(i * (coarse - 1) / (n - 1))
+    for offset in (0, 1, -1, 2):
+        k = centre + offset
+        if k < 0 or k >= coarse:
+            continue
+        # NaN (an end node, never anchored) compares False
+        if (abs(x - parent_anchor[k, 0]) < reach and abs(y - parent_anchor[k, 1]) < reach
+                and abs(z - parent_anchor[k, 2]) < reach):
+            return k
+    return -1
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")

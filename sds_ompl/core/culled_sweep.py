@@ -41,6 +41,7 @@ from .culled_moves import (
     _gains,
     _point_energy,
     _sphere_changes,
+    parent_row,
 )
 from .culling import (
     CULL,
@@ -54,8 +55,8 @@ from .energy import path_energy_compiled as _path_energy
 from .network import Network
 
 __all__ = [
-    "CulledNodes", "CullCounts", "CullSweep", "HistoryRows", "culled_nodes", "cull_sweep", "run_culled",
-    "run_culled_sweeps",
+    "CulledNodes", "CullCounts", "CullState", "CullSweep", "HistoryRows", "ParentLists", "NO_PARENT",
+    "PARENT_COVERS", "culled_nodes", "cull_sweep", "parent_lists", "run_culled", "run_culled_sweeps",
 ]
 
 
@@ -70,7 +71,7 @@ class CulledNodes(NamedTuple):
     tier_ends: np.ndarray  # (N, T) int64: where each tier ends in kept[i]
     left: np.ndarray  # (N, T, 3): spread bounds, per axis, of every obstacle after tier t
     factors: np.ndarray  # (7, P + 2C): exp(-delta w_k[axis] / T) of each move, then ones
-    counts: np.ndarray  # (6,) int64: see CullCounts
+    counts: np.ndarray  # (8,) int64: see CullCounts
     scratch: np.ndarray  # (2, F + 1): a polytope's exponentials and neurons at the node
     spread: np.ndarray  # (3,)
     tier_buffers: np.ndarray  # (T, J) int64
@@ -81,6 +82,7 @@ class CulledNodes(NamedTuple):
     tiers_done: np.ndarray  # (N,) int64: tiers whose changes hold for the node's position
     before: np.ndarray  # (N, 3): the path at the start of the sweep
     resume: np.ndarray  # (4,): a sweep left before node resume[0] > 0, with its moves and decrease bounds so far
+    partial: np.ndarray  # (N,) bool: the node's tiers hold only a coarser level's nearest obstacles (ParentLists)
 
 
 class CullCounts(NamedTuple):
@@ -92,6 +94,8 @@ class CullCounts(NamedTuple):
     full: int  # evaluated on every obstacle
     anchors: int  # anchor scans
     evaluated_obstacles: int  # obstacle evaluations (each: the node and its six candidates)
+    coarse_anchors: int  # anchors made from a coarser level's lists (ParentLists), not from every obstacle
+    widened: int  # of those, nodes whose move they did not certify, anchored again from every obstacle
 
 
 class CullSweep(NamedTuple):
@@ -109,6 +113,55 @@ class CullSweep(NamedTuple):
     remote_gap: float
     remote: np.ndarray  # (4,): remote_spreads per kind
     move_factor: float  # exp(-step / T): an axis-aligned face's exponential after a step into it
+
+
+class ParentLists(NamedTuple):
+    """A coarser level's anchors and tiers (model units), from which a finer phase's anchors start.
+
+    A node whose cube lies inside a coarse node's anchor cube (:func:`~sds_ompl.core.culled_moves.parent_row`)
+    bounds only the obstacles of that coarse node's first ``tiers`` tiers, and takes the coarse node's
+    left-out bound after them for all the others; if its move is not certified then, it bounds every obstacle
+    and tries again, so the moves stay those of the uncut sweep.
+    """
+
+    anchor: np.ndarray  # (M, 3); NaN: never anchored
+    kept: np.ndarray  # (M, J) int64
+    tier_ends: np.ndarray  # (M, T) int64
+    left: np.ndarray  # (M, T, 3)
+    half_width: float  # the coarse phase's rho + delta
+    tiers: int  # the coarse tiers whose obstacles a finer anchor bounds
+
+
+#: No coarser level: every anchor scans all obstacles.
+NO_PARENT = ParentLists(np.empty((0, 3)), np.empty((0, 0), dtype=np.int64), np.empty((0, 0), dtype=np.int64),
+                        np.empty((0, 0, 3)), 0.0, 0)
+
+#: A finer anchor's first tiers that its coarse node's lists must hold: 3 takes the coarse tiers down to the
+#: finer phase's third (``benchmarks/sds_scaling.py``'s scenes, first search at 120 and 480 obstacles: 2 or 3
+#: were 0.85 and 0.80x the full scan, 6, all the coarse tiers, 0.9 and 0.85x).
+PARENT_COVERS = 3
+
+
+class CullState(NamedTuple):
+    """What a culled phase leaves for a later phase over the same obstacles (``SearchResult.cull_state``)."""
+
+    network: Network
+    step: float  # model units
+    nodes: CulledNodes
+    tiers: np.ndarray  # (T,): its sweep's tiers (spread units)
+    coarser: "CullState | None"  # the coarser phase whose lists its anchors started from
+
+
+def parent_lists(state: CullState, tiers, covers: int = PARENT_COVERS) -> ParentLists:
+    """The :class:`ParentLists` that a finished coarser phase gives a phase whose tiers (spread units) are
+    ``tiers``: its tiers down to the first whose bound is at most the finer ``tiers[covers - 1]``, which hold
+    every obstacle of the finer node's first ``covers`` tiers (a spread over the coarse cube and step bounds it
+    over any cube inside and any smaller step)."""
+    below = np.flatnonzero(state.tiers <= tiers[covers - 1])
+    used = int(below[0]) + 1 if len(below) else len(state.tiers)
+    nodes = state.nodes
+    return ParentLists(nodes.anchor, nodes.kept, nodes.tier_ends, nodes.left,
+                       float((CULL.drift_steps + 1) * state.step), used)
 
 
 _WORKSPACES: dict = {}  # (thread, id(network), step, nodes) -> (network, CulledNodes)
@@ -134,13 +187,15 @@ def _workspace(network, step, n):
         path=np.empty((n, 3)), dirty=np.ones(n, dtype=np.bool_), anchor=np.full((n, 3), np.nan),
         kept=np.empty((n, obstacles), dtype=np.int64), kept_axes=np.empty((n, obstacles), dtype=np.int64),
         tier_ends=np.zeros((n, len(CULL.tiers)), dtype=np.int64),
-        left=np.zeros((n, len(CULL.tiers), 3)), factors=factors, counts=np.zeros(6, dtype=np.int64),
+        left=np.zeros((n, len(CULL.tiers), 3)), factors=factors, counts=np.zeros(len(CullCounts._fields),
+                                                                                                dtype=np.int64),
         scratch=np.empty((2, faces + 1)), spread=np.empty(3),
         tier_buffers=np.empty((len(CULL.tiers), obstacles), dtype=np.int64),
         axis_buffers=np.empty((len(CULL.tiers), obstacles), dtype=np.int64),
         tier_sizes=np.zeros(len(CULL.tiers) + 1, dtype=np.int64), tier_sums=np.zeros((len(CULL.tiers) + 1, 3)),
         before=np.empty((n, 3)),
         changes=np.empty((n, len(CULL.tiers), 6)), tiers_done=np.zeros(n, dtype=np.int64), resume=np.zeros(4),
+        partial=np.zeros(n, dtype=np.bool_),
     )
     if len(_WORKSPACES) >= _WORKSPACES_KEPT:
         _WORKSPACES.pop(next(iter(_WORKSPACES)))
@@ -197,7 +252,7 @@ def _new_cull_sweep(network, step, tolerance, weight, low, high, tolerances):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def run_culled_sweeps(nodes, network, index, sweep, history, first, max_sweeps, max_anchors):
+def run_culled_sweeps(nodes, network, index, sweep, parent, history, first, max_sweeps, max_anchors):
     """Up to ``max_sweeps`` culled sweeps, writing history rows from ``first`` (L exact, C and E NaN).
 
     A node to anchor beyond the ``max_anchors``-th of the call leaves the sweep there (``nodes.resume``), so that
@@ -208,7 +263,7 @@ def run_culled_sweeps(nodes, network, index, sweep, history, first, max_sweeps, 
     """
     path, dirty, counts = nodes.path, nodes.dirty, nodes.counts
     anchors, kept, tier_ends, left, before = nodes.anchor, nodes.kept, nodes.tier_ends, nodes.left, nodes.before
-    kept_axes = nodes.kept_axes
+    kept_axes, partial = nodes.kept_axes, nodes.partial
     changes, tiers_done = nodes.changes, nodes.tiers_done
     kinds, low, high = index.kinds, index.low, index.high
     offsets, planes, spheres, cylinders = network.offsets, network.neuron_planes, network.spheres, network.cylinders
@@ -244,7 +299,16 @@ def run_culled_sweeps(nodes, network, index, sweep, history, first, max_sweeps, 
                 if anchored >= max_anchors:  # this call's anchors are spent: leave the sweep here
                     resume[0], resume[1], resume[2], resume[3] = i, moved, decrease_low, decrease_high
                     return done, False
-                _anchor(nodes, i, network, index, sweep)  # also when unanchored (NaN compares False)
+                # also when unanchored (NaN compares False)
+                k = parent_row(x, y, z, i, n, parent.anchor, parent.half_width, sweep.half_width)
+                if k >= 0:
+                    last = parent.tiers - 1
+                    _anchor(nodes, i, network, index, sweep, parent.kept[k], parent.tier_ends[k, last],
+                            parent.left[k, last, 0], parent.left[k, last, 1], parent.left[k, last, 2])
+                else:
+                    _anchor(nodes, i, network, index, sweep, kept[i], -1, 0.0, 0.0, 0.0)
+                partial[i] = k >= 0
+                counts[6] += partial[i]
                 anchored += 1
             counts[0] += 1
             here = _segment_energy(x, y, z, path, i)
@@ -252,8 +316,8 @@ def run_culled_sweeps(nodes, network, index, sweep, history, first, max_sweeps, 
                 moved_to = path[i, d // 2] + (step if d % 2 == 0 else -step)
                 allowed[d] = bounds_low[d // 2] <= moved_to <= bounds_high[d // 2]
                 change[d] = 0.0
-            choice, start = -2, 0
-            for tier in range(tier_ends.shape[1]):
+            choice, start, tier = -2, 0, 0
+            while tier < tier_ends.shape[1]:
                 end = tier_ends[i, tier]
                 if tier < tiers_done[i]:  # the node has not moved since: only its segments changed
                     for d in range(6):
@@ -307,6 +371,16 @@ def run_culled_sweeps(nodes, network, index, sweep, history, first, max_sweeps, 
                         decrease_low -= gains[choice] + weight * left[i, tier, choice // 2]
                         decrease_high -= gains[choice] - weight * left[i, tier, choice // 2]
                     break
+                tier += 1
+                if tier == tier_ends.shape[1] and partial[i]:
+                    # the coarse node's nearest obstacles did not settle it: bound every obstacle, then again
+                    _anchor(nodes, i, network, index, sweep, kept[i], -1, 0.0, 0.0, 0.0)
+                    partial[i] = False
+                    counts[7] += 1
+                    anchored += 1
+                    for d in range(6):
+                        change[d] = 0.0
+                    start, tier = 0, 0
             if choice == -2:
                 counts[3] += 1
                 counts[5] += kept.shape[1]
@@ -359,26 +433,30 @@ class HistoryRows(NamedTuple):
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def _run_unpacked(path, dirty, anchor, kept, kept_axes, tier_ends, left, factors, counts, scratch, spread,
-                  tier_buffers, axis_buffers, tier_sizes, tier_sums, changes, tiers_done, before, resume, neuron_planes,
+                  tier_buffers, axis_buffers, tier_sizes, tier_sums, changes, tiers_done, before, resume, partial,
+                  neuron_planes,
                   offsets, spheres, cylinders, inverse_t, exponent, kinds, low, high, plane_norms, step, tolerance,
                   weight, bounds_low, bounds_high, drift, half_width, tiers, margin, remote_gap, remote, move_factor,
+                  parent_anchor, parent_kept, parent_tier_ends, parent_left, parent_half_width, parent_tiers,
                   total, path_rows, collision, step_rows, first, max_sweeps, max_anchors):
     nodes = CulledNodes(path, dirty, anchor, kept, kept_axes, tier_ends, left, factors, counts, scratch, spread,
-                        tier_buffers, axis_buffers, tier_sizes, tier_sums, changes, tiers_done, before, resume)
+                        tier_buffers, axis_buffers, tier_sizes, tier_sums, changes, tiers_done, before, resume, partial)
     network = Network(neuron_planes, offsets, spheres, cylinders, inverse_t, exponent)
     index = ObstacleIndex(kinds, low, high, plane_norms)
     sweep = CullSweep(step, tolerance, weight, bounds_low, bounds_high, drift, half_width, tiers, margin, remote_gap,
                       remote, move_factor)
-    return run_culled_sweeps(nodes, network, index, sweep, HistoryRows(total, path_rows, collision, step_rows), first,
-                             max_sweeps, max_anchors)
+    parent = ParentLists(parent_anchor, parent_kept, parent_tier_ends, parent_left, parent_half_width, parent_tiers)
+    return run_culled_sweeps(nodes, network, index, sweep, parent, HistoryRows(total, path_rows, collision, step_rows),
+                             first, max_sweeps, max_anchors)
 
 
 #: ``max_anchors`` of a call that need not return early.
 NO_ANCHOR_LIMIT = 2**62
 
 
-def run_culled(nodes, network, index, sweep, history, first, max_sweeps, max_anchors=NO_ANCHOR_LIMIT):
+def run_culled(nodes, network, index, sweep, history, first, max_sweeps, max_anchors=NO_ANCHOR_LIMIT,
+               parent=NO_PARENT):
     """:func:`run_culled_sweeps` called with every array as an argument of its own: numba unboxes a named tuple
     of arrays several times slower than the same arrays one by one (20 us against 7 us a call here), and a
     phase calls it once per 0.2 ms of sweeps."""
-    return _run_unpacked(*nodes, *network, *index, *sweep, *history, first, max_sweeps, max_anchors)
+    return _run_unpacked(*nodes, *network, *index, *sweep, *parent, *history, first, max_sweeps, max_anchors)

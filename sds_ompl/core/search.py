@@ -196,7 +196,8 @@ def six_direction_search(
         path = resample_path(path, nodes)
     if status == "converged" and budget > 0:
         phase_starts.append(history.rows)
-        warm = getattr(warm_start, "cull_state", None) if run_phase is _phase_culled else None
+        # a repair's predecessor, else this search's coarse level (its anchors' lists serve the full count's)
+        warm = getattr(warm_start, "cull_state", None) or history.cull_state if run_phase is _phase_culled else None
         extra = {"warm": warm} if warm is not None else {}
         path, sweeps, status = run_phase(
             path, phase_energy, params, options, budget, history, should_stop, box, moving_nodes, **extra
