@@ -220,13 +220,13 @@ def test_parent_lists_take_the_coarse_tiers_that_hold_the_finer_ones():
     scene = _dense_scene(12, 0)
     params = scene.energy_params()
     network = network_of(scene.geometry.energy_obstacles(params.length_scale), params)
-    coarse_tiers = np.array(CULL.tiers) / 16.0  # a coarse level's weight 16 times the finer one's
-    fine_tiers = np.array(CULL.tiers)
+    coarse_tiers = np.array([1e-3, 1e-4, 1e-5, 1e-6, 1e-8])
+    fine_tiers = np.array([1e-2, 1e-3, 5e-5, 2e-6, 1e-9])
     state = CullState(network, 0.4, culled_nodes(np.zeros((25, 3)), network, 0.4), coarse_tiers, None)
-    # the finer third tier 2.5e-5; the coarse tiers 1.6e-4, 1.6e-5, ...: the first two hold it
-    assert parent_lists(state, fine_tiers, covers=3).tiers == 2
-    assert parent_lists(state, fine_tiers, covers=1).tiers == 1  # 1.6e-4 <= 2.5e-3 already
-    assert parent_lists(state, fine_tiers / 1e9, covers=3).tiers == len(CULL.tiers)  # none low enough: all
+    assert parent_lists(state, fine_tiers, covers=3).tiers == 3  # 1e-5 is the first coarse tier <= 5e-5
+    assert parent_lists(state, fine_tiers, covers=1).tiers == 1  # 1e-3 <= 1e-2 already
+    assert parent_lists(state, fine_tiers, covers=4).tiers == 4
+    assert parent_lists(state, fine_tiers, covers=5).tiers == 5  # 1e-8 <= 1e-9 fails: every coarse tier
     assert parent_lists(state, fine_tiers, covers=3).half_width == pytest.approx((CULL.drift_steps + 1) * 0.4)
 
 

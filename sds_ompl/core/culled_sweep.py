@@ -136,10 +136,11 @@ class ParentLists(NamedTuple):
 NO_PARENT = ParentLists(np.empty((0, 3)), np.empty((0, 0), dtype=np.int64), np.empty((0, 0), dtype=np.int64),
                         np.empty((0, 0, 3)), 0.0, 0)
 
-#: A finer anchor's first tiers that its coarse node's lists must hold: 3 takes the coarse tiers down to the
-#: finer phase's third (``benchmarks/sds_scaling.py``'s scenes, first search at 120 and 480 obstacles: 2 or 3
-#: were 0.85 and 0.80x the full scan, 6, all the coarse tiers, 0.9 and 0.85x).
-PARENT_COVERS = 3
+#: A finer anchor's first tiers that its coarse node's lists must hold: 4 takes the coarse tiers down to the
+#: finer phase's fourth, 2.5e-5 (``benchmarks/sds_scaling.py``'s scenes, the first search: with the earlier tiers
+#: down from 2.5e-3, taking the coarse tiers down to the finer 2.5e-5 or 2.5e-4 gave 0.85-0.88x the full scan at
+#: 120 obstacles and 0.80x at 480, all the coarse tiers 0.9 and 0.85x).
+PARENT_COVERS = 4
 
 
 class CullState(NamedTuple):

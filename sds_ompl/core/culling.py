@@ -80,7 +80,9 @@ class CullTolerances(NamedTuple):
         Decreasing bounds of ``w_c`` times an obstacle's spread (energy
         units): a node evaluates the obstacles above the first, and while its
         move is not certified, those above the next; the bounds of the
-        obstacles below the last are only summed.
+        obstacles below the last are only summed.  The first, 1e-2, was
+        added above 2.5e-3 (``benchmarks/sds_scaling.py``'s scenes, first
+        search: 0.93-0.97x at 48 to 480 obstacles, same paths).
     drift_steps : float
         ``rho`` in steps: a node re-anchors when it has moved more than this
         many steps from its anchor along any axis.
@@ -89,7 +91,7 @@ class CullTolerances(NamedTuple):
         the uncut sweep's energies carry rounding errors of about 1e-14.
     """
 
-    tiers: tuple = (2.5e-3, 2.5e-4, 2.5e-5, 2.5e-7, 2.5e-11)
+    tiers: tuple = (1e-2, 2.5e-3, 2.5e-4, 2.5e-5, 2.5e-7, 2.5e-11)
     drift_steps: float = 1.5
     margin: float = 1e-9
 
