@@ -368,3 +368,33 @@ def test_resampling_rounds_as_numpy_interp_does():
         expected = np.column_stack([np.interp(targets, arc, path[:, axis]) for axis in range(path.shape[1])])
         np.testing.assert_array_equal(resample_path(path, nodes), expected)
     np.testing.assert_array_equal(resample_path(np.zeros((3, 2)), 4), np.zeros((4, 2)))
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_a_repairs_check_asks_only_for_the_segments_whose_ends_moved(seed):
+    """_SegmentChecks hands segments_valid the runs of segments with a moved end, each as one polyline, and
+    keeps the other verdicts: against a check of the whole path every time, the same verdicts."""
+    from sds_ompl.core.repair import _SegmentChecks
+
+    rng = np.random.default_rng(seed)
+    asked = []
+
+    def segments_valid(points):
+        asked.append(len(points) - 1)
+        return np.linalg.norm(np.diff(points, axis=0), axis=1) < 1.0  # any deterministic verdict per segment
+
+    checks = _SegmentChecks(segments_valid)
+    path = rng.uniform(0.0, 2.0, size=(12, 3))
+    assert checks.invalid(path) == [i for i in range(11) if np.linalg.norm(path[i + 1] - path[i]) >= 1.0]
+    assert asked == [11]
+    for _ in range(20):
+        moved = rng.random(12) < 0.25
+        path = path.copy()
+        path[moved] += rng.normal(scale=0.3, size=(int(moved.sum()), 3))
+        asked.clear()
+        expected = [i for i in range(11) if np.linalg.norm(path[i + 1] - path[i]) >= 1.0]
+        assert checks.invalid(path) == expected
+        stale = moved[:-1] | moved[1:]
+        assert sum(asked) == int(stale.sum())  # only the stale segments were asked for
+        runs = int(np.sum(stale[1:] & ~stale[:-1]) + stale[0])
+        assert len(asked) == runs  # each run of them in one call

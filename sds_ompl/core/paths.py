@@ -1,5 +1,6 @@
 """Polylines as arrays: the input check, the paper's straight line, resampling and length."""
 
+import functools
 import math
 
 import numba
@@ -51,8 +52,18 @@ def straight_line(start: ArrayLike, goal: ArrayLike, nodes: int) -> NDArray[np.f
     """
     if nodes < 2:
         raise ValueError(f"nodes must be >= 2, got {nodes}")
+    fractions, complements = _fractions(int(nodes))
+    return complements * np.asarray(start, dtype=float) + fractions * np.asarray(goal, dtype=float)
+
+
+@functools.lru_cache(maxsize=16)
+def _fractions(nodes):
+    """((nodes, 1), (nodes, 1)) read-only: ``t`` of ``np.linspace(0, 1, nodes)`` and ``1 - t``, kept (a planner
+    asks for the same count every solve, and linspace costs as much as the rest of the line)."""
     fractions = np.linspace(0.0, 1.0, nodes)[:, None]
-    return (1.0 - fractions) * np.asarray(start, dtype=float) + fractions * np.asarray(goal, dtype=float)
+    complements = 1.0 - fractions
+    fractions.flags.writeable = complements.flags.writeable = False
+    return fractions, complements
 
 
 def resample_path(path: ArrayLike, nodes: int) -> NDArray[np.float64]:

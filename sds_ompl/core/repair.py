@@ -17,6 +17,7 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 
+import numba
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -93,18 +94,43 @@ class _SegmentChecks:
         self.segments_valid, self.path, self.valid = segments_valid, None, None
 
     def invalid(self, path):
-        path = np.asarray(path, dtype=float)
+        path = np.ascontiguousarray(path, dtype=float)
         if self.path is None or self.path.shape != path.shape:
             valid = np.asarray(self.segments_valid(path), dtype=bool).copy()
         else:
-            moved = np.any(path != self.path, axis=1)
-            stale = moved[:-1] | moved[1:]
             valid = self.valid.copy()
-            changed = np.flatnonzero(np.diff(np.concatenate(([0], stale.view(np.int8), [0]))))
-            for first, end in zip(changed[0::2], changed[1::2]):  # runs of stale segments
+            runs = np.empty((len(path), 2), dtype=np.int64)
+            for first, end in runs[:_stale_runs(path, self.path, runs)].tolist():
                 valid[first:end] = np.asarray(self.segments_valid(path[first:end + 1]), dtype=bool)
         self.path, self.valid = path.copy(), valid
-        return [int(i) for i in np.flatnonzero(~valid)]
+        return np.flatnonzero(~valid).tolist()
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _stale_runs(path, previous, runs):
+    """Write the runs ``[first, end)`` of consecutive segments with a moved end (path against ``previous``,
+    both (m, n)) into ``runs``; returns their count.  Compiled: numpy's six calls cost as much as a repair's
+    check of the few segments it changed."""
+    count, open_run = 0, False
+    moved_before = False
+    for i in range(path.shape[0]):
+        moved = False
+        for axis in range(path.shape[1]):
+            if path[i, axis] != previous[i, axis]:
+                moved = True
+                break
+        if i > 0:
+            stale = moved or moved_before
+            if stale and not open_run:
+                runs[count, 0], open_run = i - 1, True
+            elif not stale and open_run:
+                runs[count, 1], open_run = i - 1, False
+                count += 1
+        moved_before = moved
+    if open_run:
+        runs[count, 1] = path.shape[0] - 1
+        count += 1
+    return count
 
 
 @functools.lru_cache(maxsize=256)

@@ -19,6 +19,7 @@ from .intersection import (
     point_inside_nd,
     segment_free,
     segment_hits_nd,
+    segments_free_within,
     segments_hit_nd,
     segments_hit_world,
     segments_hit_world_near,
@@ -108,8 +109,9 @@ class CollisionWorld:
             segments_hit_world(self.world, path, CONTACT_DEPTH, hits)
         else:
             segments_hit_nd(*self.world_nd, path, CONTACT_DEPTH, hits)
-        inside = np.all((path >= self.low) & (path <= self.high), axis=1)
-        return ~hits & inside[:-1] & inside[1:]
+        valid = np.empty_like(hits)
+        segments_free_within(hits, path, self.low, self.high, valid)
+        return valid
 
     def point_clearance(self, point: ArrayLike) -> float:
         """float: exact signed distance to the nearest obstacle surface, negative inside (penetration depth).

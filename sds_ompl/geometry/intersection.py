@@ -42,6 +42,7 @@ __all__ = [
     "segment_hits_nd",
     "segments_hit_nd",
     "segments_hit_world_near",
+    "segments_free_within",
 ]
 
 
@@ -396,3 +397,20 @@ def segments_hit_nd(planes, offsets, balls, path, depth, out):
     """:func:`segment_hits_nd` for every segment of ``path`` (m, n); writes ``out`` (m - 1,) bool."""
     for i in range(path.shape[0] - 1):
         out[i] = segment_hits_nd(planes, offsets, balls, path[i], path[i + 1], depth)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def segments_free_within(hits, path, low, high, out):
+    """``out[i]``: segment ``i`` of ``path`` (m, n) is free (``not hits[i]``) and both its ends lie within
+    ``low`` .. ``high`` (n,), so the whole segment does; ``out`` (m - 1,) bool.  Compiled: the four numpy
+    calls it replaces cost a 100-node path's check as much as the segment tests."""
+    dimension = path.shape[1]
+    inside_before = True
+    for axis in range(dimension):
+        inside_before = inside_before and low[axis] <= path[0, axis] <= high[axis]
+    for i in range(path.shape[0] - 1):
+        inside = True
+        for axis in range(dimension):
+            inside = inside and low[axis] <= path[i + 1, axis] <= high[axis]
+        out[i] = not hits[i] and inside_before and inside
+        inside_before = inside
