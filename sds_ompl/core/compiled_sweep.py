@@ -271,7 +271,7 @@ class _Chunks:
             _SECONDS_PER_NODE[self.key] = self.seconds_per_sweep / self.nodes
 
 
-_SECONDS_PER_ANCHOR: dict = {}  # id(network) -> seconds a culled call took per anchor it made (an upper estimate)
+_SECONDS_PER_ANCHOR: dict = {}  # (id(network), step) -> seconds a culled call took per anchor it made (upper estimate)
 _FIRST_ANCHORS = 8  # a network's first call under a termination condition, before its anchors' cost is known
 
 
@@ -290,9 +290,13 @@ class _AnchorBudget:
         per_anchor = _SECONDS_PER_ANCHOR.get(self.key)
         return _FIRST_ANCHORS if per_anchor is None else max(1, int(_POLL_SECONDS / per_anchor))
 
-    def record(self, elapsed, anchors):
-        if anchors:
-            latest, known = elapsed / anchors, _SECONDS_PER_ANCHOR.get(self.key)
+    def record(self, elapsed, anchors, spent):
+        """A call took ``elapsed`` seconds and made ``anchors`` anchors; ``spent``: it returned because its
+        anchors were spent.  Only such calls update a known estimate: the time of one that ended with its
+        sweeps is mostly theirs, and read per anchor it would shrink the next solve's first calls."""
+        known = _SECONDS_PER_ANCHOR.get(self.key)
+        if anchors and (spent or known is None):
+            latest = elapsed / anchors
             if len(_SECONDS_PER_ANCHOR) > 4 * NETWORKS_KEPT:
                 _SECONDS_PER_ANCHOR.clear()
             _SECONDS_PER_ANCHOR[self.key] = latest if known is None else max(latest, 0.5 * known)
@@ -370,16 +374,17 @@ def _phase_culled(path, packed, params, options, budget, history, should_stop, b
     if moving is not None:
         nodes.dirty[:] = moving
     history.start(_path_energy(nodes.path), np.nan, sweep.weight, step)
-    anchors = _AnchorBudget(id(network), should_stop is not None)
+    anchors = _AnchorBudget((id(network), step), should_stop is not None)  # a coarse level's anchors cost more
 
     def run_chunk(chunk):
-        started, made = time.perf_counter(), int(nodes.counts[4])
-        result = run_culled(nodes, network, index, sweep, history.rows_of, history.rows, chunk, anchors.size(),
+        started, made, allowed = time.perf_counter(), int(nodes.counts[4]), anchors.size()
+        result = run_culled(nodes, network, index, sweep, history.rows_of, history.rows, chunk, allowed,
                             parent=parent)
-        anchors.record(time.perf_counter() - started, int(nodes.counts[4]) - made)
+        made = int(nodes.counts[4]) - made
+        anchors.record(time.perf_counter() - started, made, made >= allowed)
         return result
 
-    sweeps, status = _run_chunked(run_chunk, ("culled", id(network)), len(path), budget, history, should_stop)
+    sweeps, status = _run_chunked(run_chunk, ("culled", id(network), step), len(path), budget, history, should_stop)
     history.add_counts(nodes.counts)
     history.cull_state = CullState(network, step, nodes, sweep.tiers, coarser)
     return nodes.path * scale, sweeps, status

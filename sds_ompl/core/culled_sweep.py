@@ -158,8 +158,9 @@ def parent_lists(state: CullState, tiers, covers: int = PARENT_COVERS) -> Parent
     ``tiers``: its tiers down to the first whose bound is at most the finer ``tiers[covers - 1]``, which hold
     every obstacle of the finer node's first ``covers`` tiers (a spread over the coarse cube and step bounds it
     over any cube inside and any smaller step)."""
-    below = np.flatnonzero(state.tiers <= tiers[covers - 1])
-    used = int(below[0]) + 1 if len(below) else len(state.tiers)
+    finer = float(tiers[covers - 1])
+    coarse_tiers = state.tiers.tolist()
+    used = next((t + 1 for t, bound in enumerate(coarse_tiers) if bound <= finer), len(coarse_tiers))
     nodes = state.nodes
     return ParentLists(nodes.anchor, nodes.kept, nodes.tier_ends, nodes.left,
                        float((CULL.drift_steps + 1) * state.step), used)
