@@ -386,5 +386,5 @@ def _phase_culled(path, packed, params, options, budget, history, should_stop, b
 
     sweeps, status = _run_chunked(run_chunk, ("culled", id(network), step), len(path), budget, history, should_stop)
     history.add_counts(nodes.counts)
-    history.cull_state = CullState(network, step, nodes, sweep.tiers, coarser)
+    history.cull_state = CullState(network, step, nodes, sweep.tiers, sweep.half_width, coarser)
     return nodes.path * scale, sweeps, status

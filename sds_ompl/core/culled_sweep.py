@@ -150,6 +150,7 @@ class CullState(NamedTuple):
     step: float  # model units
     nodes: CulledNodes
     tiers: np.ndarray  # (T,): its sweep's tiers (spread units)
+    half_width: float  # its sweep's rho + delta: its anchors' cubes
     coarser: "CullState | None"  # the coarser phase whose lists its anchors started from
 
 
@@ -162,8 +163,7 @@ def parent_lists(state: CullState, tiers, covers: int = PARENT_COVERS) -> Parent
     coarse_tiers = state.tiers.tolist()
     used = next((t + 1 for t, bound in enumerate(coarse_tiers) if bound <= finer), len(coarse_tiers))
     nodes = state.nodes
-    return ParentLists(nodes.anchor, nodes.kept, nodes.tier_ends, nodes.left,
-                       float((CULL.drift_steps + 1) * state.step), used)
+    return ParentLists(nodes.anchor, nodes.kept, nodes.tier_ends, nodes.left, float(state.half_width), used)
 
 
 _WORKSPACES: dict = {}  # (thread, id(network), step, nodes) -> (network, CulledNodes)
