@@ -310,3 +310,51 @@ def test_smoothing_takes_true_false_or_a_scope_and_nothing_else(shipped_scene):
     for value in (1, 0, "yes"):
         with pytest.raises(ValueError, match="smoothing scope must be False, True or one of"):
             SDSSmoothing(scope=value)
+
+
+_FIRST_SOLVE = """
+import sys
+
+import numba
+from ompl import base as ob
+
+from sds_ompl import SDS, scene_setup
+from sds_ompl.query import quiet_ompl
+from sds_ompl.scene import constant_density_scene_document, scene_from_dict
+
+
+def loaded():
+    counts = {}
+    for name, module in list(sys.modules.items()):
+        if name.startswith("sds_ompl"):
+            for attribute, value in list(vars(module).items()):
+                if isinstance(value, numba.core.registry.CPUDispatcher):
+                    counts[f"{name}.{attribute}"] = len(value.overloads)
+    return counts
+
+
+quiet_ompl()
+scene = scene_from_dict(constant_density_scene_document(1, 120))  # a scene whose solve repairs
+setup, checker = scene_setup(scene)
+planner = SDS(setup.getSpaceInformation(), scene)
+setup.setPlanner(planner)
+setup.setup()
+before = loaded()
+setup.solve(ob.timedPlannerTerminationCondition(10.0))
+assert planner.last_run.refinements_used >= 1, planner.last_run.refinements_used
+after = loaded()
+print(sorted(name for name, count in after.items() if count != before.get(name, 0)))
+"""
+
+
+def test_after_setup_the_first_solve_loads_no_compiled_kernel():
+    """setup() loads every kernel a solve calls (the checker's point test, the batch segment check, the search
+    and the repairs' re-check): numba reads a kernel from its disk cache at its first call, a few milliseconds
+    that would otherwise fall inside the first solve's termination condition.  A fresh process, so that no
+    other test has loaded them."""
+    import subprocess
+    import sys
+
+    result = subprocess.run([sys.executable, "-c", _FIRST_SOLVE], capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stderr[-2000:]
+    assert result.stdout.strip().splitlines()[-1] == "[]"

@@ -24,7 +24,8 @@ from numpy.typing import ArrayLike, NDArray
 from .energy import EnergyParams, PackedObstacles
 from .search import SearchOptions, SearchResult, six_direction_search
 
-__all__ = ["REPAIR_RADIUS", "REPAIR_WEIGHT_FACTOR", "REPAIRS", "RepairedSearch", "search_with_repairs"]
+__all__ = ["REPAIR_RADIUS", "REPAIR_WEIGHT_FACTOR", "REPAIRS", "RepairedSearch", "search_with_repairs",
+           "warm_check_kernels"]
 
 #: The ways to repair a colliding minimum, see the module text.
 REPAIRS = ("weight", "step")
@@ -104,6 +105,13 @@ class _SegmentChecks:
                 valid[first:end] = np.asarray(self.segments_valid(path[first:end + 1]), dtype=bool)
         self.path, self.valid = path.copy(), valid
         return np.flatnonzero(~valid).tolist()
+
+
+def warm_check_kernels(path: ArrayLike) -> None:
+    """Load the compiled helper of a repair's re-check (numba reads its disk cache at its first call, which
+    would otherwise fall inside the first solve that repairs); ``path`` (m, n) is any polyline."""
+    path = np.ascontiguousarray(path, dtype=float)
+    _stale_runs(path, path, np.empty((len(path), 2), dtype=np.int64))
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")

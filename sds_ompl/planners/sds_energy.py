@@ -11,11 +11,12 @@ from ompl import base as ob
 from ..core.clearance_energy import clearance_energy
 from ..core.energy import PackedObstacles
 from ..core.paths import resample_path, straight_line
+from ..core.repair import warm_check_kernels
 from ..core.search import six_direction_search
 from ..geometry.clearance import point_distances, segment_distances, segments_reach
 from ..geometry.primitives import obstacle_dimension
 from .problem import segments_valid_function, set_state
-from .validity import ExactMotionValidator, space_bounds
+from .validity import ExactMotionValidator, ExactValidityChecker, space_bounds
 
 __all__ = ["SDSWarning", "bounds_scale", "check_obstacle_dimension", "search_energy", "warm_kernels"]
 
@@ -101,7 +102,8 @@ def warm_kernels(sds: Any, energy) -> None:
     typing machinery too, so without this the first solve would spend that inside its termination condition.
 
     The search's (uncut, or culled where culling is in force) on a short line between the bounds' corners, the
-    motion validator's batch segment check, and with smoothing the clearance kernels; nothing of the problem is
+    motion validator's batch segment check and the repairs' re-check, the exact validity checker's point test
+    (asked of the start and goals), and with smoothing the clearance kernels; nothing of the problem is
     searched.
     """
     si = sds.getSpaceInformation()
@@ -116,6 +118,10 @@ def warm_kernels(sds: Any, energy) -> None:
                              replace(sds.search_options, max_iterations=1))
     if isinstance(si.getMotionValidator(), ExactMotionValidator):  # a user's Python validator has no kernels
         segments_valid_function(si)(line)
+        warm_check_kernels(line)
+    checker = si.getStateValidityChecker()
+    if isinstance(checker, ExactValidityChecker):  # the start and goal are checked at the start of every solve
+        checker.isValid(set_state(si.allocState(), line[0]))
     if sds.smoothing.scope:
         world = sds._obstacle_geometry().clearance
         point_distances(world, line)
