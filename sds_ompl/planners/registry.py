@@ -56,7 +56,7 @@ _SDS_SPECS = [
     # sds and sds-smooth are SDS(si, scene) with its own defaults (RRT-Connect as the fallback, DEFAULT_FALLBACK);
     # the paper's schemes and the refiners have no fallback, so that each is what its name says.
     PlannerSpec("sds", "sds", sds_options={},
-                description="SDS, fixed step 0.1, coarse to fine (25 then 100 nodes), culled from 16 obstacles on, "
+                description="SDS, fixed step 0.1, coarse to fine (25 then 100 nodes), culled from 12 obstacles on, "
                             "a heavier collision weight near collisions while the path collides, then refining "
                             "RRT-Connect's path if it still collides"),
     PlannerSpec("sds-smooth", "sds", sds_options={"smooth": True},

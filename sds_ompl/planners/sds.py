@@ -58,9 +58,10 @@ PAPER_WORKSPACE = 10.0
 RUN_LOG_KEPT = 10_000
 
 #: With ``cull=None`` SDS culls from this many obstacles on.  Measured here on constant-density scenes
-#: (``benchmarks/sds_scaling.py``'s, the search alone): culling costs more than the uncut sweep at 12 obstacles
-#: and less from about 48 on; on the paper's scenes (1 and 3 obstacles) more.
-CULL_FROM_OBSTACLES = 16
+#: (``benchmarks/sds_scaling.py``'s, whole solves of the default ``sds``, 5 scenes each, culled against uncut in
+#: turns): median 1.11x at 8 obstacles, 1.01x at 10, 0.99x (0.92-0.99) at 12, 0.87x at 16; fewer obstacles,
+#: such as the paper's scenes (1 and 3), search uncut.
+CULL_FROM_OBSTACLES = 12
 
 
 @add_moved_settings
