@@ -384,7 +384,10 @@ def _phase_culled(path, packed, params, options, budget, history, should_stop, b
         anchors.record(time.perf_counter() - started, made, made >= allowed)
         return result
 
-    sweeps, status = _run_chunked(run_chunk, ("culled", id(network), step), len(path), budget, history, should_stop)
+    # a repair (some nodes moving, anchors kept) sizes its chunks by the last repair's sweeps, not by a first
+    # search's, whose first sweep anchors every node
+    key = ("culled", id(network), step, moving is not None)
+    sweeps, status = _run_chunked(run_chunk, key, len(path), budget, history, should_stop)
     history.add_counts(nodes.counts)
     history.cull_state = CullState(network, step, nodes, sweep.tiers, sweep.half_width, coarser)
     return nodes.path * scale, sweeps, status
