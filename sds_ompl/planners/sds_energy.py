@@ -118,7 +118,7 @@ def warm_kernels(sds: Any, energy) -> None:
                              replace(sds.search_options, max_iterations=1))
     if isinstance(si.getMotionValidator(), ExactMotionValidator):  # a user's Python validator has no kernels
         segments_valid_function(si)(line)
-        warm_check_kernels(line)
+    warm_check_kernels(line)  # a repair re-checks its changed segments with any validator
     checker = si.getStateValidityChecker()
     if isinstance(checker, ExactValidityChecker):  # the start and goal are checked at the start of every solve
         checker.isValid(set_state(si.allocState(), line[0]))
