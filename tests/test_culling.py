@@ -215,14 +215,16 @@ def test_finer_anchors_widened_to_every_obstacle_keep_the_uncut_moves(monkeypatc
 
 def test_parent_lists_take_the_coarse_tiers_that_hold_the_finer_ones():
     """parent_lists keeps the coarse tiers down to the first at or below the finer phase's covered tier."""
-    from sds_ompl.core.culled_sweep import CullState, culled_nodes, parent_lists
+    from sds_ompl.core.culled_sweep import CullState, cull_sweep, culled_nodes, parent_lists
 
     scene = _dense_scene(12, 0)
     params = scene.energy_params()
     network = network_of(scene.geometry.energy_obstacles(params.length_scale), params)
     coarse_tiers = np.array([1e-3, 1e-4, 1e-5, 1e-6, 1e-8])
     fine_tiers = np.array([1e-2, 1e-3, 5e-5, 2e-6, 1e-9])
-    state = CullState(network, 0.4, culled_nodes(np.zeros((25, 3)), network, 0.4), coarse_tiers, 1.0, None)
+    coarse_sweep = cull_sweep(network, 0.4, 1e-9, 1.0, np.full(3, -np.inf), np.full(3, np.inf))
+    coarse_sweep = coarse_sweep._replace(tiers=coarse_tiers, half_width=1.0)
+    state = CullState(network, coarse_sweep, culled_nodes(np.zeros((25, 3)), network, 0.4), None)
     assert parent_lists(state, fine_tiers, covers=3).tiers == 3  # 1e-5 is the first coarse tier <= 5e-5
     assert parent_lists(state, fine_tiers, covers=1).tiers == 1  # 1e-3 <= 1e-2 already
     assert parent_lists(state, fine_tiers, covers=4).tiers == 4

@@ -365,9 +365,9 @@ def _phase_culled(path, packed, params, options, budget, history, should_stop, b
                        np.asarray(low, dtype=float) / scale, np.asarray(high, dtype=float) / scale)
     carried, coarser = None, None
     if warm is not None and warm.network is network:
-        if warm.step == step and len(warm.nodes.path) == len(path):
+        if warm.sweep.step == step and len(warm.nodes.path) == len(path):
             carried, coarser = warm.nodes, warm.coarser
-        elif warm.step >= step and len(warm.nodes.path) < len(path):
+        elif warm.sweep.step >= step and len(warm.nodes.path) < len(path):
             coarser = warm
     parent = NO_PARENT if coarser is None else parent_lists(coarser, sweep.tiers)
     nodes = culled_nodes(path / scale, network, step, carried)
@@ -389,5 +389,5 @@ def _phase_culled(path, packed, params, options, budget, history, should_stop, b
     key = ("culled", id(network), step, moving is not None)
     sweeps, status = _run_chunked(run_chunk, key, len(path), budget, history, should_stop)
     history.add_counts(nodes.counts)
-    history.cull_state = CullState(network, step, nodes, sweep.tiers, sweep.half_width, coarser)
+    history.cull_state = CullState(network, sweep, nodes, coarser)
     return nodes.path * scale, sweeps, status

@@ -147,10 +147,8 @@ class CullState(NamedTuple):
     """What a culled phase leaves for a later phase over the same obstacles (``SearchResult.cull_state``)."""
 
     network: Network
-    step: float  # model units
+    sweep: CullSweep  # its step, tiers (spread units) and anchor cubes' half width
     nodes: CulledNodes
-    tiers: np.ndarray  # (T,): its sweep's tiers (spread units)
-    half_width: float  # its sweep's rho + delta: its anchors' cubes
     coarser: "CullState | None"  # the coarser phase whose lists its anchors started from
 
 
@@ -160,10 +158,10 @@ def parent_lists(state: CullState, tiers, covers: int = PARENT_COVERS) -> Parent
     every obstacle of the finer node's first ``covers`` tiers (a spread over the coarse cube and step bounds it
     over any cube inside and any smaller step)."""
     finer = float(tiers[covers - 1])
-    coarse_tiers = state.tiers.tolist()
+    coarse_tiers = state.sweep.tiers.tolist()
     used = next((t + 1 for t, bound in enumerate(coarse_tiers) if bound <= finer), len(coarse_tiers))
     nodes = state.nodes
-    return ParentLists(nodes.anchor, nodes.kept, nodes.tier_ends, nodes.left, float(state.half_width), used)
+    return ParentLists(nodes.anchor, nodes.kept, nodes.tier_ends, nodes.left, float(state.sweep.half_width), used)
 
 
 _WORKSPACES: dict = {}  # (thread, id(network), step, nodes) -> (network, CulledNodes)
@@ -436,11 +434,10 @@ class HistoryRows(NamedTuple):
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def _run_unpacked(path, dirty, anchor, kept, kept_axes, tier_ends, left, factors, counts, scratch, spread,
                   tier_buffers, axis_buffers, tier_sizes, tier_sums, changes, tiers_done, before, resume, partial,
-                  neuron_planes,
-                  offsets, spheres, cylinders, inverse_t, exponent, kinds, low, high, plane_norms, step, tolerance,
-                  weight, bounds_low, bounds_high, drift, half_width, tiers, margin, remote_gap, remote, move_factor,
-                  parent_anchor, parent_kept, parent_tier_ends, parent_left, parent_half_width, parent_tiers,
-                  total, path_rows, collision, step_rows, first, max_sweeps, max_anchors):
+                  neuron_planes, offsets, spheres, cylinders, inverse_t, exponent, kinds, low, high, plane_norms, step,
+                  tolerance, weight, bounds_low, bounds_high, drift, half_width, tiers, margin, remote_gap, remote,
+                  move_factor, parent_anchor, parent_kept, parent_tier_ends, parent_left, parent_half_width,
+                  parent_tiers, total, path_rows, collision, step_rows, first, max_sweeps, max_anchors):
     nodes = CulledNodes(path, dirty, anchor, kept, kept_axes, tier_ends, left, factors, counts, scratch, spread,
                         tier_buffers, axis_buffers, tier_sizes, tier_sums, changes, tiers_done, before, resume, partial)
     network = Network(neuron_planes, offsets, spheres, cylinders, inverse_t, exponent)
