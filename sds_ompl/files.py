@@ -13,7 +13,7 @@ from .errors import InputError
 #: The largest coordinate a path file may hold, as the scene schema's (scene units).
 COORDINATE_LIMIT = 1e9
 
-__all__ = ["COORDINATE_LIMIT", "write_text_atomic", "write_bytes_atomic", "write_points_csv", "read_points_csv"]
+__all__ = ["COORDINATE_LIMIT", "write_text_atomic", "write_bytes_atomic", "write_points_csv", "read_waypoints"]
 
 
 def write_text_atomic(path: str | os.PathLike[str], text: str) -> None:
@@ -58,8 +58,11 @@ def write_points_csv(path: str | os.PathLike[str], points: Iterable[Iterable[flo
     write_text_atomic(path, buffer.getvalue())
 
 
-def read_points_csv(path: str | os.PathLike[str]) -> list[tuple[float, ...]]:
-    """Read waypoints from a CSV file with header ``x,y,z`` (as ``--out`` writes them).
+def read_waypoints(path: str | os.PathLike[str]) -> list[tuple[float, ...]]:
+    """Read waypoints from a CSV file with header ``x,y,z`` (as ``--out`` writes them), or from a path in OMPL's
+    matrix form (``PathGeometric::printAsMatrix``, OMPL.app's ``.path`` files: one state a line, its numbers
+    separated by spaces), of R^3 (3 numbers a line) or SE(3) (7: x y z and the rotation's quaternion, of which the
+    position is taken: the robot's reference point, as the OMPL.app importer plans it).
 
     Returns
     -------
@@ -75,6 +78,9 @@ def read_points_csv(path: str | os.PathLike[str]) -> list[tuple[float, ...]]:
         text = path.read_text()
     except (OSError, UnicodeDecodeError) as error:
         raise InputError(path, "", f"cannot read the file: {getattr(error, 'strerror', None) or error}") from None
+    first = next((line for line in text.splitlines() if line.strip()), "")
+    if first and "," not in first and _numbers(first.split()) is not None:
+        return _checked_count(path, _read_ompl_matrix(path, text))
     rows = list(csv.reader(io.StringIO(text)))
     if not rows:
         raise InputError(path, "", "the file is empty; expected a header x,y,z and at least two rows")
@@ -93,12 +99,54 @@ def read_points_csv(path: str | os.PathLike[str]) -> list[tuple[float, ...]]:
                 value = float(cell)
             except ValueError:
                 raise InputError(path, f"row {number}.{column}", f"not a number: {cell!r}") from None
-            if not math.isfinite(value):
-                raise InputError(path, f"row {number}.{column}", f"must be a finite number, got {cell}")
-            if abs(value) > COORDINATE_LIMIT:  # beyond it, squared lengths lose every digit a clearance needs
-                raise InputError(path, f"row {number}.{column}", f"must be within +-{COORDINATE_LIMIT:g}, got {cell}")
+            _check_coordinate(path, f"row {number}.{column}", value, cell)
             values.append(value)
         points.append(tuple(values))
+    return _checked_count(path, points)
+
+
+def _numbers(cells):
+    try:
+        return [float(cell) for cell in cells]
+    except ValueError:
+        return None
+
+
+def _check_coordinate(path, where, value, cell):
+    if not math.isfinite(value):
+        raise InputError(path, where, f"must be a finite number, got {cell}")
+    if abs(value) > COORDINATE_LIMIT:  # beyond it, squared lengths lose every digit a clearance needs
+        raise InputError(path, where, f"must be within +-{COORDINATE_LIMIT:g}, got {cell}")
+
+
+#: The numbers a line of OMPL's matrix form holds, by state space: R^3, and SE(3) (position, then quaternion).
+OMPL_MATRIX_WIDTHS = {3: "R^3", 7: "SE(3)"}
+
+
+def _read_ompl_matrix(path, text):
+    points = []
+    width = None
+    for number, line in enumerate(text.splitlines(), start=1):
+        cells = line.split()
+        if not cells:
+            continue
+        values = _numbers(cells)
+        if values is None:
+            raise InputError(path, f"line {number}", f"not a state of numbers separated by spaces: {line.strip()!r}")
+        if width is None:
+            width = len(values)
+            if width not in OMPL_MATRIX_WIDTHS:
+                raise InputError(path, f"line {number}", f"a state of {width} numbers; expected 3 (R^3) or 7 (SE(3): "
+                                                         "x y z and a quaternion)")
+        elif len(values) != width:
+            raise InputError(path, f"line {number}", f"a state of {len(values)} numbers, the first line has {width}")
+        for column, (value, cell) in enumerate(zip(values[:3], cells)):
+            _check_coordinate(path, f"line {number}.{'xyz'[column]}", value, cell)
+        points.append(tuple(values[:3]))
+    return points
+
+
+def _checked_count(path, points):
     if len(points) < 2:
         raise InputError(path, "", f"a path needs at least 2 waypoints, got {len(points)}")
     return points

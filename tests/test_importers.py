@@ -1,5 +1,7 @@
 """Scenes from the field's formats: a hand-written OMPL.app problem with its COLLADA world, and MoveIt .scene files."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 import yaml
@@ -77,13 +79,150 @@ def test_a_world_that_trimesh_turns_to_z_up_is_turned_back(ompl_app_problem, mon
     assert document["obstacles"][0]["rotation"] == pytest.approx(list(importers.YUP_TO_RAW))
 
 
+#: A COLLADA world written by hand: a tetrahedron with its corner at the origin and legs 1, 2 and 3 along x, y
+#: and z, placed by its node at (10, 20, 30); UP_AXIS and METER are filled in per test.
+HAND_WRITTEN_DAE = """<?xml version="1.0" encoding="UTF-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <asset><unit meter="METER" name="unit"/><up_axis>UP_AXIS</up_axis></asset>
+  <library_geometries>
+    <geometry id="tetrahedron"><mesh>
+      <source id="positions"><float_array id="values" count="12">0 0 0 1 0 0 0 2 0 0 0 3</float_array>
+        <technique_common><accessor source="#values" count="4" stride="3"><param name="X" type="float"/>
+          <param name="Y" type="float"/><param name="Z" type="float"/></accessor></technique_common></source>
+      <vertices id="vertices"><input semantic="POSITION" source="#positions"/></vertices>
+      <triangles count="4"><input semantic="VERTEX" source="#vertices" offset="0"/><p>0 2 1 0 1 3 0 3 2 1 2 3</p></triangles>
+    </mesh></geometry>
+  </library_geometries>
+  <library_visual_scenes><visual_scene id="scene"><node id="placed">
+    <matrix>1 0 0 10 0 1 0 20 0 0 1 30 0 0 0 1</matrix><instance_geometry url="#tetrahedron"/>
+  </node></visual_scene></library_visual_scenes>
+  <scene><instance_visual_scene url="#scene"/></scene>
+</COLLADA>
+"""
+
+#: The tetrahedron's corners in OMPL.app's frame, by hand: raw (10, 20, 30), (11, 20, 30), (10, 22, 30),
+#: (10, 20, 33); Z_UP turned by (x, y, z) -> (x, z, -y); X_UP by (x, y, z) -> (-y, x, z); then the unit.
+TURNED_CORNERS = {
+    ("Z_UP", "1"): [[10, 30, -20], [11, 30, -20], [10, 30, -22], [10, 33, -20]],
+    ("Y_UP", "1"): [[10, 20, 30], [11, 20, 30], [10, 22, 30], [10, 20, 33]],
+    ("X_UP", "0.01"): [[-0.2, 0.1, 0.3], [-0.2, 0.11, 0.3], [-0.22, 0.1, 0.3], [-0.2, 0.1, 0.33]],
+}
+
+
+def _hand_written_problem(folder, up_axis, meter, cfg_text):
+    (folder / "world.dae").write_text(HAND_WRITTEN_DAE.replace("UP_AXIS", up_axis).replace("METER", meter))
+    (folder / "problem.cfg").write_text(cfg_text)
+    return folder / "problem.cfg"
+
+
+def _cfg(start, goal, volume=None):
+    lines = ["[problem]", "world = world.dae", "robot = robot.dae"]
+    lines += [f"{name}.{axis} = {value}" for name, point in (("start", start), ("goal", goal))
+              for axis, value in zip("xyz", point)]
+    if volume is not None:
+        lines += [f"volume.{end}.{axis} = {value}" for end, corner in zip(("min", "max"), volume)
+                  for axis, value in zip("xyz", corner)]
+    return "\n".join(lines) + "\n"
+
+
+@pytest.mark.parametrize(("up_axis", "meter"), list(TURNED_CORNERS))
+def test_a_collada_world_lands_where_assimp_puts_it(up_axis, meter, tmp_path, isolated_cache):
+    """OMPL.app reads its worlds through assimp, which turns them to Y-up and applies the unit: the cfg's frame."""
+    corners = np.array(TURNED_CORNERS[(up_axis, meter)], dtype=float)
+    low, high = corners.min(axis=0), corners.max(axis=0)
+    margin = high - low
+    cfg = _hand_written_problem(tmp_path, up_axis, meter, _cfg(low - margin, high + margin,
+                                                                (low - 2 * margin, high + 2 * margin)))
+    out = tmp_path / "scene.yaml"
+    assert main(["scene", "import", str(cfg), "--out", str(out)]) == 0
+    scene = load_scene(out)
+    vertices = scene.obstacles[0].mesh.vertices
+    np.testing.assert_allclose(np.unique(vertices.round(9), axis=0), np.unique(corners.round(9), axis=0), atol=1e-9)
+    assert f"{up_axis} turned to Y-up as assimp reads it" in yaml.safe_load(out.read_text())["description"]
+
+
+def test_the_placement_agrees_with_assimp_itself(tmp_path, isolated_cache):
+    """The assimp command-line tool (which the test extra's pinocchio brings) as an independent reading."""
+    import shutil
+    import subprocess
+    import sys
+
+    assimp = shutil.which("assimp", path=str(Path(sys.executable).parent)) or shutil.which("assimp")
+    if assimp is None:
+        pytest.skip("no assimp command here (the test extra's pin package brings one)")
+    for (up_axis, meter), corners in TURNED_CORNERS.items():
+        folder = tmp_path / f"{up_axis}_{meter}"
+        folder.mkdir()
+        cfg = _hand_written_problem(folder, up_axis, meter, _cfg([-99, -99, -99], [99, 99, 99]))
+        subprocess.run([assimp, "export", str(folder / "world.dae"), str(folder / "assimp.obj")], check=True,
+                       capture_output=True)
+        by_assimp = np.array([[float(value) for value in line.split()[1:4]]
+                              for line in (folder / "assimp.obj").read_text().splitlines() if line.startswith("v ")])
+        scene = load_scene(_write(folder, importers_document(cfg, folder)))
+        ours = scene.obstacles[0].mesh.vertices
+        np.testing.assert_allclose(np.unique(by_assimp.round(5), axis=0), np.unique(ours.round(5), axis=0),
+                                   atol=1e-5)  # assimp writes single precision
+        np.testing.assert_allclose(np.unique(ours.round(9), axis=0), np.unique(np.round(corners, 9), axis=0))
+
+
+def importers_document(cfg, folder):
+    from sds_ompl.scene import importers
+
+    return importers.import_ompl_app(cfg, folder)
+
+
+def _write(folder, document):
+    path = folder / "scene.yaml"
+    path.write_text(yaml.safe_dump(document))
+    return path
+
+
+def test_without_a_volume_the_bounds_are_the_worlds_box_with_start_and_goal(tmp_path, isolated_cache):
+    """As OMPL.app infers them (inferEnvironmentBounds, then the start and goal)."""
+    cfg = _hand_written_problem(tmp_path, "Z_UP", "1", _cfg([10.5, 29, -21], [10.5, 34, -19]))
+    document = importers_document(cfg, tmp_path)
+    assert document["bounds"] == {"low": pytest.approx([10, 29, -22]), "high": pytest.approx([11, 34, -19])}
+    assert "the cfg has no volume" in document["description"]
+
+
+def test_the_shipped_solution_path_of_a_z_up_problem_is_clear(tmp_path, isolated_cache, capsys):
+    """A Z_UP wall between start and goal, and a solution path in OMPL.app's matrix form (SE(3): x y z and a
+    quaternion a line) that goes over it in the cfg's frame: clear there, and through the wall if the world were
+    left in the file's raw frame (as the importer placed it before)."""
+    import trimesh
+
+    # the wall in the cfg's frame: x in [4, 6], y (up) in [0, 5], z in [-10, 10]; raw (x, -z, y) before the turn
+    wall = trimesh.creation.box(bounds=[[4.0, -10.0, 0.0], [6.0, 10.0, 5.0]])
+    text = trimesh.exchange.dae.export_collada(wall)
+    text = (text.decode() if isinstance(text, bytes) else text).replace("<up_axis>Y_UP</up_axis>",
+                                                                        "<up_axis>Z_UP</up_axis>")
+    (tmp_path / "world.dae").write_text(text)
+    (tmp_path / "problem.cfg").write_text(_cfg([1, 2, 2], [9, 2, 2], ([0, -1, -11], [10, 8, 11])))
+    (tmp_path / "problem.path").write_text("".join(
+        f"{x} {y} {z} 0 0 0 1\n" for x, y, z in [(1, 2, 2), (3, 6, 2), (7, 6, 2), (9, 2, 2)]))
+    out = tmp_path / "scene.yaml"
+    assert main(["scene", "import", str(tmp_path / "problem.cfg"), "--out", str(out)]) == 0
+    capsys.readouterr()
+    assert main(["clearance", str(out), str(tmp_path / "problem.path"), "--json"]) == 0
+    import json
+
+    report = json.loads(capsys.readouterr().out)
+    assert report["collision_free"] and report["min_clearance"] == pytest.approx(1.0, abs=1e-6)  # 1 over the top
+    raw = yaml.safe_load(out.read_text())
+    del raw["obstacles"][0]["rotation"]
+    out.write_text(yaml.safe_dump(raw))
+    assert main(["clearance", str(out), str(tmp_path / "problem.path"), "--json"]) == 0
+    assert not json.loads(capsys.readouterr().out)["collision_free"]
+
+
 @pytest.mark.parametrize(("text", "message"), [
     ("[problem]\nworld = world.dae\n", r"problem\.cfg: \[problem\] start\.x: missing"),
     ("[problem]\nworld = nowhere.dae\n", r"\[problem\] world: cannot read mesh .*nowhere\.dae"),
     ("[other]\nx = 1\n", r"\[problem\]: missing"),
     ("no sections here\n", r"line 1: not an OMPL.app problem \(INI\) file: no \[section\] before"),
     (CFG.replace("goal.y = 9.5", "goal.y = north"), r"\[problem\] goal\.y: must be a number, got 'north'"),
-], ids=["no start", "no world file", "no problem section", "not INI", "not a number"])
+    (CFG.replace("volume.max.y = 10\n", ""), r"\[problem\] volume\.max\.y: missing \(the cfg gives volume\.min\.x"),
+], ids=["no start", "no world file", "no problem section", "not INI", "not a number", "part of a volume"])
 def test_a_malformed_cfg_gets_one_line_and_exit_2(text, message, ompl_app_problem, capsys):
     (ompl_app_problem / "problem.cfg").write_text(text)
     out = ompl_app_problem / "scene.yaml"
@@ -211,3 +350,31 @@ def test_matrix_to_quaternion_round_trips_random_rotations():
     for quaternion in quaternions / np.linalg.norm(quaternions, axis=1, keepdims=True):
         expected = quaternion if quaternion[0] >= 0 else -quaternion
         np.testing.assert_allclose(matrix_to_quaternion(quaternion_to_matrix(quaternion)), expected, atol=1e-12)
+
+
+@pytest.mark.parametrize(("text", "message"), [
+    ("1 2 3\n4 5 6 7\n", r"line 2: a state of 4 numbers, the first line has 3"),
+    ("1 2 3 4\n", r"line 1: a state of 4 numbers; expected 3 \(R\^3\) or 7"),
+    ("1 2 3\n4 five 6\n", r"line 2: not a state of numbers separated by spaces: '4 five 6'"),
+    ("1 2 3\n", r"a path needs at least 2 waypoints, got 1"),
+], ids=["ragged", "4 wide", "a word", "one state"])
+def test_a_bad_ompl_matrix_path_gets_one_line_and_exit_2(text, message, tmp_path, capsys):
+    path = tmp_path / "bad.path"
+    path.write_text(text)
+    assert main(["clearance", str(Path(__file__).parents[1] / "scenes" / "paper_single_cuboid.yaml"),
+                 str(path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "bad.path" in err
+    import re
+
+    assert re.search(message, err), err
+
+
+def test_an_se3_matrix_path_reads_as_its_positions(tmp_path):
+    from sds_ompl.files import read_waypoints
+
+    path = tmp_path / "solution.path"
+    path.write_text("270.0 160.0 -200.0 0.0 0.0 0.0 1.0\n\n268.039 160.556 -206.867 -0.03 0.05 0.05 0.997\n")
+    assert read_waypoints(path) == [(270.0, 160.0, -200.0), (268.039, 160.556, -206.867)]
+    path.write_text("1 2 3\n4 5 6\n")
+    assert read_waypoints(path) == [(1.0, 2.0, 3.0), (4.0, 5.0, 6.0)]

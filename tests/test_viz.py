@@ -1,7 +1,8 @@
 """The 3-D viewer, the arm animation and the campaign report: their figures, and the pages in a real browser.
 
 The browser tests drive Debian's headless Chromium (``/usr/bin/chromium``, ``/usr/bin/chromedriver``; see
-``viz_browser.py``): they fail, with the install line, where it is missing.
+``viz_browser.py``): where it is missing they are skipped with the install line, or fail where the environment asks
+for them (``CI=true`` or ``SDS_OMPL_BROWSER_TESTS=1``, as ``.ci/run`` sets).
 """
 
 import json
@@ -181,12 +182,12 @@ def rv2f_path(tmp_path_factory):
 
 
 def test_the_arm_animation_has_a_frame_per_sample_up_to_sixty_and_follows_the_tool(rv2f_path):
-    from sds_ompl.files import read_points_csv
+    from sds_ompl.files import read_waypoints
     from sds_ompl.robots import check_scene_path
 
     scene = load_scene(SCENES / "paper_rv2f_cylinder.yaml")
-    check = check_scene_path(scene, np.array(read_points_csv(rv2f_path)))
-    figure = scene_figure(scene, {"sds": read_points_csv(rv2f_path)})
+    check = check_scene_path(scene, np.array(read_waypoints(rv2f_path)))
+    figure = scene_figure(scene, {"sds": read_waypoints(rv2f_path)})
     before = len(figure.data)
     add_arm_animation(figure, scene, check, label="sds")
     assert len(figure.data) == before + 3
@@ -309,11 +310,37 @@ def test_bad_report_input_names_the_file_and_field(campaign, tmp_path):
 # -- in a real browser ------------------------------------------------------------------------------------
 
 
-@pytest.fixture(scope="module")
-def browser():
+def _require_browser():
+    """Skip the calling test where no browser is installed, or fail where the environment asks for the browser tests."""
     problem = viz_browser.missing()
     if problem:
-        pytest.fail(problem)
+        if viz_browser.required():
+            pytest.fail(f"{problem}; CI or SDS_OMPL_BROWSER_TESTS asks for the browser tests")
+        pytest.skip(problem)
+
+
+@pytest.mark.parametrize(("environ", "asked"), [
+    ({}, False), ({"CI": "true"}, True), ({"CI": "false"}, False), ({"SDS_OMPL_BROWSER_TESTS": "1"}, True),
+    ({"SDS_OMPL_BROWSER_TESTS": "0"}, False), ({"CI": "", "SDS_OMPL_BROWSER_TESTS": "yes"}, True)])
+def test_which_environments_ask_for_the_browser_tests(environ, asked):
+    assert viz_browser.required(environ) is asked
+
+
+@pytest.mark.parametrize(("environ", "outcome"), [({}, pytest.skip.Exception), ({"CI": "true"}, pytest.fail.Exception),
+                                                  ({"SDS_OMPL_BROWSER_TESTS": "1"}, pytest.fail.Exception)])
+def test_a_missing_browser_is_skipped_unless_asked_for(environ, outcome, monkeypatch, tmp_path):
+    monkeypatch.setattr(viz_browser, "CHROMEDRIVER", tmp_path / "no-chromedriver")
+    for name in viz_browser.REQUIRED_BY:
+        monkeypatch.delenv(name, raising=False)
+    for name, value in environ.items():
+        monkeypatch.setenv(name, value)
+    with pytest.raises(outcome, match=r"no-chromedriver missing: .*Debian's chromium and chromium-driver"):
+        _require_browser()
+
+
+@pytest.fixture(scope="module")
+def browser():
+    _require_browser()
     driver = viz_browser.start(1200, 800)
     yield driver
     driver.quit()

@@ -1,10 +1,13 @@
 """Headless Chromium for the viewer's and the report's tests (and the docs' screenshots): Debian's ``chromium`` and
 ``chromium-driver`` packages, driven by selenium without selenium-manager (nothing is downloaded).
 
+Where they are missing the browser tests are skipped, naming the two packages, unless the environment asks for
+them (``CI=true``, or ``SDS_OMPL_BROWSER_TESTS=1``, which ``.ci/run`` sets): then a missing browser is a failure.
 ``.ci/run`` installs them when missing: ``apt-get install -y --no-install-recommends chromium chromium-driver``.
 """
 
 import io
+import os
 import time
 from pathlib import Path
 
@@ -23,6 +26,17 @@ def missing() -> str:
         return ""
     return (f"{' and '.join(absent)} missing: the browser tests need Debian's chromium and chromium-driver "
             "(apt-get install -y --no-install-recommends chromium chromium-driver)")
+
+
+#: The environment variables any one of which makes a missing browser a failure instead of a skip.
+REQUIRED_BY = ("CI", "SDS_OMPL_BROWSER_TESTS")
+
+
+def required(environ=None) -> bool:
+    """bool: whether the environment asks for the browser tests (``CI`` or ``SDS_OMPL_BROWSER_TESTS`` set to a true
+    value: 1, true, yes or on)."""
+    environ = os.environ if environ is None else environ
+    return any(environ.get(name, "").strip().lower() in ("1", "true", "yes", "on") for name in REQUIRED_BY)
 
 
 def start(width: int = 1200, height: int = 800):

@@ -7,7 +7,7 @@ from pathlib import Path
 
 from ..core.paths import straight_line
 from ..errors import InputError, SceneError
-from ..files import read_points_csv, write_bytes_atomic, write_points_csv, write_text_atomic
+from ..files import read_waypoints, write_bytes_atomic, write_points_csv, write_text_atomic
 from ..scene import load_scene, scene_from_dict
 from .arguments import EXIT_BAD_INPUT, EXIT_NOT_EXACT, _check_output_folder, _energy_params, _planner_names
 
@@ -108,7 +108,7 @@ def _arm_check(scene, points, source):
 
 def _cmd_arm_check(args):
     scene = load_scene(args.scene)
-    check = _arm_check(scene, read_points_csv(args.path), args.scene)
+    check = _arm_check(scene, read_waypoints(args.path), args.scene)
     if args.trajectory is not None:
         try:
             write_text_atomic(args.trajectory, check.trajectory_csv())
@@ -132,7 +132,7 @@ def _cmd_arm_melfa(args):
     from ..robots.melfa import melfa_program  # noqa: PLC0415 - as for the arm commands
 
     scene = load_scene(args.scene)
-    check = _arm_check(scene, read_points_csv(args.path), args.scene)
+    check = _arm_check(scene, read_waypoints(args.path), args.scene)
     if not check.feasible:  # nothing is written for a path the arm cannot follow
         print(f"{args.path}: not feasible: {check.reason}; no program written", file=sys.stderr)
         return EXIT_NOT_EXACT
@@ -200,7 +200,7 @@ def _cmd_clearance(args):
     from ..geometry.clearance import path_clearance  # noqa: PLC0415 - numba kernels load only when needed
 
     scene = load_scene(args.scene)
-    points = read_points_csv(args.path)
+    points = read_waypoints(args.path)
     report = {"scene": scene.name, "units": scene.units, **path_clearance(scene, points).as_dict()}
     if args.json:
         print(json.dumps(report))

@@ -2,11 +2,15 @@
 
 - **OMPL.app** (``resources/3D/*.cfg``): an INI file whose ``[problem]`` section names the ``world`` mesh
   (COLLADA ``.dae`` or any mesh trimesh reads), ``start.x/y/z``, ``goal.x/y/z`` and ``volume.min.*`` /
-  ``volume.max.*``.  The robot is planned as a point at its reference: the ``robot`` mesh and the start's and
-  goal's rotations (``start.theta``, ``start.axis.*``) are ignored.  The scene is in the cfg's own frame, the
-  world file's raw coordinates, as OMPL.app reads it: the importer compares trimesh's reading of a COLLADA
-  world with pycollada's raw one and, where trimesh has turned a Y-up file to Z-up (earlier trimesh versions
-  did; trimesh 4 reads it raw), turns it back (-90 degrees about x).
+  ``volume.max.*`` (optional: without them OMPL.app takes the world's bounding box, grown to hold the start and
+  the goal, and so does the importer).  The robot is planned as a point at its reference: the ``robot`` mesh and
+  the start's and goal's rotations (``start.theta``, ``start.axis.*``) are ignored.  The scene is in OMPL.app's
+  own frame, the one its cfg's start, goal and volume are written in: the world as assimp reads it.  Assimp turns
+  a COLLADA file to its Y-up convention, (x, y, z) -> (x, z, -y) for ``Z_UP`` and (x, y, z) -> (-y, x, z) for
+  ``X_UP``, and scales it by the file's ``<unit meter>``; the importer reads the up axis and the unit with
+  pycollada and gives the mesh that rotation and scale.  It also compares trimesh's reading of the file with
+  pycollada's raw one and undoes any turn trimesh made itself (earlier trimesh versions turned Y-up files to
+  Z-up; trimesh 4 reads them raw).
 - **MoveIt** (the ``.scene`` text format of ``moveit_ros_planning``): every object's boxes, spheres,
   cylinders, cones (as convex polytopes) and meshes (written beside the scene as STL files), posed by the
   object's pose (newer MoveIt) and each shape's own; newer MoveIt's subframes (named poses) are read
@@ -29,10 +33,17 @@ from ..geometry.transforms import matrix_to_quaternion, quaternion_to_matrix
 
 __all__ = ["import_ompl_app", "import_moveit_scene", "YUP_TO_RAW"]
 
-#: The quaternion (w, x, y, z) that takes trimesh's Z-up reading of a Y-up COLLADA file back to the file's raw
-#: frame, (x, y, z) -> (x, z, -y): -90 degrees about x.
+#: The quaternion (w, x, y, z) of -90 degrees about x, (x, y, z) -> (x, z, -y): what assimp does to a ``Z_UP``
+#: COLLADA file, and what takes trimesh's Z-up reading of a Y-up file back to the file's raw frame.
 YUP_TO_RAW = (math.sqrt(0.5), -math.sqrt(0.5), 0.0, 0.0)
 
+#: The rotation (w, x, y, z) assimp applies to a COLLADA file of each ``<up_axis>`` to bring it to Y-up (its
+#: ``ColladaLoader``): the frame of an OMPL.app cfg's start, goal and volume.
+ASSIMP_UP_TURNS = {
+    "X_UP": (math.sqrt(0.5), 0.0, 0.0, math.sqrt(0.5)),  # +90 degrees about z: (x, y, z) -> (-y, x, z)
+    "Y_UP": (1.0, 0.0, 0.0, 0.0),
+    "Z_UP": YUP_TO_RAW,
+}
 
 def _float(section, key, source):
     if key not in section:
@@ -46,9 +57,17 @@ def _float(section, key, source):
     return value
 
 
-def _collada_raw_bounds(path):
-    """(2, 3) float: the bounds of a COLLADA file's triangles in its raw frame (node transforms applied, the
-    up axis not), read by pycollada itself."""
+def _collada_asset(path):
+    """The raw bounds, ``<up_axis>`` and ``<unit meter>`` of a COLLADA file, read by pycollada itself.
+
+    Returns
+    -------
+    raw_bounds : (2, 3) float
+        Of its triangles in the file's raw frame (node transforms applied, the up axis and unit not).
+    up_axis : str
+        ``X_UP``, ``Y_UP`` or ``Z_UP`` (COLLADA's default, ``Y_UP``, where the file names none).
+    unit_meter : float
+    """
     import collada  # noqa: PLC0415 - only COLLADA worlds need it
 
     corners = []
@@ -68,24 +87,44 @@ def _collada_raw_bounds(path):
     if not corners:
         raise SceneError(path, "", "the COLLADA file places no triangles in its scene")
     corners = np.array(corners)
-    return np.array([corners.min(axis=0), corners.max(axis=0)])
+    asset = document.assetInfo
+    up_axis = str(getattr(asset, "upaxis", None) or "Y_UP").strip().upper()
+    if up_axis not in ASSIMP_UP_TURNS:
+        raise SceneError(path, "asset.up_axis", f"must be X_UP, Y_UP or Z_UP, got {up_axis!r}")
+    unit_meter = float(getattr(asset, "unitmeter", None) or 1.0)
+    if not (math.isfinite(unit_meter) and unit_meter > 0):
+        raise SceneError(path, "asset.unit.meter", f"must be a positive number, got {unit_meter!r}")
+    return np.array([corners.min(axis=0), corners.max(axis=0)]), up_axis, unit_meter
 
 
-def _collada_turn(path):
-    """The rotation (w, x, y, z) that takes trimesh's reading of a COLLADA world to the file's raw frame, or
-    None when trimesh reads it raw (trimesh 4 does; earlier versions turned Y-up files to Z-up)."""
+def _trimesh_turn(path, raw):
+    """(3, 3) float: the rotation that takes trimesh's reading of a COLLADA world to the file's raw frame (the
+    identity where trimesh reads it raw, as trimesh 4 does; earlier versions turned Y-up files to Z-up)."""
     from ..geometry.meshes import load_mesh_file  # noqa: PLC0415
 
-    raw = _collada_raw_bounds(path)
     read = load_mesh_file(path).bounds
     tolerance = 1e-6 * max(float(np.ptp(raw, axis=0).max()), 1e-12)
     if np.allclose(read, raw, atol=tolerance):
-        return None
+        return np.eye(3)
     turned = np.sort(np.stack([read[:, 0], read[:, 2], -read[:, 1]], axis=1), axis=0)  # (x, y, z) -> (x, z, -y)
     if np.allclose(turned, raw, atol=tolerance):
-        return list(YUP_TO_RAW)
+        return quaternion_to_matrix(YUP_TO_RAW)
     raise SceneError(path, "", "trimesh reads this COLLADA file in a frame that is neither the file's raw one nor "
                                "its Y-up turn; cannot place it in the cfg's frame")
+
+
+def _collada_placement(path):
+    """How to place trimesh's reading of a COLLADA world in OMPL.app's frame (assimp's reading of it).
+
+    Returns
+    -------
+    rotation : (3, 3) float
+    scale : float
+    up_axis : str
+    """
+    raw, up_axis, unit_meter = _collada_asset(path)
+    rotation = quaternion_to_matrix(ASSIMP_UP_TURNS[up_axis]) @ _trimesh_turn(path, raw)
+    return rotation, unit_meter, up_axis
 
 
 def import_ompl_app(cfg: str | Path, scene_folder: str | Path) -> dict:
@@ -127,18 +166,38 @@ def import_ompl_app(cfg: str | Path, scene_folder: str | Path) -> dict:
     if not world.is_file():
         raise SceneError(cfg, "[problem] world", f"cannot read mesh {world}: no such file")
     point = {name: [_float(problem, f"{name}.{axis}", cfg) for axis in "xyz"] for name in ("start", "goal")}
-    low = [_float(problem, f"volume.min.{axis}", cfg) for axis in "xyz"]
-    high = [_float(problem, f"volume.max.{axis}", cfg) for axis in "xyz"]
-    mesh = {"type": "mesh", "file": _relative(world, Path(scene_folder))}
+    mesh: dict[str, Any] = {"type": "mesh", "file": _relative(world, Path(scene_folder))}
+    rotation, scale, frame = np.eye(3), 1.0, "read as it is"
     if world.suffix.lower() == ".dae":
-        turn = _collada_turn(world)
-        if turn is not None:
-            mesh["rotation"] = turn
+        rotation, scale, up_axis = _collada_placement(world)
+        frame = f"{up_axis} turned to Y-up as assimp reads it" + (f", scaled by {scale:g}" if scale != 1 else "")
+        if not np.allclose(rotation, np.eye(3), atol=1e-12):
+            mesh["rotation"] = matrix_to_quaternion(rotation)
+        if scale != 1:
+            mesh["scale"] = scale
+    volume_keys = [f"volume.{end}.{axis}" for end in ("min", "max") for axis in "xyz"]
+    given = [key for key in volume_keys if key in problem]
+    if given:
+        missing = [key for key in volume_keys if key not in problem]
+        if missing:
+            raise SceneError(cfg, f"[problem] {missing[0]}", f"missing (the cfg gives {given[0]}: a volume needs all "
+                                                               "six of volume.min.* and volume.max.*)")
+        low = [_float(problem, f"volume.min.{axis}", cfg) for axis in "xyz"]
+        high = [_float(problem, f"volume.max.{axis}", cfg) for axis in "xyz"]
+        bounds_from = "the cfg's volume"
+    else:  # as OMPL.app infers them: the world's bounding box, grown to hold the start and the goal
+        from ..geometry.meshes import load_mesh_file  # noqa: PLC0415
+
+        placed = scale * load_mesh_file(world).vertices @ rotation.T
+        corners = np.vstack([placed, point["start"], point["goal"]])
+        low, high = corners.min(axis=0).tolist(), corners.max(axis=0).tolist()
+        bounds_from = "the world's bounding box with the start and goal (the cfg has no volume)"
     return {
         "name": _name(cfg.stem),
-        "description": (f"imported from the OMPL.app problem {cfg.name}: its world {problem['world']} in the cfg's "
-                        f"frame; the robot ({problem.get('robot', 'none named')}) is planned as a point, its mesh "
-                        f"and the start and goal rotations ignored"),
+        "description": (f"imported from the OMPL.app problem {cfg.name}, in OMPL.app's frame: its world "
+                        f"{problem['world']} {frame}; bounds from {bounds_from}; the robot "
+                        f"({problem.get('robot', 'none named')}) is planned as a point, its mesh and the start and "
+                        f"goal rotations ignored"),
         "units": "m",
         "bounds": {"low": low, "high": high},
         "start": point["start"],

@@ -22,7 +22,7 @@ import plotly.io as pio  # type: ignore[import-untyped]
 import plotly.offline  # type: ignore[import-untyped]
 
 from ..errors import InputError
-from ..files import read_points_csv, write_text_atomic
+from ..files import read_waypoints, write_text_atomic
 from ..robots import check_scene_path
 from ..scene.loader import load_scene
 from .arm_animation import MAX_FRAMES, add_arm_animation
@@ -172,7 +172,7 @@ def read_paths(path_files: Sequence[str | os.PathLike[str]]) -> list[tuple[str, 
     InputError
         Naming the file and the field (a missing file, a header other than ``x,y,z``, a bad number).
     """
-    return [(label, np.array(read_points_csv(path), dtype=float))
+    return [(label, np.array(read_waypoints(path), dtype=float))
             for label, path in zip(path_labels(path_files), path_files)]
 
 

@@ -26,7 +26,7 @@ import numpy as np
 import pandas as pd
 
 from ..errors import InputError
-from ..files import read_points_csv, write_text_atomic
+from ..files import read_waypoints, write_text_atomic
 from ..scene.loader import Scene, load_scene
 from .campaign_plots import box_figure, exact_runs, time_ecdf_figure
 from .html import html_page, plot_div
@@ -227,7 +227,7 @@ def _scene_paths(folder: Path, scene: str, planners: Sequence[str]) -> list[tupl
     for planner in planners:
         file = folder / "paths" / scene / planner / "0.csv"
         if file.is_file():
-            paths.append((planner, np.array(read_points_csv(file), dtype=float)))
+            paths.append((planner, np.array(read_waypoints(file), dtype=float)))
     return paths
 
 
