@@ -218,7 +218,7 @@ def measure_run(
         measured["status"] = "crash"
     if params is None:
         params = planner.scoring_params(scene) if isinstance(planner, PythonPlanner) else scene.energy_params()
-    path = path_to_array(setup.getSolutionPath()) if setup.haveSolutionPath() else None
+    path = path_to_array(setup.getSolutionPath(), si.getStateDimension()) if setup.haveSolutionPath() else None
     measured.update(measure_path(scene, path, params, si if simplify else None))
     return measured
 
@@ -272,7 +272,7 @@ def measure_path(
     if simplify_in is not None:
         simplified = array_to_path(simplify_in, path)
         og.PathSimplifier(simplify_in).simplify(simplified, 1.0)
-        points = path_to_array(simplified)
+        points = path_to_array(simplified, simplify_in.getStateDimension())
         measured["simplified_length"] = path_length(points)
         measured["simplified_min_clearance"] = float(path_clearance(scene, points).min_clearance)
     return measured

@@ -17,6 +17,7 @@ from ompl import geometric as og
 from sds_ompl import SDS
 from sds_ompl.bench.user_worlds import energy_options, user_world
 from sds_ompl.bench.user_worlds import user_setup as user_worlds_setup
+from sds_ompl.core.paths import straight_line
 from sds_ompl.geometry import Box, Sphere
 from sds_ompl.planners import ExactMotionValidator, ExactValidityChecker, SDSRepair, SDSSearch, path_to_array
 from sds_ompl.planners.sds import SDSWarning
@@ -362,6 +363,27 @@ def test_a_checker_without_clearance_is_warned_about_with_the_three_fixes():
         setup.solve(ob.timedPlannerTerminationCondition(1.0))
 
 
+@pytest.mark.parametrize("fallback", ["RRTConnect", None], ids=["fallback", "no fallback"])
+def test_the_flat_energy_warning_says_what_sds_then_returns(fallback):
+    world = BoxWorld(2, middle_box(2))  # the straight line crosses the box
+    setup, _ = user_setup(world, [0.1, 0.1], [0.9, 0.9], checker=False)
+    planner = SDS(setup.getSpaceInformation(), fallback_planner=fallback)
+    setup.setPlanner(planner)
+    said = (r"search leaves the straight line unchanged and returns it only where it is collision-free; where it "
+            r"collides, SDS falls back on RRTConnect and returns its path" if fallback else
+            r"where it collides, SDS, without a fallback planner, returns only the line's collision-free part")
+    with pytest.warns(SDSWarning, match=said):
+        status = setup.solve(ob.timedPlannerTerminationCondition(5.0))
+    run = planner.last_run
+    if fallback:
+        assert status.getStatus() == EXACT and run.used_fallback and run.returned in ("refined", "seed")
+    else:
+        assert status.getStatus() == APPROXIMATE and run.returned == "prefix"
+        # the search kept the straight line, as the warning says
+        np.testing.assert_allclose(run.result.path, straight_line([0.1, 0.1], [0.9, 0.9], len(run.result.path)),
+                                   atol=1e-12)
+
+
 def test_the_checker_clearance_fallback_plans_round_the_box():
     world = BoxWorld(2, offset_box(2))
     setup, _ = user_setup(world, [0.1, 0.1], [0.9, 0.9], checker=False)
@@ -510,3 +532,29 @@ def test_a_slow_checker_does_not_hold_sds_past_its_termination_condition(name, s
             path = path_to_array(setup.getSolutionPath(), world.dimension)
             assert densely_free(world, path)
             assert status.getStatus() != EXACT or np.allclose(path[-1], world.goal)
+
+
+@pytest.mark.parametrize("dimension", [1, 3, 6, 7])
+def test_path_to_array_gives_the_paths_own_dimension_and_prints_nothing(dimension, capfd):
+    space = ob.RealVectorStateSpace(dimension)
+    space.setBounds(-10.0, 10.0)
+    si = ob.SpaceInformation(space)
+    unset = og.PathGeometric(si, si.allocState())
+    with pytest.raises(ValueError, match=r"its space information is not set up \(call si\.setup\(\)"):
+        path_to_array(unset)
+    si.setup()
+    rng = np.random.default_rng(dimension)
+    expected = rng.uniform(-10, 10, size=(5, dimension))
+    path = og.PathGeometric(si)
+    state = si.allocState()
+    for row in expected:
+        for axis, value in enumerate(row):
+            state[axis] = float(value)
+        path.append(state)
+    capfd.readouterr()
+    points = path_to_array(path)
+    assert points.shape == (5, dimension)
+    np.testing.assert_array_equal(points, expected)  # exact: read from the states, not the printed matrix
+    assert capfd.readouterr() == ("", "")
+    np.testing.assert_array_equal(path_to_array(path, 1), expected[:, :1])
+    assert path_to_array(og.PathGeometric(si)).shape == (0, 0)

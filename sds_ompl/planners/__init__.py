@@ -11,7 +11,15 @@
 
 from .base import PythonPlanner
 from .irrt import IRRT
-from .problem import array_to_path, invalid_segments, path_to_array, scene_setup, scene_space, set_state
+from .problem import (
+    array_to_path,
+    invalid_segments,
+    path_dimension,
+    path_to_array,
+    scene_setup,
+    scene_space,
+    set_state,
+)
 from .registry import PLANNERS, PlannerSpec, make_planner, planner_names, register_planner
 from .sds import CULL_FROM_OBSTACLES, SDS, SDSWarning, clearance_energy
 from .sds_options import SDSEnergy, SDSRepair, SDSSearch, SDSSmoothing, sds_keywords
@@ -39,6 +47,7 @@ __all__ = [
     "CULL_FROM_OBSTACLES",
     "array_to_path",
     "invalid_segments",
+    "path_dimension",
     "path_to_array",
     "scene_setup",
     "scene_space",

@@ -1,5 +1,8 @@
 """OMPL problems from scenes: the state space, state and path conversions, setup and segment checks."""
 
+import os
+import sys
+import tempfile
 from collections.abc import Callable, Iterable
 
 import numpy as np
@@ -15,6 +18,7 @@ __all__ = [
     "scene_space",
     "scene_setup",
     "set_state",
+    "path_dimension",
     "path_to_array",
     "array_to_path",
     "invalid_segments",
@@ -75,11 +79,62 @@ def scene_setup(scene, margin: float = 0.0) -> tuple[og.SimpleSetup, SceneValidi
     return setup, checker
 
 
-def path_to_array(path: og.PathGeometric, dimension: int = 3) -> NDArray[np.float64]:
-    """(m, n) float: the states of an ``og.PathGeometric`` over an ``n``-D real vector space (3 for a scene).
+def path_dimension(path: og.PathGeometric) -> int:
+    """int: the dimension of the real vector space a path's states live in (0 for a path without states).
 
-    The binding's path does not expose its space, so ``n`` is given (``si.getStateDimension()``).
+    The 2.0.1 wheel's ``PathGeometric`` exposes neither its space information nor its states' size; only
+    ``printAsMatrix()``, which writes one state a line to the process's standard output through the space's
+    ``copyToReals``. Its first line is read back from a temporary file put in place of file descriptor 1 (the C++
+    stream writes there, not to Python's ``sys.stdout``), so nothing reaches the terminal.
+
+    Raises
+    ------
+    ValueError
+        Where the path's space is not set up (``si.setup()`` not called, as ``SimpleSetup.solve`` does): it
+        prints its states as empty lines then.
     """
+    if path.getStateCount() == 0:
+        return 0
+    sys.stdout.flush()
+    saved = os.dup(1)
+    try:
+        with tempfile.TemporaryFile() as capture:
+            os.dup2(capture.fileno(), 1)
+            try:
+                path.printAsMatrix()  # each line ends in std::endl, which flushes the C++ stream
+            finally:
+                os.dup2(saved, 1)
+            capture.seek(0)
+            first_line = capture.readline()
+    finally:
+        os.close(saved)
+    dimension = len(first_line.split())
+    if dimension == 0:
+        raise ValueError("cannot read the path's dimension: its space information is not set up (call si.setup(), "
+                         "as SimpleSetup.solve does, or give path_to_array the dimension)")
+    return dimension
+
+
+def path_to_array(path: og.PathGeometric, dimension: int | None = None) -> NDArray[np.float64]:
+    """(m, n) float: the states of an ``og.PathGeometric`` over an ``n``-D real vector space.
+
+    Parameters
+    ----------
+    path : og.PathGeometric
+    dimension : int or None
+        ``n``; by default the path's own (its state space's dimension, read by :func:`path_dimension`). Giving it
+        (``si.getStateDimension()``) skips that read; a smaller ``n`` takes each state's first ``n``
+        coordinates (a larger one would read past the state's values: the wheel cannot check it).
+
+    Returns
+    -------
+    points : (m, n) float
+        ``(0, 0)`` for a path without states and no ``dimension`` given.
+    """
+    if dimension is None:
+        dimension = path_dimension(path)
+    if path.getStateCount() == 0:
+        return np.empty((0, dimension))
     axes = range(dimension)
     return np.array([[state[axis] for axis in axes] for state in path.getStates()], dtype=float).reshape(-1, dimension)
 
