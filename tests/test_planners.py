@@ -1,5 +1,6 @@
 """SDS through OMPL: SimpleSetup, Benchmark, honest statuses, the clearance fallback."""
 
+import time
 from dataclasses import replace
 
 import numpy as np
@@ -137,6 +138,80 @@ def test_the_fallback_is_not_used_where_the_search_succeeds(shipped_scene):
     setup.setPlanner(planner)
     assert setup.solve(ob.timedPlannerTerminationCondition(10.0)).getStatus() == EXACT
     assert not planner.last_run.used_fallback and planner.last_run.returned == "search"
+
+
+def closed_wall_scene():
+    """A wall across the whole box: no path exists, so the search ends in collision and any fallback finds none."""
+    return scene_from_dict({
+        "name": "closed_wall", "units": "m", "bounds": {"low": [0, 0, 0], "high": [10, 10, 10]},
+        "start": [0, 5, 5], "goal": [10, 5, 5],
+        "obstacles": [{"type": "box", "min": [4, -1, -1], "max": [6, 11, 11]}],
+    })
+
+
+class SlowFailingPlanner(ob.Planner):
+    """A fallback that spends ``seconds`` and finds nothing."""
+
+    def __init__(self, si, seconds):
+        super().__init__(si, "SlowFailing")
+        self.seconds = seconds
+
+    def solve(self, ptc):
+        time.sleep(self.seconds)
+        return ob.PlannerStatus(ob.PlannerStatus.ABORT)
+
+
+def test_a_fallback_that_finds_nothing_is_recorded_as_run_with_its_time(shipped_scene):
+    scene = shipped_scene("paper_single_cuboid")
+    setup, _ = scene_setup(scene)
+    si = setup.getSpaceInformation()
+    planner = SDS(si, scene, repair=SDSRepair(refinements=0), fallback_planner=SlowFailingPlanner(si, 0.05))
+    setup.setPlanner(planner)
+    status = setup.solve(ob.timedPlannerTerminationCondition(5.0))
+    run = planner.last_run
+    assert status.getStatus() == APPROXIMATE and run.returned == "prefix"  # the search's own answer stays
+    assert run.used_fallback and run.seed_path is None
+    assert 0.05 <= run.time_split["fallback"] <= run.time_split["total"]
+    [logged] = planner.run_log
+    assert logged["used_fallback"] and logged["returned"] == "prefix"
+    assert logged["time_split"] == run.time_split
+
+
+def test_a_real_fallback_that_times_out_is_recorded_as_run_with_its_time():
+    setup, planner, status, _ = solve(closed_wall_scene(), seconds=0.5)
+    run = planner.last_run
+    assert status.getStatus() in (APPROXIMATE, ob.PlannerStatus.TIMEOUT)
+    assert run.used_fallback and run.returned in ("prefix", "none")
+    # RRT-Connect has the rest of the half second; the search from the straight line takes a few milliseconds
+    assert run.time_split["fallback"] > 0.25 and run.time_split["fallback"] <= run.time_split["total"]
+    [logged] = planner.run_log
+    assert logged["used_fallback"] and logged["time_split"]["fallback"] == run.time_split["fallback"]
+
+
+def test_every_solve_logs_exactly_one_run(shipped_scene):
+    scene = shipped_scene("paper_single_cuboid")
+    setup, _ = scene_setup(scene)
+    space = setup.getStateSpace()
+    planner = SDS(setup.getSpaceInformation(), scene)
+    setup.setPlanner(planner)
+
+    def solve_from(start, goal):
+        start_state, goal_state = space.allocState(), space.allocState()
+        for axis in range(3):
+            start_state[axis], goal_state[axis] = float(start[axis]), float(goal[axis])
+        setup.clear()
+        setup.setStartAndGoalStates(start_state, goal_state)
+        return setup.solve(ob.timedPlannerTerminationCondition(5.0)).getStatus()
+
+    outcomes = [
+        (solve_from(scene.start, scene.goal), EXACT, "search"),
+        (solve_from(scene.goal, scene.goal), EXACT, "start"),  # the start satisfies the goal at once
+        (solve_from([5, 5, 4], scene.goal), ob.PlannerStatus.INVALID_START, "none"),  # inside the cuboid
+    ]
+    assert [status for status, _, _ in outcomes] == [expected for _, expected, _ in outcomes]
+    assert len(planner.run_log) == len(outcomes)
+    assert [run["returned"] for run in planner.run_log] == [returned for _, _, returned in outcomes]
+    assert all(run["time_split"]["total"] > 0 for run in planner.run_log)
 
 
 def test_a_termination_condition_that_fires_ends_the_search(shipped_scene):

@@ -352,9 +352,13 @@ class SDS(PythonPlanner):
         """
         started = time.perf_counter()
         run = self.last_run = SDSRun(collision_weight=self._params.collision_weight)
-        status = self._plan(ptc)
-        run.time_split["total"] = time.perf_counter() - started
-        return status
+        try:
+            return self._plan(ptc)
+        finally:
+            run.time_split["total"] = time.perf_counter() - started
+            # Logged here, once, so that every way a solve ends (no query, the start in the goal, a fallback
+            # that found nothing, an exception that solve() turns into CRASH) leaves its one entry.
+            self._runs.append(run)
 
     def _plan(self, ptc):
         run = self.last_run
@@ -379,15 +383,15 @@ class SDS(PythonPlanner):
                 break
         difference, path, exact, results, invalid = best
         if not exact and self.fallback_planner is not None and not should_stop():
+            run.used_fallback = True
             fallback_started = time.perf_counter()
-            seed = helper_path(self, query, ptc, self.fallback_planner)
-            if seed is not None:
-                run.used_fallback = True
-                status = refine_seed(self, seed, should_stop)
+            try:
+                seed = helper_path(self, query, ptc, self.fallback_planner)
+                if seed is not None:
+                    return refine_seed(self, seed, should_stop)
+            finally:  # a fallback that finds nothing has spent its time too
                 run.time_split["fallback"] = time.perf_counter() - fallback_started
-                return status
         run.results, run.invalid_segments = results, invalid
-        self._log_run()
         if path is None:
             run.returned = "none"
             status = ob.PlannerStatus.TIMEOUT if should_stop() else ob.PlannerStatus.ABORT
@@ -470,9 +474,6 @@ class SDS(PythonPlanner):
         return self._geometry
 
     # -- what the runs did (the PythonPlanner questions a benchmark asks) ---------------------------------------
-
-    def _log_run(self):
-        self._runs.append(self.last_run)
 
     @property
     def run_log(self) -> list[dict[str, Any]]:

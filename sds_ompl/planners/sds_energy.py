@@ -65,12 +65,22 @@ def _new_collision_fn(sds):
     si = sds.getSpaceInformation()
     if not sds._warned and not _overrides_clearance(si.getStateValidityChecker()):
         sds._warned = True
+        # The search then minimises path length alone, which keeps the straight line as it is: say what a solve
+        # returns, which depends on the seed and fallback planners in force.
+        seed, fallback = sds.seed_planner, sds.fallback_planner
+        seeded = "" if seed is None else (f"its seed planner's ({seed.getName()}) path, when it finds one, is "
+                                          "shortened (or returned as it came); otherwise ")
+        collides = (f"SDS falls back on {fallback.getName()} and returns its path shortened (or as it came)"
+                    if fallback is not None else "SDS, without a fallback planner, returns only the line's "
+                    "collision-free part from the start as an approximate solution")
         warnings.warn(
             SDSWarning(
                 f"{sds.getName()} has no obstacle energy: the validity checker does not override clearance(), "
-                "so the energy is flat and SDS returns the straight line unchanged. Fix it in one of three "
-                "ways: pass the obstacles (SDS(si, obstacles=[Box(...), Sphere(...)])), pass a vectorised "
-                "clearance_fn(points) -> signed distances, or give the checker a clearance(state) method."
+                f"so the energy is flat and SDS minimises path length alone: {seeded}the search leaves the "
+                f"straight line unchanged and returns it only where it is collision-free; where it collides, "
+                f"{collides}. Fix it in one of three ways: pass the obstacles (SDS(si, obstacles=[Box(...), "
+                "Sphere(...)])), pass a vectorised clearance_fn(points) -> signed distances, or give the checker "
+                "a clearance(state) method."
             ),
             stacklevel=4,
         )

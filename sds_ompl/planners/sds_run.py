@@ -39,7 +39,9 @@ class SDSRun:
     seed_path : (m, n) float or None
         The seed (or fallback) planner's valid path.
     used_fallback : bool
-        The search from the straight line failed and the fallback planner's path was refined.
+        The search from the straight line failed and the fallback planner ran, whether or not it found a
+        path (it did when :attr:`returned` is ``refined`` or ``seed``; otherwise the search's own answer was
+        returned); its time, refinement included, is ``time_split["fallback"]`` either way.
     unsmoothed_path : (m, n) float or None
         With smoothing: the exact path before the smoothing pass.
     time_split : dict of str to float
@@ -116,10 +118,12 @@ class SDSRun:
         return report
 
     def summary(self) -> dict[str, Any]:
-        """dict: what ``SDS.run_log`` keeps of the run (its energies are evaluated when asked for)."""
+        """dict: what ``SDS.run_log`` keeps of the run (its energies are evaluated when asked for), with
+        ``returned``, ``used_fallback`` and a copy of ``time_split``."""
         result = self.result
         length, collision, _ = result.final_energies if result is not None else (np.nan, np.nan, np.nan)
         return {
+            "returned": self.returned, "used_fallback": self.used_fallback, "time_split": dict(self.time_split),
             "iterations": self.iterations, "refinements": self.refinements_used,
             "nodes": None if result is None else len(result.path),
             "search_status": None if result is None else result.status,

@@ -79,7 +79,6 @@ def refine_seed(sds: Any, seed, should_stop) -> ob.PlannerStatus:
     run.results, run.invalid_segments = refined.results, refined.invalid_segments
     valid = not refined.invalid_segments and sds.goal_satisfied(refined.last.path[-1])
     keep = valid and not np.array_equal(refined.last.path, initial) and _no_higher_energy(sds, refined, seed)
-    sds._log_run()
     run.returned = "refined" if keep else "seed"
     return sds._add(refined.last.path if keep else seed, exact=True)
 
