@@ -300,7 +300,11 @@ def test_a_moveit_scene_becomes_a_scene(tmp_path, isolated_cache, capsys):
     (lambda text: text.replace("1.0 2.0 0.1", "1.0 2.0"), r"line 5: table, shape 0: box size: expected 3"),
     (lambda text: text.replace("0 2 1\n", "0 2 9\n"), r"wedge, shape 0: a triangle names a missing vertex"),
     (lambda text: "\n".join(text.splitlines()[:5]), r"ends early: expected table, shape 0: position"),
-], ids=["unknown shape", "short size", "bad triangle", "truncated"])
+    (lambda text: "This is a note about my robot cell, not a scene.\n", r"bad\.scene: line 1: not a MoveIt scene: it "
+     r"ends without the closing '\.' line \(last line 'This is a note"),
+    (lambda text: text.replace("\n.\n", "\n"), r"line 37: not a MoveIt scene: it ends without the closing '\.' line"),
+    (lambda text: text + "more\n", r"line 39: not a MoveIt scene: text after the closing '\.': 'more'"),
+], ids=["unknown shape", "short size", "bad triangle", "truncated", "prose", "no closing dot", "after the dot"])
 def test_a_malformed_moveit_scene_gets_one_line_and_exit_2(edit, message, tmp_path, capsys):
     import re
 
@@ -378,3 +382,21 @@ def test_an_se3_matrix_path_reads_as_its_positions(tmp_path):
     assert read_waypoints(path) == [(270.0, 160.0, -200.0), (268.039, 160.556, -206.867)]
     path.write_text("1 2 3\n4 5 6\n")
     assert read_waypoints(path) == [(1.0, 2.0, 3.0), (4.0, 5.0, 6.0)]
+
+
+def test_the_shipped_moveit_scene_imports_and_plans(tmp_path, isolated_cache, capsys):
+    """scenes/moveit/workcell.scene, shown whole in docs/scenes.md: a table, a post, a ball and a turned cone."""
+    shipped = Path(__file__).parents[1] / "scenes" / "moveit" / "workcell.scene"
+    assert shipped.read_text() in (Path(__file__).parents[1] / "docs" / "scenes.md").read_text().replace("\n    ", "\n")
+    out = tmp_path / "workcell.yaml"
+    assert main(["scene", "import", str(shipped), "--out", str(out), "--start", "0.3", "-0.5", "0.6",
+                 "--goal", "0.9", "0.5", "0.6"]) == 0
+    scene = load_scene(out)
+    assert [obstacle.kind for obstacle in scene.obstacles] == ["box", "cylinder", "sphere", "convex"]
+    np.testing.assert_allclose(scene.obstacles[1].base, [0.6, 0.0, 0.35])  # MoveIt's cylinders are centred
+    cone = np.array(yaml.safe_load(out.read_text())["obstacles"][3]["vertices"])
+    # the funnel's pose turns it 90 degrees about x: its axis (apex at +0.1 along z) now points along -y
+    np.testing.assert_allclose(cone[-1], [0.75, -0.35, 0.5], atol=1e-12)
+    capsys.readouterr()
+    assert main(["plan", str(out), "--out", str(tmp_path / "path.csv")]) == 0
+    assert "exact" in capsys.readouterr().out

@@ -357,6 +357,14 @@ def import_moveit_scene(path: str | Path, start, goal, scene_folder: str | Path,
                 lines.next(f"{name}: subframe {subframe}'s name")
                 lines.numbers(3, f"{name}: subframe {subframe}'s position")
                 lines.numbers(4, f"{name}: subframe {subframe}'s quaternion")
+    if lines.peek() is None:  # a MoveIt scene ends in a line '.'; prose and cut-off files do not
+        number, line = lines.lines[-1]
+        raise SceneError(lines.path, f"line {number}", f"not a MoveIt scene: it ends without the closing '.' line "
+                                                       f"(last line {line!r})")
+    lines.next("the closing '.'")
+    if lines.peek() is not None:
+        number, line = lines.lines[lines.index]
+        raise SceneError(lines.path, f"line {number}", f"not a MoveIt scene: text after the closing '.': {line!r}")
     if bounds is None:
         stacked = np.array(points)
         low, high = stacked.min(axis=0), stacked.max(axis=0)
