@@ -20,7 +20,7 @@ def test_energy_json_reports_the_papers_13_18(capsys):
     assert report["total_energy"] == pytest.approx(report["path_energy"] + 0.25 * report["collision_energy"])
 
 
-def test_plan_reports_the_initial_energy_that_energy_gives_for_the_scenes_own_parameters(tmp_path, capsys):
+def test_plan_reports_the_straight_line_energy_that_energy_gives_for_the_scenes_own_parameters(tmp_path, capsys):
     scene = tmp_path / "own_energy.yaml"
     scene.write_text(
         (SCENES / "paper_single_cuboid.yaml").read_text() + "energy: {temperature: 0.35, collision_weight: 0.6}\n"
@@ -30,7 +30,7 @@ def test_plan_reports_the_initial_energy_that_energy_gives_for_the_scenes_own_pa
     assert (energy["temperature"], energy["collision_weight"]) == (0.35, 0.6)
     assert main(["plan", str(scene), "--json"]) == 0
     planned = json.loads(capsys.readouterr().out)
-    assert planned["initial_energy"] == pytest.approx(energy["total_energy"], rel=1e-12)
+    assert planned["straight_line_energy"] == energy["total_energy"]
     assert energy["total_energy"] != pytest.approx(13.18, abs=0.5)  # not the default calibration's
 
 
@@ -77,8 +77,9 @@ def run_cli(*argv):
 
 
 PLAN_FIELDS = {
-    "status": str, "planner": str, "time_s": float, "iterations": int, "initial_energy": float,
-    "final_energy": float, "path_length": float, "nodes": int, "path": list,
+    "status": str, "planner": str, "time_s": float, "iterations": int, "straight_line_energy": float,
+    "straight_line_nodes": int, "returned_path_energy": float, "returned": str, "fallback": bool,
+    "search_initial_energy": float, "search_final_energy": float, "path_length": float, "nodes": int, "path": list,
 }
 
 
@@ -94,7 +95,7 @@ def test_plan_json_fields_and_schemes(extra, tmp_path):
     for key, kind in PLAN_FIELDS.items():
         assert isinstance(report[key], kind), key
     assert report["status"] in ("exact", "approximate")
-    assert report["initial_energy"] == pytest.approx(13.18, abs=0.01)
+    assert report["straight_line_energy"] == pytest.approx(13.18, abs=0.01)
     assert report["nodes"] == len(report["path"])
     assert report["collision_free"] is True  # an approximate solution is the search's valid prefix
     if report["status"] == "exact":
@@ -113,8 +114,8 @@ def test_plan_default_is_exact_from_13_18():
     result = run_cli("plan", str(SCENES / "paper_single_cuboid.yaml"), "--json")
     report = json.loads(result.stdout)
     assert report["status"] == "exact"
-    assert report["initial_energy"] == pytest.approx(13.18, abs=0.01)
-    assert report["final_energy"] < report["initial_energy"]
+    assert report["straight_line_energy"] == report["search_initial_energy"] == pytest.approx(13.18, abs=0.01)
+    assert report["returned_path_energy"] == report["search_final_energy"] < report["straight_line_energy"]
 
 
 def test_plan_with_rrtconnect():
@@ -427,3 +428,34 @@ def test_plan_help_names_every_sds_scheme_of_the_registry(capsys):
     schemes = [name for name in PLANNERS if name.startswith("sds") and name.count("-") <= 2
                and not any(name == f"sds-{other}" for other in PLANNERS if not other.startswith("sds"))]
     assert schemes and all(name in text for name in schemes), [name for name in schemes if name not in text]
+
+
+@pytest.mark.parametrize(("spelling", "name"), [
+    ("RRTConnect", "rrtconnect"), ("RRT-Connect", "rrtconnect"), ("rrt_connect", "rrtconnect"), ("SDS", "sds"),
+    ("RRTstar", "rrtstar"), ("KPIECE1", "kpiece1"), ("sds-RRTConnect", "sds-rrtconnect"), ("irrt", "irrt")])
+def test_planner_names_take_omplss_own_spelling(spelling, name):
+    from sds_ompl.planners.registry import resolve_planner_name
+
+    assert resolve_planner_name(spelling) == name
+
+
+@pytest.mark.parametrize(("argv", "message"), [
+    (["plan", CUBOID, "--planner", "rrtconect"], "--planner: unknown planner rrtconect; did you mean rrtconnect"),
+    (["plan", CUBOID, "--planner", "RRTConect"], "did you mean rrtconnect"),
+    (["bench", CUBOID, "--planners", "sds,rrtconect", "--out", "unused"], "--planners: unknown planner rrtconect; "
+                                                                         "did you mean rrtconnect"),
+])
+def test_a_misspelt_planner_gets_a_suggestion(argv, message, capsys):
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert message in err and len(err.strip().splitlines()) == 1
+
+
+def test_plan_and_bench_take_omplss_class_names(tmp_path, capsys):
+    assert main(["plan", CUBOID, "--planner", "RRTConnect", "--json", "--seed", "3"]) == 0
+    assert json.loads(capsys.readouterr().out)["planner"] == "rrtconnect"
+    from sds_ompl.bench.campaign import Campaign
+
+    assert Campaign(scenes=[CUBOID], planners=["RRTConnect", "SDS"], runs=1).planners == ["rrtconnect", "sds"]
+    with pytest.raises(ValueError, match=r"planners named more than once: rrtconnect"):
+        Campaign(scenes=[CUBOID], planners=["RRTConnect", "rrtconnect"], runs=1)

@@ -45,7 +45,7 @@ def test_registry_names_the_paper_schemes(multi):
     planner = make_planner("sds-var", setup.getSpaceInformation(), multi)
     assert isinstance(planner, SDS) and planner.search.variable_step and planner.repair.refinements == 0
     assert planner.settings()["variable_step"] and planner.settings()["refinements"] == 0
-    with pytest.raises(ValueError, match="unknown planner 'irrt-x'"):
+    with pytest.raises(ValueError, match="unknown planner irrt-x"):
         make_planner("irrt-x", setup.getSpaceInformation(), multi)
 
 
@@ -70,7 +70,8 @@ def test_sds_minimises_the_scenes_own_energy(tmp_path):
     assert (params.temperature, params.collision_weight, params.nodes) == (0.3, 0.5, 60)
     report = plan(scene, "sds")
     line = scene.energy().evaluate(straight_line(scene.start, scene.goal, 60))
-    assert report["initial_energy"] == pytest.approx(line.total_energy, rel=1e-12)
+    assert report["straight_line_energy"] == pytest.approx(line.total_energy, rel=1e-12)
+    assert report["straight_line_nodes"] == 60
     assert report["nodes"] == 60
 
 
@@ -104,4 +105,4 @@ def test_the_two_readings_of_node_reduction_on_the_single_cuboid(shipped_scene, 
         (box,) = scene.obstacles
         inside = np.all(np.abs(path - box.center) < np.asarray(box.size) / 2, axis=1)
         assert not inside.any()
-        assert report["final_energy"] < plan(scene, "sds-var", time_limit=1.0)["final_energy"]
+        assert report["search_final_energy"] < plan(scene, "sds-var", time_limit=1.0)["search_final_energy"]

@@ -4,7 +4,7 @@ import importlib
 from dataclasses import dataclass, field
 from typing import Any
 
-from ..planners.registry import PLANNERS
+from ..planners.registry import resolve_planner_name
 from .supervisor import DEFAULT_GRACE
 
 __all__ = ["DEFAULT_PLANNERS", "MEMORY_LIMIT_MB", "Campaign", "CampaignError"]
@@ -70,12 +70,11 @@ class Campaign:
     def __post_init__(self):
         for module in self.plugins:
             importlib.import_module(module)
+        # OMPL's spellings (RRTConnect) name the registry's planners, so the rows carry one name each
+        object.__setattr__(self, "planners", [resolve_planner_name(name) for name in self.planners])
         repeated = sorted({name for name in self.planners if self.planners.count(name) > 1})
         if repeated:
             raise ValueError(f"planners named more than once: {', '.join(repeated)}")
-        for name in self.planners:
-            if name not in PLANNERS:
-                raise ValueError(f"unknown planner {name!r}")
         if self.runs < 1:
             raise ValueError(f"runs must be >= 1, got {self.runs}")
         if not self.time_limit > 0:

@@ -78,19 +78,22 @@ def _energy_params(scene, args):
 
 
 def _planner_names(text, option, single=False):
-    """The registry names in a comma-separated option; bad names are an input error naming the option."""
-    from ..planners.registry import PLANNERS  # noqa: PLC0415 - OMPL loads only for the commands that need it
+    """The registry names in a comma-separated option (OMPL's spellings too: ``RRTConnect``); bad names are an
+    input error naming the option and suggesting the closest names."""
+    from ..planners.registry import resolve_planner_name  # noqa: PLC0415 - OMPL loads only for the commands that need it
 
     names = [name.strip() for name in text.split(",")]
     if any(not name for name in names):
         raise InputError(option, "", f"an empty planner name in {text!r}; give names separated by single commas")
-    unknown = [name for name in names if name not in PLANNERS]
-    if unknown or not names or (single and len(names) != 1):
-        raise InputError(
-            option, "", f"unknown planner {', '.join(unknown) or text or '(none)'}; expected "
-            f"{'one name' if single else 'names'} from: {', '.join(PLANNERS)}"
-        )
-    return names
+    if single and len(names) != 1:
+        raise InputError(option, "", f"expected one planner name, got {len(names)}: {text}")
+    resolved = []
+    for name in names:
+        try:
+            resolved.append(resolve_planner_name(name))
+        except ValueError as error:
+            raise InputError(option, "", str(error)) from None
+    return resolved
 
 
 def _check_output_folder(out):

@@ -6,6 +6,7 @@ schemes of Tables 1-2).  Every geometric planner of the OMPL wheel can be
 named by its lower-case class name.
 """
 
+import difflib
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
@@ -20,7 +21,7 @@ from .sds_options import sds_keywords
 if TYPE_CHECKING:
     from ..scene.loader import Scene
 
-__all__ = ["PlannerSpec", "PLANNERS", "planner_names", "make_planner", "register_planner"]
+__all__ = ["PlannerSpec", "PLANNERS", "planner_names", "resolve_planner_name", "make_planner", "register_planner"]
 
 
 @dataclass(frozen=True)
@@ -102,6 +103,42 @@ def planner_names() -> list[str]:
     return list(PLANNERS)
 
 
+def _spelling_key(name: str) -> str:
+    """The name with case, hyphens, underscores and spaces dropped: ``RRT-Connect`` and ``rrt_connect`` are
+    ``rrtconnect``."""
+    return "".join(character for character in name.lower() if character not in "-_ ")
+
+
+def resolve_planner_name(name: str) -> str:
+    """str: the registry name a user's spelling means.
+
+    The registry name itself, OMPL's own class name (``RRTConnect``), or any spelling of one name that differs
+    only in case, hyphens, underscores or spaces (``RRT-Connect``, ``SDS``).
+
+    Raises
+    ------
+    ValueError
+        For a name that means none or several, suggesting the closest registered names (``did you mean
+        rrtconnect?``).
+    """
+    if name in PLANNERS:
+        return name
+    by_key: dict[str, list[str]] = {}
+    for registered in PLANNERS:
+        by_key.setdefault(_spelling_key(registered), []).append(registered)
+    for spec in PLANNERS.values():  # OMPL's class names: RRTstar, KPIECE1, ...
+        if spec.kind == "ompl" and spec.name not in by_key.setdefault(_spelling_key(spec.ompl_class), []):
+            by_key[_spelling_key(spec.ompl_class)].append(spec.name)
+    matches = by_key.get(_spelling_key(name), [])
+    if len(matches) == 1:
+        return matches[0]
+    if matches:
+        raise ValueError(f"planner {name!r} could mean {' or '.join(matches)}; give the name exactly")
+    close = difflib.get_close_matches(name.lower(), list(PLANNERS), n=3, cutoff=0.6)
+    hint = f"; did you mean {' or '.join(close)}?" if close else f"; expected one of {', '.join(PLANNERS)}"
+    raise ValueError(f"unknown planner {name}{hint}")
+
+
 def register_planner(
     name: str, factory: "Callable[[ob.SpaceInformation, Scene], ob.Planner]", description: str = ""
 ) -> PlannerSpec:
@@ -140,7 +177,7 @@ def make_planner(name: str, si: ob.SpaceInformation, scene: "Scene", **sds_overr
     Parameters
     ----------
     name : str
-        A key of :data:`PLANNERS`.
+        A key of :data:`PLANNERS`, or a spelling :func:`resolve_planner_name` knows (``RRTConnect``).
     si : ompl.base.SpaceInformation
     scene : sds_ompl.scene.Scene
         Its obstacles and ``energy:`` section are SDS's energy.
@@ -152,10 +189,7 @@ def make_planner(name: str, si: ob.SpaceInformation, scene: "Scene", **sds_overr
     -------
     planner : ompl.base.Planner
     """
-    try:
-        spec = PLANNERS[name]
-    except KeyError:
-        raise ValueError(f"unknown planner {name!r}; expected one of {', '.join(PLANNERS)}") from None
+    spec = PLANNERS[resolve_planner_name(name)]
     if spec.kind == "ompl":
         planner = getattr(og, spec.ompl_class)(si)
         planner.setName(spec.name)
