@@ -9,7 +9,7 @@ import pytest
 from conftest import SCENES
 
 from sds_ompl.bench import RUN_COLUMNS, Campaign, format_log, run_campaign, run_seed, summarise
-from sds_ompl.bench.folder import CampaignFolderError
+from sds_ompl.bench.folder import CampaignFolderError, prepare_folder, scene_file_record
 from sds_ompl.geometry.clearance import path_clearance
 from sds_ompl.scene import load_scene
 
@@ -108,6 +108,26 @@ def test_resume_does_not_repeat_finished_scenes(tmp_path):
     with pytest.raises(CampaignFolderError, match=r"another campaign.*planners: \['sds', 'rrtconnect'\] there, \['sds'\] now"):
         run_campaign(changed, tmp_path, resume=True, show_progress=False, plots=False, log=lines.append)
     assert part.stat().st_mtime_ns == first  # refused before anything ran
+
+
+def test_scene_files_are_recorded_relative_to_the_campaign_folder_then_absolute(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    record = scene_file_record("runs/first", {"inside": "runs/first/scenes/a.yaml", "beside": "scenes/b.yaml",
+                                              "given_absolute": tmp_path / "c.yaml"})
+    assert record == {"inside": ["scenes/a.yaml", str(tmp_path / "runs/first/scenes/a.yaml")],
+                      "beside": ["../../scenes/b.yaml", str(tmp_path / "scenes/b.yaml")],
+                      "given_absolute": ["../../c.yaml", str(tmp_path / "c.yaml")]}
+
+
+def test_resume_from_another_working_folder_is_the_same_campaign(tmp_path):
+    description = {"planners": ["sds"], "runs": 1, "scenes": ["a"], "scene_files": {"a": ["../a.yaml", "/x/a.yaml"]}}
+    prepare_folder(tmp_path / "out", description)
+    (tmp_path / "out" / "runs.csv").write_text("scene\n")
+    moved = {**description, "scene_files": {"a": ["../../elsewhere/a.yaml", "/y/a.yaml"]}}
+    prepare_folder(tmp_path / "out", moved, resume=True)  # where the scene files are is no difference
+    assert json.loads((tmp_path / "out" / "campaign.json").read_text())["scene_files"] == moved["scene_files"]
+    with pytest.raises(CampaignFolderError, match=r"runs: 1 there, 2 now"):
+        prepare_folder(tmp_path / "out", {**moved, "runs": 2}, resume=True)
 
 
 def test_a_used_folder_is_refused_and_overwrite_leaves_nothing_stale(tmp_path):

@@ -283,6 +283,9 @@ def test_the_report_has_the_settings_a_table_per_scene_and_the_paths(campaign, t
 def test_the_report_finds_a_scene_by_its_name_or_goes_without_its_viewer(campaign, tmp_path):
     copied = tmp_path / "results"
     shutil.copytree(campaign, copied)
+    record = json.loads((copied / "campaign.json").read_text())
+    del record["scene_files"]  # as campaigns written before bench recorded their scene files
+    (copied / "campaign.json").write_text(json.dumps(record))
     assert find_scene_files(["paper_single_cuboid"], {}, copied, None, search=()) == {}
     text = write_report(copied, copied / "alone.html", search=()).read_text()
     assert "No 3-D view: the scene file of paper_single_cuboid was not found" in text and "s0-view" not in text
@@ -291,6 +294,58 @@ def test_the_report_finds_a_scene_by_its_name_or_goes_without_its_viewer(campaig
     assert found["paper_single_cuboid"].name == "paper_single_cuboid"
     assert 's0-view' in write_report(copied, search=()).read_text()  # beside the results: found
     assert (copied / "report.html").exists()
+
+
+def _report_figures(page):
+    return {match.group(1) for match in re.finditer(r'id="([\w-]+)-figure">', page.read_text())}
+
+
+def test_the_report_finds_the_recorded_scenes_from_any_working_folder(tmp_path, monkeypatch, capsys):
+    from sds_ompl.cli import main
+
+    work = tmp_path / "work"
+    (work / "my_scenes").mkdir(parents=True)
+    shutil.copy(SCENES / "paper_single_cuboid.yaml", work / "my_scenes" / "cuboid.yaml")
+    monkeypatch.chdir(work)  # bench given a relative scene and a relative --out, as a user types them
+    assert main(["bench", "my_scenes/cuboid.yaml", "--planners", "rrtconnect", "--runs", "1", "--out",
+                 "out/results", "--no-simplify", "--save-paths", "--no-report"]) == 0
+    recorded = json.loads((work / "out" / "results" / "campaign.json").read_text())["scene_files"]
+    assert recorded == {"paper_single_cuboid": ["../../my_scenes/cuboid.yaml", str(work / "my_scenes" / "cuboid.yaml")]}
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)  # no scenes/ here, and the scene's file is not named after it
+    capsys.readouterr()
+    assert main(["report", str(work / "out" / "results"), "--out", "report.html"]) == 0
+    assert "s0-view" in _report_figures(elsewhere / "report.html")
+    assert "warning" not in capsys.readouterr().err
+    moved = tmp_path / "moved"
+    work.rename(moved)  # the absolute path is gone; the one relative to the campaign folder holds
+    assert main(["report", "../moved/out/results", "--out", "moved.html"]) == 0
+    assert "s0-view" in _report_figures(elsewhere / "moved.html")
+    shutil.move(moved / "out" / "results", elsewhere / "alone")  # the campaign folder moved alone: the
+    (work / "my_scenes").mkdir(parents=True)                       # absolute path holds, the relative not
+    shutil.copy(moved / "my_scenes" / "cuboid.yaml", work / "my_scenes" / "cuboid.yaml")
+    assert main(["report", "alone", "--out", "alone.html"]) == 0
+    assert "s0-view" in _report_figures(elsewhere / "alone.html")
+
+
+def test_a_deleted_scene_file_is_a_warning_and_the_page_is_still_written(tmp_path, monkeypatch, capsys):
+    from sds_ompl.cli import main
+
+    shutil.copy(SCENES / "paper_single_cuboid.yaml", tmp_path / "cuboid.yaml")
+    results = tmp_path / "results"
+    assert main(["bench", str(tmp_path / "cuboid.yaml"), "--planners", "rrtconnect", "--runs", "1", "--out",
+                 str(results), "--no-simplify", "--no-report"]) == 0
+    (tmp_path / "cuboid.yaml").unlink()
+    monkeypatch.chdir(tmp_path)
+    capsys.readouterr()
+    assert main(["report", "results", "--out", "report.html"]) == 0
+    warnings = [line for line in capsys.readouterr().err.splitlines() if line.startswith("sds-ompl: warning: ")]
+    assert len(warnings) == 1 and f"its file {tmp_path / 'cuboid.yaml'} is gone" in warnings[0], warnings
+    assert "paper_single_cuboid" in warnings[0]
+    page = (tmp_path / "report.html").read_text()
+    assert "No 3-D view: the scene file of paper_single_cuboid was not found" in page
+    assert "s0-view" not in _report_figures(tmp_path / "report.html")
 
 
 def test_bad_report_input_names_the_file_and_field(campaign, tmp_path):

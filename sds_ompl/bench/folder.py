@@ -1,10 +1,11 @@
 """An output folder holds one campaign: refused when it holds another's, resumed or overwritten on request.
 
-``campaign.json`` records what a campaign runs (its configuration, the scenes in order, ``jobs``) and
-``environment.json`` where its numbers came from (package versions, the git revision, Python, the CPU, the
-command line, the seed).  A folder that holds either, or any output the harness writes, belongs to a
-campaign: ``run_campaign`` refuses it unless asked to resume the same campaign or to overwrite it.
-Overwriting removes exactly what the tool writes there, never other files.
+``campaign.json`` records what a campaign runs (its configuration, the scenes in order, ``jobs``) and where its
+scene files were (``scene_files``, :func:`scene_file_record`: what lets ``sds-ompl report`` find them again
+from any working folder); ``environment.json`` records where its numbers came from (package versions, the git
+revision, Python, the CPU, the command line, the seed).  A folder that holds either, or any output the harness
+writes, belongs to a campaign: ``run_campaign`` refuses it unless asked to resume the same campaign or to
+overwrite it.  Overwriting removes exactly what the tool writes there, never other files.
 """
 
 import json
@@ -18,7 +19,8 @@ from pathlib import Path
 
 from ..files import write_text_atomic
 
-__all__ = ["CampaignFolderError", "TOOL_OUTPUTS", "prepare_folder", "environment_record", "write_environment"]
+__all__ = ["CampaignFolderError", "TOOL_OUTPUTS", "prepare_folder", "scene_file_record", "environment_record",
+           "write_environment"]
 
 #: Every file or folder the harness and the main job write into a campaign folder.
 TOOL_OUTPUTS = (
@@ -34,9 +36,44 @@ class CampaignFolderError(ValueError):
     """The output folder holds another campaign's results (the message says what to do)."""
 
 
+def scene_file_record(out_dir, scene_files) -> dict[str, list[str]]:
+    """Where a campaign's scene files are, as ``campaign.json`` records them.
+
+    Parameters
+    ----------
+    out_dir : str or PathLike
+        The campaign folder.
+    scene_files : mapping of str to str or PathLike
+        Scene name -> its file, as the command line gave it (relative to the working folder, or absolute).
+
+    Returns
+    -------
+    dict
+        Scene name -> its file relative to ``out_dir`` (with ``..`` where needed), then absolute.  The relative
+        form survives moving the campaign folder together with its scenes (a clone of a repository holding
+        both); the absolute one survives moving the campaign folder alone.  Where no relative path exists
+        (another drive on Windows) only the absolute one is recorded.
+    """
+    folder = Path(out_dir).absolute()
+    record: dict[str, list[str]] = {}
+    for name, file in scene_files.items():
+        absolute = Path(os.path.abspath(file))
+        try:
+            relative = Path(os.path.relpath(absolute, folder)).as_posix()
+        except ValueError:
+            record[str(name)] = [str(absolute)]
+        else:
+            record[str(name)] = [relative, str(absolute)]
+    return record
+
+
 def _differences(recorded, wanted):
-    """What keeps ``wanted`` from continuing ``recorded``; a campaign may grow by scenes, nothing else."""
-    keys = sorted((set(recorded) | set(wanted)) - {"scenes"})
+    """What keeps ``wanted`` from continuing ``recorded``; a campaign may grow by scenes, nothing else.
+
+    Where the scene files are is no difference: a campaign resumed from another working folder, or after its
+    folder moved, names the same files by other paths.
+    """
+    keys = sorted((set(recorded) | set(wanted)) - {"scenes", "scene_files"})
     differences = [f"{key}: {recorded.get(key)!r} there, {wanted.get(key)!r} now" for key in keys
                    if recorded.get(key) != wanted.get(key)]
     missing = [name for name in recorded.get("scenes", []) if name not in wanted.get("scenes", [])]

@@ -31,7 +31,7 @@ from ..files import write_text_atomic
 from ..scene import load_scene
 from .campaign import DEFAULT_PLANNERS, MEMORY_LIMIT_MB, Campaign, CampaignError
 from .executors import _dask_client, _progress_bar, _run_locally, _run_on_dask
-from .folder import prepare_folder, write_environment
+from .folder import prepare_folder, scene_file_record, write_environment
 from .ompl_log import cpu_info, write_database, write_log
 from .records import RUN_COLUMNS, _with_integer_columns, result_row, summarise
 
@@ -167,8 +167,10 @@ def run_campaign(
 
 def _run_campaign(campaign, scenes, out_dir, config, resume, jobs, show_progress, overwrite, client, plots, log,
                   report):
-    prepare_folder(out_dir, {**config, "scenes": [scene.name for scene in scenes]}, resume=resume,
-                   overwrite=overwrite)
+    scene_files = scene_file_record(out_dir, dict(zip([scene.name for scene in scenes], campaign.scenes,
+                                                      strict=True)))
+    prepare_folder(out_dir, {**config, "scenes": [scene.name for scene in scenes], "scene_files": scene_files},
+                   resume=resume, overwrite=overwrite)
     write_environment(out_dir, campaign.seed)
     pending = []
     for scene in scenes:

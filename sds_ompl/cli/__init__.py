@@ -210,8 +210,8 @@ def build_parser() -> argparse.ArgumentParser:
     report.add_argument("results", metavar="RESULTS", help="a campaign folder (sds-ompl bench --out)")
     report.add_argument("--out", default=None, metavar="FILE.html", help="the page (default RESULTS/report.html)")
     report.add_argument("--scenes", nargs="+", default=None, metavar="SCENE",
-                        help="the campaign's scene files, for its 3-D views (default: looked for by name in "
-                             "RESULTS, RESULTS/scenes and ./scenes)")
+                        help="the campaign's scene files, for its 3-D views (default: those campaign.json "
+                             "records, else looked for by name in RESULTS, RESULTS/scenes and ./scenes)")
     report.set_defaults(handler=_cmd_report)
     return parser
 

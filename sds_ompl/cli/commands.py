@@ -56,13 +56,13 @@ def _cmd_plan(args):
     [args.planner] = _planner_names(args.planner, "--planner", single=True)
     scene = load_scene(args.scene)
     quiet_ompl()
-    sds_options = {}
+    sds_options = {"nodes": args.nodes}  # for every planner the node count of the energy line's straight line
     if args.planner.startswith("sds"):
-        sds_options = {
-            "step": args.step, "nodes": args.nodes,
+        sds_options.update({
+            "step": args.step,
             "variable_step": True if args.variable_step else None,
             "node_reduction": True if args.node_reduction else None,
-        }
+        })
     elif args.variable_step or args.node_reduction or args.step is not None:
         raise InputError(
             args.scene, "", f"--step, --variable-step and --node-reduction are SDS options, not {args.planner}'s"
@@ -82,12 +82,14 @@ def _cmd_plan(args):
         print(json.dumps(report))
     else:
         iterations = "-" if report["iterations"] is None else report["iterations"]
-        origin = report["returned"] + (" (fallback)" if report.get("fallback") else "")
+        if report["returned_path_energy"] is None:
+            returned = "no path returned" + ("; the fallback planner found none" if report["fallback"] else "")
+        else:
+            returned = f"returned path {report['returned_path_energy']:.4f} ({_path_origin(report)})"
         print(
             f"{scene.name}: {report['planner']}: {report['status']} in {report['time_s'] * 1e3:.2f} ms, "
-            f"path from {origin}, {iterations} iterations, {report['nodes']} waypoints, length "
-            f"{report['path_length']:.4f} {scene.units}, energy {report['initial_energy']:.4f} -> "
-            f"{'-' if report['final_energy'] is None else format(report['final_energy'], '.4f')}"
+            f"{iterations} iterations, {report['nodes']} waypoints, length {report['path_length']:.4f} "
+            f"{scene.units}, energy: straight line {report['straight_line_energy']:.4f}, {returned}"
         )
         if args.check_arm and report.get("arm"):
             arm = report["arm"]
@@ -96,6 +98,26 @@ def _cmd_plan(args):
                 f"{arm['min_link_clearance']:.2f} mm"
             print(f"arm: {verdict}; min link clearance {clearance}, traversal {arm['traversal_time_s']:.3f} s")
     return 0 if report["status"] == "exact" else EXIT_NOT_EXACT
+
+
+#: What ``plan``'s one-line output calls the path of each ``returned`` (with the fallback's path, and without).
+_ORIGINS = {
+    ("search", False): "SDS's own search", ("prefix", False): "the valid prefix of SDS's search",
+    ("refined", True): "refined fallback path", ("seed", True): "fallback path as it came",
+    ("refined", False): "refined seed path", ("seed", False): "seed planner's path as it came",
+    ("start", False): "the start alone, in the goal",
+}
+
+
+def _path_origin(report):
+    """str: which path ``plan`` returned (it returned one), for its one-line output."""
+    returned, fallback = report["returned"], report["fallback"]
+    if returned == "path":
+        return f"{report['planner']}'s path"
+    if (returned, fallback) in _ORIGINS:
+        return _ORIGINS[returned, fallback]
+    # the fallback ran but found nothing: SDS's own answer stands
+    return f"{_ORIGINS[returned, False]}; the fallback planner found no path"
 
 
 def _arm_check(scene, points, source):
@@ -230,7 +252,8 @@ def _cmd_report(args):
 
     out = Path(args.out) if args.out is not None else Path(args.results) / "report.html"
     try:
-        written = write_report(args.results, out, scene_files=args.scenes or None)
+        written = write_report(args.results, out, scene_files=args.scenes or None,
+                               warn=lambda line: print(f"sds-ompl: warning: {line}", file=sys.stderr))
     except OSError as error:  # as for view
         raise InputError(str(out), "", f"cannot write the page: {error.strerror or error}") from None
     print(f"wrote {written} ({written.stat().st_size / 1e6:.1f} MB; opens offline in a browser)")

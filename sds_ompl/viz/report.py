@@ -2,8 +2,8 @@
 
 It reads a campaign folder as ``sds-ompl bench`` writes it:
 
-- ``campaign.json`` (planners, runs, time limit, seed, the scenes by name) and ``environment.json`` (package
-  versions, git revision, Python, CPU, command line): the page's first two tables;
+- ``campaign.json`` (planners, runs, time limit, seed, the scenes by name and where their files were) and
+  ``environment.json`` (package versions, git revision, Python, CPU, command line): the page's first two tables;
 - ``logs/SCENE.log`` (OMPL's benchmark log): each planner's settings as OMPL recorded them;
 - ``summary.csv`` and ``runs.csv``: per scene a table (runs, success, time, length, clearance, smoothness,
   energy), the solve-time ECDF and box plots per planner (:mod:`sds_ompl.viz.campaign_plots`);
@@ -18,7 +18,7 @@ import html
 import json
 import os
 import re
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -32,8 +32,8 @@ from .campaign_plots import box_figure, exact_runs, time_ecdf_figure
 from .html import html_page, plot_div
 from .scene_figure import PATH_COLOURS, scene_figure
 
-__all__ = ["OPEN_VIEWERS", "REPORT_FILE", "write_report", "read_campaign", "find_scene_files", "planner_settings",
-           "scene_table"]
+__all__ = ["OPEN_VIEWERS", "REPORT_FILE", "write_report", "read_campaign", "find_scene_files",
+           "recorded_scene_files", "planner_settings", "scene_table"]
 
 #: 3-D viewers open (drawn) when the page opens; the rest draw when their box is opened.
 OPEN_VIEWERS = 4
@@ -95,15 +95,34 @@ def read_campaign(results_folder: str | os.PathLike[str]) -> tuple[dict, dict, p
     return campaign, environment, runs, summary
 
 
+def recorded_scene_files(campaign: Mapping[str, Any], results_folder: Path) -> dict[str, list[Path]]:
+    """Where ``campaign.json`` says each scene's file is: scene name -> its recorded paths, in order.
+
+    ``sds-ompl bench`` records each file relative to the campaign folder, then absolute
+    (:func:`sds_ompl.bench.folder.scene_file_record`); a relative one is taken relative to ``results_folder``
+    here, so it holds from any working folder.  Campaigns written before the record have no ``scene_files``:
+    an empty dict.
+    """
+    recorded = campaign.get("scene_files")
+    if not isinstance(recorded, Mapping):
+        return {}
+    paths: dict[str, list[Path]] = {}
+    for name, files in recorded.items():
+        entries = [files] if isinstance(files, str) else files if isinstance(files, list) else []
+        paths[str(name)] = [results_folder / str(entry) for entry in entries if str(entry)]
+    return paths
+
+
 def find_scene_files(names: Sequence[str], campaign: Mapping[str, Any], results_folder: Path,
                      scene_files: Iterable[str | os.PathLike[str]] | Mapping[str, str | os.PathLike[str]] | None,
                      search: Sequence[str | os.PathLike[str]] = ("scenes",)) -> dict[str, Scene]:
     """The campaign's scenes, loaded, by name (a scene whose file is not found is left out).
 
     ``campaign.json`` names its scenes; their files are, first found: ``scene_files`` (a name -> file mapping,
-    or files whose scenes are matched by name), ``campaign.json``'s ``scene_files`` list if it has one, an entry
-    of ``scenes`` that is itself a file, then ``NAME.yaml`` in the results folder, its ``scenes/`` and the
-    ``search`` folders.
+    or files whose scenes are matched by name), the files ``campaign.json`` records for them
+    (:func:`recorded_scene_files`; one that now holds a scene of another name is passed over), an entry of
+    ``scenes`` that is itself a file, then ``NAME.yaml`` in the results folder, its ``scenes/`` and the
+    ``search`` folders (how campaigns written before the record are still found).
     """
     candidates: dict[str, list[Path]] = {name: [] for name in names}
     loose: list[Path] = []
@@ -112,14 +131,25 @@ def find_scene_files(names: Sequence[str], campaign: Mapping[str, Any], results_
             candidates.setdefault(str(name), []).append(Path(file))
     elif scene_files is not None:
         loose.extend(Path(file) for file in scene_files)
-    recorded = campaign.get("scene_files")
-    if isinstance(recorded, list):
-        loose.extend(Path(str(file)) for file in recorded)
+    recorded_list = campaign.get("scene_files")
+    if isinstance(recorded_list, list):  # a plain list of files: matched by the names of their scenes
+        loose.extend(results_folder / str(file) for file in recorded_list
+                     if (results_folder / str(file)).is_file())
+    recorded = recorded_scene_files(campaign, results_folder)
     found: dict[str, Scene] = {}
     for file in loose:
         scene = load_scene(file)
         if scene.name in candidates and scene.name not in found:
             found[scene.name] = scene
+    for name in names:
+        if name in found:
+            continue
+        for path in recorded.get(name, []):
+            if path.is_file():
+                scene = load_scene(path)
+                if scene.name == name:
+                    found[name] = scene
+                    break
     for name in names:
         if name in found:
             continue
@@ -131,6 +161,15 @@ def find_scene_files(names: Sequence[str], campaign: Mapping[str, Any], results_
                 found[name] = load_scene(path)
                 break
     return found
+
+
+def _missing_scene_note(name: str, recorded: Sequence[Path], results_folder: Path, search: Sequence[Path]) -> str:
+    """Why scene ``name`` has no file: the recorded file that is gone, or where a file was looked for."""
+    shown = list(dict.fromkeys(os.path.abspath(path) for path in recorded))  # to read: the lookup keeps ``..``
+    if shown:
+        return f"its file {shown[0]} is gone" + (f", and so is {', '.join(shown[1:])}" if len(shown) > 1 else "")
+    folders = [results_folder, results_folder / "scenes", *search]
+    return f"campaign.json records no file for it, and no {name}.yaml is in {', '.join(map(str, folders))}"
 
 
 _COMMON = re.compile(r"^(\d+) common properties$")
@@ -237,7 +276,8 @@ def _anchor(number: int) -> str:
 
 def write_report(results_folder: str | os.PathLike[str], out: str | os.PathLike[str] | None = None,
                  scene_files: Iterable[str | os.PathLike[str]] | Mapping[str, str | os.PathLike[str]] | None = None,
-                 search: Sequence[str | os.PathLike[str]] = ("scenes",)) -> Path:
+                 search: Sequence[str | os.PathLike[str]] = ("scenes",),
+                 warn: Callable[[str], None] | None = None) -> Path:
     """Write a campaign's one-page HTML report (self-contained: plotly.js inline, once).
 
     Parameters
@@ -247,11 +287,14 @@ def write_report(results_folder: str | os.PathLike[str], out: str | os.PathLike[
     out : str or PathLike or None
         The page; default ``results_folder/report.html``.
     scene_files : iterable of paths, or dict name -> path, or None
-        The campaign's scene files, for the 3-D viewers (``campaign.json`` names the scenes but does not record
-        their files); without them a scene's file is looked for as :func:`find_scene_files` says, and a scene
-        not found gets its tables and plots but no viewer.
+        The campaign's scene files, for the 3-D viewers, ahead of those ``campaign.json`` records; without
+        them a scene's file is looked for as :func:`find_scene_files` says, and a scene not found gets its
+        tables and plots but no viewer.
     search : sequence of str or PathLike
         More folders to look in for ``NAME.yaml`` (default ``scenes`` of the working folder).
+    warn : callable or None
+        Receives one line per scene whose file was not found, naming the file that is gone (or, for a campaign
+        that recorded none, where it was looked for); the page says the same where the viewer would be.
 
     Returns
     -------
@@ -269,7 +312,14 @@ def write_report(results_folder: str | os.PathLike[str], out: str | os.PathLike[
     names = [str(name) for name in campaign["scenes"]]
     names += [name for name in dict.fromkeys(runs["scene"].astype(str)) if name not in names]
     colours = {planner: PATH_COLOURS[index % len(PATH_COLOURS)] for index, planner in enumerate(planners)}
-    scenes = find_scene_files(names, campaign, folder, scene_files, [Path(place) for place in search])
+    search_folders = [Path(place) for place in search]
+    scenes = find_scene_files(names, campaign, folder, scene_files, search_folders)
+    recorded = recorded_scene_files(campaign, folder)
+    missing = {name: _missing_scene_note(name, recorded.get(name, []), folder, search_folders)
+               for name in names if name not in scenes}
+    if warn is not None:
+        for name, note in missing.items():
+            warn(f"{name}: {note}; the report has no 3-D view of it (give the file with sds-ompl report --scenes)")
 
     title = f"sds-ompl campaign: {folder.resolve().name}"
     body = [f"<h1>{html.escape(title)}</h1>",
@@ -298,7 +348,8 @@ def write_report(results_folder: str | os.PathLike[str], out: str | os.PathLike[
         body.append("</div></div>")
         if scene is None:
             body.append(f"<p class=\"muted\">No 3-D view: the scene file of {html.escape(name)} was not found "
-                        "(name it with sds-ompl report --scenes FILE ..., or write_report's scene_files).</p>")
+                        f"({html.escape(missing[name])}; name it with sds-ompl report --scenes FILE ..., or "
+                        "write_report's scene_files).</p>")
         else:
             paths = _scene_paths(folder, name, planners)
             figure = scene_figure(scene, paths, title=f"{name}: run 0 of each planner" if paths else name,
