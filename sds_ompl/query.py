@@ -3,6 +3,7 @@ benchmark scripts share."""
 
 import time
 from collections.abc import Callable
+from dataclasses import replace
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -297,41 +298,46 @@ def plan(
     seed : int or None
         OMPL's random seed (see :func:`seed_ompl`: once per process).
     **sds_options
-        :class:`sds_ompl.planners.SDS` keywords overriding the planner's own.
+        :class:`sds_ompl.planners.SDS` keywords overriding the planner's own; ``nodes`` is also, for every
+        planner, the straight line's node count in ``straight_line_energy`` (the other planners ignore the
+        rest).
 
     Returns
     -------
     report : dict
-        ``status`` (a name of :data:`STATUS_NAMES`), ``planner``, ``scene``,
-        ``units``, ``time_s``, the fields of :func:`measure_run` (the path as
-        a list), ``initial_energy`` and ``final_energy`` (SDS: its search's
-        first and last energy, even when it returned only the valid prefix;
-        the search starts from the straight line, or from the seed planner's
-        path for a refiner; otherwise the straight line's energy and the
-        path's ``total_energy``), ``returned`` (SDS: ``search``, ``prefix``,
-        ``refined``, ``seed``, ``start`` or ``none``, see
-        :attr:`sds_ompl.planners.SDSRun.returned`; otherwise ``path`` or ``none``),
-        ``fallback`` (SDS's own search failed and its fallback planner's path was refined or returned),
-        ``checker`` and ``motion_validator``.
+        ``status`` (a name of :data:`STATUS_NAMES`), ``planner``, ``scene``, ``units``, ``time_s``, the
+        fields of :func:`measure_run` (the path as a list); the two energies of one energy model (the
+        planner's scoring energy: SDS's own, otherwise the scene's, with ``nodes`` if given):
+        ``straight_line_energy``, the straight start-goal line's ``E`` on ``straight_line_nodes`` nodes (what
+        ``sds-ompl energy`` gives), and ``returned_path_energy``, the returned path's ``E`` on its own nodes
+        (``path``, not resampled; ``None`` without a path); ``returned``, which path that is (SDS: ``search``,
+        ``prefix``, ``refined``, ``seed``, ``start`` or ``none``, see :attr:`sds_ompl.planners.SDSRun.returned`;
+        otherwise ``path`` or ``none``); ``fallback`` (SDS's own search failed and its fallback planner ran:
+        its path was returned when ``returned`` is ``refined`` or ``seed``); ``search_initial_energy`` and
+        ``search_final_energy`` (SDS: its search's first and last energy, from the straight line or the seed
+        planner's path, whichever path it returned; ``None`` for the other planners); ``checker`` and
+        ``motion_validator``.
     """
     if seed is not None:
         seed_ompl(seed)
-    setup, checker, planner = prepared_setup(scene, planner_name, **sds_options)
+    setup, checker, planner = prepared_setup(scene, planner_name, **sds_options)  # only SDS reads them
     si = setup.getSpaceInformation()
     started = time.perf_counter()
     status = setup.solve(ob.timedPlannerTerminationCondition(float(time_limit)))
     elapsed = time.perf_counter() - started
-    measured = measure_run(scene, setup, planner)
+    params = planner.scoring_params(scene) if isinstance(planner, PythonPlanner) else scene.energy_params()
+    if sds_options.get("nodes") is not None:  # SDS's own params have it already; the others take it here
+        params = replace(params, nodes=int(sds_options["nodes"]))
+    measured = measure_run(scene, setup, planner, params)
     path = measured.get("path", np.zeros((0, 3)))
-    initial_energy, final_energy = measured["initial_energy"], measured.get("total_energy")
-    # a Python planner's own account (SDS: which path it returned, whether it fell back, its search's energies,
-    # whichever path was returned, from the path it started from) replaces the defaults
-    report = {"returned": "path" if len(path) else "none", "fallback": False,
-              "initial_energy": initial_energy, "final_energy": final_energy}
+    # The returned path is scored on its own nodes, with the model that scores the straight line: resampling it
+    # to the line's node count would score a path that was not returned.
+    returned_energy = scene.energy(params).evaluate(path).total_energy if len(path) else None
+    # a Python planner's own account (SDS: which path it returned, whether its fallback ran, its search's
+    # energies) replaces the defaults
+    report: dict[str, Any] = {"returned": "path" if len(path) else "none", "fallback": False}
     if isinstance(planner, PythonPlanner):
         report.update(planner.run_report())
-    returned, fallback = report["returned"], report["fallback"]
-    initial_energy, final_energy = report["initial_energy"], report["final_energy"]
     return {
         "status": measured.get("status") or status_name(status),
         "planner": planner_name,
@@ -339,10 +345,13 @@ def plan(
         "units": scene.units,
         "time_s": elapsed,
         "iterations": None if measured["iterations"] is None else int(measured["iterations"]),
-        "initial_energy": float(initial_energy),
-        "final_energy": final_energy,
-        "returned": returned,
-        "fallback": fallback,
+        "straight_line_energy": float(measured["initial_energy"]),
+        "straight_line_nodes": int(params.nodes),
+        "returned_path_energy": None if returned_energy is None else float(returned_energy),
+        "returned": report["returned"],
+        "fallback": bool(report["fallback"]),
+        "search_initial_energy": _optional_float(report.get("initial_energy")),
+        "search_final_energy": _optional_float(report.get("final_energy")),
         "path_length": measured.get("path_length", 0.0),
         "nodes": int(len(path)),
         "min_clearance": measured.get("min_clearance"),
@@ -351,3 +360,7 @@ def plan(
         "motion_validator": type(si.getMotionValidator()).__name__,
         "path": path.tolist(),
     }
+
+
+def _optional_float(value: Any) -> float | None:
+    return None if value is None else float(value)

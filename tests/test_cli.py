@@ -1,6 +1,7 @@
 """End-to-end command-line behaviour."""
 
 import json
+import re
 import shutil
 
 import numpy as np
@@ -125,6 +126,86 @@ def test_plan_with_rrtconnect():
     assert report["planner"] == "rrtconnect"
     assert report["status"] == "exact"
     assert report["iterations"] >= 2  # tree vertices
+
+
+def energy_and_plan(capsys, scene_file, planner, out, *options, plan_options=()):
+    """``energy --json`` and ``plan --json --out`` of one scene with the same settings, and ``plan``'s text line."""
+    assert main(["energy", str(scene_file), "--json", *options]) == 0
+    energy = json.loads(capsys.readouterr().out)
+    plan_argv = ["plan", str(scene_file), "--planner", planner, *options, *plan_options]
+    assert main([*plan_argv, "--json", "--out", str(out)]) in (0, 3)
+    report = json.loads(capsys.readouterr().out)
+    assert main(plan_argv) in (0, 3)
+    line = capsys.readouterr().out.strip()
+    return energy, report, line
+
+
+def check_plan_energies(scene_file, energy, report, out, nodes=None):
+    """The straight line's energy is ``energy``'s total; the returned path's is the same model's on ``--out``'s file."""
+    from sds_ompl.files import read_waypoints
+    from sds_ompl.scene import load_scene
+
+    assert report["straight_line_energy"] == energy["total_energy"]
+    assert report["straight_line_nodes"] == energy["nodes"]
+    scene = load_scene(scene_file)
+    written = np.array(read_waypoints(out))
+    assert len(written) == report["nodes"]  # scored on its own nodes, not resampled
+    model = scene.energy(scene.energy_params(nodes=nodes))
+    assert report["returned_path_energy"] == pytest.approx(model.evaluate(written).total_energy, rel=1e-12)
+
+
+ORIGIN_LABELS = {
+    "rrtconnect": r"rrtconnect's path", "rrt": r"rrt's path", "irrt": r"irrt's path",
+    "sds": r"SDS's own search", "sds-rrtconnect": r"refined seed path|seed planner's path as it came",
+    "sds-0.1": r"the valid prefix of SDS's search",
+}
+
+
+@pytest.mark.parametrize("planner", list(ORIGIN_LABELS))
+@pytest.mark.parametrize("nodes", [None, 41], ids=["default-nodes", "41-nodes"])
+def test_plan_states_the_straight_lines_and_the_returned_paths_energy(planner, nodes, tmp_path, capsys):
+    out = tmp_path / "path.csv"
+    options = [] if nodes is None else ["--nodes", str(nodes)]
+    energy, report, line = energy_and_plan(capsys, CUBOID, planner, out, *options)
+    check_plan_energies(CUBOID, energy, report, out, nodes)
+    assert report["returned"] == ("path" if planner in ("rrtconnect", "rrt", "irrt") else report["returned"])
+    assert re.search(rf"energy: straight line {energy['total_energy']:.4f}, returned path \d+\.\d{{4}} "
+                     rf"\(({ORIGIN_LABELS[planner]})\)$", line), line
+
+
+def test_plan_names_the_fallbacks_path_and_its_energy(tmp_path, capsys):
+    scene_file = tmp_path / "hole.yaml"  # a wall across the straight line with a hole far from it
+    scene_file.write_text(WALL + HOLE_WALLS)
+    out = tmp_path / "path.csv"
+    energy, report, line = energy_and_plan(capsys, scene_file, "sds", out)
+    assert report["status"] == "exact" and report["fallback"] and report["returned"] in ("refined", "seed")
+    check_plan_energies(scene_file, energy, report, out)
+    assert re.search(r"energy: straight line \d+\.\d{4}, returned path \d+\.\d{4} "
+                     r"\((refined fallback path|fallback path as it came)\)$", line), line
+
+
+def test_plan_says_the_fallback_found_nothing(tmp_path, capsys):
+    scene_file = tmp_path / "closed.yaml"  # a wall across the whole box: no path at all
+    scene_file.write_text(WALL + "  - {type: box, min: [4.5, -1, -1], max: [5.5, 11, 11]}\n")
+    out = tmp_path / "path.csv"
+    energy, report, line = energy_and_plan(capsys, scene_file, "sds", out, plan_options=["--time-limit", "0.3"])
+    assert report["status"] == "approximate" and report["fallback"] and report["returned"] == "prefix"
+    check_plan_energies(scene_file, energy, report, out)
+    assert line.endswith("(the valid prefix of SDS's search; the fallback planner found no path)"), line
+
+
+WALL = """name: wall
+units: m
+bounds: {low: [0, 0, 0], high: [10, 10, 10]}
+start: [1, 3, 3]
+goal: [9, 3, 3]
+obstacles:
+"""
+HOLE_WALLS = """  - {type: box, min: [4.5, 0, 0], max: [5.5, 7, 10]}
+  - {type: box, min: [4.5, 9, 0], max: [5.5, 10, 10]}
+  - {type: box, min: [4.5, 7, 0], max: [5.5, 9, 7]}
+  - {type: box, min: [4.5, 7, 9], max: [5.5, 9, 10]}
+"""
 
 
 @pytest.mark.parametrize(

@@ -111,7 +111,8 @@ def build_parser() -> argparse.ArgumentParser:
     plan.add_argument("--variable-step", action="store_true", help="SDS: variable step, eq. (9)")
     plan.add_argument("--node-reduction", action="store_true", help="SDS: path node reduction, Algorithm 1")
     plan.add_argument("--nodes", type=_number(int, 3, label="--nodes", maximum=MAX_NODES), default=None,
-                      help="SDS path nodes (default: the scene's, else 100)")
+                      help="SDS path nodes, and for every planner the straight line's nodes in the energy line "
+                           "(default: the scene's, else 100)")
     plan.add_argument("--time-limit", type=_number(float, 0, strict=True, label="--time-limit",
                                                    maximum=MAX_TIME_LIMIT), default=5.0,
                       help="seconds (default 5)")
