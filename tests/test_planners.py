@@ -178,13 +178,17 @@ def test_a_fallback_that_finds_nothing_is_recorded_as_run_with_its_time(shipped_
 
 
 def test_a_real_fallback_that_times_out_is_recorded_as_run_with_its_time():
-    setup, planner, status, _ = solve(closed_wall_scene(), seconds=0.5)
+    # a first solve compiles whatever kernels a cold cache lacks, so that the timed one's search is quick
+    setup, planner, _, _ = solve(closed_wall_scene(), seconds=0.5)
+    setup.clear()
+    status = setup.solve(ob.timedPlannerTerminationCondition(0.5))
     run = planner.last_run
     assert status.getStatus() in (APPROXIMATE, ob.PlannerStatus.TIMEOUT)
     assert run.used_fallback and run.returned in ("prefix", "none")
     # RRT-Connect has the rest of the half second; the search from the straight line takes a few milliseconds
     assert run.time_split["fallback"] > 0.25 and run.time_split["fallback"] <= run.time_split["total"]
-    [logged] = planner.run_log
+    assert len(planner.run_log) == 2
+    logged = planner.run_log[-1]
     assert logged["used_fallback"] and logged["time_split"]["fallback"] == run.time_split["fallback"]
 
 
