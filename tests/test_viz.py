@@ -348,6 +348,29 @@ def test_a_deleted_scene_file_is_a_warning_and_the_page_is_still_written(tmp_pat
     assert "s0-view" not in _report_figures(tmp_path / "report.html")
 
 
+def _campaign_with_long_environment_cells(campaign, folder):
+    """A copy of ``campaign`` whose environment.json has cells far wider than a 1400 px window, with no spaces."""
+    shutil.copytree(campaign, folder)
+    environment = json.loads((folder / "environment.json").read_text())
+    environment["command_line"] = ["/home/" + "a_very_long_folder_name_" * 30 + "/sds-ompl", "bench", "--out",
+                                   "results_" * 40]
+    environment["platform"] = "Linux-" + "6.1.0-amd64-x86_64-with-glibc2.36-" * 12
+    (folder / "environment.json").write_text(json.dumps(environment))
+    return folder
+
+
+def test_the_reports_environment_table_wraps_its_cells(campaign, tmp_path):
+    folder = _campaign_with_long_environment_cells(campaign, tmp_path / "results")
+    text = write_report(folder, tmp_path / "report.html", scene_files=[SCENES / "paper_single_cuboid.yaml"]).read_text()
+    environment = re.search(r'<h3>Environment</h3>\s*<table class="([^"]*)"', text)
+    assert environment is not None and {"key-values", "environment"} <= set(environment.group(1).split())
+    rules = {selector.strip(): body for selector, body in re.findall(r"([^{}]+)\{([^}]*)\}", text.split("</style>")[0])}
+    assert "table-layout: fixed" in rules["table.key-values"] and "max-width: 100%" in rules["table.key-values"]
+    assert "overflow-wrap: anywhere" in rules["table.key-values td"]
+    assert "white-space: normal" in rules["table.key-values td:first-child"]  # not the settings tables' nowrap
+    assert "max-content" not in rules[".header"]  # a column as wide as its longest line would widen the page
+
+
 def test_bad_report_input_names_the_file_and_field(campaign, tmp_path):
     with pytest.raises(InputError, match=r"nothing: not a folder"):
         write_report(tmp_path / "nothing")
@@ -468,6 +491,25 @@ def test_the_report_opens_in_a_real_browser(browser, campaign, tmp_path):
     time.sleep(0.5)
     assert browser.execute_script("return window.sdsViz.ready") == 2  # closing the viewer frees its WebGL
     print(f"report ready in {seconds:.2f} s, {out.stat().st_size / 1e6:.1f} MB")
+
+
+def test_a_long_environment_cell_does_not_widen_the_report_past_1400_px(browser, campaign, tmp_path):
+    folder = _campaign_with_long_environment_cells(campaign, tmp_path / "results")
+    out = write_report(folder, tmp_path / "report.html", scene_files=[SCENES / "paper_single_cuboid.yaml"])
+    metrics = {"width": 1400, "height": 900, "deviceScaleFactor": 1, "mobile": False}
+    browser.execute_cdp_cmd("Emulation.setDeviceMetricsOverride", metrics)
+    try:
+        viz_browser.open_page(browser, out, 3)
+        page_width, table_right, cell_height = browser.execute_script(
+            "var table = document.querySelector('table.environment');"
+            "var cell = Array.from(table.querySelectorAll('td')).find(function (td) {"
+            "  return td.textContent.indexOf('a_very_long_folder_name_') >= 0; });"
+            "return [document.documentElement.scrollWidth, table.getBoundingClientRect().right,"
+            "        cell.getBoundingClientRect().height];")
+    finally:
+        browser.execute_cdp_cmd("Emulation.setDeviceMetricsOverride", {**metrics, "width": 1200, "height": 800})
+    assert page_width <= 1400 and table_right <= 1400, (page_width, table_right)
+    assert cell_height > 40, cell_height  # the command line wrapped onto several lines rather than running on
 
 
 @pytest.fixture(scope="module")

@@ -42,10 +42,14 @@ h3 { font-size: 1.05em; } .muted { color: #666; }
 table { border-collapse: collapse; margin: 0.5em 0; font-size: 0.85em; }
 th, td { border: 1px solid #d0d4da; padding: 2px 7px; text-align: right; vertical-align: top; }
 table.settings td { text-align: left; } table.settings td:first-child { white-space: nowrap; }
+table.key-values { table-layout: fixed; width: 100%; max-width: 100%; }
+table.key-values td { overflow-wrap: anywhere; word-break: break-word; }
+table.key-values td:first-child { width: 38%; white-space: normal; }
 th { background: #f0f2f5; } td:first-child, th:first-child { text-align: left; }
 .plot { width: 100%; } .viewer { height: calc(100vh - 16px); } .plot-3d { height: 640px; } .plot-2d { height: 380px; }
 .row { display: flex; flex-wrap: wrap; gap: 8px; } .row > div { flex: 1 1 420px; min-width: 0; }
-.header { display: grid; grid-template-columns: max-content max-content minmax(0, 1fr); gap: 32px; }
+.header { display: grid; grid-template-columns: fit-content(22%) minmax(0, 1fr) minmax(0, 1.4fr); gap: 32px; }
+.header li { overflow-wrap: anywhere; }
 .header h3 { margin: 0.4em 0 0.2em; }
 details > summary { cursor: pointer; font-weight: 600; margin: 0.5em 0; }
 """

@@ -240,18 +240,21 @@ def scene_table(scene_runs: pd.DataFrame, scene_summary: pd.DataFrame, planners:
                                    "in brackets.</p>")
 
 
-def _key_values(data: Mapping[str, Any]) -> str:
+def _key_values(data: Mapping[str, Any], css_class: str) -> str:
+    """A two-column table of ``data`` (a row per key, and per inner key of a nested mapping), wrapped anywhere
+    (``key-values``): a command line or a path of any length must not widen the page past its 1400 px."""
     rows: list[list[str]] = []
     for key, value in data.items():
-        if isinstance(value, Mapping):
-            rows.extend([f"{html.escape(key)}.{html.escape(str(inner))}", html.escape(str(item))]
+        if isinstance(value, Mapping):  # scene_files' values are lists of paths: shown as a list, not a repr
+            rows.extend([f"{html.escape(key)}.{html.escape(str(inner))}",
+                         html.escape(", ".join(map(str, item)) if isinstance(item, list) else str(item))]
                         for inner, item in value.items())
         elif isinstance(value, list):
             rows.append([html.escape(key), html.escape(" ".join(map(str, value)) if key == "command_line"
                                                        else ", ".join(map(str, value)))])
         else:
             rows.append([html.escape(key), html.escape(str(value))])
-    return _table(None, rows, "settings")
+    return _table(None, rows, f"settings key-values {css_class}")
 
 
 def _settings_table(settings: Mapping[str, Mapping[str, str]]) -> str:
@@ -328,8 +331,9 @@ def write_report(results_folder: str | os.PathLike[str], out: str | os.PathLike[
             "<div class=\"header\"><div><h3>Scenes</h3><ul>"
             + "".join(f"<li><a href=\"#{_anchor(number)}\">{html.escape(name)}</a></li>"
                       for number, name in enumerate(names)) + "</ul></div>",
-            "<div><h3>Campaign</h3>", _key_values(campaign), "</div>",
-            "<div><h3>Environment</h3>", _key_values(environment) if environment else "<p>no environment.json</p>",
+            "<div><h3>Campaign</h3>", _key_values(campaign, "campaign"), "</div>",
+            "<div><h3>Environment</h3>",
+            _key_values(environment, "environment") if environment else "<p>no environment.json</p>",
             "</div></div>"]
     viewers = 0
     for number, name in enumerate(names):
