@@ -14,7 +14,6 @@ Saves (``.csv`` and ``.md``, in ``--out``, default ``results/checker_speed``) th
 
 import argparse
 import math
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -25,6 +24,7 @@ from sds_ompl.bench.tables import ResultTable, add_publish_option, make_out_fold
 from sds_ompl.planners import scene_setup, scene_space
 from sds_ompl.query import quiet_ompl, timed_solves, warm_up
 from sds_ompl.scene import load_scene
+from sds_ompl.shutdown import exit_now
 
 REPO = Path(__file__).resolve().parents[1]
 DOCS_RESULTS = REPO / "docs" / "results"
@@ -104,4 +104,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    exit_now(main())  # skips the teardown, whose nanobind "leaked" lines would bury the output

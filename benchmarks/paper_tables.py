@@ -29,7 +29,6 @@ tables ``paper_tables_straight_line`` (the straight line's energy),
 """
 
 import argparse
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -42,6 +41,7 @@ from sds_ompl.planners.irrt import IRRT
 from sds_ompl.planners.registry import make_planner
 from sds_ompl.query import measure_run, prepared_setup, quiet_ompl, seed_ompl, status_name, timed_solves
 from sds_ompl.scene import load_scene
+from sds_ompl.shutdown import exit_now
 
 REPO = Path(__file__).resolve().parents[1]
 DOCS_RESULTS = REPO / "docs" / "results"
@@ -346,4 +346,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    exit_now(main())  # skips the teardown, whose nanobind "leaked" lines would bury the output

@@ -20,7 +20,6 @@ The printed tables are saved under --out too, as NAME.csv and NAME.md
 """
 
 import argparse
-import sys
 import time
 from pathlib import Path
 
@@ -37,6 +36,7 @@ from sds_ompl.geometry.shapes import Box
 from sds_ompl.planners import scene_setup
 from sds_ompl.query import prepared_setup, quiet_ompl, timed_solves
 from sds_ompl.scene import load_scene
+from sds_ompl.shutdown import exit_now
 
 REPO = Path(__file__).resolve().parents[1]
 DOCS_RESULTS = REPO / "docs" / "results"
@@ -201,4 +201,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    exit_now(main())  # skips the teardown, whose nanobind "leaked" lines would bury the output

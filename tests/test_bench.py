@@ -547,3 +547,32 @@ def test_every_output_of_a_campaign_honours_the_umask(tmp_path):
     assert {path.relative_to(tmp_path): oct(path.stat().st_mode & 0o777) for path in files
             if path.stat().st_mode & 0o777 != 0o644} == {}
     assert all(path.stat().st_mode & 0o777 == 0o755 for path in folders)
+
+
+def test_a_piped_campaign_gets_a_progress_line_every_ten_seconds():
+    import io
+
+    from sds_ompl.bench.executors import PlainProgress
+
+    now = [0.0]
+    stream = io.StringIO()
+    progress = PlainProgress(560, stream, every=10.0, clock=lambda: now[0])
+    for second in range(1, 26):  # a run a second for 25 s: lines at 10 and 20 s, and one at the end
+        now[0] = float(second)
+        progress.update()
+    progress.close()
+    assert stream.getvalue().splitlines() == ["benchmark: 10 of 560 runs (2 %), 10 s",
+                                              "benchmark: 20 of 560 runs (4 %), 20 s",
+                                              "benchmark: 25 of 560 runs (4 %), 25 s"]
+
+
+def test_bench_piped_prints_progress_lines_not_a_bar(tmp_path):
+    import subprocess
+    import sys
+
+    result = subprocess.run(
+        [sys.executable, "-c", "from sds_ompl.cli import console_main; console_main()", "bench",
+         str(SCENES / "paper_single_cuboid.yaml"), "--planners", "rrtconnect", "--runs", "2", "--no-report",
+         "--out", str(tmp_path / "out")], capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stderr
+    assert "benchmark: 2 of 2 runs (100 %)" in result.stderr and "\r" not in result.stderr

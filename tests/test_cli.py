@@ -540,3 +540,17 @@ def test_plan_and_bench_take_omplss_class_names(tmp_path, capsys):
     assert Campaign(scenes=[CUBOID], planners=["RRTConnect", "SDS"], runs=1).planners == ["rrtconnect", "sds"]
     with pytest.raises(ValueError, match=r"planners named more than once: rrtconnect"):
         Campaign(scenes=[CUBOID], planners=["RRTConnect", "rrtconnect"], runs=1)
+
+
+def test_version_names_the_package_and_ompl():
+    from importlib.metadata import version
+
+    result = run_cli("--version")
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.strip() == (f"sds-ompl {version('sds_ompl')} (ompl {version('ompl')}, python "
+                                     f"{'.'.join(map(str, __import__('sys').version_info[:3]))})")
+
+
+def test_scene_check_counts_in_the_singular_too(capsys):
+    assert main(["scene", "check", str(SCENES / "paper_rv2f_cylinder.yaml")]) == 0
+    assert capsys.readouterr().out.strip().endswith(", 1 obstacle: 1 cylinder")

@@ -52,7 +52,7 @@ def ompl_app_problem(tmp_path, isolated_cache):
 def test_an_ompl_app_problem_becomes_a_scene_in_the_cfgs_frame(ompl_app_problem, capsys):
     out = ompl_app_problem / "scene.yaml"
     assert main(["scene", "import", str(ompl_app_problem / "problem.cfg"), "--out", str(out)]) == 0
-    assert "1 bodies: 1 solid, 0 surfaces; 1 convex mesh pieces" in capsys.readouterr().out
+    assert "1 body: 1 solid, 0 surfaces; 1 convex mesh piece" in capsys.readouterr().out
     scene = load_scene(out)
     np.testing.assert_allclose(scene.start, [0.5, 0.5, 0.5])
     np.testing.assert_allclose(scene.goal, [9.5, 9.5, 9.5])

@@ -69,7 +69,7 @@ def test_a_wall_of_two_triangles_is_one_surface_and_a_segment_through_it_collide
     scene, _ = wall_scene
     mesh = scene.obstacles[0]
     assert (mesh.solid_bodies, mesh.surface_bodies, len(mesh.pieces)) == (0, 1, 1)  # one convex patch: one slab
-    assert "1 bodies: 0 solid, 1 surfaces; 1 convex mesh pieces" in scene.summary()
+    assert "1 body: 0 solid, 1 surface; 1 convex mesh piece" in scene.summary()
     assert not path_clearance(scene, np.array([[-4.0, 0.0, 0.0], [4.0, 0.0, 0.0]])).collision_free
     beside = path_clearance(scene, np.array([[-4.0, 0.0, 4.0], [4.0, 0.0, 4.0]]))
     assert beside.collision_free and beside.min_clearance == pytest.approx(1.0, abs=1e-3)  # the wall's top edge

@@ -82,3 +82,23 @@ def test_every_result_table_is_included_somewhere():
 
 def test_the_readme_is_short():
     assert len((REPO / "README.md").read_text().splitlines()) < 300
+
+
+@pytest.mark.parametrize(("verdict", "status"), [("pass", 0), ("fail", 1)])
+def test_the_test_command_ends_without_nanobinds_leak_lines(verdict, status, tmp_path):
+    """A run whose OMPL objects outlive it (here, one kept alive by hand) ends with pytest's own last line, not
+    with the bindings' "nanobind: leaked" list, and keeps its exit status."""
+    import shutil
+
+    shutil.copy(REPO / "tests" / "conftest.py", tmp_path / "conftest.py")
+    (tmp_path / "test_leaky.py").write_text(
+        "import ctypes\n\nfrom ompl import base as ob\n\n\n"
+        "def test_an_ompl_object_outlives_the_run():\n"
+        "    space = ob.RealVectorStateSpace(3)\n"
+        "    ctypes.pythonapi.Py_IncRef(ctypes.py_object(space))  # as a reference held from C++ would\n"
+        f"    assert {verdict == 'pass'}\n")
+    result = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", str(tmp_path)],
+                            cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert result.returncode == status, result.stdout + result.stderr
+    assert "nanobind" not in result.stdout + result.stderr
+    assert result.stdout.strip().splitlines()[-1].startswith(f"1 {verdict.replace('pass', 'passed').replace('fail', 'failed')}")

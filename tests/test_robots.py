@@ -112,7 +112,7 @@ def test_out_of_reach_has_no_solution_and_the_command_says_so(capsys):
     assert ROBOT.ik(pose) == [] and ROBOT.ik(pose, within_limits=False) == []
     assert main(["arm", "ik", "900", "0", "300"]) == 2
     assert capsys.readouterr().err.strip() == (
-        "sds-ompl: error: position: [900.0, 0.0, 300.0] mm with that orientation: out of the arm's reach"
+        "sds-ompl: error: position: [900, 0, 300] mm with that orientation: out of the arm's reach"
     )
 
 
@@ -399,7 +399,7 @@ def test_a_program_for_another_tool_than_the_checked_one_is_refused(arm_scene):
     from sds_ompl.robots.melfa import melfa_program
 
     check = check_scene_path(arm_scene, [[150, -50, 170], [150, -50, 260], [350, 150, 370]])
-    with pytest.raises(ValueError, match=r"checked with the tool \[0.0, 0.0, 100.0\] mm, not \[0.0, 0.0, 0.0\]"):
+    with pytest.raises(ValueError, match=r"checked with the tool \[0, 0, 100\] mm, not \[0, 0, 0\]"):
         melfa_program(ROBOT, check, tool=[0.0, 0.0, 0.0])
 
 
@@ -479,3 +479,26 @@ def test_the_stop_at_every_sample_fallback_keeps_the_limits(monkeypatch):
     each_segment = sum(timing.rest_to_rest_time(step) for step in np.diff(joints, axis=0))
     assert timed.duration >= each_segment
     assert max(motion_limits(timed)) <= 1.0
+
+
+def test_arm_ik_prints_a_header_with_its_units(capsys):
+    from sds_ompl.cli import main
+
+    assert main(["arm", "ik", "150", "-50", "170", "--tool", "0", "0", "100", "--degrees"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    solutions = [list(map(float, line.split())) for line in lines[2:]]
+    assert lines[0] == (f"{len(solutions)} solutions for the tool point [150, -50, 170] mm with the tool [0, 0, 100] "
+                        "mm, joint angles J1 to J6 in deg:")
+    assert lines[1].split() == ["J1", "J2", "J3", "J4", "J5", "J6"]
+    assert solutions and all(len(solution) == 6 for solution in solutions)
+    flange2base = ROBOT.fk(np.radians(solutions[0]))
+    np.testing.assert_allclose(flange2base[:3, 3] + flange2base[:3, :3] @ [0, 0, 100], [150, -50, 170], atol=1e-4)
+
+
+def test_messages_print_vectors_one_way():
+    from sds_ompl.wording import counted, vector_text
+
+    assert vector_text(np.array([326.3630001, 0.0, -417.355])) == "[326.363, 0, -417.355]"
+    assert vector_text([900.0, 0, 300]) == "[900, 0, 300]"
+    assert [counted(1, "obstacle"), counted(2, "box"), counted(0, "convex mesh piece"), counted(3, "body")] == [
+        "1 obstacle", "2 boxes", "0 convex mesh pieces", "3 bodies"]

@@ -143,7 +143,49 @@ def _run_on_dask(client, pending, campaign, out_dir, bar, finish):
         finish(result, started, duration)
 
 
+#: Seconds between two progress lines where stderr is not a terminal (a piped or logged campaign).
+PLAIN_PROGRESS_EVERY = 10.0
+
+
+class PlainProgress:
+    """Progress as whole lines, at most one every ``every`` seconds and one at the end, where a bar cannot
+    redraw itself (stderr piped to a file or another program): ``benchmark: 140 of 560 runs (25 %), 62 s``.
+
+    Parameters
+    ----------
+    total : int
+        Runs in the campaign.
+    stream : file-like
+    every : float
+        Seconds between lines.
+    clock : callable
+        ``time.monotonic`` by default; a test passes its own.
+    """
+
+    def __init__(self, total, stream, every=PLAIN_PROGRESS_EVERY, clock=time.monotonic):
+        self.total, self.stream, self.every, self.clock = total, stream, every, clock
+        self.done = self.reported = 0
+        self.started = self.last_line = clock()
+
+    def update(self, runs=1):
+        self.done += runs
+        if self.clock() - self.last_line >= self.every:
+            self._line()
+
+    def close(self):
+        if self.done > self.reported:
+            self._line()
+
+    def _line(self):
+        self.last_line, self.reported = self.clock(), self.done
+        share = 100 * self.done / self.total if self.total else 100
+        print(f"benchmark: {self.done} of {self.total} runs ({share:.0f} %), {self.last_line - self.started:.0f} s",
+              file=self.stream, flush=True)
+
+
 def _progress_bar(total, show):
     if not show or total == 0:
         return None
-    return tqdm(total=total, unit="run", desc="benchmark", file=sys.stderr, disable=not sys.stderr.isatty())
+    if not sys.stderr.isatty():
+        return PlainProgress(total, sys.stderr)
+    return tqdm(total=total, unit="run", desc="benchmark", file=sys.stderr)

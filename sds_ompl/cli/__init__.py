@@ -9,6 +9,7 @@ import os
 import sys
 import warnings
 from collections.abc import Sequence
+from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 from typing import NoReturn
 
@@ -51,6 +52,19 @@ from .commands import (
 __all__ = ["main", "build_parser", "console_main"]
 
 
+def _version_line() -> str:
+    """str: ``sds-ompl X (ompl Y, python Z)``, from the installed distributions' metadata (OMPL itself loads only
+    for the commands that plan)."""
+    def installed(distribution):
+        try:
+            return version(distribution)
+        except PackageNotFoundError:
+            return "not installed"
+
+    return (f"sds-ompl {installed('sds_ompl')} (ompl {installed('ompl')}, python "
+            f"{'.'.join(map(str, sys.version_info[:3]))})")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """argparse.ArgumentParser: the whole command line."""
     parser = _OneLineParser(
@@ -60,6 +74,8 @@ def build_parser() -> argparse.ArgumentParser:
         epilog="Exit status: 0 done (plan: an exact solution), 2 bad input, 3 plan: no exact solution or "
                "arm check: the arm cannot follow the path.",
     )
+    parser.add_argument("--version", action="version", version=_version_line(),
+                        help="print the versions of sds_ompl and of the OMPL it plans with, and exit")
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     scene = commands.add_parser("scene", help="scene files")

@@ -9,6 +9,7 @@ from ..core.paths import straight_line
 from ..errors import InputError, SceneError
 from ..files import read_waypoints, write_bytes_atomic, write_points_csv, write_text_atomic
 from ..scene import load_scene, scene_from_dict
+from ..wording import counted, vector_text
 from .arguments import EXIT_BAD_INPUT, EXIT_NOT_EXACT, _check_output_folder, _energy_params, _planner_names
 
 __all__: list[str] = []  # the command line's own
@@ -183,7 +184,8 @@ def _cmd_arm_fk(args):
     outside = [f"J{joint + 1}" for joint in np.flatnonzero(arm.outside_limits(q))]
     limits = "within the joint ranges" if not outside else f"outside the joint ranges: {', '.join(outside)}"
     print(json.dumps(report) if args.json else
-          f"flange at {np.round(pose[:3, 3], 3).tolist()} mm; rotation {np.round(pose[:3, :3], 6).tolist()}; "
+          f"flange at {vector_text(np.round(pose[:3, 3], 3) + 0.0)} mm; rotation "
+          f"[{', '.join(vector_text(row) for row in np.round(pose[:3, :3], 6) + 0.0)}]; "
           f"{limits}")
     return 0
 
@@ -207,14 +209,19 @@ def _cmd_arm_ik(args):
     if not solutions:
         reachable = bool(RV2F().ik(pose, within_limits=False))
         why = "no solution inside the joint ranges" if reachable else "out of the arm's reach"
-        raise InputError("position", "", f"{list(args.position)} mm with that orientation: {why}")
+        raise InputError("position", "", f"{vector_text(args.position)} mm with that orientation: {why}")
     if args.json:
         unit = "deg" if args.degrees else "rad"
         shown = [(np.degrees(q) if args.degrees else q).tolist() for q in solutions]
         print(json.dumps({"position_mm": list(args.position), "unit": unit, "solutions": shown}))
     else:
+        unit = "deg" if args.degrees else "rad"
+        tool = f" with the tool {vector_text(args.tool)} mm" if any(args.tool) else ""
+        print(f"{counted(len(solutions), 'solution')} for the tool point {vector_text(args.position)} mm{tool}, "
+              f"joint angles J1 to J6 in {unit}:")
+        print(" ".join(f"{f'J{joint}':>11}" for joint in range(1, 7)))
         for q in solutions:
-            print(" ".join(f"{angle:+.6f}" for angle in (np.degrees(q) if args.degrees else q)))
+            print(" ".join(f"{angle:+11.6f}" for angle in (np.degrees(q) if args.degrees else q)))
     return 0
 
 

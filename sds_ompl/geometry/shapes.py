@@ -20,6 +20,7 @@ from scipy.spatial import ConvexHull, HalfspaceIntersection, QhullError
 
 from ..core.paths import check_points
 from ..core.tolerances import TOL
+from ..wording import vector_text
 from .transforms import quaternion_to_matrix
 
 __all__ = [
@@ -79,7 +80,7 @@ class Box:
         if center.ndim != 1 or center.shape != size.shape or len(center) < 1:
             raise ValueError(f"a box needs a center and a size of one length n >= 1, got {center.shape}, {size.shape}")
         if not np.all(size > 0):
-            raise ValueError(f"a box's size must be > 0 on every axis, got {size.tolist()}")
+            raise ValueError(f"a box's size must be > 0 on every axis, got {vector_text(size)}")
         if len(center) != 3 and not np.allclose(self.rotation, _IDENTITY_QUATERNION):
             raise ValueError(f"a {len(center)}-D box is axis-aligned: rotations are for 3-D boxes only")
         object.__setattr__(self, "center", center)

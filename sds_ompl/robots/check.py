@@ -24,6 +24,7 @@ from ..core.paths import check_points
 from ..geometry.clearance import ClearanceWorld, segment_distances
 from ..geometry.obstacle_geometry import ObstacleGeometry
 from ..geometry.transforms import check_unit_quaternion, quaternion_to_matrix
+from ..wording import vector_text
 from .rv2f import POINTING_DOWN, RV2F
 from .timing import timed_path
 
@@ -299,10 +300,11 @@ def check_path(
         solutions = robot.ik(pose)
         if not solutions:
             if robot.ik(pose, within_limits=False):
-                within, reason = False, f"no inverse kinematics solution inside the joint ranges at {point.round(3)}"
+                within = False
+                reason = f"no inverse kinematics solution inside the joint ranges at {vector_text(point)}"
             else:
                 reachable, within = False, False
-                reason = f"the tool point {point.round(3).tolist()} is out of the arm's reach"
+                reason = f"the tool point {vector_text(point)} is out of the arm's reach"
             failure = float(arc[index])
             break
         previous = solved[-1] if solved else reference

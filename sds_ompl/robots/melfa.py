@@ -17,6 +17,7 @@ import re
 
 import numpy as np
 
+from ..wording import vector_text
 from .check import ArmCheck
 from .rv2f import RV2F
 
@@ -89,8 +90,8 @@ def melfa_program(robot: RV2F, check: ArmCheck, tool=None, name: str = "SDS", ev
         raise ValueError(f"the path is not feasible for the arm ({check.reason}); no program is written")
     checked_tool = np.asarray(check.tool, dtype=float)
     if tool is not None and not np.allclose(np.asarray(tool, dtype=float), checked_tool, rtol=0.0, atol=1e-9):
-        raise ValueError(f"the path was checked with the tool {checked_tool.tolist()} mm, not "
-                         f"{np.asarray(tool, dtype=float).tolist()}: check it with the tool the program will carry")
+        raise ValueError(f"the path was checked with the tool {vector_text(checked_tool)} mm, not "
+                         f"{vector_text(np.asarray(tool, dtype=float))}: check it with the tool the program will carry")
     keep = sorted(set(range(0, len(check.joints), max(1, int(every)))) | {len(check.joints) - 1})
     length = float(check.arc[-1])
     speed = cruise_speed(robot, check)

@@ -27,6 +27,7 @@ from ..geometry.meshes import MESH_SEAM_CLOSURE, convex_pieces, load_mesh_file
 from ..geometry.obstacle_geometry import ObstacleGeometry
 from ..geometry.shapes import Box, ConvexPolytope, Cylinder, MeshObstacle, Sphere
 from ..geometry.transforms import check_unit_quaternion, matrix_to_quaternion, quaternion_to_matrix
+from ..wording import counted, vector_text
 
 __all__ = ["Scene", "scene_schema", "load_scene", "scene_from_dict"]
 
@@ -165,17 +166,18 @@ class Scene:
         counts: dict[str, int] = {}
         for obstacle in self.obstacles:
             counts[obstacle.kind] = counts.get(obstacle.kind, 0) + 1
-        listed = ", ".join(f"{count} {kind}" for kind, count in counts.items()) or "no obstacles"
+        listed = ", ".join(counted(count, kind) for kind, count in counts.items()) or "no obstacles"
         meshes = [obstacle for obstacle in self.obstacles if obstacle.kind == "mesh"]
         if meshes:
             solids, surfaces = (sum(getattr(mesh, name) for mesh in meshes) for name in ("solid_bodies",
                                                                                           "surface_bodies"))
-            listed += (f" ({solids + surfaces} bodies: {solids} solid, {surfaces} surfaces; "
-                       f"{sum(len(mesh.pieces) for mesh in meshes)} convex mesh pieces)")
+            pieces = sum(len(mesh.pieces) for mesh in meshes)
+            listed += (f" ({counted(solids + surfaces, 'body')}: {solids} solid, {counted(surfaces, 'surface')}; "
+                       f"{counted(pieces, 'convex mesh piece')})")
         extent = "x".join(f"{high - low:g}" for low, high in zip(self.low, self.high))
         return (
             f"{self.source}: ok: {self.name}, units {self.units}, bounds {extent}, "
-            f"{len(self.obstacles)} obstacles: {listed}"
+            f"{counted(len(self.obstacles), 'obstacle')}: {listed}"
         )
 
 
@@ -390,10 +392,11 @@ def scene_from_dict(
     for label in ("start", "goal"):
         point = getattr(scene, label)
         if np.any(point < low) or np.any(point > high):
-            raise SceneError(source, label, f"{point.tolist()} is outside the bounds {low.tolist()} .. {high.tolist()}")
+            raise SceneError(source, label, f"{vector_text(point)} is outside the bounds {vector_text(low)} .. "
+                                            f"{vector_text(high)}")
         for index, obstacle in enumerate(obstacles):
             if obstacle.contains(point)[0]:
-                raise SceneError(source, label, f"{point.tolist()} is inside obstacles[{index}] ({obstacle.kind})")
+                raise SceneError(source, label, f"{vector_text(point)} is inside obstacles[{index}] ({obstacle.kind})")
     return scene
 
 
