@@ -135,6 +135,16 @@ TABLE3_PLANNERS = {
 }
 
 
+#: Where Table 3's runs come from, said beside it: a reader comparing it with the campaign's summary.csv finds other
+#: RRT and IRRT figures for the same scene, and should know why.
+TABLE3_RUNS_NOTE = (
+    "These medians come from this script's own runs: after one warm-up solve, `--runs` solves in one process, OMPL "
+    "seeded once with `--seed` and IRRT seeded per run. The benchmark campaign (`runs.csv`, `summary.csv`, "
+    "`report.html`) runs the same scene in its own worker processes with a seed of its own for every run, so the "
+    "random planners' (RRT's, RRT-Connect's, IRRT's) times, clearances and lengths differ between the two; SDS's "
+    "search draws nothing at random and gives the same paths in both.")
+
+
 def table3_row(scene, name, paper_name, runs, time_limit):
     """One planner's Table 3 row: medians over ``runs`` timed solves after a warm-up."""
     setup, checker, planner = prepared_setup(scene, name)
@@ -330,7 +340,8 @@ def main(argv=None):
     third_markdown = third_table.markdown().rstrip("\n")
     (args.out / "paper_tables.md").write_text(
         "## Tables 1 and 2: the single cuboid, this project's values (the paper's in brackets)\n\n" + markdown
-        + "\n\n## Table 3: the multi-obstacle scene, medians (the paper's in brackets)\n\n" + third_markdown + "\n")
+        + "\n\n## Table 3: the multi-obstacle scene, medians (the paper's in brackets)\n\n" + TABLE3_RUNS_NOTE
+        + "\n\n" + third_markdown + "\n")
     print(f"Straight line: E = {straight.total_energy:.4f} (paper 13.180)\n")
     table12.print()
     print("\nTable 3 (paper_multi_obstacle):\n")

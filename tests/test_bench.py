@@ -6,7 +6,7 @@ import sqlite3
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import SCENES
+from conftest import REPO, SCENES
 
 from sds_ompl.bench import RUN_COLUMNS, Campaign, format_log, run_campaign, run_seed, summarise
 from sds_ompl.bench.folder import CampaignFolderError, prepare_folder, scene_file_record
@@ -576,3 +576,16 @@ def test_bench_piped_prints_progress_lines_not_a_bar(tmp_path):
          "--out", str(tmp_path / "out")], capture_output=True, text=True, timeout=600)
     assert result.returncode == 0, result.stderr
     assert "benchmark: 2 of 2 runs (100 %)" in result.stderr and "\r" not in result.stderr
+
+
+def test_paper_tables_says_its_table_3_runs_are_not_the_campaigns(tmp_path):
+    """The main job writes summary.csv (the campaign's runs) and paper_tables.md (Table 3's own runs): the random
+    planners' figures differ between them, and paper_tables.md says why beside its Table 3."""
+    import subprocess
+    import sys
+
+    result = subprocess.run([sys.executable, str(REPO / "benchmarks" / "paper_tables.py"), "--runs", "2",
+                             "--repeats", "1", "--out", str(tmp_path)], capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stderr[-2000:]
+    table3 = (tmp_path / "paper_tables.md").read_text().split("## Table 3")[1]
+    assert "The benchmark campaign (`runs.csv`, `summary.csv`" in table3 and "differ between the two" in table3
