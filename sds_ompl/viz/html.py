@@ -44,7 +44,7 @@ th, td { border: 1px solid #d0d4da; padding: 2px 7px; text-align: right; vertica
 table.settings td { text-align: left; } table.settings td:first-child { white-space: nowrap; }
 table.key-values { table-layout: fixed; width: 100%; max-width: 100%; }
 table.key-values td { overflow-wrap: anywhere; word-break: break-word; }
-table.key-values td:first-child { width: 38%; white-space: normal; }
+table.key-values td:first-child { width: 11em; white-space: normal; }
 th { background: #f0f2f5; } td:first-child, th:first-child { text-align: left; }
 .plot { width: 100%; } .viewer { height: calc(100vh - 16px); } .plot-3d { height: 640px; } .plot-2d { height: 380px; }
 .row { display: flex; flex-wrap: wrap; gap: 8px; } .row > div { flex: 1 1 420px; min-width: 0; }
