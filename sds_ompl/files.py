@@ -59,10 +59,15 @@ def write_points_csv(path: str | os.PathLike[str], points: Iterable[Iterable[flo
 
 
 def read_waypoints(path: str | os.PathLike[str]) -> list[tuple[float, ...]]:
-    """Read waypoints from a CSV file with header ``x,y,z`` (as ``--out`` writes them), or from a path in OMPL's
-    matrix form (``PathGeometric::printAsMatrix``, OMPL.app's ``.path`` files: one state a line, its numbers
-    separated by spaces), of R^3 (3 numbers a line) or SE(3) (7: x y z and the rotation's quaternion, of which the
-    position is taken: the robot's reference point, as the OMPL.app importer plans it).
+    """Read waypoints from a CSV file with header ``x,y,z`` (as ``--out`` writes them), or from a path as OMPL
+    writes one (OMPL.app's ``.path`` files are of both kinds):
+
+    - the matrix form (``PathGeometric::printAsMatrix``): one state a line, its numbers separated by spaces, of R^3
+      (3 numbers a line) or SE(3) (7: x y z and the rotation's quaternion);
+    - the printed form (``PathGeometric::print``): ``RealVectorState [x y z]`` a line, or for SE(3) a
+      ``Compound state [`` block a state, its ``RealVectorState [x y z]`` then ``SO3State [...]`` and ``]``.
+
+    Of an SE(3) state the position is taken: the robot's reference point, as the OMPL.app importer plans it.
 
     Returns
     -------
@@ -78,7 +83,9 @@ def read_waypoints(path: str | os.PathLike[str]) -> list[tuple[float, ...]]:
         text = path.read_text()
     except (OSError, UnicodeDecodeError) as error:
         raise InputError(path, "", f"cannot read the file: {getattr(error, 'strerror', None) or error}") from None
-    first = next((line for line in text.splitlines() if line.strip()), "")
+    first = next((line for line in text.splitlines() if line.strip()), "").strip()
+    if first.startswith(OMPL_PRINTED_STARTS):
+        return _checked_count(path, _read_ompl_printed(path, text))
     if first and "," not in first and _numbers(first.split()) is not None:
         return _checked_count(path, _read_ompl_matrix(path, text))
     rows = list(csv.reader(io.StringIO(text)))
@@ -143,6 +150,44 @@ def _read_ompl_matrix(path, text):
         for column, (value, cell) in enumerate(zip(values[:3], cells)):
             _check_coordinate(path, f"line {number}.{'xyz'[column]}", value, cell)
         points.append(tuple(values[:3]))
+    return points
+
+
+#: How a path printed by OMPL begins: its header, an R^n state, an SE(3) (compound) state.
+OMPL_PRINTED_STARTS = ("Geometric path with", "RealVectorState [", "Compound state [")
+
+
+def _read_ompl_printed(path, text):
+    points = []
+    depth = 0  # inside a compound state's brackets
+    position_taken = False
+    for number, line in enumerate(text.splitlines(), start=1):
+        line = line.strip()
+        if not line or (number == 1 and line.startswith("Geometric path with")):
+            continue
+        if line == "Compound state [":
+            depth, position_taken = depth + 1, False
+        elif line == "]":
+            if depth == 0:
+                raise InputError(path, f"line {number}", "a ']' closes no compound state")
+            if not position_taken:
+                raise InputError(path, f"line {number}", "a compound state without a RealVectorState position")
+            depth -= 1
+        elif line.startswith("RealVectorState [") and line.endswith("]"):
+            if depth and position_taken:
+                continue  # a compound state's later real vector part (not SE(3)'s layout): the position came first
+            cells = line[len("RealVectorState ["):-1].split()
+            values = _numbers(cells)
+            if values is None or len(values) != 3:
+                raise InputError(path, f"line {number}", f"a position of 3 numbers expected, got {line!r}")
+            for column, (value, cell) in enumerate(zip(values, cells)):
+                _check_coordinate(path, f"line {number}.{'xyz'[column]}", value, cell)
+            points.append(tuple(values))
+            position_taken = True
+        elif depth == 0 or not line.endswith("]") or "[" not in line:
+            raise InputError(path, f"line {number}", f"not a state as OMPL prints one: {line!r}")
+    if depth:
+        raise InputError(path, "", "ends inside a compound state (a ']' is missing)")
     return points
 
 

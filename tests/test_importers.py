@@ -185,7 +185,16 @@ def test_without_a_volume_the_bounds_are_the_worlds_box_with_start_and_goal(tmp_
     assert "the cfg has no volume" in document["description"]
 
 
-def test_the_shipped_solution_path_of_a_z_up_problem_is_clear(tmp_path, isolated_cache, capsys):
+#: A solution path in the two forms OMPL.app ships (cubicles.path is printed, Easy.path is a matrix), SE(3).
+SOLUTION_FORMS = {
+    "matrix": lambda points: "".join(f"{x} {y} {z} 0 0 0 1\n" for x, y, z in points),
+    "printed": lambda points: "".join(f"Compound state [\nRealVectorState [{x} {y} {z}]\nSO3State [0 0 0 1]\n]\n"
+                                      for x, y, z in points),
+}
+
+
+@pytest.mark.parametrize("form", list(SOLUTION_FORMS))
+def test_the_shipped_solution_path_of_a_z_up_problem_is_clear(form, tmp_path, isolated_cache, capsys):
     """A Z_UP wall between start and goal, and a solution path in OMPL.app's matrix form (SE(3): x y z and a
     quaternion a line) that goes over it in the cfg's frame: clear there, and through the wall if the world were
     left in the file's raw frame (as the importer placed it before)."""
@@ -198,8 +207,7 @@ def test_the_shipped_solution_path_of_a_z_up_problem_is_clear(tmp_path, isolated
                                                                         "<up_axis>Z_UP</up_axis>")
     (tmp_path / "world.dae").write_text(text)
     (tmp_path / "problem.cfg").write_text(_cfg([1, 2, 2], [9, 2, 2], ([0, -1, -11], [10, 8, 11])))
-    (tmp_path / "problem.path").write_text("".join(
-        f"{x} {y} {z} 0 0 0 1\n" for x, y, z in [(1, 2, 2), (3, 6, 2), (7, 6, 2), (9, 2, 2)]))
+    (tmp_path / "problem.path").write_text(SOLUTION_FORMS[form]([(1, 2, 2), (3, 6, 2), (7, 6, 2), (9, 2, 2)]))
     out = tmp_path / "scene.yaml"
     assert main(["scene", "import", str(tmp_path / "problem.cfg"), "--out", str(out)]) == 0
     capsys.readouterr()
@@ -361,7 +369,12 @@ def test_matrix_to_quaternion_round_trips_random_rotations():
     ("1 2 3 4\n", r"line 1: a state of 4 numbers; expected 3 \(R\^3\) or 7"),
     ("1 2 3\n4 five 6\n", r"line 2: not a state of numbers separated by spaces: '4 five 6'"),
     ("1 2 3\n", r"a path needs at least 2 waypoints, got 1"),
-], ids=["ragged", "4 wide", "a word", "one state"])
+    ("Compound state [\nRealVectorState [1 2]\nSO3State [0 0 0 1]\n]\n", r"line 2: a position of 3 numbers expected"),
+    ("Compound state [\nSO3State [0 0 0 1]\n]\n", r"line 3: a compound state without a RealVectorState position"),
+    ("Compound state [\nRealVectorState [1 2 3]\n", r"ends inside a compound state"),
+    ("RealVectorState [1 2 3]\nhello\n", r"line 2: not a state as OMPL prints one: 'hello'"),
+], ids=["ragged", "4 wide", "a word", "one state", "printed: 2 wide", "printed: no position", "printed: unclosed",
+        "printed: a word"])
 def test_a_bad_ompl_matrix_path_gets_one_line_and_exit_2(text, message, tmp_path, capsys):
     path = tmp_path / "bad.path"
     path.write_text(text)
@@ -381,6 +394,8 @@ def test_an_se3_matrix_path_reads_as_its_positions(tmp_path):
     path.write_text("270.0 160.0 -200.0 0.0 0.0 0.0 1.0\n\n268.039 160.556 -206.867 -0.03 0.05 0.05 0.997\n")
     assert read_waypoints(path) == [(270.0, 160.0, -200.0), (268.039, 160.556, -206.867)]
     path.write_text("1 2 3\n4 5 6\n")
+    assert read_waypoints(path) == [(1.0, 2.0, 3.0), (4.0, 5.0, 6.0)]
+    path.write_text("Geometric path with 2 states\nRealVectorState [1 2 3]\nRealVectorState [4 5 6]\n\n")
     assert read_waypoints(path) == [(1.0, 2.0, 3.0), (4.0, 5.0, 6.0)]
 
 

@@ -538,11 +538,7 @@ def test_a_slow_checker_does_not_hold_sds_past_its_termination_condition(name, s
 def test_path_to_array_gives_the_paths_own_dimension_and_prints_nothing(dimension, capfd):
     space = ob.RealVectorStateSpace(dimension)
     space.setBounds(-10.0, 10.0)
-    si = ob.SpaceInformation(space)
-    unset = og.PathGeometric(si, si.allocState())
-    with pytest.raises(ValueError, match=r"its space information is not set up \(call si\.setup\(\)"):
-        path_to_array(unset)
-    si.setup()
+    si = ob.SpaceInformation(space)  # not set up: the dimension is read all the same
     rng = np.random.default_rng(dimension)
     expected = rng.uniform(-10, 10, size=(5, dimension))
     path = og.PathGeometric(si)
@@ -558,3 +554,16 @@ def test_path_to_array_gives_the_paths_own_dimension_and_prints_nothing(dimensio
     assert capfd.readouterr() == ("", "")
     np.testing.assert_array_equal(path_to_array(path, 1), expected[:, :1])
     assert path_to_array(og.PathGeometric(si)).shape == (0, 0)
+
+
+def test_path_to_array_refuses_a_path_of_other_states():
+    space = ob.SE3StateSpace()
+    bounds = ob.RealVectorBounds(3)
+    bounds.setLow(-1.0)
+    bounds.setHigh(1.0)
+    space.setBounds(bounds)
+    si = ob.SpaceInformation(space)
+    path = og.PathGeometric(si, si.allocState())
+    with pytest.raises(ValueError, match=r"reads paths of real vector states; this path's first state prints as "
+                                         r"'Compound state \['"):
+        path_to_array(path)

@@ -83,15 +83,15 @@ def path_dimension(path: og.PathGeometric) -> int:
     """int: the dimension of the real vector space a path's states live in (0 for a path without states).
 
     The 2.0.1 wheel's ``PathGeometric`` exposes neither its space information nor its states' size; only
-    ``printAsMatrix()``, which writes one state a line to the process's standard output through the space's
-    ``copyToReals``. Its first line is read back from a temporary file put in place of file descriptor 1 (the C++
-    stream writes there, not to Python's ``sys.stdout``), so nothing reaches the terminal.
+    ``print()``, which writes the path to the process's standard output, a state a line
+    (``RealVectorState [x y z]``) whether or not its space is set up. The first state's line is read back from a
+    temporary file put in place of file descriptor 1 (the C++ stream writes there, not to Python's
+    ``sys.stdout``), so nothing reaches the terminal.
 
     Raises
     ------
     ValueError
-        Where the path's space is not set up (``si.setup()`` not called, as ``SimpleSetup.solve`` does): it
-        prints its states as empty lines then.
+        For a path whose states are not real vectors (a compound or SE(3) state).
     """
     if path.getStateCount() == 0:
         return 0
@@ -101,18 +101,19 @@ def path_dimension(path: og.PathGeometric) -> int:
         with tempfile.TemporaryFile() as capture:
             os.dup2(capture.fileno(), 1)
             try:
-                path.printAsMatrix()  # each line ends in std::endl, which flushes the C++ stream
+                path.print()  # each line ends in std::endl, which flushes the C++ stream
             finally:
                 os.dup2(saved, 1)
             capture.seek(0)
-            first_line = capture.readline()
+            capture.readline()  # "Geometric path with N states"
+            first_state = capture.readline().decode(errors="replace").strip()
     finally:
         os.close(saved)
-    dimension = len(first_line.split())
-    if dimension == 0:
-        raise ValueError("cannot read the path's dimension: its space information is not set up (call si.setup(), "
-                         "as SimpleSetup.solve does, or give path_to_array the dimension)")
-    return dimension
+    prefix = "RealVectorState ["
+    if not (first_state.startswith(prefix) and first_state.endswith("]")):
+        raise ValueError(f"path_to_array reads paths of real vector states; this path's first state prints as "
+                         f"{first_state[:60]!r}")
+    return len(first_state[len(prefix):-1].split())
 
 
 def path_to_array(path: og.PathGeometric, dimension: int | None = None) -> NDArray[np.float64]:
@@ -130,6 +131,11 @@ def path_to_array(path: og.PathGeometric, dimension: int | None = None) -> NDArr
     -------
     points : (m, n) float
         ``(0, 0)`` for a path without states and no ``dimension`` given.
+
+    Raises
+    ------
+    ValueError
+        Without ``dimension``, for a path whose states are not real vectors.
     """
     if dimension is None:
         dimension = path_dimension(path)
