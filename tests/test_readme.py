@@ -102,3 +102,11 @@ def test_the_test_command_ends_without_nanobinds_leak_lines(verdict, status, tmp
     assert result.returncode == status, result.stdout + result.stderr
     assert "nanobind" not in result.stdout + result.stderr
     assert result.stdout.strip().splitlines()[-1].startswith(f"1 {verdict.replace('pass', 'passed').replace('fail', 'failed')}")
+
+
+def test_the_readme_says_how_to_run_the_command_from_the_quick_starts_venv():
+    readme = (REPO / "README.md").read_text()
+    quick_start = readme[readme.index("## Quick start"):readme.index("## Command line")]
+    command_line = readme[readme.index("## Command line"):readme.index("## SDS in your own OMPL code")]
+    assert quick_start.count("python3 -m venv .venv") == 2  # both commands make or reuse .venv
+    assert ".venv/bin/sds-ompl" in command_line and "source .venv/bin/activate" in command_line
