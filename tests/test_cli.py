@@ -268,9 +268,9 @@ def test_clearance_command_json(tmp_path):
     path = tmp_path / "path.csv"
     path.write_text("x,y,z\n0,3,3.5\n9,3,3.5\n")  # along the middle of the cuboid [3, 6] x [2, 4] x [0, 7]
     result = run_cli("clearance", str(SCENES / "paper_multi_obstacle.yaml"), str(path), "--json")
-    assert result.returncode == 0, result.stderr
+    assert result.returncode == 3, result.stderr  # 3: the path collides, as plan's 3 for no exact solution
     report = json.loads(result.stdout)
-    assert report["collision_free"] is False
+    assert report["collision_free"] is False and report["outside_bounds"] == 0
     assert report["max_penetration"] == pytest.approx(1.0, abs=1e-9)  # 1 from the y faces at the middle
     assert report["min_clearance"] == pytest.approx(-1.0, abs=1e-9)
     assert (report["segment"], report["obstacle"]) == (0, 0)
@@ -554,3 +554,39 @@ def test_version_names_the_package_and_ompl():
 def test_scene_check_counts_in_the_singular_too(capsys):
     assert main(["scene", "check", str(SCENES / "paper_rv2f_cylinder.yaml")]) == 0
     assert capsys.readouterr().out.strip().endswith(", 1 obstacle: 1 cylinder")
+
+
+def test_clearance_warns_of_waypoints_outside_the_bounds(tmp_path, capsys):
+    path = tmp_path / "path.csv"
+    path.write_text("x,y,z\n1,1,1\n1,1,12\n2,2,13\n")  # the cuboid's scene ends at z = 10
+    assert main(["clearance", CUBOID, str(path), "--json"]) == 0
+    captured = capsys.readouterr()
+    assert json.loads(captured.out)["outside_bounds"] == 2
+    assert captured.err.strip() == (f"sds-ompl: warning: {path}: 2 waypoints outside the scene's bounds [0, 0, 0] .. "
+                                    "[10, 10, 10]; the first is waypoint 1, at [1, 1, 12]")
+
+
+def _every_command_line(parser, prefix=()):
+    """The argv prefixes of every subcommand of ``parser`` (``("arm", "ik")``, ...), found through argparse."""
+    import argparse
+
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for name, subparser in action.choices.items():
+                yield (*prefix, name)
+                yield from _every_command_line(subparser, (*prefix, name))
+
+
+def test_every_subcommands_help_prints_with_its_units(capsys):
+    from sds_ompl.cli import build_parser
+
+    commands = list(_every_command_line(build_parser()))
+    assert ("arm", "ik") in commands and ("scene", "import") in commands
+    for command in commands:
+        with pytest.raises(SystemExit, match="0"):
+            build_parser().parse_args([*command, "--help"])
+        assert capsys.readouterr().out.startswith(f"usage: sds-ompl {' '.join(command)}")
+    with pytest.raises(SystemExit, match="0"):
+        build_parser().parse_args(["arm", "ik", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "--quaternion W X Y Z" in text and "the tool point's x, y and z in the base frame, mm" in text

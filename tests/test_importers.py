@@ -181,8 +181,11 @@ def test_without_a_volume_the_bounds_are_the_worlds_box_with_start_and_goal(tmp_
     """As OMPL.app infers them (inferEnvironmentBounds, then the start and goal)."""
     cfg = _hand_written_problem(tmp_path, "Z_UP", "1", _cfg([10.5, 29, -21], [10.5, 34, -19]))
     document = importers_document(cfg, tmp_path)
-    assert document["bounds"] == {"low": pytest.approx([10, 29, -22]), "high": pytest.approx([11, 34, -19])}
+    assert document["bounds"] == {"low": [10, 29, -22], "high": [11, 34, -19]}  # exactly: no 1e-15 from the turn
     assert "the cfg has no volume" in document["description"]
+    assert document["name"] == "problem"  # the file's stem, where the cfg names none
+    cfg.write_text(cfg.read_text().replace("[problem]\n", "[problem]\nname = easy env\n"))
+    assert importers_document(cfg, tmp_path)["name"] == "easy_env"  # the cfg's own name, made a scene name
 
 
 #: A solution path in the two forms OMPL.app ships (cubicles.path is printed, Easy.path is a matrix), SE(3).
@@ -219,7 +222,7 @@ def test_the_shipped_solution_path_of_a_z_up_problem_is_clear(form, tmp_path, is
     raw = yaml.safe_load(out.read_text())
     del raw["obstacles"][0]["rotation"]
     out.write_text(yaml.safe_dump(raw))
-    assert main(["clearance", str(out), str(tmp_path / "problem.path"), "--json"]) == 0
+    assert main(["clearance", str(out), str(tmp_path / "problem.path"), "--json"]) == 3  # 3: the path collides
     assert not json.loads(capsys.readouterr().out)["collision_free"]
 
 

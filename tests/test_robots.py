@@ -112,7 +112,8 @@ def test_out_of_reach_has_no_solution_and_the_command_says_so(capsys):
     assert ROBOT.ik(pose) == [] and ROBOT.ik(pose, within_limits=False) == []
     assert main(["arm", "ik", "900", "0", "300"]) == 2
     assert capsys.readouterr().err.strip() == (
-        "sds-ompl: error: position: [900, 0, 300] mm with that orientation: out of the arm's reach"
+        "sds-ompl: error: position: [900, 0, 300] mm with the default orientation, the tool pointing down (--quaternion W X "
+        "Y Z gives another): out of the arm's reach"
     )
 
 
@@ -490,6 +491,7 @@ def test_arm_ik_prints_a_header_with_its_units(capsys):
     assert lines[0] == (f"{len(solutions)} solutions for the tool point [150, -50, 170] mm with the tool [0, 0, 100] "
                         "mm, joint angles J1 to J6 in deg:")
     assert lines[1].split() == ["J1", "J2", "J3", "J4", "J5", "J6"]
+    assert "+0.000000" in "\n".join(lines) and "-0.000000" not in "\n".join(lines)  # one zero, one sign
     assert solutions and all(len(solution) == 6 for solution in solutions)
     flange2base = ROBOT.fk(np.radians(solutions[0]))
     np.testing.assert_allclose(flange2base[:3, 3] + flange2base[:3, :3] @ [0, 0, 100], [150, -50, 170], atol=1e-4)

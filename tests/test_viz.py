@@ -377,8 +377,12 @@ def test_bad_report_input_names_the_file_and_field(campaign, tmp_path):
     broken = tmp_path / "broken"
     shutil.copytree(campaign, broken)
     (broken / "campaign.json").unlink()
+    with pytest.raises(InputError, match=r"broken: not a campaign's results folder: it has no campaign\.json"):
+        write_report(broken)
+    (broken / "campaign.json").mkdir()
     with pytest.raises(InputError, match=r"campaign\.json: cannot read the file"):
         write_report(broken)
+    (broken / "campaign.json").rmdir()
     shutil.copy(campaign / "campaign.json", broken / "campaign.json")
     (broken / "runs.csv").write_text("scene,planner\npaper_single_cuboid,sds\n")
     with pytest.raises(InputError, match=r"runs\.csv: header: missing column\(s\) run, exact, time_s"):

@@ -71,8 +71,8 @@ def build_parser() -> argparse.ArgumentParser:
         prog="sds-ompl",
         description="Six-Direction Search (Li et al., Sensors 2024) beside OMPL's planners: scene files, the "
                     "paper's energy, planning, exact clearance, benchmarks and the RV-2F-D arm.",
-        epilog="Exit status: 0 done (plan: an exact solution), 2 bad input, 3 plan: no exact solution or "
-               "arm check: the arm cannot follow the path.",
+        epilog="Exit status: 0 done (plan: an exact solution), 2 bad input, 3 plan: no exact solution, clearance: "
+               "the path collides, or arm check: the arm cannot follow the path.",
     )
     parser.add_argument("--version", action="version", version=_version_line(),
                         help="print the versions of sds_ompl and of the OMPL it plans with, and exit")
@@ -170,13 +170,16 @@ def build_parser() -> argparse.ArgumentParser:
     arm_fk.add_argument("--json", action="store_true", help="print one JSON object")
     arm_fk.set_defaults(handler=_cmd_arm_fk)
     arm_ik = arm_commands.add_parser("ik", help="every joint solution for a tool position (mm), inside the ranges")
-    arm_ik.add_argument("position", nargs=3, metavar="X",
-                        type=_number(float, -COORDINATE_LIMIT, label="coordinate", maximum=COORDINATE_LIMIT))
+    # (a tuple metavar, X Y Z, breaks --help for a positional in Python 3.11's argparse)
+    arm_ik.add_argument("position", nargs=3, metavar="MM",
+                        type=_number(float, -COORDINATE_LIMIT, label="coordinate", maximum=COORDINATE_LIMIT),
+                        help="the tool point's x, y and z in the base frame, mm")
     arm_ik.add_argument("--quaternion", nargs=4, type=_number(float, label="quaternion"), default=None,
-                        metavar="W", help="tool2base orientation (default: pointing down)")
+                        metavar=("W", "X", "Y", "Z"),
+                        help="tool2base orientation, a unit quaternion (default: the tool pointing down)")
     arm_ik.add_argument("--tool", nargs=3, default=[0.0, 0.0, 0.0],
                         type=_number(float, -COORDINATE_LIMIT, label="tool", maximum=COORDINATE_LIMIT),
-                        metavar="T", help="tool point in the flange frame, mm (default the flange)")
+                        metavar=("X", "Y", "Z"), help="tool point in the flange frame, mm (default the flange)")
     arm_ik.add_argument("--degrees", action="store_true", help="print degrees (default radians)")
     arm_ik.add_argument("--json", action="store_true", help="print one JSON object")
     arm_ik.set_defaults(handler=_cmd_arm_ik)

@@ -209,7 +209,9 @@ def _cmd_arm_ik(args):
     if not solutions:
         reachable = bool(RV2F().ik(pose, within_limits=False))
         why = "no solution inside the joint ranges" if reachable else "out of the arm's reach"
-        raise InputError("position", "", f"{vector_text(args.position)} mm with that orientation: {why}")
+        orientation = ("that orientation" if args.quaternion is not None else
+                       "the default orientation, the tool pointing down (--quaternion W X Y Z gives another)")
+        raise InputError("position", "", f"{vector_text(args.position)} mm with {orientation}: {why}")
     if args.json:
         unit = "deg" if args.degrees else "rad"
         shown = [(np.degrees(q) if args.degrees else q).tolist() for q in solutions]
@@ -221,16 +223,26 @@ def _cmd_arm_ik(args):
               f"joint angles J1 to J6 in {unit}:")
         print(" ".join(f"{f'J{joint}':>11}" for joint in range(1, 7)))
         for q in solutions:
-            print(" ".join(f"{angle:+11.6f}" for angle in (np.degrees(q) if args.degrees else q)))
+            angles = np.round(np.degrees(q) if args.degrees else q, 6) + 0.0  # + 0.0: no -0.000000 beside +0.000000
+            print(" ".join(f"{angle:+11.6f}" for angle in angles))
     return 0
 
 
 def _cmd_clearance(args):
+    import numpy as np  # noqa: PLC0415 - as for the arm commands
+
     from ..geometry.clearance import path_clearance  # noqa: PLC0415 - numba kernels load only when needed
 
     scene = load_scene(args.scene)
     points = read_waypoints(args.path)
-    report = {"scene": scene.name, "units": scene.units, **path_clearance(scene, points).as_dict()}
+    waypoints = np.asarray(points, dtype=float)
+    outside = np.flatnonzero(np.any((waypoints < scene.low) | (waypoints > scene.high), axis=1))
+    report = {"scene": scene.name, "units": scene.units, **path_clearance(scene, points).as_dict(),
+              "outside_bounds": len(outside)}
+    if len(outside):  # clearance is measured all the same; a planner in this scene could not have gone there
+        print(f"sds-ompl: warning: {args.path}: {counted(len(outside), 'waypoint')} outside the scene's bounds "
+              f"{vector_text(scene.low)} .. {vector_text(scene.high)}; the first is waypoint {outside[0]}, at "
+              f"{vector_text(waypoints[outside[0]])}", file=sys.stderr)
     if args.json:
         print(json.dumps(report))
     else:
@@ -240,7 +252,7 @@ def _cmd_clearance(args):
             f"{args.path}: {verdict}; min clearance {report['min_clearance']:.6g} {scene.units} on segment "
             f"{report['segment']} (obstacles[{report['obstacle']}])"
         )
-    return 0
+    return 0 if report["collision_free"] else EXIT_NOT_EXACT
 
 
 def _cmd_view(args):

@@ -222,7 +222,7 @@ class ConvexPolytope:
     kind: ClassVar[Literal["convex"]] = "convex"
     dimension = 3
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         try:
             hull = ConvexHull(np.asarray(self.vertices, dtype=float))
         except (QhullError, ValueError) as error:

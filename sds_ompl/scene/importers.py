@@ -124,6 +124,9 @@ def _collada_placement(path):
     """
     raw, up_axis, unit_meter = _collada_asset(path)
     rotation = quaternion_to_matrix(ASSIMP_UP_TURNS[up_axis]) @ _trimesh_turn(path, raw)
+    # the turns are permutations with signs: their entries are exactly 0 or +-1, not 1e-16 off (which would
+    # leave -1.3e-15 in the bounds inferred from the turned world)
+    rotation = np.round(rotation)
     return rotation, unit_meter, up_axis
 
 
@@ -193,7 +196,7 @@ def import_ompl_app(cfg: str | Path, scene_folder: str | Path) -> dict:
         low, high = corners.min(axis=0).tolist(), corners.max(axis=0).tolist()
         bounds_from = "the world's bounding box with the start and goal (the cfg has no volume)"
     return {
-        "name": _name(cfg.stem),
+        "name": _name(problem.get("name", "").strip() or cfg.stem),
         "description": (f"imported from the OMPL.app problem {cfg.name}, in OMPL.app's frame: its world "
                         f"{problem['world']} {frame}; bounds from {bounds_from}; the robot "
                         f"({problem.get('robot', 'none named')}) is planned as a point, its mesh and the start and "

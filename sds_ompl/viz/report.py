@@ -85,6 +85,9 @@ def read_campaign(results_folder: str | os.PathLike[str]) -> tuple[dict, dict, p
     folder = Path(results_folder)
     if not folder.is_dir():
         raise InputError(folder, "", "not a folder: give a campaign's results folder (sds-ompl bench --out)")
+    if not (folder / "campaign.json").exists():
+        raise InputError(folder, "", "not a campaign's results folder: it has no campaign.json (sds-ompl bench --out "
+                                     "writes one)")
     campaign = _read_json(folder / "campaign.json")
     for field in ("planners", "scenes"):
         if not isinstance(campaign.get(field), list):
