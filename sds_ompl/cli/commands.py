@@ -212,12 +212,11 @@ def _cmd_arm_ik(args):
         orientation = ("that orientation" if args.quaternion is not None else
                        "the default orientation, the tool pointing down (--quaternion W X Y Z gives another)")
         raise InputError("position", "", f"{vector_text(args.position)} mm with {orientation}: {why}")
+    unit = "deg" if args.degrees else "rad"
     if args.json:
-        unit = "deg" if args.degrees else "rad"
         shown = [(np.degrees(q) if args.degrees else q).tolist() for q in solutions]
         print(json.dumps({"position_mm": list(args.position), "unit": unit, "solutions": shown}))
     else:
-        unit = "deg" if args.degrees else "rad"
         tool = f" with the tool {vector_text(args.tool)} mm" if any(args.tool) else ""
         print(f"{counted(len(solutions), 'solution')} for the tool point {vector_text(args.position)} mm{tool}, "
               f"joint angles J1 to J6 in {unit}:")
