@@ -305,7 +305,8 @@ def plan(
     Returns
     -------
     report : dict
-        ``status`` (a name of :data:`STATUS_NAMES`), ``planner``, ``scene``, ``units``, ``time_s``, the
+        ``status`` (a name of :data:`STATUS_NAMES`; ``crash`` where the planner raised, the reason in
+        ``error``, else ``None``), ``planner``, ``scene``, ``units``, ``time_s``, the
         fields of :func:`measure_run` (the path as a list); the two energies of one energy model (the
         planner's scoring energy: SDS's own, otherwise the scene's, with ``nodes`` if given):
         ``straight_line_energy``, the straight start-goal line's ``E`` on ``straight_line_nodes`` nodes (what
@@ -323,8 +324,13 @@ def plan(
     setup, checker, planner = prepared_setup(scene, planner_name, **sds_options)  # only SDS reads them
     si = setup.getSpaceInformation()
     started = time.perf_counter()
-    status = setup.solve(ob.timedPlannerTerminationCondition(float(time_limit)))
+    planner_error = None
+    try:
+        status = setup.solve(ob.timedPlannerTerminationCondition(float(time_limit)))
+    except RuntimeError as error:  # a C++ planner's ompl::Exception (InformedRRT* on a start in its goal, say)
+        status, planner_error = ob.PlannerStatus(ob.PlannerStatus.CRASH), f"{type(error).__name__}: {error}"
     elapsed = time.perf_counter() - started
+    planner_error = planner_error or getattr(planner, "last_error", None)
     params = planner.scoring_params(scene) if isinstance(planner, PythonPlanner) else scene.energy_params()
     if sds_options.get("nodes") is not None:  # SDS's own params have it already; the others take it here
         params = replace(params, nodes=int(sds_options["nodes"]))
@@ -339,7 +345,8 @@ def plan(
     if isinstance(planner, PythonPlanner):
         report.update(planner.run_report())
     return {
-        "status": measured.get("status") or status_name(status),
+        "status": "crash" if planner_error else (measured.get("status") or status_name(status)),
+        "error": planner_error,
         "planner": planner_name,
         "scene": scene.name,
         "units": scene.units,

@@ -590,3 +590,17 @@ def test_every_subcommands_help_prints_with_its_units(capsys):
         build_parser().parse_args(["arm", "ik", "--help"])
     text = " ".join(capsys.readouterr().out.split())
     assert "--quaternion W X Y Z" in text and "the tool point's x, y and z in the base frame, mm" in text
+
+
+def test_plan_reports_a_planner_that_raises_as_a_crash_with_its_reason(tmp_path, capsys):
+    """InformedRRT* of the OMPL 2.0.1 wheel raises on a start already in its goal: one line, status crash, 3."""
+    scene = tmp_path / "start_in_goal.yaml"
+    scene.write_text((SCENES / "paper_single_cuboid.yaml").read_text().replace("goal: [10, 10, 10]",
+                                                                               "goal: [0, 0, 0]"))
+    assert main(["plan", str(scene), "--planner", "informedrrtstar", "--json"]) == 3
+    report = json.loads(capsys.readouterr().out)
+    assert report["status"] == "crash" and report["error"].startswith("RuntimeError: The transformation is not")
+    assert main(["plan", str(scene), "--planner", "informedrrtstar"]) == 3
+    assert "crash in" in capsys.readouterr().out
+    assert main(["plan", str(scene), "--planner", "rrtconnect", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["error"] is None

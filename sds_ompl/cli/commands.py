@@ -91,6 +91,7 @@ def _cmd_plan(args):
             f"{scene.name}: {report['planner']}: {report['status']} in {report['time_s'] * 1e3:.2f} ms, "
             f"{iterations} iterations, {report['nodes']} waypoints, length {report['path_length']:.4f} "
             f"{scene.units}, energy: straight line {report['straight_line_energy']:.4f}, {returned}"
+            + (f"; the planner failed: {report['error']}" if report["error"] else "")
         )
         if args.check_arm and report.get("arm"):
             arm = report["arm"]
