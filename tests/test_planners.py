@@ -21,6 +21,7 @@ from sds_ompl.planners import (
     path_to_array,
     scene_setup,
 )
+from sds_ompl.query import status_name
 from sds_ompl.scene import load_scene, scene_from_dict
 
 EXACT = ob.PlannerStatus.EXACT_SOLUTION
@@ -437,3 +438,42 @@ def test_after_setup_the_first_solve_loads_no_compiled_kernel():
     result = subprocess.run([sys.executable, "-c", _FIRST_SOLVE], capture_output=True, text=True, timeout=600)
     assert result.returncode == 0, result.stderr[-2000:]
     assert result.stdout.strip().splitlines()[-1] == "[]"
+
+
+def test_every_exit_of_a_solve_logs_one_run():
+    """Issue 31's list: solved by the search, the start in the goal, the fallback's path, an approximate path and
+    a termination condition that fired before the first sweep; each solve leaves one entry saying which."""
+    from sds_ompl.scene import scene_from_dict
+
+    walls = [{"type": "box", "min": [4.5, 0, 0], "max": [5.5, 7, 10]},  # a wall with a hole at y, z in [7, 9]
+             {"type": "box", "min": [4.5, 9, 0], "max": [5.5, 10, 10]},
+             {"type": "box", "min": [4.5, 7, 0], "max": [5.5, 9, 7]},
+             {"type": "box", "min": [4.5, 7, 9], "max": [5.5, 9, 10]}]
+    scene = scene_from_dict({"name": "holed_wall", "units": "m", "bounds": {"low": [0, 0, 0], "high": [10, 10, 10]},
+                             "start": [1, 3, 3], "goal": [9, 3, 3], "obstacles": walls})
+    setup, _ = scene_setup(scene)
+    space = setup.getStateSpace()
+    planner = SDS(setup.getSpaceInformation(), scene)
+    setup.setPlanner(planner)
+    setup.setup()  # the kernels load here, outside the fired condition below
+
+    def solve(start, goal, seconds=5.0):
+        start_state, goal_state = space.allocState(), space.allocState()
+        for axis in range(3):
+            start_state[axis], goal_state[axis] = float(start[axis]), float(goal[axis])
+        setup.clear()
+        setup.setStartAndGoalStates(start_state, goal_state)
+        status = status_name(setup.solve(ob.timedPlannerTerminationCondition(seconds)))
+        return status, planner.last_run.returned, planner.last_run.used_fallback
+
+    outcomes = [
+        solve([1, 3, 3], [3, 3, 3]),  # in front of the wall: the search alone
+        solve([3, 3, 3], [3, 3, 3]),  # the start in the goal
+        solve([1, 3, 3], [9, 3, 3]),  # through the hole: the search's path collides, the fallback's is refined
+        solve([1, 3, 3], [9, 3, 3], seconds=1e-9),  # fired before the first sweep
+    ]
+    assert outcomes[:2] == [("exact", "search", False), ("exact", "start", False)]
+    assert outcomes[2][0] == "exact" and outcomes[2][1] in ("refined", "seed") and outcomes[2][2]
+    assert outcomes[3][0] in ("approximate", "timeout") and outcomes[3][1] in ("prefix", "none")
+    assert [(run["returned"], run["used_fallback"]) for run in planner.run_log] == [
+        (returned, fallback) for _, returned, fallback in outcomes]
