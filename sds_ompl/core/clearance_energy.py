@@ -32,13 +32,14 @@ def clearance_energy(
         ``(k, n) float -> (k,) float``.
     """
 
-    def collision_fn(points):
+    def collision_fn(points: NDArray[np.float64]) -> NDArray[np.float64]:
         distances = np.asarray(clearance(points), dtype=float)
         if distances.shape != (len(points),):
             raise ValueError(
                 f"clearance_fn must return one signed distance per point, shape ({len(points)},) for points of "
                 f"shape {np.shape(points)}; it returned shape {distances.shape}"
             )
-        return sigmoid(-distances / (length_scale * temperature))
+        energies: NDArray[np.float64] = sigmoid(-distances / (length_scale * temperature))
+        return energies
 
     return collision_fn

@@ -60,7 +60,7 @@ class IRRTSettings:
     screen_radius: float | None = None
     parent_radius: float | None = None
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for label in ("goal_bias", "subtarget_bias"):
             value = getattr(self, label)
             if not 0.0 <= value <= 1.0:
@@ -121,7 +121,8 @@ class IRRTTree:
 
 def euclidean_distances(points: NDArray[np.float64], point: NDArray[np.float64]) -> NDArray[np.float64]:
     """(k,) float: distances from each of ``points`` (k, d) to ``point`` (d,)."""
-    return np.linalg.norm(points - point, axis=1)
+    distances: NDArray[np.float64] = np.linalg.norm(points - point, axis=1)
+    return distances
 
 
 def sample_target(
@@ -159,7 +160,9 @@ def sample_target(
         towards = goal - closest
         distance = float(np.linalg.norm(towards))
         target = closest + (towards / distance * min(settings.range, distance) if distance > 0 else 0.0)
-        return np.clip(target + rng.normal(0.0, settings.subtarget_spread * settings.range, len(goal)), low, high)
+        subtarget: NDArray[np.float64] = np.clip(
+            target + rng.normal(0.0, settings.subtarget_spread * settings.range, len(goal)), low, high)
+        return subtarget
     return sample_uniform(rng)
 
 

@@ -42,8 +42,8 @@ def build_network(packed: PackedObstacles, params: EnergyParams) -> Network:
     )
 
 
-_NETWORKS: dict = {}  # id(packed) -> (packed, temperature, exponent, network)
-_INDICES: dict = {}  # id(network) -> (network, ObstacleIndex)
+_NETWORKS: dict[int, tuple[PackedObstacles, float, float, Network]] = {}  # id(packed) -> its entry
+_INDICES: dict[int, tuple[Network, ObstacleIndex]] = {}  # id(network) -> its entry
 #: Obstacle sets whose network (and culling index) stay cached.
 NETWORKS_KEPT = 16
 

@@ -53,11 +53,12 @@ def straight_line(start: ArrayLike, goal: ArrayLike, nodes: int) -> NDArray[np.f
     if nodes < 2:
         raise ValueError(f"nodes must be >= 2, got {nodes}")
     fractions, complements = _fractions(int(nodes))
-    return complements * np.asarray(start, dtype=float) + fractions * np.asarray(goal, dtype=float)
+    line: NDArray[np.float64] = complements * np.asarray(start, dtype=float) + fractions * np.asarray(goal, dtype=float)
+    return line
 
 
 @functools.lru_cache(maxsize=16)
-def _fractions(nodes):
+def _fractions(nodes: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """((nodes, 1), (nodes, 1)) read-only: ``t`` of ``np.linspace(0, 1, nodes)`` and ``1 - t``, kept (a planner
     asks for the same count every solve, and linspace costs as much as the rest of the line)."""
     fractions = np.linspace(0.0, 1.0, nodes)[:, None]
@@ -85,11 +86,12 @@ def resample_path(path: ArrayLike, nodes: int) -> NDArray[np.float64]:
         raise ValueError("a path needs at least 2 waypoints")
     if nodes < 2:
         raise ValueError(f"nodes must be >= 2, got {nodes}")
-    return _resample(path, int(nodes))
+    resampled: NDArray[np.float64] = _resample(path, int(nodes))
+    return resampled
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _resample(path, nodes):
+def _resample(path: NDArray[np.float64], nodes: int) -> NDArray[np.float64]:
     # Compiled because the search resamples between its coarse-to-fine levels, where numpy's ten calls cost
     # as much as a sweep.  It rounds as np.linspace and np.interp do (the same targets, the same slope
     # formula), so it returns their values to the bit: the paper's schemes are chaotic enough near ties that

@@ -4,6 +4,7 @@
 import functools
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -88,10 +89,10 @@ class SearchOptions:
     max_iterations: int = 10_000
     tolerance: float = 1e-9
     node_order: str | None = None
-    coarse_nodes: tuple = ()
+    coarse_nodes: tuple[int, ...] = ()
     cull: bool = False
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         problems = []
         if not self.step > 0 or not np.isfinite(self.step):
             problems.append(f"step must be > 0, got {self.step}")
@@ -157,11 +158,11 @@ class SearchResult:
     step: np.ndarray
     status: str
     initial_energy_of: Callable[[], float] = field(repr=False)
-    phase_iterations: tuple = field(default_factory=tuple)
-    phase_starts: tuple = field(default_factory=tuple)
+    phase_iterations: tuple[int, ...] = field(default_factory=tuple)
+    phase_starts: tuple[int, ...] = field(default_factory=tuple)
     cull_counts: CullCounts | None = None
     final_energies_of: Callable[[], tuple[float, float, float]] | None = field(default=None, repr=False)
-    cull_state: tuple | None = field(default=None, repr=False)
+    cull_state: tuple[Any, ...] | None = field(default=None, repr=False)
 
     @functools.cached_property
     def initial_energy(self) -> float:

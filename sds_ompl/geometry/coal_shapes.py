@@ -7,7 +7,7 @@ both coal and the closed form (``tests/test_arm_geometry.py``).
 """
 
 from collections.abc import Iterable
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -18,7 +18,7 @@ from .transforms import quaternion_to_matrix
 __all__ = ["CoalWorld", "coal_world", "coal_convex", "require_coal"]
 
 
-def require_coal():
+def require_coal() -> Any:
     """The ``coal`` module, or an ImportError that says how to install it."""
     try:
         import coal  # noqa: PLC0415 - loaded on first use: only the arm's geometry needs it
@@ -27,7 +27,7 @@ def require_coal():
     return coal
 
 
-def coal_convex(points: ArrayLike):
+def coal_convex(points: ArrayLike) -> Any:
     """coal.ConvexBase: the convex hull of ``points`` (k, 3), with its vertex neighbours (fast support queries)."""
     coal = require_coal()
     vertices = coal.StdVec_Vec3s()
@@ -49,8 +49,8 @@ class CoalWorld(NamedTuple):
     radii : (n,) float
     """
 
-    shapes: tuple
-    transforms: tuple
+    shapes: tuple[Any, ...]
+    transforms: tuple[Any, ...]
     centers: NDArray[np.float64]
     radii: NDArray[np.float64]
 

@@ -4,7 +4,11 @@ Only the axis is touched here (matplotlib is imported by the caller); surfaces a
 primitives drawn is bounded, so a scene of thousands of obstacles draws in bounded time.
 """
 
+from collections.abc import Iterable
+from typing import Any
+
 import numpy as np
+from numpy.typing import NDArray
 
 from ..core.tolerances import TOL
 from .primitives import flatten_obstacles
@@ -15,14 +19,14 @@ __all__ = ["draw_obstacles", "MAX_DRAWN"]
 MAX_DRAWN = 300
 
 
-def _ring_frame(axis_vector):
+def _ring_frame(axis_vector: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     helper = np.array([1.0, 0.0, 0.0]) if abs(axis_vector[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
     first = np.cross(axis_vector, helper)
     first /= np.linalg.norm(first)
     return first, np.cross(axis_vector, first)
 
 
-def _draw(axis, shape, colour):
+def _draw(axis: Any, shape: Any, colour: str) -> None:
     if shape.kind == "cylinder":
         angles = np.linspace(0, 2 * np.pi, 32)
         first, second = _ring_frame(shape.axis)
@@ -47,7 +51,7 @@ def _draw(axis, shape, colour):
             axis.plot(*np.vstack([corners, corners[:1]]).T, color="0.6", linewidth=0.3)
 
 
-def draw_obstacles(axis, obstacles, limit: int = MAX_DRAWN, colour: str = "0.55") -> int:
+def draw_obstacles(axis: Any, obstacles: Iterable[Any], limit: int = MAX_DRAWN, colour: str = "0.55") -> int:
     """Draw a scene's obstacles (their convex primitives) into ``axis``; returns how many were not drawn.
 
     Parameters

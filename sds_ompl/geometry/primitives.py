@@ -7,7 +7,7 @@ pieces.  :func:`flatten_obstacles` is the only place that knows this.
 """
 
 from collections.abc import Iterable
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -51,7 +51,7 @@ def flatten_obstacles(
     return tuple(primitives)
 
 
-def obstacle_dimension(obstacles, default: int = 3) -> int:
+def obstacle_dimension(obstacles: Iterable[Any], default: int = 3) -> int:
     """int: the one dimension of a set of obstacles (``default`` for none).
 
     Raises

@@ -33,7 +33,8 @@ def check_unit_quaternion(quaternion: ArrayLike) -> NDArray[np.float64]:
     norm = float(np.linalg.norm(values))
     if abs(norm - 1.0) > TOL.quaternion_norm:
         raise ValueError(f"must be a unit quaternion (w, x, y, z), its norm is {norm:g}")
-    return values / norm
+    unit: NDArray[np.float64] = values / norm
+    return unit
 
 
 def quaternion_to_matrix(quaternion: ArrayLike) -> NDArray[np.float64]:
@@ -86,4 +87,5 @@ def matrix_to_quaternion(rotation: ArrayLike) -> list[float]:
         q[1 + j] = (m[j, i] + m[i, j]) / s
         q[1 + k] = (m[k, i] + m[i, k]) / s
     q /= np.linalg.norm(q)
-    return (q if q[0] >= 0 else -q).tolist()
+    quaternion: list[float] = (q if q[0] >= 0 else -q).tolist()
+    return quaternion
