@@ -33,9 +33,11 @@ LADDER_GROWTH = 1.25
 PASSES = 3
 
 
-def _ladder(longest):
+def _ladder(longest: int) -> NDArray[np.float64]:
     """(k,) int: node offsets tried as shortcut ends, a geometric ladder 1, 2, 3, ... up to ``longest``."""
-    return np.unique(np.round(LADDER_GROWTH ** np.arange(int(np.log(longest) / np.log(LADDER_GROWTH)) + 2)))
+    ladder: NDArray[np.float64] = np.unique(
+        np.round(LADDER_GROWTH ** np.arange(int(np.log(longest) / np.log(LADDER_GROWTH)) + 2)))
+    return ladder
 
 
 def shortcut_keeping_clearance(
@@ -91,6 +93,7 @@ def shortcut_keeping_clearance(
         return path.copy()
     nodes = np.asarray(node_clearance(path), dtype=float)
     if scope == "path":
+        assert segment_clearance is not None  # refused above without one
         nodes = np.full(len(path), _path_minimum(path, nodes, segment_clearance))
     for _ in range(PASSES):
         kept = _shortcut_ends(path, nodes, segments_reach, None)
@@ -105,7 +108,9 @@ def shortcut_keeping_clearance(
     return path
 
 
-def _path_minimum(path, nodes, segment_clearance):
+def _path_minimum(path: NDArray[np.float64], nodes: NDArray[np.float64],
+                  segment_clearance: Callable[[NDArray[np.float64], NDArray[np.float64]], NDArray[np.float64]]
+                  ) -> float:
     """float: the path's minimum distance over its segments, asking only for segments that could be below it.
 
     The distance is 1-Lipschitz, so a segment of length ``l`` between nodes at distances ``a`` and ``b``
@@ -121,7 +126,12 @@ def _path_minimum(path, nodes, segment_clearance):
     return min(nearest_node, float(exact.min()))
 
 
-def _shortcut_ends(path, nodes, segments_reach, segments_valid) -> list[int]:
+def _shortcut_ends(
+    path: NDArray[np.float64],
+    nodes: NDArray[np.float64],
+    segments_reach: Callable[[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]], NDArray[np.bool_]],
+    segments_valid: Callable[[NDArray[np.float64]], NDArray[np.bool_]] | None,
+) -> list[int]:
     """list of int: the kept nodes, each the farthest ladder end from the last whose shortcut keeps its budget."""
     last = len(path) - 1
     ladder = _ladder(last)

@@ -141,7 +141,7 @@ class ClearanceWorld:
         self.triangle_offsets = np.array(triangle_offsets, dtype=np.int64)
         self.bounding_centers, self.bounding_radii = self._bounding_spheres()
 
-    def _bounding_spheres(self):
+    def _bounding_spheres(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """(k, 3) centres and (k,) radii of spheres that hold each primitive (for culling, not exact)."""
         centers, radii = np.zeros((len(self.kinds), 3)), np.zeros(len(self.kinds))
         for j, (kind, row) in enumerate(zip(self.kinds, self.parameters)):
@@ -169,7 +169,8 @@ class ClearanceWorld:
     @property
     def polytope_mask(self) -> NDArray[np.bool_]:
         """(k,) bool: the primitives that are convex polytopes (boxes excluded: they are closed form)."""
-        return self.kinds == _POLYTOPE
+        mask: NDArray[np.bool_] = self.kinds == _POLYTOPE
+        return mask
 
     @property
     def arrays(
@@ -246,7 +247,7 @@ def clearance_from_distances(
     )
 
 
-def path_clearance(scene_or_world, path: ArrayLike) -> PathClearance:
+def path_clearance(scene_or_world: Any, path: ArrayLike) -> PathClearance:
     """Exact clearance of a polyline against a scene's obstacles.
 
     Parameters
@@ -327,4 +328,5 @@ def segments_reach(
 def point_distances(world: ClearanceWorld, points: ArrayLike) -> NDArray[np.float64]:
     """(n,) float: each point's signed distance to the nearest obstacle (negative inside; ``inf`` without any)."""
     distances, _ = world.signed_distance(points)
-    return distances.min(axis=1, initial=np.inf)
+    nearest: NDArray[np.float64] = distances.min(axis=1, initial=np.inf)
+    return nearest

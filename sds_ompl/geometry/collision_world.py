@@ -60,7 +60,7 @@ class CollisionWorld:
         world.scene = None
         return world
 
-    def _build(self, geometry: ObstacleGeometry, low, high, margin):
+    def _build(self, geometry: ObstacleGeometry, low: ArrayLike, high: ArrayLike, margin: float) -> None:
         if not margin >= 0:
             raise ValueError(f"margin must be >= 0, got {margin}")
         self.geometry = geometry
@@ -77,26 +77,28 @@ class CollisionWorld:
         else:
             self.world_nd = geometry.world_nd(self.margin)
 
-    def _in_bounds(self, point):
+    def _in_bounds(self, point: NDArray[np.float64]) -> bool:
         return bool(np.all(point >= self.low) and np.all(point <= self.high))
 
     def point_valid(self, point: Iterable[float]) -> bool:
         """bool: inside the bounds and not within the margin of any obstacle."""
         if self.dimension == 3:
             x, y, z = point
-            return point_free(self.world, self.bounds, x, y, z, CONTACT_DEPTH)
-        point = np.asarray(point, dtype=float)
-        return self._in_bounds(point) and not point_inside_nd(*self.world_nd, point, CONTACT_DEPTH)
+            free: bool = point_free(self.world, self.bounds, x, y, z, CONTACT_DEPTH)  # a compiled kernel's bool
+            return free
+        coordinates = np.asarray(point, dtype=float)
+        return self._in_bounds(coordinates) and not point_inside_nd(*self.world_nd, coordinates, CONTACT_DEPTH)
 
     def segment_valid(self, start: Iterable[float], end: Iterable[float]) -> bool:
         """bool: both ends in bounds (so the whole segment is) and no point of it within the margin."""
         if self.dimension == 3:
             (x0, y0, z0), (x1, y1, z1) = start, end
-            return segment_free(self.world, self.bounds, x0, y0, z0, x1, y1, z1, CONTACT_DEPTH)
-        start, end = np.asarray(start, dtype=float), np.asarray(end, dtype=float)
-        if not (self._in_bounds(start) and self._in_bounds(end)):
+            free: bool = segment_free(self.world, self.bounds, x0, y0, z0, x1, y1, z1, CONTACT_DEPTH)
+            return free
+        first, last = np.asarray(start, dtype=float), np.asarray(end, dtype=float)
+        if not (self._in_bounds(first) and self._in_bounds(last)):
             return False
-        return not segment_hits_nd(*self.world_nd, start, end, CONTACT_DEPTH)
+        return not segment_hits_nd(*self.world_nd, first, last, CONTACT_DEPTH)
 
     def segments_valid(self, path: ArrayLike) -> NDArray[np.bool_]:
         """(m - 1,) bool: :meth:`segment_valid` of each segment of a polyline ``path`` (m, n)."""

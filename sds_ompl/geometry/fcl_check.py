@@ -11,6 +11,7 @@ of the segment.
 """
 
 from collections.abc import Iterable
+from typing import Any
 
 import fcl
 import numpy as np
@@ -20,6 +21,7 @@ from ..core.paths import check_points
 from ..core.tolerances import TOL
 from .clearance import PathClearance, clearance_from_distances
 from .primitives import Primitive
+from .shapes import ConvexPolytope
 from .transforms import quaternion_to_matrix
 
 __all__ = ["fcl_objects", "fcl_path_clearance", "fcl_points_collide", "segment_capsule"]
@@ -42,7 +44,7 @@ def segment_capsule(start: ArrayLike, end: ArrayLike) -> fcl.CollisionObject:
     return fcl.CollisionObject(fcl.Capsule(0.0, length), fcl.Transform(rotation, 0.5 * (start + end)))
 
 
-def _fcl_piece(piece, pieces_as):
+def _fcl_piece(piece: ConvexPolytope, pieces_as: str) -> Any:
     points = np.asarray(piece.hull_points, dtype=float)
     triangles = np.asarray(piece.hull_triangles, dtype=np.int64)
     if pieces_as == "mesh":
@@ -92,7 +94,7 @@ def fcl_objects(
     return objects, owners
 
 
-def fcl_path_clearance(scene, path: ArrayLike) -> PathClearance:
+def fcl_path_clearance(scene: Any, path: ArrayLike) -> PathClearance:
     """Clearance of a path by FCL alone: each segment as a zero-radius capsule.
 
     Outside distances come straight from FCL (boxes and spheres as FCL
@@ -141,7 +143,7 @@ def fcl_path_clearance(scene, path: ArrayLike) -> PathClearance:
     return clearance
 
 
-def fcl_points_collide(geometry, points: ArrayLike) -> NDArray[np.bool_]:
+def fcl_points_collide(geometry: Any, points: ArrayLike) -> NDArray[np.bool_]:
     """FCL's own collision answer for each point (no margin), for cross-checks of the exact tests.
 
     Parameters

@@ -14,7 +14,7 @@ from functools import cached_property
 from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from ..core.energy import PackedObstacles
 from .clearance import ClearanceWorld
@@ -76,9 +76,10 @@ class ObstacleGeometry:
         key = ("nd", float(margin))
         if key not in self._worlds:
             self._worlds[key] = pack_world_nd(self.primitives, self.dimension, float(margin))
-        return self._worlds[key]
+        world: WorldND = self._worlds[key]
+        return world
 
-    def signed_distances(self, points) -> NDArray[np.float64]:
+    def signed_distances(self, points: ArrayLike) -> NDArray[np.float64]:
         """(m, k) float: exact signed distance of each point to each primitive, negative inside.
 
         In 3-D every shape (:attr:`clearance`'s closed forms); in other
@@ -103,7 +104,8 @@ class ObstacleGeometry:
         key = float(margin)
         if key not in self._worlds:
             self._worlds[key] = pack_world(self.primitives, key)
-        return self._worlds[key]
+        world: NDArray[np.float64] = self._worlds[key]
+        return world
 
     def collision_spheres(
         self,
@@ -122,7 +124,9 @@ class ObstacleGeometry:
             by_x = np.argsort(centers[:, 0], kind="stable").astype(np.int64)
             radii = np.ascontiguousarray(clearance.bounding_radii[order])
             self._worlds[key] = (centers, radii, by_x, np.ascontiguousarray(centers[by_x, 0]))
-        return self._worlds[key]
+        spheres: tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.int64], NDArray[np.float64]] = (
+            self._worlds[key])
+        return spheres
 
     @cached_property
     def coal(self) -> "CoalWorld":
