@@ -13,6 +13,7 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
+from .cull_counts import ANCHORS
 from .culled_sweep import (
     NO_ANCHOR_LIMIT,
     NO_PARENT,
@@ -377,10 +378,10 @@ def _phase_culled(path, packed, params, options, budget, history, should_stop, b
     anchors = _AnchorBudget((id(network), step), should_stop is not None)  # a coarse level's anchors cost more
 
     def run_chunk(chunk):
-        started, made, allowed = time.perf_counter(), int(nodes.counts[4]), anchors.size()
+        started, made, allowed = time.perf_counter(), int(nodes.counts[ANCHORS]), anchors.size()
         result = run_culled(nodes, network, index, sweep, history.rows_of, history.rows, chunk, allowed,
                             parent=parent)
-        made = int(nodes.counts[4]) - made
+        made = int(nodes.counts[ANCHORS]) - made
         anchors.record(time.perf_counter() - started, made, made >= allowed)
         return result
 

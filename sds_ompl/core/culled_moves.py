@@ -9,6 +9,7 @@ import math
 
 import numba
 
+from .cull_counts import ANCHORS
 from .culling import (
     FAR_GAP,
     box_bounds,
@@ -123,7 +124,7 @@ def _anchor(nodes, i, network, index, sweep, candidates, candidate_count, base_x
         nodes.tier_ends[i, t] = end
     nodes.anchor[i, 0], nodes.anchor[i, 1], nodes.anchor[i, 2] = x, y, z
     nodes.tiers_done[i] = 0
-    nodes.counts[4] += 1
+    nodes.counts[ANCHORS] += 1
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")

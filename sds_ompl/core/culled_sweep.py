@@ -31,6 +31,16 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
+from .cull_counts import (
+    COARSE_ANCHORS,
+    EVALUATED_OBSTACLES,
+    EVALUATIONS,
+    FIRST_TIER,
+    FULL,
+    LATER_TIERS,
+    WIDENED,
+    CullCounts,
+)
 from .culled_moves import (
     _add_polytope_changes,
     _anchor,
@@ -83,19 +93,6 @@ class CulledNodes(NamedTuple):
     before: np.ndarray  # (N, 3): the path at the start of the sweep
     resume: np.ndarray  # (4,): a sweep left before node resume[0] > 0, with its moves and decrease bounds so far
     partial: np.ndarray  # (N,) bool: the node's tiers hold only a coarser level's nearest obstacles (ParentLists)
-
-
-class CullCounts(NamedTuple):
-    """What the culled sweeps of a search did (``CulledNodes.counts``), every phase together."""
-
-    evaluations: int  # node evaluations
-    first_tier: int  # settled on the first tier
-    later_tiers: int  # settled once later tiers were added
-    full: int  # evaluated on every obstacle
-    anchors: int  # anchor scans
-    evaluated_obstacles: int  # obstacle evaluations (each: the node and its six candidates)
-    coarse_anchors: int  # anchors made from a coarser level's lists (ParentLists), not from every obstacle
-    widened: int  # of those, nodes whose move they did not certify, anchored again from every obstacle
 
 
 class CullSweep(NamedTuple):
@@ -308,9 +305,9 @@ def run_culled_sweeps(nodes, network, index, sweep, parent, history, first, max_
                 else:
                     _anchor(nodes, i, network, index, sweep, kept[i], -1, 0.0, 0.0, 0.0)
                 partial[i] = k >= 0
-                counts[6] += partial[i]
+                counts[COARSE_ANCHORS] += partial[i]
                 anchored += 1
-            counts[0] += 1
+            counts[EVALUATIONS] += 1
             here = _segment_energy(x, y, z, path, i)
             for d in range(6):
                 moved_to = path[i, d // 2] + (step if d % 2 == 0 else -step)
@@ -358,7 +355,7 @@ def run_culled_sweeps(nodes, network, index, sweep, parent, history, first, max_
                         change[3] += c3
                         change[4] += c4
                         change[5] += c5
-                    counts[5] += end - start
+                    counts[EVALUATED_OBSTACLES] += end - start
                     for d in range(6):
                         changes[i, tier, d] = change[d]
                     tiers_done[i] = tier + 1
@@ -366,7 +363,7 @@ def run_culled_sweeps(nodes, network, index, sweep, parent, history, first, max_
                 _gains(x, y, z, path, i, here, weight, step, change, gains)
                 choice = _certified_choice(gains, allowed, left, i, tier, weight, margin)
                 if choice != -2:
-                    counts[1 if tier == 0 else 2] += 1
+                    counts[FIRST_TIER if tier == 0 else LATER_TIERS] += 1
                     if choice >= 0:
                         decrease_low -= gains[choice] + weight * left[i, tier, choice // 2]
                         decrease_high -= gains[choice] - weight * left[i, tier, choice // 2]
@@ -376,14 +373,14 @@ def run_culled_sweeps(nodes, network, index, sweep, parent, history, first, max_
                     # the coarse node's nearest obstacles did not settle it: bound every obstacle, then again
                     _anchor(nodes, i, network, index, sweep, kept[i], -1, 0.0, 0.0, 0.0)
                     partial[i] = False
-                    counts[7] += 1
+                    counts[WIDENED] += 1
                     anchored += 1
                     for d in range(6):
                         change[d] = 0.0
                     start, tier = 0, 0
             if choice == -2:
-                counts[3] += 1
-                counts[5] += kept.shape[1]
+                counts[FULL] += 1
+                counts[EVALUATED_OBSTACLES] += kept.shape[1]
                 choice, best_gain = _exact_choice(x, y, z, path, i, here, offsets, planes, spheres, cylinders,
                                                   inverse_t, exponent, step, weight, allowed)
                 if choice >= 0:

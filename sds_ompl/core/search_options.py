@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .culled_sweep import CullCounts
+from .cull_counts import CullCounts
 from .paths import check_points, resample_path
 
 __all__ = ["SIX_DIRECTIONS", "SearchOptions", "SearchResult", "axis_directions", "supplement_nodes", "variable_step"]
