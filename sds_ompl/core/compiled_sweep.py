@@ -25,7 +25,7 @@ from .culled_sweep import (
     parent_lists,
     run_culled,
 )
-from .energy import cylinder_radial_neuron, sigmoid_scalar, sphere_output
+from .energy import CYLINDER_NEURONS, cylinder_radial_neuron, output_threshold, sigmoid_scalar, sphere_output
 from .energy import node_segments_energy as _segment_energy
 from .energy import path_energy_compiled as _path_energy
 from .network import NETWORKS_KEPT, network_of, obstacle_index_of
@@ -88,7 +88,7 @@ def _energy_from_exponentials(x, y, z, nodes, i, d, network):
             # factor == 1 exactly when the move leaves this face's distance unchanged; the division
             # chain is the kernel's critical path, so the cached neuron saves most of it.
             neuron_sum += neurons[i, k] if factor == 1.0 else 1.0 / (1.0 + exponentials[i, k] * factor)
-        q += sigmoid_scalar((neuron_sum - (last - first - 0.5)) * inverse_t)
+        q += sigmoid_scalar((neuron_sum - output_threshold(last - first)) * inverse_t)
     for j in range(network.spheres.shape[0]):
         q += sphere_output(x, y, z, network.spheres, j, inverse_t, network.exponent)
     caps = offsets[offsets.shape[0] - 1]
@@ -98,7 +98,7 @@ def _energy_from_exponentials(x, y, z, nodes, i, d, network):
         base_neuron = neurons[i, base] if base_factor == 1.0 else 1.0 / (1.0 + exponentials[i, base] * base_factor)
         top_neuron = neurons[i, top] if top_factor == 1.0 else 1.0 / (1.0 + exponentials[i, top] * top_factor)
         neuron_sum = cylinder_radial_neuron(x, y, z, network.cylinders, j, inverse_t) + base_neuron + top_neuron
-        q += sigmoid_scalar((neuron_sum - 2.5) * inverse_t)
+        q += sigmoid_scalar((neuron_sum - output_threshold(CYLINDER_NEURONS)) * inverse_t)
     return q
 
 

@@ -18,7 +18,17 @@ from .culling import (
     sphere_bounds,
     upright_cylinder_bounds,
 )
-from .energy import axis_move, cylinder_radial_neuron, radial_neuron, sigmoid_scalar, sphere_output, sphere_value
+from .energy import (
+    BOX_NEURONS,
+    CYLINDER_NEURONS,
+    axis_move,
+    cylinder_radial_neuron,
+    output_threshold,
+    radial_neuron,
+    sigmoid_scalar,
+    sphere_output,
+    sphere_value,
+)
 from .energy import node_segments_energy as _segment_energy
 
 __all__: list[str] = []  # kernels of run_culled_sweeps
@@ -176,17 +186,17 @@ def _box_changes(x, y, z, low_x, low_y, low_z, high_x, high_y, high_z, axes, inv
     ux = 1.0 / (1.0 + ex_low) + 1.0 / (1.0 + ex_high)
     uy = 1.0 / (1.0 + ey_low) + 1.0 / (1.0 + ey_high)
     uz = 1.0 / (1.0 + ez_low) + 1.0 / (1.0 + ez_high)
-    here = sigmoid_scalar((ux + uy + uz - 5.5) * inverse_t)
+    here = sigmoid_scalar((ux + uy + uz - output_threshold(BOX_NEURONS)) * inverse_t)
     c0 = c1 = c2 = c3 = c4 = c5 = 0.0
     if axes & 1:
-        c0 = _box_moved(uy + uz - 5.5, ex_low * into, ex_high * away, inverse_t) - here
-        c1 = _box_moved(uy + uz - 5.5, ex_low * away, ex_high * into, inverse_t) - here
+        c0 = _box_moved(uy + uz - output_threshold(BOX_NEURONS), ex_low * into, ex_high * away, inverse_t) - here
+        c1 = _box_moved(uy + uz - output_threshold(BOX_NEURONS), ex_low * away, ex_high * into, inverse_t) - here
     if axes & 2:
-        c2 = _box_moved(ux + uz - 5.5, ey_low * into, ey_high * away, inverse_t) - here
-        c3 = _box_moved(ux + uz - 5.5, ey_low * away, ey_high * into, inverse_t) - here
+        c2 = _box_moved(ux + uz - output_threshold(BOX_NEURONS), ey_low * into, ey_high * away, inverse_t) - here
+        c3 = _box_moved(ux + uz - output_threshold(BOX_NEURONS), ey_low * away, ey_high * into, inverse_t) - here
     if axes & 4:
-        c4 = _box_moved(ux + uy - 5.5, ez_low * into, ez_high * away, inverse_t) - here
-        c5 = _box_moved(ux + uy - 5.5, ez_low * away, ez_high * into, inverse_t) - here
+        c4 = _box_moved(ux + uy - output_threshold(BOX_NEURONS), ez_low * into, ez_high * away, inverse_t) - here
+        c5 = _box_moved(ux + uy - output_threshold(BOX_NEURONS), ez_low * away, ez_high * into, inverse_t) - here
     return c0, c1, c2, c3, c4, c5
 
 
@@ -219,7 +229,8 @@ def _cylinder_moved(cx, cy, cz, shape, base_args, base_factor, top_factor, radia
     moved_top = top_neuron if top_factor == 1.0 else 1.0 / (1.0 + top_exponential * top_factor)
     moved_radial = radial if radial_unchanged else radial_neuron(cx - base_x, cy - base_y, cz - base_z, axis_x,
                                                                   axis_y, axis_z, radius, inverse_t)
-    return sigmoid_scalar((moved_radial + moved_base + moved_top - 2.5) * inverse_t) - here
+    moved_sum = moved_radial + moved_base + moved_top
+    return sigmoid_scalar((moved_sum - output_threshold(CYLINDER_NEURONS)) * inverse_t) - here
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
@@ -237,7 +248,7 @@ def _cylinder_changes(x, y, z, base_x, base_y, base_z, axis_x, axis_y, axis_z, r
     base_neuron, top_neuron = 1.0 / (1.0 + base_exponential), 1.0 / (1.0 + top_exponential)
     dx, dy, dz = x - base_x, y - base_y, z - base_z
     radial = radial_neuron(dx, dy, dz, axis_x, axis_y, axis_z, radius, inverse_t)
-    here = sigmoid_scalar((radial + base_neuron + top_neuron - 2.5) * inverse_t)
+    here = sigmoid_scalar((radial + base_neuron + top_neuron - output_threshold(CYLINDER_NEURONS)) * inverse_t)
     upright = axis_x == 0.0 and axis_y == 0.0
     base_args = (base_exponential, top_exponential, base_neuron, top_neuron, radial, here)
     shape = (base_x, base_y, base_z, axis_x, axis_y, axis_z, radius)
@@ -270,7 +281,7 @@ def _add_polytope_changes(x, y, z, first, last, axes, planes, factors, inverse_t
         scratch[0, k - first] = exponential
         scratch[1, k - first] = neuron
         neuron_sum += neuron
-    threshold = last - first - 0.5
+    threshold = output_threshold(last - first)
     here = sigmoid_scalar((neuron_sum - threshold) * inverse_t)
     for d in range(6):
         if not axes & (1 << (d // 2)):
@@ -292,7 +303,7 @@ def _point_energy(x, y, z, offsets, planes, spheres, cylinders, inverse_t, expon
         for k in range(offsets[j], offsets[j + 1]):
             neuron_sum += sigmoid_scalar((planes[k, 0] * x + planes[k, 1] * y + planes[k, 2] * z + planes[k, 3])
                                          * inverse_t)
-        q += sigmoid_scalar((neuron_sum - (offsets[j + 1] - offsets[j] - 0.5)) * inverse_t)
+        q += sigmoid_scalar((neuron_sum - output_threshold(offsets[j + 1] - offsets[j])) * inverse_t)
     for s in range(spheres.shape[0]):
         q += sphere_output(x, y, z, spheres, s, inverse_t, exponent)
     caps = offsets[polytopes]
@@ -303,7 +314,7 @@ def _point_energy(x, y, z, offsets, planes, spheres, cylinders, inverse_t, expon
                                       + planes[base, 3]) * inverse_t)
         neuron_sum += sigmoid_scalar((planes[top, 0] * x + planes[top, 1] * y + planes[top, 2] * z
                                       + planes[top, 3]) * inverse_t)
-        q += sigmoid_scalar((neuron_sum - 2.5) * inverse_t)
+        q += sigmoid_scalar((neuron_sum - output_threshold(CYLINDER_NEURONS)) * inverse_t)
     return q
 
 

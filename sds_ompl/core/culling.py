@@ -49,6 +49,8 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
+from .energy import BOX_NEURONS, CYLINDER_NEURONS, SPHERE_NEURONS, output_threshold
+
 __all__ = [
     "CullTolerances",
     "CULL",
@@ -242,7 +244,7 @@ def box_bounds(x, y, z, low_x, low_y, low_z, high_x, high_y, high_z, gap_x, gap_
     neurons_y, curvature_y = _face_pair(y, low_y, high_y, half_width, gap_y, far, inverse_t)
     neurons_z, curvature_z = _face_pair(z, low_z, high_z, half_width, gap_z, far, inverse_t)
     per_curvature = step * inverse_t
-    return _output_bounds(neurons_x + neurons_y + neurons_z, 5.5, per_curvature * curvature_x,
+    return _output_bounds(neurons_x + neurons_y + neurons_z, output_threshold(BOX_NEURONS), per_curvature * curvature_x,
                           per_curvature * curvature_y, per_curvature * curvature_z, inverse_t)
 
 
@@ -281,8 +283,8 @@ def upright_cylinder_bounds(x, y, z, centre_x, centre_y, radius, low_z, high_z, 
     radial_high, radial_change = _radial_bounds(x, y, centre_x, centre_y, radius, gap_x, gap_y, half_width,
                                                 per_curvature, inverse_t, far)
     caps, caps_curvature = _face_pair(z, low_z, high_z, half_width, gap_z, far, inverse_t)
-    return _output_bounds(radial_high + caps, 2.5, radial_change, radial_change, per_curvature * caps_curvature,
-                          inverse_t)
+    return _output_bounds(radial_high + caps, output_threshold(CYLINDER_NEURONS), radial_change, radial_change,
+                          per_curvature * caps_curvature, inverse_t)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
@@ -394,7 +396,7 @@ def _polytope_spreads(x, y, z, first, last, planes, norms, half_width, step, inv
         change_x += abs(planes[k, 0]) * slope
         change_y += abs(planes[k, 1]) * slope
         change_z += abs(planes[k, 2]) * slope
-    output_high = sigmoid_upper((neuron_high - (last - first - 0.5)) * inverse_t)
+    output_high = sigmoid_upper((neuron_high - output_threshold(last - first)) * inverse_t)
     output_slope = min(output_high, 0.25) * inverse_t
     out[0] = min(output_high, output_slope * change_x)
     out[1] = min(output_high, output_slope * change_y)
@@ -420,7 +422,8 @@ def obstacle_spreads(x, y, z, j, network, norms, half_width, step, out):
         power = radius * radius * radius if network.exponent == 3 else radius * radius
         gx, gy, gz = max(abs(x - cx) - half_width, 0.0), max(abs(y - cy) - half_width, 0.0), max(
             abs(z - cz) - half_width, 0.0)
-        output_high = sigmoid_upper((power - (gx * gx + gy * gy + gz * gz) - 0.5) * inverse_t)
+        gap_squared = gx * gx + gy * gy + gz * gz
+        output_high = sigmoid_upper((power - gap_squared - output_threshold(SPHERE_NEURONS)) * inverse_t)
         output_slope = min(output_high, 0.25) * inverse_t
         out[0] = min(output_high, output_slope * (2.0 * step * (abs(x - cx) + half_width) + step * step))
         out[1] = min(output_high, output_slope * (2.0 * step * (abs(y - cy) + half_width) + step * step))
@@ -445,7 +448,7 @@ def obstacle_spreads(x, y, z, j, network, norms, half_width, step, out):
             change_x += abs(planes[k, 0]) * slope
             change_y += abs(planes[k, 1]) * slope
             change_z += abs(planes[k, 2]) * slope
-        output_high = sigmoid_upper((neuron_high - 2.5) * inverse_t)
+        output_high = sigmoid_upper((neuron_high - output_threshold(CYLINDER_NEURONS)) * inverse_t)
         output_slope = min(output_high, 0.25) * inverse_t
         out[0] = min(output_high, output_slope * change_x)
         out[1] = min(output_high, output_slope * change_y)

@@ -27,6 +27,7 @@ from dataclasses import dataclass, fields, replace
 from typing import Any, NamedTuple
 
 import numba
+import numba.extending
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -42,6 +43,10 @@ __all__ = [
     "sphere_neurons",
     "cylinder_neurons",
     "obstacle_output",
+    "output_threshold",
+    "BOX_NEURONS",
+    "CYLINDER_NEURONS",
+    "SPHERE_NEURONS",
     "ObstacleEnergy",
     "path_energy",
     "sigmoid_scalar",
@@ -240,9 +245,22 @@ def cylinder_neurons(
     return sigmoid(np.stack([radius - rho, axial, height - axial], axis=2) / temperature)
 
 
+#: First-layer neurons (eq. 4) of each closed-form kind: a box's six faces, a cylinder's radial neuron and its two
+#: caps, a sphere's one (a general polytope has one a face).
+BOX_NEURONS, CYLINDER_NEURONS, SPHERE_NEURONS = 6, 3, 1
+
+
+@numba.extending.register_jitable(inline="always")
+def output_threshold(neurons):
+    """Eq. (5)'s threshold ``sigma_oj = k - 0.5`` of an obstacle of ``k`` first-layer neurons: its output fires
+    only when all ``k`` do. The one place it is written; the compiled kernels inline it, Python calls it as it is
+    (``k`` an int or an int array)."""
+    return neurons - 0.5
+
+
 def obstacle_output(neuron_sum: ArrayLike, neuron_count: ArrayLike, temperature: float) -> NDArray[np.float64]:
     """Second hidden layer, eq. (5): ``sigmoid((sum u - (k - 0.5)) / T)``."""
-    return sigmoid((np.asarray(neuron_sum) - (np.asarray(neuron_count) - 0.5)) / temperature)
+    return sigmoid((np.asarray(neuron_sum) - output_threshold(np.asarray(neuron_count))) / temperature)
 
 
 class PathEnergy(NamedTuple):
@@ -374,7 +392,7 @@ def sphere_value(dx, dy, dz, power, inverse_t):
     Scalars in and out: an array handed to an inlined helper is reference-counted on every call, which in the
     culled sweep's loop over obstacles cost more than the arithmetic (:mod:`sds_ompl.core.culled_moves`).
     """
-    return sigmoid_scalar((power - (dx * dx + dy * dy + dz * dz) - 0.5) * inverse_t)
+    return sigmoid_scalar((power - (dx * dx + dy * dy + dz * dz) - output_threshold(SPHERE_NEURONS)) * inverse_t)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
