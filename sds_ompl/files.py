@@ -126,6 +126,13 @@ def _check_coordinate(path, where, value, cell):
         raise InputError(path, where, f"must be within +-{COORDINATE_LIMIT:g}, got {cell}")
 
 
+def _checked_position(path, number, values, cells):
+    """(x, y, z): the first three of a state's ``values`` (line ``number``), each checked as a coordinate."""
+    for axis, value, cell in zip("xyz", values[:3], cells):
+        _check_coordinate(path, f"line {number}.{axis}", value, cell)
+    return tuple(values[:3])
+
+
 #: The numbers a line of OMPL's matrix form holds, by state space: R^3, and SE(3) (position, then quaternion).
 OMPL_MATRIX_WIDTHS = {3: "R^3", 7: "SE(3)"}
 
@@ -147,9 +154,7 @@ def _read_ompl_matrix(path, text):
                                                          "x y z and a quaternion)")
         elif len(values) != width:
             raise InputError(path, f"line {number}", f"a state of {len(values)} numbers, the first line has {width}")
-        for column, (value, cell) in enumerate(zip(values[:3], cells)):
-            _check_coordinate(path, f"line {number}.{'xyz'[column]}", value, cell)
-        points.append(tuple(values[:3]))
+        points.append(_checked_position(path, number, values, cells))
     return points
 
 
@@ -180,9 +185,7 @@ def _read_ompl_printed(path, text):
             values = _numbers(cells)
             if values is None or len(values) != 3:
                 raise InputError(path, f"line {number}", f"a position of 3 numbers expected, got {line!r}")
-            for column, (value, cell) in enumerate(zip(values, cells)):
-                _check_coordinate(path, f"line {number}.{'xyz'[column]}", value, cell)
-            points.append(tuple(values))
+            points.append(_checked_position(path, number, values, cells))
             position_taken = True
         elif depth == 0 or not line.endswith("]") or "[" not in line:
             raise InputError(path, f"line {number}", f"not a state as OMPL prints one: {line!r}")

@@ -34,6 +34,7 @@ __all__ = [
     "planner_iterations",
     "warm_up",
     "prepared_setup",
+    "scoring_params",
     "timed_solves",
     "measure_run",
     "measure_path",
@@ -218,7 +219,7 @@ def measure_run(
     if getattr(planner, "last_error", None):
         measured["status"] = "crash"
     if params is None:
-        params = planner.scoring_params(scene) if isinstance(planner, PythonPlanner) else scene.energy_params()
+        params = scoring_params(planner, scene)
     path = path_to_array(setup.getSolutionPath(), si.getStateDimension()) if setup.haveSolutionPath() else None
     measured.update(measure_path(scene, path, params, si if simplify else None))
     return measured
@@ -324,14 +325,10 @@ def plan(
     setup, checker, planner = prepared_setup(scene, planner_name, **sds_options)  # only SDS reads them
     si = setup.getSpaceInformation()
     started = time.perf_counter()
-    planner_error = None
-    try:
-        status = setup.solve(ob.timedPlannerTerminationCondition(float(time_limit)))
-    except RuntimeError as error:  # a C++ planner's ompl::Exception (InformedRRT* on a start in its goal, say)
-        status, planner_error = ob.PlannerStatus(ob.PlannerStatus.CRASH), f"{type(error).__name__}: {error}"
+    status, planner_error = _solve_reporting_errors(setup, time_limit)
     elapsed = time.perf_counter() - started
     planner_error = planner_error or getattr(planner, "last_error", None)
-    params = planner.scoring_params(scene) if isinstance(planner, PythonPlanner) else scene.energy_params()
+    params = scoring_params(planner, scene)
     if sds_options.get("nodes") is not None:  # SDS's own params have it already; the others take it here
         params = replace(params, nodes=int(sds_options["nodes"]))
     measured = measure_run(scene, setup, planner, params)
@@ -367,6 +364,19 @@ def plan(
         "motion_validator": type(si.getMotionValidator()).__name__,
         "path": path.tolist(),
     }
+
+
+def scoring_params(planner: ob.Planner, scene: "Scene") -> EnergyParams:
+    """EnergyParams: the energy that scores a planner's paths, SDS's own (its scheme's), else the scene's."""
+    return planner.scoring_params(scene) if isinstance(planner, PythonPlanner) else scene.energy_params()
+
+
+def _solve_reporting_errors(setup: og.SimpleSetup, time_limit: float) -> tuple[ob.PlannerStatus, str | None]:
+    """``setup.solve`` for ``time_limit`` seconds: its status, and why it raised (``None`` if it did not)."""
+    try:
+        return setup.solve(ob.timedPlannerTerminationCondition(float(time_limit))), None
+    except RuntimeError as error:  # a C++ planner's ompl::Exception (InformedRRT* on a start in its goal, say)
+        return ob.PlannerStatus(ob.PlannerStatus.CRASH), f"{type(error).__name__}: {error}"
 
 
 def _optional_float(value: Any) -> float | None:

@@ -41,7 +41,7 @@ from ..files import write_points_csv
 from ..planners.base import PythonPlanner
 from ..planners.problem import array_to_path, path_to_array, scene_setup
 from ..planners.registry import make_planner
-from ..query import STATUS_CODES, measure_path, warm_up
+from ..query import STATUS_CODES, measure_path, scoring_params, warm_up
 
 if TYPE_CHECKING:
     from collections.abc import Callable, Iterable
@@ -284,8 +284,7 @@ class SceneRunner:
         return {
             "planner": planner_name, "run": int(run), "seed": int(seed), "properties": properties, "path": path,
             "iterations": iterations, "crashed": bool(getattr(planner, "last_error", None)),
-            "params": planner.scoring_params(self.scene) if isinstance(planner, PythonPlanner)
-            else self.scene.energy_params(),
+            "params": scoring_params(planner, self.scene),
         }
 
     def measure(self, solved: dict[str, Any], save_path: Path | None = None) -> dict[str, Any]:

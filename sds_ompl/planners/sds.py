@@ -356,9 +356,7 @@ class SDS(PythonPlanner):
             return self._plan(ptc)
         finally:
             run.time_split["total"] = time.perf_counter() - started
-            # Logged here, once, so that every way a solve ends (no query, the start in the goal, a fallback
-            # that found nothing, an exception that solve() turns into CRASH) leaves its one entry.
-            self._runs.append(run)
+            self._runs.append(run)  # here, once: every way a solve ends (a raise too) leaves its one entry
 
     def _plan(self, ptc):
         run = self.last_run

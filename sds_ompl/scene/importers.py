@@ -45,6 +45,7 @@ ASSIMP_UP_TURNS = {
     "Z_UP": YUP_TO_RAW,
 }
 
+
 def _float(section, key, source):
     if key not in section:
         raise SceneError(source, f"[problem] {key}", "missing")
@@ -97,12 +98,10 @@ def _collada_asset(path):
     return np.array([corners.min(axis=0), corners.max(axis=0)]), up_axis, unit_meter
 
 
-def _trimesh_turn(path, raw):
-    """(3, 3) float: the rotation that takes trimesh's reading of a COLLADA world to the file's raw frame (the
-    identity where trimesh reads it raw, as trimesh 4 does; earlier versions turned Y-up files to Z-up)."""
-    from ..geometry.meshes import load_mesh_file  # noqa: PLC0415
-
-    read = load_mesh_file(path).bounds
+def _trimesh_turn(path, read, raw):
+    """(3, 3) float: the rotation that takes trimesh's reading of a COLLADA world (its bounds ``read``) to the
+    file's raw frame (bounds ``raw``): the identity where trimesh reads it raw, as trimesh 4 does; earlier
+    versions turned Y-up files to Z-up."""
     tolerance = 1e-6 * max(float(np.ptp(raw, axis=0).max()), 1e-12)
     if np.allclose(read, raw, atol=tolerance):
         return np.eye(3)
@@ -113,8 +112,9 @@ def _trimesh_turn(path, raw):
                                "its Y-up turn; cannot place it in the cfg's frame")
 
 
-def _collada_placement(path):
-    """How to place trimesh's reading of a COLLADA world in OMPL.app's frame (assimp's reading of it).
+def _collada_placement(path, read):
+    """How to place trimesh's reading of a COLLADA world (its bounds ``read``) in OMPL.app's frame (assimp's
+    reading of it).
 
     Returns
     -------
@@ -123,7 +123,7 @@ def _collada_placement(path):
     up_axis : str
     """
     raw, up_axis, unit_meter = _collada_asset(path)
-    rotation = quaternion_to_matrix(ASSIMP_UP_TURNS[up_axis]) @ _trimesh_turn(path, raw)
+    rotation = quaternion_to_matrix(ASSIMP_UP_TURNS[up_axis]) @ _trimesh_turn(path, read, raw)
     # the turns are permutations with signs: their entries are exactly 0 or +-1, not 1e-16 off (which would
     # leave -1.3e-15 in the bounds inferred from the turned world)
     rotation = np.round(rotation)
@@ -169,30 +169,25 @@ def import_ompl_app(cfg: str | Path, scene_folder: str | Path) -> dict:
     if not world.is_file():
         raise SceneError(cfg, "[problem] world", f"cannot read mesh {world}: no such file")
     point = {name: [_float(problem, f"{name}.{axis}", cfg) for axis in "xyz"] for name in ("start", "goal")}
+    volume = _volume(problem, cfg)
+    from ..geometry.meshes import load_mesh_file  # noqa: PLC0415 - trimesh loads only for the importers
+
+    vertices = load_mesh_file(world).vertices  # read once: its bounds place a COLLADA world and infer a volume
     mesh: dict[str, Any] = {"type": "mesh", "file": _relative(world, Path(scene_folder))}
     rotation, scale, frame = np.eye(3), 1.0, "read as it is"
     if world.suffix.lower() == ".dae":
-        rotation, scale, up_axis = _collada_placement(world)
+        read = np.array([vertices.min(axis=0), vertices.max(axis=0)])
+        rotation, scale, up_axis = _collada_placement(world, read)
         frame = f"{up_axis} turned to Y-up as assimp reads it" + (f", scaled by {scale:g}" if scale != 1 else "")
         if not np.allclose(rotation, np.eye(3), atol=1e-12):
             mesh["rotation"] = matrix_to_quaternion(rotation)
         if scale != 1:
             mesh["scale"] = scale
-    volume_keys = [f"volume.{end}.{axis}" for end in ("min", "max") for axis in "xyz"]
-    given = [key for key in volume_keys if key in problem]
-    if given:
-        missing = [key for key in volume_keys if key not in problem]
-        if missing:
-            raise SceneError(cfg, f"[problem] {missing[0]}", f"missing (the cfg gives {given[0]}: a volume needs all "
-                                                               "six of volume.min.* and volume.max.*)")
-        low = [_float(problem, f"volume.min.{axis}", cfg) for axis in "xyz"]
-        high = [_float(problem, f"volume.max.{axis}", cfg) for axis in "xyz"]
+    if volume is not None:
+        low, high = volume
         bounds_from = "the cfg's volume"
     else:  # as OMPL.app infers them: the world's bounding box, grown to hold the start and the goal
-        from ..geometry.meshes import load_mesh_file  # noqa: PLC0415
-
-        placed = scale * load_mesh_file(world).vertices @ rotation.T
-        corners = np.vstack([placed, point["start"], point["goal"]])
+        corners = np.vstack([scale * vertices @ rotation.T, point["start"], point["goal"]])
         low, high = corners.min(axis=0).tolist(), corners.max(axis=0).tolist()
         bounds_from = "the world's bounding box with the start and goal (the cfg has no volume)"
     return {
@@ -207,6 +202,20 @@ def import_ompl_app(cfg: str | Path, scene_folder: str | Path) -> dict:
         "goal": point["goal"],
         "obstacles": [mesh],
     }
+
+
+def _volume(problem, cfg):
+    """(low, high) of the cfg's ``volume.min.*`` and ``volume.max.*``, or None where it gives none of the six."""
+    volume_keys = [f"volume.{end}.{axis}" for end in ("min", "max") for axis in "xyz"]
+    given = [key for key in volume_keys if key in problem]
+    if not given:
+        return None
+    missing = [key for key in volume_keys if key not in problem]
+    if missing:
+        raise SceneError(cfg, f"[problem] {missing[0]}", f"missing (the cfg gives {given[0]}: a volume needs all "
+                                                           "six of volume.min.* and volume.max.*)")
+    return ([_float(problem, f"volume.min.{axis}", cfg) for axis in "xyz"],
+            [_float(problem, f"volume.max.{axis}", cfg) for axis in "xyz"])
 
 
 def _relative(path, folder):
@@ -241,6 +250,18 @@ class _Lines:
         number, line = self.lines[self.index]
         self.index += 1
         return number, line
+
+    def close_scene(self):
+        """Read the closing ``.`` that ends a MoveIt scene, and nothing after it (prose and cut-off files have
+        none; the line at fault is named)."""
+        if self.peek() is None:
+            number, line = self.lines[-1]
+            raise SceneError(self.path, f"line {number}", f"not a MoveIt scene: it ends without the closing '.' "
+                                                          f"line (last line {line!r})")
+        self.next("the closing '.'")
+        if self.peek() is not None:
+            number, line = self.lines[self.index]
+            raise SceneError(self.path, f"line {number}", f"not a MoveIt scene: text after the closing '.': {line!r}")
 
     def peek(self):
         return self.lines[self.index][1] if self.index < len(self.lines) else None
@@ -360,14 +381,7 @@ def import_moveit_scene(path: str | Path, start, goal, scene_folder: str | Path,
                 lines.next(f"{name}: subframe {subframe}'s name")
                 lines.numbers(3, f"{name}: subframe {subframe}'s position")
                 lines.numbers(4, f"{name}: subframe {subframe}'s quaternion")
-    if lines.peek() is None:  # a MoveIt scene ends in a line '.'; prose and cut-off files do not
-        number, line = lines.lines[-1]
-        raise SceneError(lines.path, f"line {number}", f"not a MoveIt scene: it ends without the closing '.' line "
-                                                       f"(last line {line!r})")
-    lines.next("the closing '.'")
-    if lines.peek() is not None:
-        number, line = lines.lines[lines.index]
-        raise SceneError(lines.path, f"line {number}", f"not a MoveIt scene: text after the closing '.': {line!r}")
+    lines.close_scene()
     if bounds is None:
         stacked = np.array(points)
         low, high = stacked.min(axis=0), stacked.max(axis=0)
